@@ -1,0 +1,24 @@
+"""The one exception type for bad user input.
+
+Every validation failure names the offending field and what is allowed, so the command line can
+print it as one line and exit with code 2.
+"""
+
+from __future__ import annotations
+
+
+class InputError(ValueError):
+    """Invalid input: a case file value, a constructor argument or a command-line option.
+
+    Parameters
+    ----------
+    field : str
+        Dotted name of the offending field, e.g. ``propellant.inner_radius``.
+    message : str
+        What is wrong and what is allowed.
+    """
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        self.message = message
+        super().__init__(f"{field}: {message}")

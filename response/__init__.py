@@ -1,0 +1,1 @@
+"""Inputs, runs, frequency responses, plots, reports, and the ``lvtorsion`` command line."""

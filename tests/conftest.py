@@ -1,0 +1,22 @@
+"""Shared fixtures: the built-in geometries and an independent quadrature."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from modal_model import load_case
+
+BUILTIN_GEOMETRIES = ("atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel")
+
+
+@pytest.fixture(params=BUILTIN_GEOMETRIES)
+def builtin_cylinder(request):
+    """The propellant (disc) cylinder of each built-in case."""
+    return load_case(request.param).propellant
+
+
+def gauss_legendre(a: float, b: float, n: int = 400) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes and weights of an n-point Gauss–Legendre rule on [a, b]."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    return a + 0.5 * (b - a) * (x + 1.0), 0.5 * (b - a) * w
