@@ -16,15 +16,18 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/lvtorsion propellant atlas-fire --modes 9
 	$(BIN)/lvtorsion propellant atlas-fire --modes 9 --model viscoelastic
+	$(BIN)/lvtorsion system atlas-fire --assumption elastic --count 7
+	$(BIN)/lvtorsion system atlas-fire --assumption viscoelastic --count 7
+	$(BIN)/lvtorsion system atlas-fire --assumption rigid --count 7
 
 test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest
 
 bench: $(STAMP)
-	$(BIN)/python benchmarks/bench_propellant.py
+	$(BIN)/python -m benchmarks.bench_propellant
+	$(BIN)/python -m benchmarks.bench_system
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -28,11 +28,16 @@ def best_of(fn, repeat: int = 7, number: int = 1) -> float:
     return min(times)
 
 
-def main() -> None:
-    print(
-        f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-        f"Python {platform.python_version()}, numpy {np.__version__}"
+def machine() -> str:
+    """One line naming the machine the figures come from."""
+    return (
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+        f"numpy {np.__version__}"
     )
+
+
+def main() -> None:
+    print(machine())
     atlas = load_case("atlas-fire").propellant
     shear_modes(atlas, 9)  # warm caches (imports, pint)
     t_one = best_of(lambda: shear_modes(atlas, 9), number=20)

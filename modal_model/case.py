@@ -13,13 +13,15 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from .coupling import Attachment, PropellantVehicle
 from .errors import InputError
 from .propellant import HollowCylinder
 from .units import parse_quantity, require_finite
+from .vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
 from .viscoelastic import ViscoelasticModulus
 
 #: Top-level keys a case file may hold (later layers read their own sections from ``Case.document``).
-TOP_LEVEL_KEYS = frozenset({"title", "description", "propellant"})
+TOP_LEVEL_KEYS = frozenset({"title", "description", "propellant", "vehicle", "coupling"})
 
 
 def builtin_cases() -> list[str]:
@@ -44,6 +46,12 @@ class Case:
         The ``[propellant]`` section.
     viscoelastic : ViscoelasticModulus or None
         The ``[propellant.viscoelastic]`` section, if present.
+    vehicle : TorsionVehicle or None
+        The ``[vehicle]`` section: the vehicle *without* the propellant's inertia.
+    tabulated_with_propellant : dict
+        Station -> inertia [kg·m²] of the table's with-propellant column, where it differs.
+    system : PropellantVehicle or None
+        Propellant, vehicle and ``[coupling]`` together, when all three are present.
     document : dict
         The raw TOML document, for sections read by other layers.
     """
@@ -53,7 +61,16 @@ class Case:
     source: str
     propellant: HollowCylinder
     viscoelastic: ViscoelasticModulus | None
-    document: dict[str, Any] = field(repr=False)
+    vehicle: TorsionVehicle | None = None
+    tabulated_with_propellant: dict[str, float] = field(default_factory=dict)
+    system: PropellantVehicle | None = None
+    document: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def require_system(self) -> PropellantVehicle:
+        """The coupled system, or :class:`InputError` if the case has no [vehicle] and [coupling]."""
+        if self.system is None:
+            raise InputError("case", f"case {self.name!r} has no [vehicle] and [coupling] sections")
+        return self.system
 
 
 def check_keys(table: object, where: str, required: set[str], optional: set[str] = frozenset()) -> dict:
@@ -150,6 +167,119 @@ def _propellant(table: object) -> tuple[HollowCylinder, ViscoelasticModulus | No
     return cylinder, ViscoelasticModulus(k1, kappa, k2, epsilon)
 
 
+def _entries(table: dict, key: str, where: str) -> list:
+    value = table.get(key, [])
+    if not isinstance(value, list):
+        raise InputError(f"{where}.{key}", "must be an array of tables")
+    return value
+
+
+def _pair(entry: dict, where: str) -> tuple[str, str]:
+    pair = entry["between"]
+    if not (isinstance(pair, list) and len(pair) == 2 and all(isinstance(x, str) for x in pair)):
+        raise InputError(f"{where}.between", f"must be two station names; got {pair!r}")
+    return pair[0], pair[1]
+
+
+def _vehicle(table: object) -> tuple[TorsionVehicle, dict[str, float]]:
+    where = "vehicle"
+    table = check_keys(table, where, set(), {"stations", "springs", "dampers", "shaft", "lumped"})
+    stations: list[Station] = []
+    springs: list[Spring] = []
+    with_propellant: dict[str, float] = {}
+    for k, entry in enumerate(_entries(table, "stations", where)):
+        w = f"{where}.stations[{k}]"
+        entry = check_keys(entry, w, {"name", "x", "inertia"}, {"inertia_with_propellant"})
+        name = entry["name"]
+        if not isinstance(name, str) or not name:
+            raise InputError(f"{w}.name", f"must be a non-empty string; got {name!r}")
+        inertia = parse_quantity(entry["inertia"], "kg*m**2", f"{w}.inertia")
+        stations.append(Station(name, parse_quantity(entry["x"], "m", f"{w}.x", positive=False), inertia))
+        if "inertia_with_propellant" in entry:
+            with_propellant[name] = parse_quantity(
+                entry["inertia_with_propellant"], "kg*m**2", f"{w}.inertia_with_propellant"
+            )
+    if "shaft" in table:
+        w = f"{where}.shaft"
+        shaft = check_keys(
+            table["shaft"],
+            w,
+            {"length", "diameter", "density", "shear_modulus", "element_length"},
+            {"stations"},
+        )
+        named = check_keys(shaft.get("stations", {}), f"{w}.stations", set(), set(shaft.get("stations", {})))
+        positions = {n: parse_quantity(v, "m", f"{w}.stations.{n}", positive=False) for n, v in named.items()}
+        shaft_stations, shaft_springs = uniform_shaft(
+            parse_quantity(shaft["length"], "m", f"{w}.length"),
+            parse_quantity(shaft["diameter"], "m", f"{w}.diameter"),
+            parse_quantity(shaft["density"], "kg/m**3", f"{w}.density"),
+            parse_quantity(shaft["shear_modulus"], "Pa", f"{w}.shear_modulus"),
+            parse_quantity(shaft["element_length"], "m", f"{w}.element_length"),
+            positions,
+        )
+        stations += shaft_stations
+        springs += shaft_springs
+    for k, entry in enumerate(_entries(table, "springs", where)):
+        w = f"{where}.springs[{k}]"
+        entry = check_keys(entry, w, {"between", "stiffness"})
+        springs.append(
+            Spring(*_pair(entry, w), parse_quantity(entry["stiffness"], "N*m/rad", f"{w}.stiffness"))
+        )
+    dampers = []
+    for k, entry in enumerate(_entries(table, "dampers", where)):
+        w = f"{where}.dampers[{k}]"
+        entry = check_keys(entry, w, {"between", "coefficient"})
+        dampers.append(
+            Damper(
+                *_pair(entry, w),
+                parse_quantity(entry["coefficient"], "N*m*s/rad", f"{w}.coefficient", positive=False),
+            )
+        )
+    added: dict[str, float] = {}
+    for k, entry in enumerate(_entries(table, "lumped", where)):
+        w = f"{where}.lumped[{k}]"
+        entry = check_keys(entry, w, {"station", "inertia"})
+        added[entry["station"]] = added.get(entry["station"], 0.0) + parse_quantity(
+            entry["inertia"], "kg*m**2", f"{w}.inertia"
+        )
+    vehicle = TorsionVehicle(tuple(stations), tuple(springs), tuple(dampers))
+    if added:
+        vehicle = vehicle.with_added_inertia(added)
+    return vehicle, with_propellant
+
+
+def _coupling(
+    table: object, vehicle: TorsionVehicle, with_propellant: dict[str, float]
+) -> tuple[Attachment, ...]:
+    where = "coupling"
+    table = check_keys(table, where, {"stations"}, {"attachment_radius"})
+    names = table["stations"]
+    if not (isinstance(names, list) and names and all(isinstance(n, str) for n in names)):
+        raise InputError(f"{where}.stations", f"must be a non-empty array of station names; got {names!r}")
+    index = vehicle.index
+    for n in names:
+        if n not in index:
+            raise InputError(f"{where}.stations", f"unknown vehicle station {n!r}")
+    if len(names) == 1:
+        return (Attachment(names[0], 1.0),)
+    # Several slices: lengths proportional to the propellant inertia the table puts at each station.
+    shares = []
+    for n in names:
+        if n not in with_propellant:
+            raise InputError(
+                f"{where}.stations",
+                f"station {n!r} has no inertia_with_propellant, so its share of the propellant is unknown",
+            )
+        extra = with_propellant[n] - vehicle.inertias[index[n]]
+        if extra <= 0.0:
+            raise InputError(
+                f"{where}.stations", f"station {n!r}: inertia_with_propellant must exceed inertia"
+            )
+        shares.append(extra)
+    total = sum(shares)
+    return tuple(Attachment(n, e / total) for n, e in zip(names, shares, strict=True))
+
+
 def load_case(case: str | Path, *, extra_sections: frozenset[str] = frozenset()) -> Case:
     """Load a built-in case by name, or a case file by path.
 
@@ -176,4 +306,13 @@ def load_case(case: str | Path, *, extra_sections: frozenset[str] = frozenset())
     if not isinstance(title, str):
         raise InputError("title", f"must be a string; got {title!r}")
     cylinder, visco = _propellant(document["propellant"])
-    return Case(name, title, source, cylinder, visco, document)
+    vehicle, with_propellant, system = None, {}, None
+    if "vehicle" in document:
+        vehicle, with_propellant = _vehicle(document["vehicle"])
+    if "coupling" in document:
+        if vehicle is None:
+            raise InputError("coupling", "needs a [vehicle] section")
+        attachments = _coupling(document["coupling"], vehicle, with_propellant)
+        radius = document["coupling"].get("attachment_radius", "outer")
+        system = PropellantVehicle(cylinder, vehicle, attachments, radius, visco)
+    return Case(name, title, source, cylinder, visco, vehicle, with_propellant, system, document)

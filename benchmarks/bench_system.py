@@ -1,0 +1,37 @@
+"""System benchmarks: the full Atlas three-assumption solve at default settings, and the FE reference.
+
+.venv/bin/python benchmarks/bench_system.py
+"""
+
+from __future__ import annotations
+
+import time
+
+from benchmarks.bench_propellant import best_of, machine
+from modal_model import load_case
+from modal_model.coupling import couple
+
+
+def main() -> None:
+    print(machine())
+    start = time.perf_counter()
+    case = load_case("atlas-fire")
+    print(f"load_case('atlas-fire') (cold, pint registry included): {time.perf_counter() - start:.3f} s")
+    system = case.system
+
+    def three():
+        return [couple(system, a) for a in ("elastic", "viscoelastic", "rigid")]
+
+    three()
+    print(f"Atlas, three assumptions, default settings (warm): {best_of(three, repeat=5) * 1e3:8.1f} ms")
+    for a in ("elastic", "viscoelastic", "rigid"):
+        print(f"  {a:12s} {best_of(lambda a=a: couple(system, a), repeat=5) * 1e3:8.1f} ms")
+    t = best_of(lambda: couple(system, "elastic", method="lagrange"), repeat=3)
+    print(f"  elastic, lagrange  {t * 1e3:8.1f} ms")
+    for n in (40, 60):
+        t = best_of(lambda n=n: couple(system, "elastic", method="fe", fe_elements=n), repeat=3)
+        print(f"FE reference, 4 slices x {n} cubic elements: {t * 1e3:8.1f} ms")
+
+
+if __name__ == "__main__":
+    main()
