@@ -14,14 +14,16 @@ from pathlib import Path
 from typing import Any
 
 from .coupling import Attachment, PropellantVehicle
+from .damping import UNDAMPED, Damping
 from .errors import InputError
 from .propellant import HollowCylinder
+from .statespace import Signals, TorsionStateSpace, to_statespace
 from .units import parse_quantity, require_finite
 from .vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
 from .viscoelastic import ViscoelasticModulus
 
 #: Top-level keys a case file may hold (later layers read their own sections from ``Case.document``).
-TOP_LEVEL_KEYS = frozenset({"title", "description", "propellant", "vehicle", "coupling"})
+TOP_LEVEL_KEYS = frozenset({"title", "description", "propellant", "vehicle", "coupling", "damping"})
 
 
 def builtin_cases() -> list[str]:
@@ -52,6 +54,10 @@ class Case:
         Station -> inertia [kg·m²] of the table's with-propellant column, where it differs.
     system : PropellantVehicle or None
         Propellant, vehicle and ``[coupling]`` together, when all three are present.
+    signals : Signals or None
+        The input station and signal name (``[vehicle] input_station``, ``input_name``).
+    damping : Damping
+        The ``[damping]`` section (all zero when absent).
     document : dict
         The raw TOML document, for sections read by other layers.
     """
@@ -64,6 +70,8 @@ class Case:
     vehicle: TorsionVehicle | None = None
     tabulated_with_propellant: dict[str, float] = field(default_factory=dict)
     system: PropellantVehicle | None = None
+    signals: Signals | None = None
+    damping: Damping = field(default_factory=Damping)
     document: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def require_system(self) -> PropellantVehicle:
@@ -71,6 +79,37 @@ class Case:
         if self.system is None:
             raise InputError("case", f"case {self.name!r} has no [vehicle] and [coupling] sections")
         return self.system
+
+    def assumptions(self) -> list[str]:
+        """The propellant assumptions this case has data for."""
+        return ["elastic", "viscoelastic", "rigid"] if self.viscoelastic is not None else ["elastic", "rigid"]
+
+    def statespace(
+        self,
+        assumption: str,
+        *,
+        undamped: bool = False,
+        max_modes: int | None = None,
+        cutoff_hz: float | None = None,
+    ) -> TorsionStateSpace:
+        """The case's state-space model for one assumption, with its ``[damping]`` unless `undamped`."""
+        return to_statespace(
+            self.require_system(),
+            assumption,
+            self.require_signals(),
+            UNDAMPED if undamped else self.damping,
+            max_modes=max_modes,
+            cutoff_hz=cutoff_hz,
+        )
+
+    def require_signals(self) -> Signals:
+        """The input definition, or :class:`InputError` if ``[vehicle] input_station`` is missing."""
+        self.require_system()
+        if self.signals is None:
+            raise InputError(
+                "vehicle.input_station", f"case {self.name!r} does not say where the input torque acts"
+            )
+        return self.signals
 
 
 def check_keys(table: object, where: str, required: set[str], optional: set[str] = frozenset()) -> dict:
@@ -183,7 +222,12 @@ def _pair(entry: dict, where: str) -> tuple[str, str]:
 
 def _vehicle(table: object) -> tuple[TorsionVehicle, dict[str, float]]:
     where = "vehicle"
-    table = check_keys(table, where, set(), {"stations", "springs", "dampers", "shaft", "lumped"})
+    table = check_keys(
+        table,
+        where,
+        set(),
+        {"stations", "springs", "dampers", "shaft", "lumped", "input_station", "input_name"},
+    )
     stations: list[Station] = []
     springs: list[Spring] = []
     with_propellant: dict[str, float] = {}
@@ -248,6 +292,52 @@ def _vehicle(table: object) -> tuple[TorsionVehicle, dict[str, float]]:
     return vehicle, with_propellant
 
 
+def _signals(table: dict, vehicle: TorsionVehicle) -> Signals | None:
+    if "input_station" not in table:
+        return None
+    station = table["input_station"]
+    if station not in vehicle.index:
+        raise InputError("vehicle.input_station", f"unknown station {station!r}")
+    name = table.get("input_name", "booster")
+    if not (isinstance(name, str) and name.isidentifier()):
+        raise InputError("vehicle.input_name", f"must be an identifier such as 'booster'; got {name!r}")
+    return Signals(station, name)
+
+
+def _damping(table: object) -> Damping:
+    where = "damping"
+    table = check_keys(
+        table,
+        where,
+        set(),
+        {"vehicle_ratio", "propellant", "propellant_ratio", "propellant_coefficients", "discrete_dampers"},
+    )
+    coefficients = table.get("propellant_coefficients", [])
+    if not isinstance(coefficients, list):
+        raise InputError(f"{where}.propellant_coefficients", "must be an array of strings with units")
+    k = tuple(
+        parse_quantity(v, "N*s/m**2", f"{where}.propellant_coefficients[{i}]", positive=False)
+        for i, v in enumerate(coefficients)
+    )
+    propellant = table.get("propellant", "none")
+    if propellant == "ratio" and "propellant_ratio" not in table:
+        raise InputError(f"{where}.propellant_ratio", "missing (required with propellant = 'ratio')")
+    if propellant == "coefficients" and not k:
+        raise InputError(
+            f"{where}.propellant_coefficients", "missing (required with propellant = 'coefficients')"
+        )
+    dampers = table.get("discrete_dampers", True)
+    if not isinstance(dampers, bool):
+        raise InputError(f"{where}.discrete_dampers", f"must be true or false; got {dampers!r}")
+    return Damping(
+        vehicle_ratio=table.get("vehicle_ratio", 0.0),
+        propellant=propellant,
+        propellant_ratio=table.get("propellant_ratio", 0.0),
+        propellant_coefficients=k,
+        discrete_dampers=dampers,
+    )
+
+
 def _coupling(
     table: object, vehicle: TorsionVehicle, with_propellant: dict[str, float]
 ) -> tuple[Attachment, ...]:
@@ -306,13 +396,17 @@ def load_case(case: str | Path, *, extra_sections: frozenset[str] = frozenset())
     if not isinstance(title, str):
         raise InputError("title", f"must be a string; got {title!r}")
     cylinder, visco = _propellant(document["propellant"])
-    vehicle, with_propellant, system = None, {}, None
+    vehicle, with_propellant, system, signals = None, {}, None, None
     if "vehicle" in document:
         vehicle, with_propellant = _vehicle(document["vehicle"])
+        signals = _signals(document["vehicle"], vehicle)
     if "coupling" in document:
         if vehicle is None:
             raise InputError("coupling", "needs a [vehicle] section")
         attachments = _coupling(document["coupling"], vehicle, with_propellant)
         radius = document["coupling"].get("attachment_radius", "outer")
         system = PropellantVehicle(cylinder, vehicle, attachments, radius, visco)
-    return Case(name, title, source, cylinder, visco, vehicle, with_propellant, system, document)
+    damping = _damping(document["damping"]) if "damping" in document else Damping()
+    return Case(
+        name, title, source, cylinder, visco, vehicle, with_propellant, system, signals, damping, document
+    )

@@ -21,7 +21,7 @@ from modal_model.coupling import (
 )
 from modal_model.viscoelastic import viscoelastic_frequency
 
-from . import propellant_report, system_report
+from . import propellant_report, statespace_report, system_report
 from .files import atomic_path
 from .propellant_report import PropellantModes
 
@@ -84,6 +84,58 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         plot_system_modes(modes, tmp, count=args.count, title=f"{case.title}: {modes.assumption} propellant")
     print(f"wrote {args.output}")
     return 0
+
+
+def _cmd_statespace(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    case = load_case(args.case)
+    model = case.statespace(
+        args.assumption, undamped=args.undamped, max_modes=args.modes, cutoff_hz=args.cutoff_hz
+    )
+    arrays = model.arrays()
+    if args.npz:
+        with atomic_path(args.npz, "--npz") as tmp:
+            with open(tmp, "wb") as handle:
+                np.savez(handle, **arrays)
+    if args.mat:
+        from scipy import io
+
+        with atomic_path(args.mat, "--mat") as tmp:
+            io.savemat(tmp, {k: (v.tolist() if v.dtype.kind == "U" else v) for k, v in arrays.items()})
+    summary = statespace_report.summary(case, model)
+    print(statespace_report.to_json(summary) if args.json else statespace_report.to_text(summary))
+    return 0
+
+
+def _cmd_bode(args: argparse.Namespace) -> int:
+    from .frequency import default_band, frequency_response
+    from .plots import plot_bode
+
+    case = load_case(args.case)
+    models = {a: case.statespace(a, undamped=args.undamped) for a in case.assumptions()}
+    fr = frequency_response(models, args.output, default_band(models, points=args.points))
+    if args.csv:
+        with atomic_path(args.csv, "--csv") as tmp:
+            statespace_report.write_response_csv(fr, tmp)
+        print(f"wrote {args.csv}")
+    if args.png:
+        with atomic_path(args.png, "-o") as tmp:
+            plot_bode(fr, tmp, title=f"{case.title}: {fr.output} per unit {fr.input}")
+        print(f"wrote {args.png}")
+    if not (args.csv or args.png):
+        print(statespace_report.response_peaks(fr))
+    return 0
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number > 0; got {text!r}") from None
+    if not value > 0.0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0; got {text!r}")
+    return value
 
 
 def _add_system_options(p: argparse.ArgumentParser) -> None:
@@ -173,6 +225,40 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(count=6)
     p.add_argument("-o", "--output", required=True, metavar="FILE.png", help="output image")
     p.set_defaults(run=_cmd_modes)
+
+    p = sub.add_parser(
+        "statespace",
+        help="continuous-time state-space torsion model (A, B, C, D)",
+        description="State-space model of the coupled system for one assumption, SI units, with the case's "
+        "damping unless --undamped.",
+    )
+    p.add_argument("case", metavar="CASE", help="built-in case name or path to a TOML file")
+    p.add_argument("--assumption", choices=ASSUMPTIONS, required=True, help="propellant assumption")
+    p.add_argument("--undamped", action="store_true", help="all damping zero: the report's undamped system")
+    p.add_argument("--modes", type=_positive_int, default=None, help="keep only the lowest N system modes")
+    p.add_argument(
+        "--cutoff-hz", type=_positive_float, default=None, help="keep only modes up to this frequency"
+    )
+    p.add_argument(
+        "--npz", metavar="FILE", help="write A, B, C, D, names and units (numpy.load(allow_pickle=False))"
+    )
+    p.add_argument("--mat", metavar="FILE", help="write the same arrays as a MATLAB .mat file")
+    p.add_argument("--json", action="store_true", help="print a JSON summary (sizes, poles)")
+    p.set_defaults(run=_cmd_statespace)
+
+    p = sub.add_parser(
+        "bode",
+        help="frequency response per unit input torque, assumptions overlaid",
+        description="Magnitude and phase of one output per unit input torque for every assumption the case "
+        "has data for (python-control).",
+    )
+    p.add_argument("case", metavar="CASE", help="built-in case name or path to a TOML file")
+    p.add_argument("--output", default="attach_accel", help="output signal (default attach_accel)")
+    p.add_argument("-o", "--png", metavar="FILE.png", help="write the Bode figure")
+    p.add_argument("--csv", metavar="FILE", help="write frequency, magnitude and phase per assumption")
+    p.add_argument("--points", type=_positive_int, default=400, help="number of frequencies (default 400)")
+    p.add_argument("--undamped", action="store_true", help="all damping zero")
+    p.set_defaults(run=_cmd_bode)
     return parser
 
 

@@ -60,3 +60,48 @@ def plot_system_modes(modes: SystemModes, path: str | Path, count: int = 6, titl
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_bode(fr, path: str | Path, title: str = "") -> Path:
+    """Magnitude and phase of a :class:`response.frequency.FrequencyResponse`, assumptions overlaid.
+
+    Frequency in Hz; each assumption's undamped system frequencies (rad/s) marked on the magnitude axes.
+    """
+    fig, (ax_m, ax_p) = plt.subplots(
+        2, 1, figsize=(9, 6.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]}
+    )
+    colors = {"elastic": "tab:red", "viscoelastic": "tab:blue", "rigid": "tab:gray"}
+    f = fr.frequency_hz
+    for name, h in fr.response.items():
+        color = colors.get(name)
+        ax_m.loglog(f, np.abs(h), color=color, label=name)
+        ax_p.semilogx(f, np.degrees(np.unwrap(np.angle(h))), color=color)
+        for w in fr.system_omega[name]:
+            if f[0] <= w / (2 * np.pi) <= f[-1]:
+                ax_m.axvline(w / (2 * np.pi), color=color, lw=0.5, ls=":", alpha=0.8)
+    marks = {
+        name: ", ".join(f"{w:.0f}" for w in om[(om / (2 * np.pi) >= f[0]) & (om / (2 * np.pi) <= f[-1])][:8])
+        for name, om in fr.system_omega.items()
+    }
+    ax_m.set_ylabel(f"|{fr.output} / {fr.input}|  [{fr.unit}]")
+    ax_m.legend(title="propellant", fontsize=8)
+    ax_m.grid(True, which="both", alpha=0.3)
+    ax_p.set_ylabel("phase [deg]")
+    ax_p.set_xlabel("frequency [Hz]")
+    ax_p.grid(True, which="both", alpha=0.3)
+    text = "system frequencies (dotted) [rad/s]:\n" + "\n".join(f"{k}: {v}" for k, v in marks.items())
+    ax_m.text(
+        0.01,
+        0.02,
+        text,
+        transform=ax_m.transAxes,
+        fontsize=7,
+        va="bottom",
+        bbox={"facecolor": "white", "alpha": 0.8, "lw": 0},
+    )
+    ax_m.set_title(title or f"{fr.output} per unit {fr.input}")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

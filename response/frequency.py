@@ -1,0 +1,69 @@
+"""Frequency response of the torsion models per unit input torque (python-control)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from modal_model import InputError
+from modal_model.statespace import TorsionStateSpace
+
+
+@dataclass(frozen=True, eq=False)
+class FrequencyResponse:
+    """One output per unit input torque, for several propellant assumptions (result object).
+
+    Attributes
+    ----------
+    output, output_unit, input : str
+        Signal names; the response unit is ``output_unit / (N*m)``.
+    frequency_hz : numpy.ndarray
+        Frequencies [Hz].
+    response : dict
+        Assumption -> complex response, same length as `frequency_hz`.
+    system_omega : dict
+        Assumption -> undamped system frequencies [rad/s] (rigid roll excluded).
+    """
+
+    output: str
+    output_unit: str
+    input: str
+    frequency_hz: np.ndarray
+    response: dict[str, np.ndarray]
+    system_omega: dict[str, np.ndarray]
+
+    @property
+    def unit(self) -> str:
+        return f"{self.output_unit}/(N*m)"
+
+
+def frequency_response(
+    models: dict[str, TorsionStateSpace], output: str, frequency_hz: np.ndarray
+) -> FrequencyResponse:
+    """Evaluate ``output / input`` of each model at `frequency_hz` with ``control.frequency_response``."""
+    first = next(iter(models.values()))
+    names = list(first.output_units)
+    if output not in names:
+        raise InputError("output", f"unknown output {output!r}; allowed: {', '.join(names)}")
+    frequency_hz = np.asarray(frequency_hz, dtype=float)
+    if frequency_hz.size == 0 or np.any(~np.isfinite(frequency_hz)) or np.any(frequency_hz <= 0.0):
+        raise InputError("frequency", "frequencies must be finite and > 0 Hz")
+    k = names.index(output)
+    omega = 2.0 * np.pi * frequency_hz
+    response = {
+        name: np.asarray(control.frequency_response(m.ss[k, 0], omega).complex).reshape(-1)
+        for name, m in models.items()
+    }
+    system = {name: m.omega[1:] for name, m in models.items()}
+    return FrequencyResponse(
+        output, first.output_units[output], next(iter(first.input_units)), frequency_hz, response, system
+    )
+
+
+def default_band(models: dict[str, TorsionStateSpace], n_modes: int = 8, points: int = 400) -> np.ndarray:
+    """Log-spaced frequencies [Hz] from half the lowest to 1.5 times the n-th elastic system frequency."""
+    lowest = min(m.omega[1] for m in models.values()) / (2 * np.pi)
+    highest = max(m.omega[min(n_modes, m.omega.size - 1)] for m in models.values()) / (2 * np.pi)
+    return np.geomspace(0.5 * lowest, 1.5 * highest, points)

@@ -1,0 +1,117 @@
+"""``lvtorsion statespace`` and ``lvtorsion bode``."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+from scipy import io
+
+from response.cli import main
+from tests.response.test_cli import run
+
+
+def test_npz_and_mat_export(capsys, tmp_path):
+    npz, mat = tmp_path / "m.npz", tmp_path / "m.mat"
+    code, out, _ = run(
+        capsys,
+        "statespace",
+        "atlas-fire",
+        "--assumption",
+        "viscoelastic",
+        "--npz",
+        str(npz),
+        "--mat",
+        str(mat),
+        "--json",
+    )
+    assert code == 0
+    summary = json.loads(out)
+    with np.load(npz, allow_pickle=False) as data:
+        assert data["A"].shape == (summary["states"], summary["states"])
+        assert data["B"].shape == (summary["states"], 1)
+        assert list(data["input_names"]) == ["booster_torque"] and list(data["input_units"]) == ["N*m"]
+        assert list(data["output_names"])[:3] == ["attach_angle", "attach_rate", "attach_accel"]
+        assert data["state_names"][0] == "q0"
+        a = data["A"]
+    assert np.array_equal(io.loadmat(mat)["A"], a)
+    assert summary["poles"][0]["note"].startswith("rigid roll")
+    assert all(p["damping_ratio"] > 0 for p in summary["poles"][1:])
+
+
+def test_undamped_summary(capsys):
+    code, out, _ = run(
+        capsys, "statespace", "disc-shaft-neoprene", "--assumption", "elastic", "--undamped", "--json"
+    )
+    assert code == 0
+    doc = json.loads(out)
+    assert all(abs(p["damping_ratio"]) < 1e-9 for p in doc["poles"][1:])
+    assert doc["inputs"] == {"shaker_torque": "N*m"}
+
+
+def test_bode_figure_and_csv(capsys, tmp_path):
+    png, table = tmp_path / "bode.png", tmp_path / "bode.csv"
+    code, _, _ = run(
+        capsys,
+        "bode",
+        "atlas-fire",
+        "--output",
+        "propellant_twist",
+        "-o",
+        str(png),
+        "--csv",
+        str(table),
+        "--points",
+        "60",
+    )
+    assert code == 0 and png.read_bytes()[:4] == b"\x89PNG"
+    with table.open() as handle:
+        rows = list(csv.reader(handle))
+    assert rows[0][0] == "frequency_hz" and "rigid_magnitude_rad/(N*m)" in rows[0] and len(rows) == 61
+    rigid = rows[0].index("rigid_magnitude_rad/(N*m)")
+    assert all(float(r[rigid]) == 0.0 for r in rows[1:])  # a rigid propellant does not twist
+
+
+def test_bode_text_for_a_case_without_viscoelastic_data(capsys):
+    code, out, _ = run(capsys, "bode", "disc-shaft-steel", "--points", "30")
+    assert code == 0 and "elastic" in out and "viscoelastic" not in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["bode", "atlas-fire", "--output", "nose_angle"], "unknown output 'nose_angle'"),
+        (
+            ["statespace", "atlas-fire", "--assumption", "rigid", "--npz", "/nonexistent/dir/m.npz"],
+            "does not exist",
+        ),
+    ],
+)
+def test_bad_input_exit_2(capsys, argv, fragment):
+    code, _out, err = run(capsys, *argv)
+    assert code == 2 and fragment in err and "Traceback" not in err
+
+
+def test_bad_damping_in_case_exits_2(capsys, tmp_path):
+    from importlib import resources
+
+    text = (resources.files("modal_model") / "cases" / "atlas-fire.toml").read_text()
+    path = tmp_path / "bad.toml"
+    path.write_text(text.replace("vehicle_ratio    = 0.02", "vehicle_ratio    = -0.02"))
+    code, _, err = run(capsys, "statespace", str(path), "--assumption", "elastic")
+    assert code == 2 and "damping.vehicle_ratio" in err
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["statespace", "atlas-fire", "--assumption", "rigid", "--modes", "0"],
+        ["statespace", "atlas-fire", "--assumption", "rigid", "--cutoff-hz", "-3"],
+    ],
+)
+def test_bad_truncation_options_exit_2(argv):
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
