@@ -8,7 +8,8 @@ Construction:
 2. z = Z y with Z an orthonormal null-space basis of G (the primal form of :func:`couple`).
 3. The undamped modes of (Zᵀ K Z, Zᵀ M Z), mass-normalized: y = Φ u, so that M̃ = I, K̃ = diag(ω²) and
    C̃ = Φᵀ Zᵀ C Z Φ, a full matrix: non-proportional damping is kept exactly.
-4. x = [u; u̇], ẋ = A x + B T with A = [[0, I], [−K̃, −C̃]], B = [0; Φᵀ Zᵀ f].
+4. Balanced modal states x = [ω u; u̇] (u itself for the rigid roll, ω = 0): ẋ = A x + B T with
+   A = [[0, Ω'], [−Ω, −C̃]] (Ω' = Ω with 1 for the rigid roll), B = [0; Φᵀ Zᵀ f].
 
 The free-free rigid roll stays in the model as a double integrator (ω = 0, undamped): angle outputs are
 absolute (inertial) rotations and grow under a net torque; ``twist`` and ``propellant_twist`` are
@@ -253,7 +254,7 @@ def to_statespace(
     Returns
     -------
     TorsionStateSpace
-        2 states per kept mode: modal displacement ``q<k>`` and velocity ``q<k>_dot``.
+        2 states per kept mode: ``mode<k>_x`` = ω_k u_k (u_0 for the rigid roll) and ``mode<k>_v`` = u̇_k.
     """
     model = second_order_model(
         system,
@@ -302,18 +303,22 @@ def reduce(
     n = omega.size
     c_modal = t.T @ model.damping @ t
     f_modal = t.T @ model.force
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(omega**2), -c_modal]])
+    # Balanced modal states x = [ω u (u for the rigid roll); u̇]: A = [[0, Ω'], [−Ω, −C̃]] with Ω' = Ω except
+    # 1 for the rigid roll. Entries stay of order ω instead of ω², which keeps the matrix exponential of the
+    # FMU and any importer's integrator well conditioned.
+    scale = np.where(omega > 0.0, omega, 1.0)
+    a = np.block([[np.zeros((n, n)), np.diag(scale)], [-np.diag(omega), -c_modal]])
     b = np.concatenate([np.zeros(n), f_modal])[:, None]
 
     def disp(row: np.ndarray) -> np.ndarray:
-        return np.concatenate([row @ t, np.zeros(n)])
+        return np.concatenate([(row @ t) / scale, np.zeros(n)])
 
     def rate(row: np.ndarray) -> np.ndarray:
         return np.concatenate([np.zeros(n), row @ t])
 
     def accel(row: np.ndarray) -> tuple[np.ndarray, float]:
-        r = row @ t  # ü = −Ω² u − C̃ u̇ + f̃ T
-        return np.concatenate([-r * omega**2, -r @ c_modal]), float(r @ f_modal)
+        r = row @ t  # ü = −Ω (ω u) − C̃ u̇ + f̃ T
+        return np.concatenate([-r * omega, -r @ c_modal]), float(r @ f_modal)
 
     rows = model.displacement_rows
     acc_attach, d_attach = accel(rows["attach"])
@@ -331,8 +336,8 @@ def reduce(
     ]
     d_rows = [0.0, 0.0, d_attach, 0.0, 0.0, d_torque, d_stress, 0.0]
     output_units = signals.output_units()
-    state_units = {f"q{k}": "kg^0.5*m*rad" for k in range(n)} | {
-        f"q{k}_dot": "kg^0.5*m*rad/s" for k in range(n)
+    state_units = {f"mode{k}_x": "kg^0.5*m*rad/s" if omega[k] > 0 else "kg^0.5*m*rad" for k in range(n)} | {
+        f"mode{k}_v": "kg^0.5*m*rad/s" for k in range(n)
     }
     ss = control.ss(
         a,

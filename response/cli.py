@@ -128,6 +128,18 @@ def _cmd_bode(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_fmu(args: argparse.Namespace) -> int:
+    from fmu_build.builder import build_fmu, model_identifier
+
+    case = load_case(args.case)
+    assumption = case.require_system().check_assumption(args.assumption)
+    target = args.output or f"{model_identifier(case.name, assumption)}.fmu"
+    model = case.statespace(assumption, undamped=args.undamped)
+    path = build_fmu(model, target, case_name=case.name, attach_station=case.system.attachments[0].station)
+    print(f"wrote {path} ({model.ss.nstates} states)")
+    return 0
+
+
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -259,6 +271,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--points", type=_positive_int, default=400, help="number of frequencies (default 400)")
     p.add_argument("--undamped", action="store_true", help="all damping zero")
     p.set_defaults(run=_cmd_bode)
+
+    p = sub.add_parser(
+        "fmu",
+        help="export the state-space model as an FMI 2.0 co-simulation FMU",
+        description="FMI 2.0 co-simulation FMU (pythonfmu) of the case's state-space model for one "
+        "assumption: exact zero-order-hold steps, units in the modelDescription. The importing side needs a "
+        "Python with numpy (see docs/FMU.md).",
+    )
+    p.add_argument("case", metavar="CASE", help="built-in case name or path to a TOML file")
+    p.add_argument("--assumption", required=True, help="elastic, viscoelastic or rigid")
+    p.add_argument(
+        "-o", "--output", metavar="FILE.fmu", help="default: lvtorsion_<case>_<assumption>.fmu here"
+    )
+    p.add_argument("--undamped", action="store_true", help="all damping zero")
+    p.set_defaults(run=_cmd_fmu)
     return parser
 
 

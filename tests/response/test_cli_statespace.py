@@ -34,7 +34,7 @@ def test_npz_and_mat_export(capsys, tmp_path):
         assert data["B"].shape == (summary["states"], 1)
         assert list(data["input_names"]) == ["booster_torque"] and list(data["input_units"]) == ["N*m"]
         assert list(data["output_names"])[:3] == ["attach_angle", "attach_rate", "attach_accel"]
-        assert data["state_names"][0] == "q0"
+        assert data["state_names"][0] == "mode0_x"
         a = data["A"]
     assert np.array_equal(io.loadmat(mat)["A"], a)
     assert summary["poles"][0]["note"].startswith("rigid roll")

@@ -1,0 +1,192 @@
+"""Build an FMI 2.0 co-simulation FMU of a state-space torsion model with pythonfmu.
+
+The FMU holds one slave module generated from :mod:`fmu_build.slave_template` under a name unique to the
+case and assumption, the matrices as an .npz resource, and a modelDescription.xml that pythonfmu writes
+and this module completes: unit definitions and ``unit`` attributes (pythonfmu has no unit argument),
+``ModelStructure/InitialUnknowns`` (pythonfmu omits it, which fails validation) and output dependencies,
+and the build metadata in the description.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import tempfile
+import zipfile
+from importlib import metadata
+from pathlib import Path
+from xml.etree import ElementTree
+
+import numpy as np
+
+from modal_model import InputError
+from modal_model.statespace import TorsionStateSpace
+
+from . import slave_template
+
+TEMPLATE_CLASS = "TorsionSlave"
+
+#: Our unit strings -> (FMI unit name, SI base-unit exponents).
+UNITS = {
+    "N*m": ("N.m", {"kg": 1, "m": 2, "s": -2}),
+    "rad": ("rad", {"rad": 1}),
+    "rad/s": ("rad/s", {"rad": 1, "s": -1}),
+    "rad/s^2": ("rad/s2", {"rad": 1, "s": -2}),
+    "Pa": ("Pa", {"kg": 1, "m": -1, "s": -2}),
+}
+
+DESCRIPTIONS = {
+    "torque": "roll torque applied at station {station}",
+    "attach_angle": "vehicle roll angle at the propellant attachment station {attach}",
+    "attach_rate": "vehicle roll rate at the propellant attachment station {attach}",
+    "attach_accel": "vehicle roll acceleration at the propellant attachment station {attach}",
+    "angle": "vehicle roll angle at the input station {station}",
+    "twist": "attach_angle minus the roll angle at the input station",
+    "propellant_interface_torque": "torque carried by the propellant-case bond, all slices",
+    "propellant_interface_shear_stress": "propellant_interface_torque / (2 pi R0^2 l)",
+    "propellant_twist": "rotation of the propellant bore relative to its outer radius (first slice)",
+}
+
+
+def model_identifier(case_name: str, assumption: str) -> str:
+    """``lvtorsion_<case>_<assumption>``, a valid C and Python identifier."""
+    return re.sub(r"\W", "_", f"lvtorsion_{case_name}_{assumption}")
+
+
+def tool_version() -> str:
+    try:
+        return metadata.version("lvtorsion")
+    except metadata.PackageNotFoundError:  # running from a source tree without installation
+        return "unknown"
+
+
+def _descriptions(model: TorsionStateSpace, attach: str) -> dict[str, str]:
+    station = model.settings.get("input_station", "?")
+    out = {}
+    for name in [*model.input_units, *model.output_units]:
+        key = "torque" if name.endswith("_torque") and name != "propellant_interface_torque" else name
+        key = "angle" if name.endswith("_angle") and name != "attach_angle" else key
+        out[name] = DESCRIPTIONS[key].format(station=station, attach=attach)
+    return out
+
+
+def slave_source(identifier: str) -> str:
+    """The template module's source with its slave class renamed to `identifier`."""
+    source = Path(slave_template.__file__).read_text()
+    pattern = rf"^class {TEMPLATE_CLASS}\(Fmi2Slave\):"
+    if len(re.findall(pattern, source, flags=re.M)) != 1:
+        raise RuntimeError("slave template: expected exactly one slave class declaration")
+    return re.sub(pattern, f"class {identifier}(Fmi2Slave):", source, flags=re.M)
+
+
+def _complete_model_description(xml: bytes, model: TorsionStateSpace, description: str) -> bytes:
+    root = ElementTree.fromstring(xml)
+    root.set("description", description)
+    root.set("version", tool_version())
+    units = {**model.input_units, **model.output_units}
+    # UnitDefinitions follows CoSimulation in the FMI 2.0 schema's element order.
+    definitions = ElementTree.Element("UnitDefinitions")
+    for ours in dict.fromkeys(units.values()):
+        name, exponents = UNITS[ours]
+        unit = ElementTree.SubElement(definitions, "Unit", name=name)
+        ElementTree.SubElement(unit, "BaseUnit", {k: str(v) for k, v in exponents.items()})
+    position = list(root).index(root.find("CoSimulation")) + 1
+    root.insert(position, definitions)
+    index = {}
+    for i, variable in enumerate(root.find("ModelVariables"), start=1):
+        index[variable.get("name")] = i
+        variable.find("Real").set("unit", UNITS[units[variable.get("name")]][0])
+    # Outputs: direct feedthrough (D != 0) depends on the input; the rest on the state only.
+    d = np.asarray(model.ss.D)[:, 0]
+    input_index = str(index[next(iter(model.input_units))])
+    structure = root.find("ModelStructure")
+    for child in list(structure):
+        structure.remove(child)
+    outputs = ElementTree.SubElement(structure, "Outputs")
+    initial = ElementTree.SubElement(structure, "InitialUnknowns")
+    for name, feedthrough in zip(model.output_units, d, strict=True):
+        deps = input_index if feedthrough != 0.0 else ""
+        for parent in (outputs, initial):
+            ElementTree.SubElement(parent, "Unknown", index=str(index[name]), dependencies=deps)
+    ElementTree.indent(root)
+    return ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True)
+
+
+def build_fmu(
+    model: TorsionStateSpace,
+    path: str | Path,
+    *,
+    case_name: str,
+    attach_station: str,
+) -> Path:
+    """Write an FMI 2.0 co-simulation FMU of `model` to `path` (atomically).
+
+    Parameters
+    ----------
+    model : TorsionStateSpace
+        From :meth:`modal_model.Case.statespace`.
+    path : str or Path
+        Target ``.fmu`` file; its folder must exist.
+    case_name : str
+        Case name, part of the model identifier ``lvtorsion_<case>_<assumption>``.
+    attach_station : str
+        Name of the attachment station (for the variable descriptions).
+
+    Returns
+    -------
+    Path
+        The FMU written.
+    """
+    path = Path(path)
+    if path.suffix != ".fmu":
+        raise InputError("-o", f"the FMU file name must end in .fmu; got {str(path)!r}")
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise InputError("-o", f"folder {str(folder)!r} does not exist")
+    identifier = model_identifier(case_name, model.assumption)
+    meta = {
+        "case": case_name,
+        "assumption": model.assumption,
+        "damping": model.damping.describe(),
+        "settings": model.settings,
+        "tool": f"lvtorsion {tool_version()}",
+    }
+    description = f"lvtorsion torsion model, {json.dumps(meta, sort_keys=True)}"
+    descriptions = _descriptions(model, attach_station)
+    # pythonfmu writes its own progress to the logging module only; build in a private folder.
+    from pythonfmu.builder import FmuBuilder
+
+    with tempfile.TemporaryDirectory(prefix="lvtorsion_fmu_") as tmp:
+        tmp_path = Path(tmp)
+        script = tmp_path / f"{identifier}.py"
+        script.write_text(slave_source(identifier))
+        arrays = model.arrays()
+        np.savez(
+            tmp_path / slave_template.MODEL_FILE,
+            **arrays,
+            description_keys=np.array(list(descriptions), dtype=str),
+            description_values=np.array(list(descriptions.values()), dtype=str),
+        )
+        built = FmuBuilder.build_FMU(
+            script,
+            dest=tmp_path / "build" / f"{identifier}.fmu",
+            project_files=[tmp_path / slave_template.MODEL_FILE],
+            canGetAndSetFMUstate=True,
+            canSerializeFMUstate=True,
+        )
+        final = tmp_path / "final.fmu"
+        with zipfile.ZipFile(built) as source, zipfile.ZipFile(final, "w", zipfile.ZIP_DEFLATED) as target:
+            for item in source.infolist():
+                data = source.read(item.filename)
+                if item.filename == "modelDescription.xml":
+                    data = _complete_model_description(data, model, description)
+                target.writestr(item, data)
+        partial = folder / f".{path.name}.partial"
+        try:
+            shutil.copyfile(final, partial)
+            partial.replace(path)
+        except OSError as exc:
+            partial.unlink(missing_ok=True)
+            raise InputError("-o", f"cannot write {str(path)!r}: {exc.strerror}") from None
+    return path

@@ -1,0 +1,113 @@
+"""Running torsion FMUs with fmpy, and the state-space reference they must equal."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import control
+import numpy as np
+
+from modal_model.statespace import TorsionStateSpace
+
+
+class FmuRunError(RuntimeError):
+    """An FMU run stopped early or reported an error (fmpy ends a run quietly when a step fails)."""
+
+
+@dataclass(frozen=True, eq=False)
+class TimeHistory:
+    """Input and outputs on the communication grid (result object).
+
+    Attributes
+    ----------
+    time : numpy.ndarray
+        Communication points [s].
+    input_name : str
+    input : numpy.ndarray
+        Input held over each step (ZOH), value at each communication point [N·m].
+    outputs : dict
+        Output name -> values at the communication points (SI units of the model).
+    source : str
+        What produced it (FMU path or "state-space").
+    """
+
+    time: np.ndarray
+    input_name: str
+    input: np.ndarray
+    outputs: dict[str, np.ndarray]
+    source: str
+
+
+def run_fmu(
+    fmu: str | Path, time: np.ndarray, torque: np.ndarray, input_name: str, outputs: list[str]
+) -> TimeHistory:
+    """Run an FMU with fmpy on a uniform grid, the input held constant over each step.
+
+    Raises
+    ------
+    FmuRunError
+        If the result is shorter than the grid (a failed step), with the FMU's log messages.
+    """
+    import fmpy
+
+    time = np.asarray(time, dtype=float)
+    step = float(time[1] - time[0])
+    signal = np.zeros(time.size, dtype=[("time", "f8"), (input_name, "f8")])
+    signal["time"], signal[input_name] = time, torque
+    messages: list[str] = []
+
+    def logger(component, instance, status, category, message):
+        messages.append(message.decode(errors="replace") if isinstance(message, bytes) else str(message))
+
+    result = fmpy.simulate_fmu(
+        str(fmu),
+        start_time=float(time[0]),
+        stop_time=float(time[-1]),
+        output_interval=step,
+        input=signal,
+        output=outputs,
+        logger=logger,
+        debug_logging=True,  # the FMU forwards its messages only with logging on; it logs errors only
+        validate=False,
+    )
+    if result["time"].size != time.size or abs(result["time"][-1] - time[-1]) > 1e-9 * max(
+        1.0, abs(time[-1])
+    ):
+        reached = result["time"][-1] if result["time"].size else time[0]
+        detail = "; ".join(messages[-3:]) or "no log message"
+        raise FmuRunError(f"{Path(fmu).name}: run stopped at t = {reached:g} s of {time[-1]:g} s ({detail})")
+    return TimeHistory(
+        time,
+        input_name,
+        np.asarray(torque, dtype=float),
+        {name: np.asarray(result[name], dtype=float) for name in outputs},
+        str(fmu),
+    )
+
+
+def run_statespace(model: TorsionStateSpace, time: np.ndarray, torque: np.ndarray) -> TimeHistory:
+    """The reference: ``control.forced_response`` of ``c2d(model, step, 'zoh')`` on the same grid."""
+    time = np.asarray(time, dtype=float)
+    step = float(time[1] - time[0])
+    discrete = control.c2d(model.ss, step, "zoh")
+    response = control.forced_response(discrete, T=time - time[0], U=np.asarray(torque, dtype=float))
+    y = np.atleast_2d(response.outputs)
+    names = list(model.output_units)
+    return TimeHistory(
+        time,
+        next(iter(model.input_units)),
+        np.asarray(torque, dtype=float),
+        {name: y[i] for i, name in enumerate(names)},
+        "state-space",
+    )
+
+
+def max_relative_difference(a: TimeHistory, b: TimeHistory) -> float:
+    """max over outputs of max |a − b| / max |b| (outputs that are identically zero in both count as 0)."""
+    worst = 0.0
+    for name, ref in b.outputs.items():
+        scale = np.abs(ref).max()
+        diff = np.abs(a.outputs[name] - ref).max()
+        worst = max(worst, diff / scale if scale > 0 else (0.0 if diff == 0 else np.inf))
+    return float(worst)

@@ -1,0 +1,276 @@
+"""The pythonfmu FMU: exactness, validation, units, two importers, state, reset, faults, processes."""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import subprocess
+import sys
+import textwrap
+import zipfile
+from concurrent.futures import ThreadPoolExecutor
+from xml.etree import ElementTree
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.validation import validate_fmu
+from scipy import linalg
+
+from fmu_build.builder import build_fmu, model_identifier
+from fmu_build.slave_template import expm, zoh
+from modal_model import InputError, load_case
+from response.run import FmuRunError, max_relative_difference, run_fmu, run_statespace
+from tests.fmu_build.libcosim import run_libcosim
+
+OUTPUTS = [
+    "attach_angle",
+    "attach_rate",
+    "attach_accel",
+    "booster_angle",
+    "twist",
+    "propellant_interface_torque",
+    "propellant_interface_shear_stress",
+    "propellant_twist",
+]
+
+
+def chug(t, f=42.0, amplitude=2e5, onset=0.02):
+    """A ramped, decaying quasi-sinusoid (the shape of a booster chug)."""
+    tau = np.clip(t - onset, 0.0, None)
+    envelope = np.clip(tau / 0.05, 0.0, 1.0) * np.exp(-np.clip(tau - 0.15, 0.0, None) / 0.1)
+    return amplitude * envelope * np.sin(2 * np.pi * f * tau)
+
+
+@pytest.mark.parametrize("size", [5, 40, 120])
+def test_numpy_expm_equals_scipy(size):
+    """Random matrices of moderate norm, and a stable, lightly damped oscillator-like one of large norm
+    (what the FMU sees). Random large-norm non-normal matrices are left out: their exponential is so
+    ill-conditioned that no two implementations agree to 1e-13."""
+    rng = np.random.default_rng(size)
+    for a in (1e-3 * rng.standard_normal((size, size)), rng.standard_normal((size, size)) / np.sqrt(size)):
+        ref = linalg.expm(a)
+        assert np.abs(expm(a) - ref).max() / np.abs(ref).max() < 1e-13
+    w = np.diag(rng.uniform(1.0, 300.0, size))
+    q, _ = np.linalg.qr(rng.standard_normal((size, size)))
+    a = np.block([[np.zeros((size, size)), w], [-w, -0.02 * q @ w @ q.T]])
+    ref = linalg.expm(a)
+    # ~1e-13: six squarings at norm 300 leave both implementations a few 1e-14 apart (measured 1.3e-13).
+    assert np.abs(expm(a) - ref).max() / np.abs(ref).max() < 5e-13
+
+
+@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
+@pytest.mark.parametrize("h", [1e-3, 7.3e-4, 0.0021])
+def test_zoh_of_the_models_equals_scipy(atlas_fmus, assumption, h):
+    model = atlas_fmus[assumption][1]
+    a, b = np.asarray(model.ss.A), np.asarray(model.ss.B)
+    phi, gamma = zoh(a, b, h)
+    n = a.shape[0]
+    block = np.zeros((n + 1, n + 1))
+    block[:n, :n], block[:n, n:] = a * h, b * h
+    ref = linalg.expm(block)
+    # Measured 2e-16 .. 7e-13, growing with the number of squarings (the viscoelastic model's ‖A h‖ reaches
+    # 5e3 at 2.1 ms: 10 squarings); neither implementation is the reference at that level (VALIDATION).
+    assert np.abs(phi - ref[:n, :n]).max() / np.abs(ref[:n, :n]).max() < 1e-12
+    assert np.abs(gamma - ref[:n, n:]).max() / np.abs(ref[:n, n:]).max() < 1e-12
+
+
+def test_fmus_validate_and_declare_units(atlas_fmus):
+    for assumption, (path, _model) in atlas_fmus.items():
+        assert validate_fmu(str(path)) == []
+        md = read_model_description(str(path))
+        assert md.coSimulation.modelIdentifier == model_identifier("atlas-fire", assumption)
+        assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+        units = {v.name: v.unit for v in md.modelVariables}
+        assert units["booster_torque"] == "N.m" and units["attach_accel"] == "rad/s2"
+        assert units["propellant_interface_shear_stress"] == "Pa"
+        assert [v.name for v in md.modelVariables] == ["booster_torque", *OUTPUTS]
+        assert [v.valueReference for v in md.modelVariables] == list(range(9))
+        assert all(v.description for v in md.modelVariables)
+        assert f'"assumption": "{assumption}"' in md.description and '"vehicle_ratio": 0.02' in md.description
+        root = ElementTree.fromstring(zipfile.ZipFile(path).read("modelDescription.xml"))
+        assert [e.tag for e in root][:2] == ["CoSimulation", "UnitDefinitions"]
+        initial = root.find("ModelStructure/InitialUnknowns")
+        assert [u.get("index") for u in initial] == [str(i) for i in range(2, 10)]
+
+
+@pytest.mark.parametrize("h", [1e-3, 7.3e-4, 0.0021])
+@pytest.mark.parametrize("shape", ["step", "chug"])
+def test_fmu_equals_zoh_state_space(atlas_fmus, h, shape):
+    path, model = atlas_fmus["elastic"]
+    t = np.arange(0.0, 0.4 + 1e-12, h)
+    u = np.where(t >= 0.01, 1e5, 0.0) if shape == "step" else chug(t)
+    fmu = run_fmu(path, t, u, "booster_torque", OUTPUTS)
+    reference = run_statespace(model, t, u)
+    assert max_relative_difference(fmu, reference) < 1e-9
+
+
+def test_three_fmus_in_one_process_give_their_own_results(atlas_fmus):
+    t = np.arange(0.0, 0.3 + 1e-12, 1e-3)
+    u = chug(t)
+    results = {}
+    for assumption, (path, model) in atlas_fmus.items():
+        results[assumption] = run_fmu(path, t, u, "booster_torque", OUTPUTS)
+        assert max_relative_difference(results[assumption], run_statespace(model, t, u)) < 1e-9
+    twist = {a: np.abs(r.outputs["propellant_twist"]).max() for a, r in results.items()}
+    assert twist["rigid"] == 0.0 and twist["elastic"] > 10 * twist["viscoelastic"] > 0.0
+
+
+@pytest.mark.parametrize("assumption", ["elastic", "rigid"])
+def test_libcosim_equals_fmpy(atlas_fmus, assumption):
+    path, _ = atlas_fmus[assumption]
+    t = np.arange(0.0, 0.2 + 1e-12, 7.3e-4)
+    u = chug(t)
+    fmpy_run = run_fmu(path, t, u, "booster_torque", OUTPUTS)
+    cosim = run_libcosim(path, t, u, "booster_torque", OUTPUTS)
+    for name in OUTPUTS:
+        scale = np.abs(fmpy_run.outputs[name]).max()
+        if scale == 0.0:
+            assert np.abs(cosim[name]).max() == 0.0
+        else:
+            assert np.abs(cosim[name] - fmpy_run.outputs[name][1:]).max() / scale < 1e-12
+
+
+class Slave:
+    """A low-level fmpy instance with its log messages captured."""
+
+    def __init__(self, path):
+        self.md = read_model_description(str(path))
+        self.messages = []
+
+        def log(env, name, status, category, message):
+            self.messages.append(message.decode())
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        libc = ctypes.CDLL(None)
+        libc.calloc.restype = ctypes.c_void_p
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, size: libc.calloc(n, size))
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: libc.free(ctypes.c_void_p(p)))
+        self._callbacks = callbacks
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=extract(str(path)),
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName="probe",
+        )
+        self.fmu.instantiate(callbacks=callbacks, loggingOn=True)
+        self.start()
+
+    def start(self):
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def run(self, t0, torques, h):
+        out = []
+        for k, u in enumerate(torques):
+            self.fmu.setReal([self.vr["booster_torque"]], [u])
+            self.fmu.doStep(t0 + k * h, h)
+            out.append(self.fmu.getReal([self.vr[n] for n in OUTPUTS]))
+        return np.array(out)
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+def test_state_save_restore_serialize_and_reset(atlas_fmus):
+    path, _ = atlas_fmus["viscoelastic"]
+    h = 1e-3
+    u = chug(np.arange(0.0, 0.2, h))
+    slave = Slave(path)
+    slave.run(0.0, u[:80], h)
+    state = slave.fmu.getFMUstate()
+    blob = slave.fmu.serializeFMUstate(state)
+    first = slave.run(0.08, u[80:], h)
+    slave.fmu.setFMUstate(state)
+    again = slave.run(0.08, u[80:], h)
+    np.testing.assert_array_equal(again, first)
+    restored = slave.fmu.deSerializeFMUstate(blob)
+    slave.fmu.setFMUstate(restored)
+    np.testing.assert_array_equal(slave.run(0.08, u[80:], h), first)
+    slave.fmu.freeFMUstate(state)
+    slave.fmu.freeFMUstate(restored)
+    assert np.abs(first).max() > 0
+    # reset: a fresh start reproduces a fresh instance
+    fresh = slave.run(0.2, u, h)  # continue (state non-zero) ...
+    slave.fmu.reset()
+    slave.start()
+    after_reset = slave.run(0.0, u, h)
+    other = Slave(path)
+    np.testing.assert_array_equal(after_reset, other.run(0.0, u, h))
+    assert not np.array_equal(fresh, after_reset)
+    slave.close()
+    other.close()
+
+
+@pytest.mark.parametrize(
+    ("torque", "step", "fragment"),
+    [
+        (math.nan, 1e-3, "is not finite"),
+        (math.inf, 1e-3, "is not finite"),
+        (1.0, 0.0, "must be finite and > 0"),
+        (1.0, -1e-3, "must be finite and > 0"),
+    ],
+)
+def test_faults_return_an_error_status_with_a_message(atlas_fmus, torque, step, fragment):
+    path, _ = atlas_fmus["rigid"]
+    slave = Slave(path)
+    slave.fmu.setReal([slave.vr["booster_torque"]], [torque])
+    with pytest.raises(Exception, match="fmi2DoStep"):
+        slave.fmu.doStep(0.0, step)
+    assert any(fragment in m for m in slave.messages), slave.messages
+    slave.close()
+
+
+def test_runner_raises_on_a_truncated_run(atlas_fmus):
+    path, _ = atlas_fmus["rigid"]
+    t = np.arange(0.0, 0.05 + 1e-12, 1e-3)
+    u = np.ones_like(t)
+    u[20] = np.nan
+    with pytest.raises(FmuRunError, match=r"run stopped at t = 0\.02 s .*not finite"):
+        run_fmu(path, t, u, "booster_torque", OUTPUTS)
+
+
+def test_twenty_processes_load_and_run_three_fmus_and_exit_cleanly(atlas_fmus, tmp_path):
+    paths = [str(p) for p, _ in atlas_fmus.values()]
+    script = tmp_path / "run3.py"
+    script.write_text(
+        textwrap.dedent(f"""
+        import numpy as np, fmpy
+        t = np.arange(0.0, 0.05 + 1e-12, 1e-3)
+        signal = np.zeros(t.size, dtype=[("time", "f8"), ("booster_torque", "f8")])
+        signal["time"], signal["booster_torque"] = t, 1e5 * np.sin(2 * np.pi * 40 * t)
+        for path in {paths!r}:
+            r = fmpy.simulate_fmu(path, stop_time=0.05, output_interval=1e-3, input=signal, output=["twist"])
+            assert r["time"].size == t.size
+    """)
+    )
+
+    def one(_):
+        return subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+
+    with ThreadPoolExecutor(max_workers=2) as pool:  # two at a time on a 2-core machine
+        runs = list(pool.map(one, range(20)))
+    assert [r.returncode for r in runs] == [0] * 20, [r.stderr[-500:] for r in runs if r.returncode]
+
+
+def test_bad_build_input(atlas_fmus, tmp_path):
+    _, model = atlas_fmus["rigid"]
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(InputError, match="does not exist"):
+        build_fmu(model, blocker / "x.fmu", case_name="atlas-fire", attach_station="29")
+    with pytest.raises(InputError, match=r"end in \.fmu"):
+        build_fmu(model, tmp_path / "x.zip", case_name="atlas-fire", attach_station="29")
+    with pytest.raises(InputError, match="unknown assumption"):
+        load_case("atlas-fire").statespace("plastic")
