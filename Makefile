@@ -28,6 +28,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_propellant
 	$(BIN)/python -m benchmarks.bench_system
+	$(BIN)/python -m benchmarks.bench_fmu
 
 clean:
 	rm -rf $(VENV) build *.egg-info

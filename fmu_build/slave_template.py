@@ -7,9 +7,12 @@ process share one interpreter, so the modules must not collide). It imports nump
 scipy loaded inside a pythonfmu FMU has crashed host processes at interpreter exit (PythonFMU issue 228).
 
 The model travels as ``lvtorsion_model.npz`` in the FMU's resources, loaded with ``allow_pickle=False``.
-Each step advances by the exact discretization of ẋ = A x + B u with u held constant over the step (ZOH):
-[Φ Γ; 0 I] = exp([A B; 0 0] h), with a numpy-only matrix exponential (Padé 13 with scaling and squaring),
-cached per step size with a relative tolerance, because importers pass steps that differ in the last bits.
+Each step advances by the exact discretization of ẋ = A x + B u with u held constant over the step (ZOH),
+for any step size: in the eigenbasis of A, with the rigid roll's double integrator in closed form
+(:class:`ZohStepper`, O(n) per step), or, if the eigenvectors are ill conditioned, by
+[Φ Γ; 0 I] = exp([A B; 0 0] h) with a numpy-only matrix exponential (Padé 13 with scaling and squaring).
+The factors are cached per step size with a relative tolerance: importers pass steps that differ in the
+last bits.
 """
 
 from __future__ import annotations
@@ -61,6 +64,99 @@ def zoh(a: np.ndarray, b: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]
     return e[:n, :n], e[:n, n:]
 
 
+class ZohStepper:
+    """Exact zero-order-hold stepping of ẋ = A x + B u, y = C x + D u for any step h > 0.
+
+    Modal form (the default, O(n) per step): decoupled double integrators (a state that only integrates
+    another state which only integrates the input: the rigid roll) are stepped in closed form, and the rest
+    of A is diagonalized, A_e = V Λ V⁻¹, so that over a step with u held
+    z ← e^{Λh} z + (e^{Λh} − 1) Λ⁻¹ (V⁻¹ B) u, exactly the ZOH discretization in other coordinates.
+    Dense form (fallback when V is ill conditioned, cond > 1e8, or A has another structure):
+    x ← Φ x + Γ u with [Φ Γ; 0 I] = exp([A B; 0 0] h). Both cache the step-size-dependent factors with a
+    relative tolerance.
+    """
+
+    def __init__(self, a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray):
+        self.a, self.b, self.c, self.d = a, b[:, 0], c, d[:, 0]
+        n = a.shape[0]
+        rigid = []
+        for i in range(n):
+            nonzero = np.flatnonzero(a[i])
+            if a[:, i].any() or nonzero.size != 1:
+                continue
+            j = int(nonzero[0])
+            if j != i and not a[j].any() and np.count_nonzero(a[:, j]) == 1:
+                rigid.append((i, j))
+        self.rigid = rigid
+        rest = np.setdiff1d(np.arange(n), [k for pair in rigid for k in pair])
+        self.rest = rest
+        self.modal = False
+        coupled = a[np.ix_(rest, [k for pair in rigid for k in pair])].any() if rigid else False
+        if rest.size and not coupled:
+            lam, v = np.linalg.eig(a[np.ix_(rest, rest)])
+            if np.linalg.cond(v) < 1e8:
+                self.modal = True
+                self.lam = lam
+                v_inv = np.linalg.inv(v)
+                self.g = v_inv @ self.b[rest]
+                self.cv = c[:, rest] @ v
+        self._cache: list[tuple[float, tuple]] = []
+        self.reset()
+
+    def reset(self) -> None:
+        n = self.a.shape[0]
+        self.x = np.zeros(n)  # dense form, and the rigid pairs of the modal form
+        self.z = np.zeros(self.rest.size, dtype=complex) if self.modal else None
+
+    def _factors(self, h: float) -> tuple:
+        for step, factors in self._cache:
+            if abs(h - step) <= STEP_TOLERANCE * step:
+                return factors
+        if self.modal:
+            lh = self.lam * h
+            small = np.abs(lh) < 1e-8
+            integral = np.where(small, h * (1.0 + 0.5 * lh), np.expm1(lh) / np.where(small, 1.0, self.lam))
+            factors = (np.exp(lh), integral * self.g)
+        else:
+            phi, gamma = zoh(self.a, self.b[:, None], h)
+            factors = (phi, gamma[:, 0])
+        self._cache = [(h, factors), *self._cache[: CACHE_SIZE - 1]]
+        return factors
+
+    def step(self, u: float, h: float) -> None:
+        """Advance by h with the input u held."""
+        if self.modal:
+            decay, drive = self._factors(h)
+            self.z = decay * self.z + drive * u
+            for i, j in self.rigid:  # ẋ_i = a x_j, ẋ_j = b u
+                rate, gain = self.a[i, j], self.b[j]
+                self.x[i] += rate * h * (self.x[j] + 0.5 * gain * u * h)
+                self.x[j] += gain * u * h
+        else:
+            phi, gamma = self._factors(h)
+            self.x = phi @ self.x + gamma * u
+
+    def outputs(self, u: float) -> np.ndarray:
+        """y = C x + D u at the current state."""
+        if self.modal:
+            return (self.cv @ self.z).real + self.c @ self.x + self.d * u
+        return self.c @ self.x + self.d * u
+
+    def state(self) -> list[float]:
+        """The full internal state as plain floats (exact round trip)."""
+        values = self.x.tolist()
+        if self.modal:
+            values += self.z.real.tolist() + self.z.imag.tolist()
+        return values
+
+    def set_state(self, values: list[float]) -> None:
+        n = self.a.shape[0]
+        self.x = np.array(values[:n], dtype=float)
+        if self.modal:
+            m = self.rest.size
+            self.z = np.array(values[n : n + m], dtype=float) + 1j * np.array(values[n + m :], dtype=float)
+
+
 class TorsionSlave(Fmi2Slave):
     """Co-simulation slave of an lvtorsion state-space model (one input, named outputs)."""
 
@@ -72,15 +168,14 @@ class TorsionSlave(Fmi2Slave):
             self._a = np.array(data["A"], dtype=float)
             self._b = np.array(data["B"], dtype=float)
             self._c = np.array(data["C"], dtype=float)
-            self._d = np.array(data["D"], dtype=float)[:, 0]
+            self._d = np.array(data["D"], dtype=float)
             self._input = str(data["input_names"][0])
             self._outputs = [str(x) for x in data["output_names"]]
             descriptions = {
                 str(k): str(v)
                 for k, v in zip(data["description_keys"], data["description_values"], strict=True)
             }
-        self._x = np.zeros(self._a.shape[0])
-        self._cache: list[tuple[float, np.ndarray, np.ndarray]] = []
+        self._stepper = ZohStepper(self._a, self._b, self._c, self._d)
         setattr(self, self._input, 0.0)
         self.register_variable(
             Real(
@@ -101,17 +196,9 @@ class TorsionSlave(Fmi2Slave):
                 )
             )
 
-    def _discretization(self, h: float) -> tuple[np.ndarray, np.ndarray]:
-        for step, phi, gamma in self._cache:
-            if abs(h - step) <= STEP_TOLERANCE * step:
-                return phi, gamma
-        phi, gamma = zoh(self._a, self._b, h)
-        self._cache = [(h, phi, gamma[:, 0]), *self._cache[: CACHE_SIZE - 1]]
-        return phi, gamma[:, 0]
-
     def _update_outputs(self, u: float) -> None:
-        for name, value in zip(self._outputs, self._c @ self._x + self._d * u, strict=True):
-            setattr(self, name, float(value))
+        for name, value in zip(self._outputs, self._stepper.outputs(u).tolist(), strict=True):
+            setattr(self, name, value)
 
     def exit_initialization_mode(self):
         u = float(getattr(self, self._input))
@@ -133,18 +220,17 @@ class TorsionSlave(Fmi2Slave):
                 Fmi2Status.error,
             )
             return False
-        phi, gamma = self._discretization(step_size)
-        self._x = phi @ self._x + gamma * u
+        self._stepper.step(u, step_size)
         self._update_outputs(u)
         return True
 
     # The default FMU state holds the registered variables only and would silently lose the state vector.
     def _get_fmu_state(self) -> dict:
         state = super()._get_fmu_state()
-        state["__x__"] = self._x.tolist()
+        state["__state__"] = self._stepper.state()
         return state
 
     def _set_fmu_state(self, state: dict) -> None:
         state = dict(state)
-        self._x = np.array(state.pop("__x__"), dtype=float)
+        self._stepper.set_state(state.pop("__state__"))
         super()._set_fmu_state(state)

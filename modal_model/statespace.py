@@ -302,6 +302,11 @@ def reduce(
     omega = omega[keep]
     n = omega.size
     c_modal = t.T @ model.damping @ t
+    # The rigid roll carries no damping (no strain rate, no relative rotation); only round-off in its
+    # eigenvector (up to 1e-9) leaves entries here. Zeroing them keeps the double integrator exactly
+    # decoupled, which the FMU's modal stepping relies on.
+    c_modal[0, :] = 0.0
+    c_modal[:, 0] = 0.0
     f_modal = t.T @ model.force
     # Balanced modal states x = [ω u (u for the rigid roll); u̇]: A = [[0, Ω'], [−Ω, −C̃]] with Ω' = Ω except
     # 1 for the rigid roll. Entries stay of order ω instead of ω², which keeps the matrix exponential of the

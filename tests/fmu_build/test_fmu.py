@@ -274,3 +274,46 @@ def test_bad_build_input(atlas_fmus, tmp_path):
         build_fmu(model, tmp_path / "x.zip", case_name="atlas-fire", attach_station="29")
     with pytest.raises(InputError, match="unknown assumption"):
         load_case("atlas-fire").statespace("plastic")
+
+
+@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
+def test_modal_and_dense_stepping_agree_and_match_c2d(atlas_fmus, assumption):
+    """The modal form (rigid roll in closed form, the rest diagonalized) and the dense expm form are the
+    same exact ZOH; both match control's c2d reference."""
+    from fmu_build.slave_template import ZohStepper
+
+    model = atlas_fmus[assumption][1]
+    a, b, c, d = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+    modal = ZohStepper(a, b, c, d)
+    dense = ZohStepper(a, b, c, d)
+    dense.modal = False
+    dense.reset()
+    assert modal.modal and modal.rigid == [(0, a.shape[0] // 2)]
+    h = 7.3e-4
+    t = np.arange(0.0, 0.2 + 1e-12, h)
+    u = chug(t)
+    ys = {"modal": [], "dense": []}
+    for stepper, key in ((modal, "modal"), (dense, "dense")):
+        ys[key].append(stepper.outputs(u[0]))
+        for k in range(t.size - 1):
+            stepper.step(u[k], h)
+            ys[key].append(stepper.outputs(u[k]))
+    ref = run_statespace(model, t, u)
+    for key, values in ys.items():
+        values = np.array(values)
+        for i, name in enumerate(OUTPUTS):
+            scale = np.abs(ref.outputs[name]).max()
+            err = np.abs(values[:, i] - ref.outputs[name]).max()
+            assert (err == 0.0) if scale == 0.0 else err / scale < 1e-9, (key, name)
+
+
+def test_stepper_falls_back_to_dense_for_a_defective_matrix():
+    """A critically damped oscillator (a Jordan block) is not diagonalizable: the dense form is used."""
+    from fmu_build.slave_template import ZohStepper
+
+    a = np.array([[0.0, 1.0], [-1.0, -2.0]])
+    stepper = ZohStepper(a, np.array([[0.0], [1.0]]), np.eye(2), np.zeros((2, 1)))
+    assert not stepper.modal
+    stepper.step(1.0, 0.1)
+    exact = linalg.expm(np.block([[a * 0.1, np.array([[0.0], [0.1]])], [np.zeros((1, 3))]]))[:2, 2]
+    np.testing.assert_allclose(stepper.outputs(1.0), exact, rtol=1e-13)

@@ -1,0 +1,101 @@
+"""FMU benchmarks: per-step cost of the atlas-fire FMUs under fmpy (100,000 steps) against a no-op pythonfmu
+FMU with the same variables, measured in the same run, and the cost in libcosimpy's C++ stepping loop.
+
+    .venv/bin/python -m benchmarks.bench_fmu
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+
+from benchmarks.bench_propellant import machine
+from fmu_build.builder import build_fmu
+from modal_model import load_case
+
+STEPS = 100_000
+H = 1e-4
+
+
+def noop_fmu(folder: Path) -> Path:
+    """A pythonfmu FMU with one input and eight outputs whose do_step does nothing."""
+    from pythonfmu.builder import FmuBuilder
+
+    script = folder / "lvtorsion_noop.py"
+    script.write_text(
+        textwrap.dedent("""
+        from pythonfmu import Fmi2Causality, Fmi2Slave, Real
+
+        class lvtorsion_noop(Fmi2Slave):
+            def __init__(self, **kwargs):
+                super().__init__(**kwargs)
+                self.booster_torque = 0.0
+                self.register_variable(Real("booster_torque", causality=Fmi2Causality.input))
+                for k in range(8):
+                    setattr(self, f"y{k}", 0.0)
+                    self.register_variable(Real(f"y{k}", causality=Fmi2Causality.output))
+
+            def do_step(self, current_time, step_size):
+                return True
+    """)
+    )
+    return FmuBuilder.build_FMU(script, dest=folder / "noop.fmu")
+
+
+def fmpy_cost(path: Path, outputs: list[str]) -> float:
+    import fmpy
+
+    t = np.arange(STEPS + 1) * H
+    signal = np.zeros(t.size, dtype=[("time", "f8"), ("booster_torque", "f8")])
+    signal["time"], signal["booster_torque"] = t, 1e5 * np.sin(2 * np.pi * 40 * t)
+    start = time.perf_counter()
+    result = fmpy.simulate_fmu(
+        str(path), stop_time=t[-1], output_interval=H, input=signal, output=outputs, validate=False
+    )
+    elapsed = time.perf_counter() - start
+    assert result["time"].size == t.size
+    return elapsed / STEPS
+
+
+def libcosim_cost(path: Path, steps: int = STEPS) -> float:
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    log_output_level(CosimLogLevel.WARNING)
+    execution = CosimExecution.from_step_size(round(H * 1e9))
+    execution.add_local_slave(CosimLocalSlave(fmu_path=str(path), instance_name="bench"))
+    execution.step(1)  # instantiate and initialize outside the timing
+    start = time.perf_counter()
+    execution.step(steps)
+    return (time.perf_counter() - start) / steps
+
+
+def main() -> None:
+    print(machine())
+    case = load_case("atlas-fire")
+    outputs = list(case.statespace("rigid").output_units)
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        noop = noop_fmu(folder)
+        base_fmpy = fmpy_cost(noop, [f"y{k}" for k in range(8)])
+        base_cosim = libcosim_cost(noop)
+        print(f"no-op pythonfmu FMU:       fmpy {base_fmpy * 1e6:7.1f} us/step   ", end="")
+        print(f"libcosim {base_cosim * 1e6:7.1f} us/step")
+        for assumption in case.assumptions():
+            model = case.statespace(assumption)
+            path = build_fmu(model, folder / f"{assumption}.fmu", case_name=case.name, attach_station="29")
+            f, c = fmpy_cost(path, outputs), libcosim_cost(path)
+            print(f"atlas-fire {assumption:12s} ({model.ss.nstates:3d} states): ", end="")
+            print(f"fmpy {f * 1e6:7.1f} us/step ({f / base_fmpy:.2f}x no-op)   ", end="")
+            print(f"libcosim {c * 1e6:7.1f} us/step ({c / base_cosim:.2f}x no-op)")
+    sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main()
