@@ -16,10 +16,7 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/lvtorsion propellant atlas-fire --modes 9 --model viscoelastic
-	$(BIN)/lvtorsion system atlas-fire --assumption elastic --count 7
-	$(BIN)/lvtorsion system atlas-fire --assumption viscoelastic --count 7
-	$(BIN)/lvtorsion system atlas-fire --assumption rigid --count 7
+	$(BIN)/lvtorsion compare atlas-fire --out out/atlas-fire --verify
 
 test: $(STAMP)
 	$(BIN)/ruff check .

@@ -142,6 +142,46 @@ class ZohStepper:
             return (self.cv @ self.z).real + self.c @ self.x + self.d * u
         return self.c @ self.x + self.d * u
 
+    def simulate(self, u: np.ndarray, h: float) -> np.ndarray:
+        """Outputs y_k = C x_k + D u_k on a uniform grid from rest, for k input histories at once.
+
+        Parameters
+        ----------
+        u : numpy.ndarray
+            Inputs, shape (N,) or (N, k): u[i] is held over [t_i, t_i+1).
+        h : float
+            Step [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (N, n_outputs) or (N, n_outputs, k).
+        """
+        u = np.asarray(u, dtype=float)
+        single = u.ndim == 1
+        u2 = u[:, None] if single else u
+        n_t, k = u2.shape
+        x = np.zeros((self.a.shape[0], k))
+        y = np.empty((n_t, self.c.shape[0], k))
+        if self.modal:
+            decay, drive = self._factors(h)
+            z = np.zeros((self.rest.size, k), dtype=complex)
+        else:
+            phi, gamma = self._factors(h)
+        for i in range(n_t):
+            ui = u2[i]
+            if self.modal:
+                y[i] = (self.cv @ z).real + self.c @ x + np.outer(self.d, ui)
+                z = decay[:, None] * z + drive[:, None] * ui
+                for p, q in self.rigid:
+                    rate, gain = self.a[p, q], self.b[q]
+                    x[p] += rate * h * (x[q] + 0.5 * gain * ui * h)
+                    x[q] += gain * ui * h
+            else:
+                y[i] = self.c @ x + np.outer(self.d, ui)
+                x = phi @ x + np.outer(gamma, ui)
+        return y[:, :, 0] if single else y
+
     def state(self) -> list[float]:
         """The full internal state as plain floats (exact round trip)."""
         values = self.x.tolist()

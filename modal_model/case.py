@@ -22,8 +22,9 @@ from .units import parse_quantity, require_finite
 from .vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
 from .viscoelastic import ViscoelasticModulus
 
-#: Top-level keys a case file may hold (later layers read their own sections from ``Case.document``).
-TOP_LEVEL_KEYS = frozenset({"title", "description", "propellant", "vehicle", "coupling", "damping"})
+#: Top-level keys a case file may hold. ``chug`` (the input signal) is read by the response layer from
+#: ``Case.document``; it is listed here so that one check covers the whole file.
+TOP_LEVEL_KEYS = frozenset({"title", "description", "propellant", "vehicle", "coupling", "damping", "chug"})
 
 
 def builtin_cases() -> list[str]:
@@ -370,15 +371,13 @@ def _coupling(
     return tuple(Attachment(n, e / total) for n, e in zip(names, shares, strict=True))
 
 
-def load_case(case: str | Path, *, extra_sections: frozenset[str] = frozenset()) -> Case:
+def load_case(case: str | Path) -> Case:
     """Load a built-in case by name, or a case file by path.
 
     Parameters
     ----------
     case : str or Path
         Built-in name (see :func:`builtin_cases`) or path to a TOML file.
-    extra_sections : frozenset of str
-        Top-level sections read by other layers, accepted here without being parsed.
 
     Returns
     -------
@@ -391,7 +390,7 @@ def load_case(case: str | Path, *, extra_sections: frozenset[str] = frozenset())
         dimensions, NaN or non-positive values, Ri >= R0.
     """
     name, source, document = read_document(case)
-    check_keys(document, "", {"propellant"}, (TOP_LEVEL_KEYS | extra_sections) - {"propellant"})
+    check_keys(document, "", {"propellant"}, TOP_LEVEL_KEYS - {"propellant"})
     title = document.get("title", name)
     if not isinstance(title, str):
         raise InputError("title", f"must be a string; got {title!r}")

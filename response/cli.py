@@ -140,6 +140,126 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
     return 0
 
 
+CHUG_FIELDS = {  # name -> (SI unit, plain number allowed in the case file)
+    "frequency": ("Hz", False),
+    "amplitude": ("N*m", False),
+    "onset": ("s", False),
+    "ramp_cycles": ("", True),
+    "hold": ("s", False),
+    "decay": ("s", False),
+    "duration": ("s", False),
+    "step": ("s", False),
+}
+
+
+def _option_quantity(text: str | None, unit: str, field: str) -> float | None:
+    """A command-line value with units ("40 Hz", "10 kN*m") or a bare number in `unit`."""
+    from modal_model.units import parse_quantity
+
+    if text is None:
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        return parse_quantity(text, unit, field, positive=False)
+
+
+def _chug_settings(case, args: argparse.Namespace) -> dict:
+    """Chug and run parameters: command line, else the case file's [chug], else the built-in defaults."""
+    from modal_model.case import check_keys
+    from modal_model.units import parse_quantity, require_finite
+
+    values: dict = {}
+    table = check_keys(case.document.get("chug", {}), "chug", set(), set(CHUG_FIELDS))
+    for key, value in table.items():
+        unit, plain = CHUG_FIELDS[key]
+        values[key] = (
+            require_finite(value, f"chug.{key}", positive=False)
+            if plain
+            else parse_quantity(value, unit, f"chug.{key}", positive=False)
+        )
+    for key, (unit, _) in CHUG_FIELDS.items():
+        option = "chug_frequency" if key == "frequency" else key
+        given = _option_quantity(
+            getattr(args, option), unit or "dimensionless", f"--{option.replace('_', '-')}"
+        )
+        if given is not None:
+            values[key] = given
+    return values
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import Settings, run_comparison
+    from .report import check_output_dir, write_outputs
+    from .signals import Chirp, Chug, SineDwell, read_trace
+
+    case = load_case(args.case)
+    case.require_signals()
+    out = check_output_dir(args.out or f"out/{case.name}", args.force)
+    values = _chug_settings(case, args)
+    run = {k: values.pop(k) for k in ("duration", "step") if k in values}
+    chug = Chug(**values)
+    if args.input_csv:
+        signal = read_trace(args.input_csv)
+    elif args.sine:
+        signal = SineDwell(chug.frequency, chug.amplitude, chug.onset)
+    elif args.chirp:
+        f0 = _option_quantity(args.chirp[0], "Hz", "--chirp")
+        f1 = _option_quantity(args.chirp[1], "Hz", "--chirp")
+        signal = Chirp(
+            f0,
+            f1,
+            run.get("duration", Settings.duration),
+            chug.amplitude,
+            "log" if args.chirp_log else "linear",
+        )
+    else:
+        signal = chug
+    band = None
+    if args.sweep_band:
+        band = tuple(_option_quantity(v, "Hz", "--sweep-band") for v in args.sweep_band)
+    settings = Settings(
+        sweep=args.sweep, verify=args.verify, sweep_points=args.sweep_points, sweep_band=band, **run
+    )
+    comparison = run_comparison(case, signal, settings, sweep_chug=chug)
+    write_outputs(comparison, out, force=args.force)
+    print(_compare_text(comparison, out))
+    return 0
+
+
+def _compare_text(comparison, out) -> str:
+    from .report import summary
+
+    data = summary(comparison)
+    names = list(data["assumptions"])
+    lines = [
+        f"lvtorsion compare {comparison.case.name}: input {data['input']['kind']}, "
+        f"{data['input'].get('amplitude_n_m', 0):g} N*m, "
+        + (
+            f"{data['input']['frequency_hz']:g} Hz" if data["input"].get("frequency_hz") else "measured/swept"
+        ),
+        f"{'':42s}" + "".join(f"{n:>14s}" for n in names),
+    ]
+    for key in (
+        "peak_attach_accel_rad_s2",
+        "rms_attach_accel_rad_s2",
+        "peak_propellant_interface_torque_n_m",
+        "peak_propellant_interface_shear_stress_pa",
+        "peak_propellant_twist_rad",
+        "peak_twist_rad",
+    ):
+        lines.append(f"{key:42s}" + "".join(f"{data['assumptions'][n][key]:>14.4g}" for n in names))
+    if comparison.verification is not None:
+        lines.append(
+            f"verification: max relative difference FMU vs state space {comparison.verification:.2e}"
+        )
+    lines.append(
+        f"wrote {out}/report.md, summary.json, time_histories.csv and figures "
+        f"({comparison.timings['total_compute_s']:.1f} s compute)"
+    )
+    return "\n".join(lines)
+
+
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -286,6 +406,62 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--undamped", action="store_true", help="all damping zero")
     p.set_defaults(run=_cmd_fmu)
+
+    p = sub.add_parser(
+        "compare",
+        help="the main job: booster-chug response compared across propellant assumptions",
+        description="Runs one FMU per propellant assumption on the booster-chug torque (or a sine dwell, "
+        "a chirp, a measured CSV trace), sweeps the chug frequency and writes report.md, summary.json, a CSV "
+        "of every time history and figures into --out. Values may carry units ('40 Hz', '10 kN*m'); bare "
+        "numbers are in the unit shown. Defaults come from the case file's [chug] section.",
+    )
+    p.add_argument(
+        "case",
+        metavar="CASE",
+        nargs="?",
+        default="atlas-fire",
+        help="built-in name or TOML file (default atlas-fire)",
+    )
+    p.add_argument("--out", metavar="DIR", help="output folder (default out/CASE)")
+    p.add_argument("--force", action="store_true", help="replace a non-empty folder not created by lvtorsion")
+    p.add_argument("--chug-frequency", metavar="F", help="chug frequency [Hz]")
+    p.add_argument("--amplitude", metavar="A", help="torque amplitude [N*m]")
+    p.add_argument("--onset", metavar="T", help="chug start [s]")
+    p.add_argument("--ramp-cycles", metavar="N", help="cycles of linear build-up")
+    p.add_argument("--hold", metavar="T", help="time at full amplitude [s]")
+    p.add_argument("--decay", metavar="T", help="exponential decay time constant [s]")
+    p.add_argument("--duration", metavar="T", help="length of the run [s]")
+    p.add_argument("--step", metavar="H", help="communication step [s]")
+    kind = p.add_mutually_exclusive_group()
+    kind.add_argument(
+        "--input-csv", metavar="FILE", help="measured torque: CSV with header 'time [s], torque [N*m]'"
+    )
+    kind.add_argument("--sine", action="store_true", help="a sine dwell at the chug frequency and amplitude")
+    kind.add_argument(
+        "--chirp", nargs=2, metavar=("F0", "F1"), help="a chirp from F0 to F1 [Hz] over the run"
+    )
+    p.add_argument("--chirp-log", action="store_true", help="logarithmic instead of linear chirp")
+    p.add_argument(
+        "--sweep",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="chug-frequency sweep over the first system modes (default on)",
+    )
+    p.add_argument(
+        "--sweep-points", type=_positive_int, default=60, help="frequencies in the sweep (default 60)"
+    )
+    p.add_argument(
+        "--sweep-band",
+        nargs=2,
+        metavar=("F0", "F1"),
+        help="sweep band [Hz] (default: the first six system modes)",
+    )
+    p.add_argument(
+        "--verify",
+        action="store_true",
+        help="also run control.forced_response and report the largest relative difference",
+    )
+    p.set_defaults(run=_cmd_compare)
     return parser
 
 

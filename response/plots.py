@@ -105,3 +105,66 @@ def plot_bode(fr, path: str | Path, title: str = "") -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+COLORS = {"elastic": "tab:red", "viscoelastic": "tab:blue", "rigid": "tab:gray"}
+
+
+def plot_time_histories(comparison, outputs: list[str], path: str | Path, title: str = "") -> Path:
+    """One axes per output, the assumptions overlaid, plus the input torque on top."""
+    first = next(iter(comparison.results.values()))
+    units = first.model.output_units
+    t = comparison.time
+    fig, axes = plt.subplots(
+        len(outputs) + 1,
+        1,
+        figsize=(9, 2.0 + 2.2 * len(outputs)),
+        sharex=True,
+        gridspec_kw={"height_ratios": [0.6] + [1.0] * len(outputs)},
+    )
+    axes[0].plot(t, first.history.input / 1e3, color="k", lw=0.8)
+    axes[0].set_ylabel(f"{first.history.input_name}\n[kN·m]")
+    for ax, output in zip(axes[1:], outputs, strict=True):
+        for name, result in comparison.results.items():
+            ax.plot(t, result.history.outputs[output], color=COLORS.get(name), lw=0.9, label=name)
+        ax.set_ylabel(f"{output}\n[{units[output]}]")
+        ax.grid(True, alpha=0.3)
+    axes[1].legend(title="propellant", fontsize=8, loc="upper right")
+    axes[-1].set_xlabel("time [s]")
+    axes[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(Path(path), dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def plot_sweep(comparison, path: str | Path) -> Path:
+    """Peak of the key outputs against chug frequency, per assumption, with the system frequencies marked."""
+    sweep = comparison.sweep
+    first = next(iter(comparison.results.values()))
+    units = first.model.output_units
+    outputs = ["attach_accel", "propellant_interface_torque", "propellant_twist", "twist"]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    for ax, output in zip(axes.ravel(), outputs, strict=True):
+        for name, peaks in sweep.peaks.items():
+            ax.plot(sweep.frequency_hz, peaks[output], color=COLORS.get(name), label=name)
+            for w in comparison.results[name].system_frequencies_rad_s:
+                f = w / (2 * np.pi)
+                if sweep.frequency_hz[0] <= f <= sweep.frequency_hz[-1]:
+                    ax.axvline(f, color=COLORS.get(name), lw=0.5, ls=":")
+        ax.set_title(f"peak |{output}| [{units[output]}]", fontsize=10)
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("chug frequency [Hz]")
+    axes[0, 0].legend(title="propellant", fontsize=8)
+    chug = sweep.chug
+    fig.suptitle(
+        f"{comparison.case.name}: chug-frequency sweep (amplitude {chug.amplitude:g} N·m, "
+        f"{chug.ramp_cycles:g} ramp cycles, hold {chug.hold:g} s, decay {chug.decay:g} s); "
+        "dotted: system frequencies",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    fig.savefig(Path(path), dpi=110)
+    plt.close(fig)
+    return Path(path)

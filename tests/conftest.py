@@ -20,3 +20,11 @@ def gauss_legendre(a: float, b: float, n: int = 400) -> tuple[np.ndarray, np.nda
     """Nodes and weights of an n-point Gauss–Legendre rule on [a, b]."""
     x, w = np.polynomial.legendre.leggauss(n)
     return a + 0.5 * (b - a) * (x + 1.0), 0.5 * (b - a) * w
+
+
+@pytest.fixture(scope="session", autouse=True)
+def private_fmu_cache(tmp_path_factory):
+    """Keep the tests' FMUs out of the user's cache (and start every session cold)."""
+    import os
+
+    os.environ["LVTORSION_CACHE"] = str(tmp_path_factory.mktemp("fmu-cache"))

@@ -1,0 +1,199 @@
+"""The main job: the booster-chug response of a case compared across propellant assumptions (report ch. V).
+
+:func:`run_comparison` builds (or takes from the cache) one FMU per assumption, runs each with fmpy on the
+input, checks the runs are complete, optionally verifies them against ``control.forced_response``, sweeps
+the chug frequency across the first system modes (exact ZOH of the same state-space models, all
+frequencies at once) and evaluates the frequency response. It returns data; :mod:`response.report` writes
+the files.
+"""
+
+from __future__ import annotations
+
+import time as clock
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fmu_build.slave_template import ZohStepper
+from modal_model import Case, InputError
+from modal_model.statespace import TorsionStateSpace
+
+from .fmu_cache import cached_fmu
+from .frequency import FrequencyResponse, default_band, frequency_response
+from .progress import Progress
+from .run import TimeHistory, max_relative_difference, run_fmu, run_statespace
+from .signals import Chug
+
+#: Outputs whose peaks the summary reports, with their summary key.
+PEAK_KEYS = {
+    "attach_accel": "peak_attach_accel_rad_s2",
+    "propellant_interface_torque": "peak_propellant_interface_torque_n_m",
+    "propellant_interface_shear_stress": "peak_propellant_interface_shear_stress_pa",
+    "propellant_twist": "peak_propellant_twist_rad",
+    "twist": "peak_twist_rad",
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How the comparison runs (SI).
+
+    duration [s] and step [s] of the time histories (the FMU is exact for any step; the input is sampled
+    and held per step); sweep on/off with `sweep_points` chug frequencies over `sweep_band` [Hz] (default:
+    from half the lowest to 1.15 times the highest sixth elastic system frequency); verify against
+    ``control.forced_response``.
+    """
+
+    duration: float = 2.0
+    step: float = 5e-4
+    sweep: bool = True
+    sweep_points: int = 60
+    sweep_band: tuple[float, float] | None = None
+    verify: bool = False
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.duration) and self.duration > 0):
+            raise InputError("--duration", f"must be > 0 s; got {self.duration!r}")
+        if not (np.isfinite(self.step) and 0 < self.step <= self.duration / 10):
+            raise InputError(
+                "--step", f"must be > 0 and at most a tenth of the duration; got {self.step!r} s"
+            )
+        if self.duration / self.step > 2_000_000:
+            raise InputError("--step", "more than 2,000,000 steps: use a larger step or a shorter duration")
+        if self.sweep_points < 3:
+            raise InputError("--sweep-points", f"must be >= 3; got {self.sweep_points}")
+        if self.sweep_band is not None:
+            lo, hi = self.sweep_band
+            if not (0 < lo < hi and np.isfinite(hi)):
+                raise InputError("--sweep-band", f"needs 0 < low < high; got {self.sweep_band!r}")
+
+
+@dataclass(frozen=True, eq=False)
+class AssumptionResult:
+    """One assumption's run (result object): the FMU's time history, its peaks and RMS values."""
+
+    assumption: str
+    model: TorsionStateSpace
+    history: TimeHistory
+    fmu: str
+    from_cache: bool
+
+    @property
+    def system_frequencies_rad_s(self) -> list[float]:
+        return [float(w) for w in self.model.omega[1:]]
+
+    def peak(self, output: str) -> float:
+        return float(np.abs(self.history.outputs[output]).max())
+
+    def rms(self, output: str) -> float:
+        return float(np.sqrt(np.mean(self.history.outputs[output] ** 2)))
+
+
+@dataclass(frozen=True, eq=False)
+class Sweep:
+    """Peak |output| against chug frequency, per assumption (result object)."""
+
+    frequency_hz: np.ndarray
+    chug: Chug
+    peaks: dict[str, dict[str, np.ndarray]]
+
+
+@dataclass(frozen=True, eq=False)
+class Comparison:
+    """Everything the report shows (result object)."""
+
+    case: Case
+    signal: object
+    settings: Settings
+    results: dict[str, AssumptionResult]
+    bode: FrequencyResponse
+    sweep: Sweep | None = None
+    verification: float | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def time(self) -> np.ndarray:
+        return next(iter(self.results.values())).history.time
+
+
+def _sweep(
+    models: dict[str, TorsionStateSpace], chug: Chug, settings: Settings, t: np.ndarray, progress: Progress
+) -> Sweep:
+    if settings.sweep_band is None:
+        lowest = min(m.omega[1] for m in models.values()) / (2 * np.pi)
+        sixth = max(m.omega[min(6, m.omega.size - 1)] for m in models.values()) / (2 * np.pi)
+        band = (0.5 * lowest, 1.15 * sixth)
+    else:
+        band = settings.sweep_band
+    freqs = np.linspace(band[0], band[1], settings.sweep_points)
+    inputs = np.stack([chug.with_frequency(f).torque(t) for f in freqs], axis=1)
+    peaks: dict[str, dict[str, np.ndarray]] = {}
+    for name, model in models.items():
+        stepper = ZohStepper(
+            *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+        )
+        y = stepper.simulate(inputs, settings.step)  # (time, output, frequency)
+        peaks[name] = {out: np.abs(y[:, i, :]).max(axis=0) for i, out in enumerate(model.output_units)}
+        progress.advance(note=f"sweep {name}")
+    return Sweep(freqs, chug, peaks)
+
+
+def run_comparison(case: Case, signal, settings: Settings, sweep_chug: Chug | None = None) -> Comparison:
+    """Run the comparison for every assumption the case has data for.
+
+    Parameters
+    ----------
+    case : Case
+        With [vehicle], [coupling] and an input station.
+    signal
+        A torque signal from :mod:`response.signals` (its ``torque(t)`` gives N·m).
+    settings : Settings
+    sweep_chug : Chug, optional
+        Shape of the chug used by the frequency sweep (default: `signal` if it is a chug, else the default
+        chug at the signal's amplitude).
+    """
+    timings: dict[str, float] = {}
+    start = clock.perf_counter()
+    assumptions = case.assumptions()
+    t = np.arange(0.0, settings.duration + 0.5 * settings.step, settings.step)
+    torque = signal.torque(t)
+    if not np.all(np.isfinite(torque)):
+        raise InputError("input", "the torque signal has non-finite values")
+    steps = len(assumptions) * (2 if settings.sweep else 1) + (len(assumptions) if settings.verify else 0) + 1
+    progress = Progress(steps, f"compare {case.name}")
+    models = {a: case.statespace(a) for a in assumptions}
+    timings["models_s"] = clock.perf_counter() - start
+    results = {}
+    attach = case.system.attachments[0].station
+    t0 = clock.perf_counter()
+    for a, model in models.items():
+        path, hit = cached_fmu(model, case.name, attach)
+        history = run_fmu(path, t, torque, next(iter(model.input_units)), list(model.output_units))
+        results[a] = AssumptionResult(a, model, history, str(path), hit)
+        progress.advance(note=f"FMU {a}")
+    timings["fmu_build_and_run_s"] = clock.perf_counter() - t0
+    verification = None
+    if settings.verify:
+        t0 = clock.perf_counter()
+        verification = 0.0
+        for a, model in models.items():
+            reference = run_statespace(model, t, torque)
+            verification = max(verification, max_relative_difference(results[a].history, reference))
+            progress.advance(note=f"verify {a}")
+        timings["verify_s"] = clock.perf_counter() - t0
+    sweep = None
+    if settings.sweep:
+        t0 = clock.perf_counter()
+        if sweep_chug is None:
+            sweep_chug = (
+                signal if isinstance(signal, Chug) else Chug(amplitude=float(np.abs(torque).max()) or 1.0)
+            )
+        sweep = _sweep(models, sweep_chug, settings, t, progress)
+        timings["sweep_s"] = clock.perf_counter() - t0
+    t0 = clock.perf_counter()
+    bode = frequency_response(models, "attach_accel", default_band(models, points=240))
+    progress.advance(note="frequency response")
+    timings["bode_s"] = clock.perf_counter() - t0
+    progress.close()
+    timings["total_compute_s"] = clock.perf_counter() - start
+    return Comparison(case, signal, settings, results, bode, sweep, verification, timings)

@@ -1,0 +1,231 @@
+"""Input torque signals: the parametric booster chug, a sine dwell, a chirp, and a measured CSV trace.
+
+All results are linear in the amplitude (the model is linear and starts from rest): doubling the torque
+doubles every response, so results are also reported per unit torque where that helps.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from modal_model import InputError
+from modal_model.units import parse_quantity, require_finite
+
+
+def _positive(value: float, field: str) -> float:
+    return require_finite(value, field)
+
+
+def _non_negative(value: float, field: str) -> float:
+    return require_finite(value, field, positive=False, minimum=0.0)
+
+
+@dataclass(frozen=True)
+class Chug:
+    """Booster-engine "chug" at shutdown (report ch. V; its measured input, fig. 15, is missing).
+
+    A sine of the given frequency that starts at `onset`, ramps linearly to full amplitude over
+    `ramp_cycles` cycles, holds for `hold`, then decays exponentially with time constant `decay`.
+    Defaults are assumptions, justified in docs/VALIDATION.md (section 6).
+
+    Parameters (SI)
+    ---------------
+    frequency : float [Hz];  amplitude : float [N·m];  onset, hold, decay : float [s];  ramp_cycles : float
+    """
+
+    frequency: float = 40.0
+    amplitude: float = 1.0e4
+    onset: float = 0.1
+    ramp_cycles: float = 3.0
+    hold: float = 0.5
+    decay: float = 0.2
+
+    kind = "chug"
+
+    def __post_init__(self) -> None:
+        _positive(self.frequency, "chug.frequency")
+        require_finite(self.amplitude, "chug.amplitude", positive=False)
+        _non_negative(self.onset, "chug.onset")
+        _non_negative(self.ramp_cycles, "chug.ramp_cycles")
+        _non_negative(self.hold, "chug.hold")
+        _positive(self.decay, "chug.decay")
+
+    def torque(self, t: np.ndarray) -> np.ndarray:
+        tau = np.asarray(t, dtype=float) - self.onset
+        ramp = self.ramp_cycles / self.frequency
+        envelope = np.where(tau < 0.0, 0.0, 1.0)
+        if ramp > 0.0:
+            envelope = envelope * np.clip(tau / ramp, 0.0, 1.0)
+        envelope = envelope * np.exp(-np.clip(tau - ramp - self.hold, 0.0, None) / self.decay)
+        return self.amplitude * envelope * np.sin(2.0 * np.pi * self.frequency * np.clip(tau, 0.0, None))
+
+    def with_frequency(self, frequency: float) -> Chug:
+        return Chug(frequency, self.amplitude, self.onset, self.ramp_cycles, self.hold, self.decay)
+
+    def describe(self) -> dict:
+        d = asdict(self)
+        return {
+            "kind": self.kind,
+            "frequency_hz": d.pop("frequency"),
+            "amplitude_n_m": d.pop("amplitude"),
+            "onset_s": d.pop("onset"),
+            "ramp_cycles": d.pop("ramp_cycles"),
+            "hold_s": d.pop("hold"),
+            "decay_s": d.pop("decay"),
+        }
+
+
+@dataclass(frozen=True)
+class SineDwell:
+    """A sine of constant amplitude from `onset` on (frequency [Hz], amplitude [N·m], onset [s])."""
+
+    frequency: float
+    amplitude: float = 1.0e4
+    onset: float = 0.0
+
+    kind = "sine"
+
+    def __post_init__(self) -> None:
+        _positive(self.frequency, "sine.frequency")
+        require_finite(self.amplitude, "sine.amplitude", positive=False)
+        _non_negative(self.onset, "sine.onset")
+
+    def torque(self, t: np.ndarray) -> np.ndarray:
+        tau = np.asarray(t, dtype=float) - self.onset
+        return np.where(tau < 0.0, 0.0, self.amplitude * np.sin(2.0 * np.pi * self.frequency * tau))
+
+    def describe(self) -> dict:
+        return {
+            "kind": self.kind,
+            "frequency_hz": self.frequency,
+            "amplitude_n_m": self.amplitude,
+            "onset_s": self.onset,
+        }
+
+
+@dataclass(frozen=True)
+class Chirp:
+    """A swept sine from f0 to f1 [Hz] over `sweep_time` [s], linear or logarithmic in frequency."""
+
+    f0: float
+    f1: float
+    sweep_time: float
+    amplitude: float = 1.0e4
+    method: str = "linear"
+
+    kind = "chirp"
+
+    def __post_init__(self) -> None:
+        _positive(self.f0, "chirp.f0")
+        _positive(self.f1, "chirp.f1")
+        _positive(self.sweep_time, "chirp.sweep_time")
+        require_finite(self.amplitude, "chirp.amplitude", positive=False)
+        if self.method not in ("linear", "log"):
+            raise InputError("chirp.method", f"must be 'linear' or 'log'; got {self.method!r}")
+
+    def torque(self, t: np.ndarray) -> np.ndarray:
+        tau = np.clip(np.asarray(t, dtype=float), 0.0, self.sweep_time)
+        if self.method == "linear":
+            phase = 2 * np.pi * (self.f0 * tau + 0.5 * (self.f1 - self.f0) / self.sweep_time * tau**2)
+        elif self.f1 == self.f0:
+            phase = 2 * np.pi * self.f0 * tau
+        else:
+            k = (self.f1 / self.f0) ** (1.0 / self.sweep_time)
+            phase = 2 * np.pi * self.f0 * (k**tau - 1.0) / math.log(k)
+        return np.where(np.asarray(t) <= self.sweep_time, self.amplitude * np.sin(phase), 0.0)
+
+    def describe(self) -> dict:
+        return {
+            "kind": self.kind,
+            "f0_hz": self.f0,
+            "f1_hz": self.f1,
+            "sweep_time_s": self.sweep_time,
+            "amplitude_n_m": self.amplitude,
+            "method": self.method,
+            "frequency_hz": None,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class MeasuredTrace:
+    """A measured torque history, linearly interpolated and zero outside its time span."""
+
+    source: str
+    time: np.ndarray
+    values: np.ndarray
+
+    kind = "csv"
+
+    def torque(self, t: np.ndarray) -> np.ndarray:
+        return np.interp(np.asarray(t, dtype=float), self.time, self.values, left=0.0, right=0.0)
+
+    @property
+    def amplitude(self) -> float:
+        return float(np.abs(self.values).max())
+
+    def describe(self) -> dict:
+        return {
+            "kind": self.kind,
+            "file": self.source,
+            "samples": int(self.time.size),
+            "amplitude_n_m": self.amplitude,
+            "frequency_hz": None,
+            "start_s": float(self.time[0]),
+            "end_s": float(self.time[-1]),
+        }
+
+
+_HEADER = re.compile(r"^\s*(?P<name>[^\[\]]+?)\s*\[(?P<unit>[^\]]+)\]\s*$")
+
+
+def read_trace(path: str | Path) -> MeasuredTrace:
+    """Read a CSV with a header ``time [unit], torque [unit]`` (e.g. ``time [ms], torque [kN*m]``).
+
+    Raises
+    ------
+    InputError
+        For a missing or unreadable file, a header without units or with wrong dimensions, fewer than two
+        rows, non-numeric or non-finite values, or times that do not increase strictly.
+    """
+    path = Path(path)
+    field = "--input-csv"
+    if not path.is_file():
+        raise InputError(field, f"no such file {str(path)!r}")
+    try:
+        with path.open(newline="") as handle:
+            rows = [r for r in csv.reader(handle) if r and any(c.strip() for c in r)]
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise InputError(field, f"cannot read {str(path)!r}: {exc}") from None
+    if len(rows) < 3:
+        raise InputError(field, f"{path.name}: needs a header and at least two rows")
+    header = rows[0]
+    if len(header) != 2:
+        raise InputError(field, f"{path.name}: header must have two columns 'time [unit], torque [unit]'")
+    scales = []
+    for column, si in zip(header, ("s", "N*m"), strict=True):
+        match = _HEADER.match(column)
+        if not match:
+            raise InputError(
+                field, f"{path.name}: header {column!r} must name its unit in brackets, e.g. 'time [s]'"
+            )
+        scales.append(parse_quantity(f"1 {match['unit']}", si, f"{field} header {column!r}"))
+    try:
+        data = np.array([[float(c) for c in r] for r in rows[1:]])
+    except ValueError as exc:
+        raise InputError(field, f"{path.name}: not a number ({exc})") from None
+    if data.ndim != 2 or data.shape[1] != 2:
+        raise InputError(field, f"{path.name}: every row needs two values")
+    time, torque = data[:, 0] * scales[0], data[:, 1] * scales[1]
+    if not (np.all(np.isfinite(time)) and np.all(np.isfinite(torque))):
+        bad = int(np.flatnonzero(~(np.isfinite(time) & np.isfinite(torque)))[0]) + 2
+        raise InputError(field, f"{path.name}: non-finite value on line {bad}")
+    if np.any(np.diff(time) <= 0.0):
+        bad = int(np.flatnonzero(np.diff(time) <= 0.0)[0]) + 3
+        raise InputError(field, f"{path.name}: time must increase strictly (line {bad})")
+    return MeasuredTrace(str(path), time, torque)
