@@ -1,12 +1,15 @@
-"""FMU benchmarks: per-step cost of the atlas-fire FMUs under fmpy (100,000 steps) against a no-op pythonfmu
-FMU with the same variables, measured in the same run, and the cost in libcosimpy's C++ stepping loop.
+"""FMU benchmarks: per-step cost of the atlas-fire FMUs (pythonfmu and native backends) under fmpy (100,000
+steps) against a no-op pythonfmu FMU with the same variables, measured in the same run, and in libcosimpy's
+C++ stepping loop.
 
     .venv/bin/python -m benchmarks.bench_fmu
 """
 
 from __future__ import annotations
 
+import os
 import sys
+import sysconfig
 import tempfile
 import textwrap
 import time
@@ -76,6 +79,90 @@ def libcosim_cost(path: Path, steps: int = STEPS) -> float:
     return (time.perf_counter() - start) / steps
 
 
+C_HOST = r"""
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <math.h>
+#include <time.h>
+#include "fmi2Functions.h"
+static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status s, fmi2String c, fmi2String m, ...) {
+    (void)e; (void)n; (void)s; (void)c; fprintf(stderr, "%s\n", m);
+}
+#define LOAD(name) name##TYPE *name = (name##TYPE *)dlsym(lib, #name); if (!name) return 2;
+int main(int argc, char **argv) {
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 1; }
+    LOAD(fmi2Instantiate) LOAD(fmi2SetupExperiment) LOAD(fmi2EnterInitializationMode)
+    LOAD(fmi2ExitInitializationMode) LOAD(fmi2SetReal) LOAD(fmi2DoStep) LOAD(fmi2GetReal)
+    LOAD(fmi2Terminate) LOAD(fmi2FreeInstance)
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, argv[2], argv[3], &cb, fmi2False, fmi2False);
+    if (!c) return 3;
+    long n = atol(argv[4]);
+    double h = 1e-4, u, y[8];
+    fmi2ValueReference in = 0, out[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
+    fmi2EnterInitializationMode(c);
+    fmi2ExitInitializationMode(c);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    for (long k = 0; k < n; k++) {
+        u = 1e5 * sin(2 * M_PI * 40 * k * h);
+        fmi2SetReal(c, &in, 1, &u);
+        if (fmi2DoStep(c, k * h, h, fmi2True) != fmi2OK) return 4;
+        fmi2GetReal(c, out, 8, y);
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    printf("%.9g\n", ((t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec)) / n);
+    fmi2Terminate(c);
+    fmi2FreeInstance(c);
+    return 0;
+}
+"""
+
+
+def c_host_cost(path: Path, folder: Path, steps: int = STEPS) -> float:
+    """Per-step cost of fmi2SetReal + fmi2DoStep + fmi2GetReal(8) in a plain C loop (no master overhead)."""
+    import subprocess
+
+    import fmpy
+
+    host = folder / "c_host"
+    if not host.exists():
+        (folder / "c_host.c").write_text(C_HOST)
+        include = Path(fmpy.__file__).parent / "c-code"
+        subprocess.run(
+            [
+                "cc",
+                "-O2",
+                "-std=gnu99",
+                f"-I{include}",
+                str(folder / "c_host.c"),
+                "-o",
+                str(host),
+                "-ldl",
+                "-lm",
+            ],
+            check=True,
+        )
+    unzipped = Path(fmpy.extract(str(path), unzipdir=str(folder / f"x-{path.stem}")))
+    md = fmpy.read_model_description(str(path))
+    binary = next(unzipped.glob("binaries/linux64/*.so"))
+    resources = (unzipped / "resources").as_uri()
+    env = dict(os.environ)
+    if (unzipped / "resources" / "slavemodule.txt").exists():
+        # A pythonfmu binary does not link libpython: a plain C host must preload it and point the embedded
+        # interpreter at numpy (the "LD_PRELOAD trick" users of native hosts report; native needs none).
+        env["LD_PRELOAD"] = str(
+            Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
+        )
+        env["PYTHONPATH"] = sysconfig.get_paths()["purelib"]
+    command = [str(host), str(binary), md.guid, resources, str(steps)]
+    out = subprocess.run(command, capture_output=True, text=True, check=True, env=env)
+    return float(out.stdout.strip())
+
+
 def main() -> None:
     print(machine())
     case = load_case("atlas-fire")
@@ -87,13 +174,31 @@ def main() -> None:
         base_cosim = libcosim_cost(noop)
         print(f"no-op pythonfmu FMU:       fmpy {base_fmpy * 1e6:7.1f} us/step   ", end="")
         print(f"libcosim {base_cosim * 1e6:7.1f} us/step")
-        for assumption in case.assumptions():
-            model = case.statespace(assumption)
-            path = build_fmu(model, folder / f"{assumption}.fmu", case_name=case.name, attach_station="29")
-            f, c = fmpy_cost(path, outputs), libcosim_cost(path)
-            print(f"atlas-fire {assumption:12s} ({model.ss.nstates:3d} states): ", end="")
-            print(f"fmpy {f * 1e6:7.1f} us/step ({f / base_fmpy:.2f}x no-op)   ", end="")
-            print(f"libcosim {c * 1e6:7.1f} us/step ({c / base_cosim:.2f}x no-op)")
+        python_cost = {}
+        for backend in ("pythonfmu", "native"):
+            for assumption in case.assumptions():
+                model = case.statespace(assumption)
+                path = build_fmu(
+                    model,
+                    folder / f"{assumption}-{backend}.fmu",
+                    case_name=case.name,
+                    attach_station="29",
+                    backend=backend,
+                )
+                f, c = fmpy_cost(path, outputs), libcosim_cost(path)
+                print(f"{backend:9s} {assumption:12s} ({model.ss.nstates:3d} states): ", end="")
+                print(f"fmpy {f * 1e6:7.1f} us/step ({f / base_fmpy:.2f}x no-op)   ", end="")
+                print(f"libcosim {c * 1e6:7.1f} us/step ({c / base_cosim:.2f}x no-op)")
+                own = c_host_cost(path, folder)
+                if backend == "pythonfmu":
+                    python_cost[assumption] = (c, own)
+                    print(f"{'':9s} {'':12s} FMU alone in a C loop: {own * 1e6:7.2f} us/step")
+                else:
+                    py_c, py_own = python_cost[assumption]
+                    print(
+                        f"{'':9s} {'':12s} FMU alone in a C loop: {own * 1e6:7.2f} us/step; native speed-up: "
+                        f"{py_own / own:.0f}x alone, {py_c / c:.1f}x inside libcosim"
+                    )
     sys.stdout.flush()
 
 

@@ -61,7 +61,8 @@ def tool_version() -> str:
         return "unknown"
 
 
-def _descriptions(model: TorsionStateSpace, attach: str) -> dict[str, str]:
+def variable_descriptions(model: TorsionStateSpace, attach: str) -> dict[str, str]:
+    """Signal name -> description, input first, then the outputs in value-reference order."""
     station = model.settings.get("input_station", "?")
     out = {}
     for name in [*model.input_units, *model.output_units]:
@@ -80,8 +81,12 @@ def slave_source(identifier: str) -> str:
     return re.sub(pattern, f"class {identifier}(Fmi2Slave):", source, flags=re.M)
 
 
-def _complete_model_description(xml: bytes, model: TorsionStateSpace, description: str) -> bytes:
-    root = ElementTree.fromstring(xml)
+def finish_model_description(root: ElementTree.Element, model: TorsionStateSpace, description: str) -> bytes:
+    """Complete a modelDescription tree: description, version, units, model structure; return the XML bytes.
+
+    Shared by both backends: the pythonfmu one parses what pythonfmu wrote, the native one starts from
+    :func:`base_model_description`.
+    """
     root.set("description", description)
     root.set("version", tool_version())
     units = {**model.input_units, **model.output_units}
@@ -101,6 +106,8 @@ def _complete_model_description(xml: bytes, model: TorsionStateSpace, descriptio
     d = np.asarray(model.ss.D)[:, 0]
     input_index = str(index[next(iter(model.input_units))])
     structure = root.find("ModelStructure")
+    if structure is None:
+        structure = ElementTree.SubElement(root, "ModelStructure")
     for child in list(structure):
         structure.remove(child)
     outputs = ElementTree.SubElement(structure, "Outputs")
@@ -113,12 +120,29 @@ def _complete_model_description(xml: bytes, model: TorsionStateSpace, descriptio
     return ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True)
 
 
+def build_metadata(model: TorsionStateSpace, case_name: str, backend: str) -> str:
+    """The description attribute: case, assumption, damping, settings, backend, tool version."""
+    meta = {
+        "case": case_name,
+        "assumption": model.assumption,
+        "damping": model.damping.describe(),
+        "settings": model.settings,
+        "backend": backend,
+        "tool": f"lvtorsion {tool_version()}",
+    }
+    return f"lvtorsion torsion model, {json.dumps(meta, sort_keys=True)}"
+
+
+BACKENDS = ("pythonfmu", "native")
+
+
 def build_fmu(
     model: TorsionStateSpace,
     path: str | Path,
     *,
     case_name: str,
     attach_station: str,
+    backend: str = "pythonfmu",
 ) -> Path:
     """Write an FMI 2.0 co-simulation FMU of `model` to `path` (atomically).
 
@@ -132,6 +156,9 @@ def build_fmu(
         Case name, part of the model identifier ``lvtorsion_<case>_<assumption>``.
     attach_station : str
         Name of the attachment station (for the variable descriptions).
+    backend : {"pythonfmu", "native"}
+        A pythonfmu FMU (needs Python with numpy where it runs) or a native one compiled from generated C
+        (:mod:`fmu_build.native`).
 
     Returns
     -------
@@ -139,49 +166,23 @@ def build_fmu(
         The FMU written.
     """
     path = Path(path)
+    if backend not in BACKENDS:
+        raise InputError("--backend", f"unknown backend {backend!r}; allowed: {', '.join(BACKENDS)}")
     if path.suffix != ".fmu":
         raise InputError("-o", f"the FMU file name must end in .fmu; got {str(path)!r}")
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise InputError("-o", f"folder {str(folder)!r} does not exist")
     identifier = model_identifier(case_name, model.assumption)
-    meta = {
-        "case": case_name,
-        "assumption": model.assumption,
-        "damping": model.damping.describe(),
-        "settings": model.settings,
-        "tool": f"lvtorsion {tool_version()}",
-    }
-    description = f"lvtorsion torsion model, {json.dumps(meta, sort_keys=True)}"
-    descriptions = _descriptions(model, attach_station)
-    # pythonfmu writes its own progress to the logging module only; build in a private folder.
-    from pythonfmu.builder import FmuBuilder
-
+    description = build_metadata(model, case_name, backend)
+    descriptions = variable_descriptions(model, attach_station)
     with tempfile.TemporaryDirectory(prefix="lvtorsion_fmu_") as tmp:
-        tmp_path = Path(tmp)
-        script = tmp_path / f"{identifier}.py"
-        script.write_text(slave_source(identifier))
-        arrays = model.arrays()
-        np.savez(
-            tmp_path / slave_template.MODEL_FILE,
-            **arrays,
-            description_keys=np.array(list(descriptions), dtype=str),
-            description_values=np.array(list(descriptions.values()), dtype=str),
-        )
-        built = FmuBuilder.build_FMU(
-            script,
-            dest=tmp_path / "build" / f"{identifier}.fmu",
-            project_files=[tmp_path / slave_template.MODEL_FILE],
-            canGetAndSetFMUstate=True,
-            canSerializeFMUstate=True,
-        )
-        final = tmp_path / "final.fmu"
-        with zipfile.ZipFile(built) as source, zipfile.ZipFile(final, "w", zipfile.ZIP_DEFLATED) as target:
-            for item in source.infolist():
-                data = source.read(item.filename)
-                if item.filename == "modelDescription.xml":
-                    data = _complete_model_description(data, model, description)
-                target.writestr(item, data)
+        if backend == "native":
+            from .native import build_native
+
+            final = build_native(model, Path(tmp), identifier, description, descriptions)
+        else:
+            final = _build_pythonfmu(model, Path(tmp), identifier, description, descriptions)
         partial = folder / f".{path.name}.partial"
         try:
             shutil.copyfile(final, partial)
@@ -190,3 +191,34 @@ def build_fmu(
             partial.unlink(missing_ok=True)
             raise InputError("-o", f"cannot write {str(path)!r}: {exc.strerror}") from None
     return path
+
+
+def _build_pythonfmu(
+    model: TorsionStateSpace, tmp_path: Path, identifier: str, description: str, descriptions: dict[str, str]
+) -> Path:
+    """The pythonfmu FMU in `tmp_path`; returns its path."""
+    from pythonfmu.builder import FmuBuilder
+
+    script = tmp_path / f"{identifier}.py"
+    script.write_text(slave_source(identifier))
+    np.savez(
+        tmp_path / slave_template.MODEL_FILE,
+        **model.arrays(),
+        description_keys=np.array(list(descriptions), dtype=str),
+        description_values=np.array(list(descriptions.values()), dtype=str),
+    )
+    built = FmuBuilder.build_FMU(
+        script,
+        dest=tmp_path / "build" / f"{identifier}.fmu",
+        project_files=[tmp_path / slave_template.MODEL_FILE],
+        canGetAndSetFMUstate=True,
+        canSerializeFMUstate=True,
+    )
+    final = tmp_path / "final.fmu"
+    with zipfile.ZipFile(built) as source, zipfile.ZipFile(final, "w", zipfile.ZIP_DEFLATED) as target:
+        for item in source.infolist():
+            data = source.read(item.filename)
+            if item.filename == "modelDescription.xml":
+                data = finish_model_description(ElementTree.fromstring(data), model, description)
+            target.writestr(item, data)
+    return final

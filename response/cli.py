@@ -135,8 +135,14 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
     assumption = case.require_system().check_assumption(args.assumption)
     target = args.output or f"{model_identifier(case.name, assumption)}.fmu"
     model = case.statespace(assumption, undamped=args.undamped)
-    path = build_fmu(model, target, case_name=case.name, attach_station=case.system.attachments[0].station)
-    print(f"wrote {path} ({model.ss.nstates} states)")
+    path = build_fmu(
+        model,
+        target,
+        case_name=case.name,
+        attach_station=case.system.attachments[0].station,
+        backend=args.backend,
+    )
+    print(f"wrote {path} ({args.backend} backend, {model.ss.nstates} states)")
     return 0
 
 
@@ -221,7 +227,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     settings = Settings(
         sweep=args.sweep, verify=args.verify, sweep_points=args.sweep_points, sweep_band=band, **run
     )
-    comparison = run_comparison(case, signal, settings, sweep_chug=chug)
+    comparison = run_comparison(case, signal, settings, sweep_chug=chug, backend=args.backend)
     write_outputs(comparison, out, force=args.force)
     print(_compare_text(comparison, out))
     return 0
@@ -405,6 +411,13 @@ def build_parser() -> argparse.ArgumentParser:
         "-o", "--output", metavar="FILE.fmu", help="default: lvtorsion_<case>_<assumption>.fmu here"
     )
     p.add_argument("--undamped", action="store_true", help="all damping zero")
+    p.add_argument(
+        "--backend",
+        choices=("pythonfmu", "native"),
+        default="pythonfmu",
+        help="pythonfmu (default; needs Python with numpy where it runs) or native (C compiled here, "
+        "no Python at run time; needs cmake and a C compiler to build)",
+    )
     p.set_defaults(run=_cmd_fmu)
 
     p = sub.add_parser(
@@ -460,6 +473,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--verify",
         action="store_true",
         help="also run control.forced_response and report the largest relative difference",
+    )
+    p.add_argument(
+        "--backend",
+        choices=("pythonfmu", "native"),
+        default="pythonfmu",
+        help="which FMUs to run (default pythonfmu)",
     )
     p.set_defaults(run=_cmd_compare)
     return parser

@@ -110,6 +110,7 @@ class Comparison:
     sweep: Sweep | None = None
     verification: float | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    backend: str = "pythonfmu"
 
     @property
     def time(self) -> np.ndarray:
@@ -138,7 +139,9 @@ def _sweep(
     return Sweep(freqs, chug, peaks)
 
 
-def run_comparison(case: Case, signal, settings: Settings, sweep_chug: Chug | None = None) -> Comparison:
+def run_comparison(
+    case: Case, signal, settings: Settings, sweep_chug: Chug | None = None, backend: str = "pythonfmu"
+) -> Comparison:
     """Run the comparison for every assumption the case has data for.
 
     Parameters
@@ -151,6 +154,8 @@ def run_comparison(case: Case, signal, settings: Settings, sweep_chug: Chug | No
     sweep_chug : Chug, optional
         Shape of the chug used by the frequency sweep (default: `signal` if it is a chug, else the default
         chug at the signal's amplitude).
+    backend : {"pythonfmu", "native"}
+        Which FMUs run the time histories.
     """
     timings: dict[str, float] = {}
     start = clock.perf_counter()
@@ -167,7 +172,7 @@ def run_comparison(case: Case, signal, settings: Settings, sweep_chug: Chug | No
     attach = case.system.attachments[0].station
     t0 = clock.perf_counter()
     for a, model in models.items():
-        path, hit = cached_fmu(model, case.name, attach)
+        path, hit = cached_fmu(model, case.name, attach, backend)
         history = run_fmu(path, t, torque, next(iter(model.input_units)), list(model.output_units))
         results[a] = AssumptionResult(a, model, history, str(path), hit)
         progress.advance(note=f"FMU {a}")
@@ -196,4 +201,4 @@ def run_comparison(case: Case, signal, settings: Settings, sweep_chug: Chug | No
     timings["bode_s"] = clock.perf_counter() - t0
     progress.close()
     timings["total_compute_s"] = clock.perf_counter() - start
-    return Comparison(case, signal, settings, results, bode, sweep, verification, timings)
+    return Comparison(case, signal, settings, results, bode, sweep, verification, timings, backend)

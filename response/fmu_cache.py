@@ -6,7 +6,7 @@ import hashlib
 import os
 from pathlib import Path
 
-from fmu_build import slave_template
+from fmu_build import native, slave_template
 from fmu_build.builder import build_fmu, model_identifier, tool_version
 from modal_model.statespace import TorsionStateSpace
 
@@ -17,26 +17,31 @@ def cache_dir() -> Path:
     return Path(root)
 
 
-def model_key(model: TorsionStateSpace, case_name: str, attach_station: str) -> str:
-    """SHA-256 over the matrices, names, units, metadata, the slave runtime's source and the tool version."""
+def model_key(
+    model: TorsionStateSpace, case_name: str, attach_station: str, backend: str = "pythonfmu"
+) -> str:
+    """SHA-256 over the matrices, names, units, metadata, the runtime's source, backend and tool version."""
     digest = hashlib.sha256()
-    digest.update(model_identifier(case_name, model.assumption).encode())
+    digest.update(f"{model_identifier(case_name, model.assumption)}|{backend}".encode())
     digest.update(f"{tool_version()}|{attach_station}|{sorted(model.damping.describe().items())}".encode())
     digest.update(repr(sorted(model.settings.items())).encode())
     digest.update(Path(slave_template.__file__).read_bytes())
+    digest.update(native.SOURCE.read_bytes())
     for name, array in sorted(model.arrays().items()):
         digest.update(name.encode())
         digest.update(array.tobytes())
     return digest.hexdigest()[:20]
 
 
-def cached_fmu(model: TorsionStateSpace, case_name: str, attach_station: str) -> tuple[Path, bool]:
+def cached_fmu(
+    model: TorsionStateSpace, case_name: str, attach_station: str, backend: str = "pythonfmu"
+) -> tuple[Path, bool]:
     """The FMU of `model`, built if absent. Returns (path, True if it came from the cache)."""
     folder = cache_dir()
     folder.mkdir(parents=True, exist_ok=True)
     identifier = model_identifier(case_name, model.assumption)
-    path = folder / f"{identifier}-{model_key(model, case_name, attach_station)}.fmu"
+    path = folder / f"{identifier}-{backend}-{model_key(model, case_name, attach_station, backend)}.fmu"
     if path.is_file():
         return path, True
-    build_fmu(model, path, case_name=case_name, attach_station=attach_station)
+    build_fmu(model, path, case_name=case_name, attach_station=attach_station, backend=backend)
     return path, False

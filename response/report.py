@@ -67,6 +67,7 @@ def summary(comparison: Comparison) -> dict:
         | {"duration_s": comparison.settings.duration, "step_s": comparison.settings.step},
         "assumptions": assumptions,
         "verification": {"max_rel_diff_fmu_vs_statespace": comparison.verification},
+        "backend": comparison.backend,
         "timings_s": {k: round(v, 3) for k, v in comparison.timings.items()},
     }
     if comparison.sweep is not None:

@@ -19,3 +19,18 @@ def atlas_fmus(tmp_path_factory):
         path = build_fmu(model, folder / f"{assumption}.fmu", case_name=case.name, attach_station="29")
         built[assumption] = (path, model)
     return built
+
+
+@pytest.fixture(scope="session")
+def native_fmus(tmp_path_factory):
+    """assumption -> (native FMU path, model), built from the same models as `atlas_fmus` would be."""
+    case = load_case("atlas-fire")
+    folder = tmp_path_factory.mktemp("native")
+    built = {}
+    for assumption in case.assumptions():
+        model = case.statespace(assumption)
+        path = build_fmu(
+            model, folder / f"{assumption}.fmu", case_name=case.name, attach_station="29", backend="native"
+        )
+        built[assumption] = (path, model)
+    return built

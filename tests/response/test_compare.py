@@ -190,3 +190,21 @@ def test_case_file_chug_section_is_checked(capsys, tmp_path):
     path.write_text(text.replace('frequency   = "40 Hz"', 'frequncy = "40 Hz"'))
     code, _, err = run(capsys, "compare", str(path), "--out", str(tmp_path / "o"), "--no-sweep")
     assert code == 2 and "did you mean 'frequency'" in err
+
+
+def test_native_backend_gives_the_same_answer(capsys, tmp_path):
+    outs = {}
+    for backend in ("pythonfmu", "native"):
+        out = tmp_path / backend
+        code, _, err = run(
+            capsys, "compare", "--out", str(out), "--duration", "0.4", "--no-sweep", "--backend", backend
+        )
+        assert code == 0, err
+        outs[backend] = json.loads((out / "summary.json").read_text())
+        assert outs[backend]["backend"] == backend
+    for name, values in outs["native"]["assumptions"].items():
+        for key, value in values.items():
+            if key.startswith(("peak", "rms")):
+                assert value == pytest.approx(
+                    outs["pythonfmu"]["assumptions"][name][key], rel=1e-10, abs=1e-300
+                )

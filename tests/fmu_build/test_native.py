@@ -1,0 +1,216 @@
+"""The native FMU: validation, equality with the pythonfmu FMU and the reference, no Python at run time."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import zipfile
+from pathlib import Path
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+from fmu_build.builder import build_fmu
+from response.run import max_relative_difference, run_fmu, run_statespace
+from tests.fmu_build.libcosim import run_libcosim
+from tests.fmu_build.test_fmu import OUTPUTS, Slave, chug
+
+# The viscoelastic reference is uncertain at ~3e-11 (three ZOH methods disagree by that much, VALIDATION).
+REFERENCE_TOLERANCE = {"elastic": 1e-12, "viscoelastic": 1e-10, "rigid": 1e-12}
+
+
+def test_validates_with_the_same_interface_as_the_pythonfmu_fmu(native_fmus, atlas_fmus):
+    for assumption, (path, _) in native_fmus.items():
+        assert validate_fmu(str(path)) == []
+        native, python = (
+            read_model_description(str(path)),
+            read_model_description(str(atlas_fmus[assumption][0])),
+        )
+        assert native.coSimulation.modelIdentifier == python.coSimulation.modelIdentifier
+        key = [(v.name, v.valueReference, v.causality, v.unit, v.description) for v in native.modelVariables]
+        assert key == [
+            (v.name, v.valueReference, v.causality, v.unit, v.description) for v in python.modelVariables
+        ]
+        assert native.coSimulation.canHandleVariableCommunicationStepSize
+        assert not native.coSimulation.needsExecutionTool
+        names = zipfile.ZipFile(path).namelist()
+        assert {
+            "sources/lvtorsion_fmu.c",
+            "sources/lvtorsion_model.h",
+            "sources/buildDescription.xml",
+        } <= set(names)
+
+
+@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
+@pytest.mark.parametrize("h", [1e-3, 7.3e-4])
+def test_equals_the_pythonfmu_fmu_and_the_zoh_reference(native_fmus, atlas_fmus, assumption, h):
+    path, model = native_fmus[assumption]
+    t = np.arange(0.0, 0.3 + 1e-12, h)
+    u = chug(t)
+    native = run_fmu(path, t, u, "booster_torque", OUTPUTS)
+    python = run_fmu(atlas_fmus[assumption][0], t, u, "booster_torque", OUTPUTS)
+    assert max_relative_difference(native, python) < 1e-12
+    assert max_relative_difference(native, run_statespace(model, t, u)) < REFERENCE_TOLERANCE[assumption]
+
+
+def test_libcosim_runs_it(native_fmus):
+    path, _ = native_fmus["elastic"]
+    t = np.arange(0.0, 0.2 + 1e-12, 7.3e-4)
+    u = chug(t)
+    reference = run_fmu(path, t, u, "booster_torque", OUTPUTS)
+    cosim = run_libcosim(path, t, u, "booster_torque", OUTPUTS)
+    for name in OUTPUTS:
+        np.testing.assert_allclose(
+            cosim[name],
+            reference.outputs[name][1:],
+            rtol=1e-12,
+            atol=1e-12 * np.abs(reference.outputs[name]).max(),
+        )
+
+
+def test_state_reset_faults_and_instances(native_fmus):
+    path, _ = native_fmus["viscoelastic"]
+    h = 1e-3
+    u = chug(np.arange(0.0, 0.2, h))
+    a, b = Slave(path), Slave(path)
+    a.run(0.0, u[:80], h)
+    b.run(0.0, -u[:80], h)  # a second instance in the same process, driven differently
+    state = a.fmu.getFMUstate()
+    blob = a.fmu.serializeFMUstate(state)
+    first = a.run(0.08, u[80:], h)
+    a.fmu.setFMUstate(state)
+    np.testing.assert_array_equal(a.run(0.08, u[80:], h), first)
+    restored = a.fmu.deSerializeFMUstate(blob)
+    a.fmu.setFMUstate(restored)
+    np.testing.assert_array_equal(a.run(0.08, u[80:], h), first)
+    np.testing.assert_allclose(b.run(0.08, -u[80:], h), -first, rtol=1e-13, atol=1e-13 * np.abs(first).max())
+    a.fmu.freeFMUstate(state)
+    a.fmu.freeFMUstate(restored)
+    a.fmu.reset()
+    a.start()
+    fresh = Slave(path)
+    np.testing.assert_array_equal(a.run(0.0, u, h), fresh.run(0.0, u, h))
+    for torque, step, fragment in ((math.nan, h, "is not finite"), (1.0, 0.0, "must be finite and > 0")):
+        probe = Slave(path)
+        probe.fmu.setReal([0], [torque])
+        with pytest.raises(Exception, match="fmi2DoStep"):
+            probe.fmu.doStep(0.0, step)
+        assert any(fragment in m for m in probe.messages), probe.messages
+        probe.fmu.freeInstance()
+    for s in (a, b, fresh):
+        s.close()
+
+
+def test_binary_has_no_python(native_fmus, tmp_path):
+    path, _ = native_fmus["rigid"]
+    folder = Path(fmpy.extract(str(path), unzipdir=str(tmp_path / "x")))
+    binary = next(folder.glob("binaries/linux64/*.so"))
+    linked = subprocess.run(["ldd", str(binary)], capture_output=True, text=True, check=True).stdout
+    assert "python" not in linked.lower()
+    symbols = subprocess.run(["nm", "-D", str(binary)], capture_output=True, text=True, check=True).stdout
+    assert not [line for line in symbols.splitlines() if "Py" in line.split()[-1]]
+
+
+HOST = r"""
+#include <dlfcn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include "fmi2Functions.h"
+
+static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status s, fmi2String c, fmi2String m, ...) {
+    (void)e; (void)n; (void)s; (void)c; fprintf(stderr, "%s\n", m);
+}
+
+#define LOAD(name) name##TYPE *name = (name##TYPE *)dlsym(lib, #name); if (!name) return 2;
+
+int main(int argc, char **argv) {
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 1; }
+    LOAD(fmi2Instantiate) LOAD(fmi2SetupExperiment) LOAD(fmi2EnterInitializationMode)
+    LOAD(fmi2ExitInitializationMode) LOAD(fmi2SetReal) LOAD(fmi2DoStep) LOAD(fmi2GetReal)
+    LOAD(fmi2Terminate) LOAD(fmi2FreeInstance)
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    fmi2Component c = fmi2Instantiate("host", fmi2CoSimulation, argv[2], "", &cb, fmi2False, fmi2True);
+    if (!c) return 3;
+    double h = atof(argv[3]), u, y[8];
+    fmi2ValueReference in = 0, out[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
+    fmi2EnterInitializationMode(c);
+    fmi2ExitInitializationMode(c);
+    int k = 0;
+    while (scanf("%lf", &u) == 1) {
+        fmi2SetReal(c, &in, 1, &u);
+        if (fmi2DoStep(c, k * h, h, fmi2True) != fmi2OK) return 4;
+        fmi2GetReal(c, out, 8, y);
+        for (int i = 0; i < 8; i++) printf("%.17g%c", y[i], i == 7 ? '\n' : ' ');
+        k++;
+    }
+    fmi2Terminate(c);
+    fmi2FreeInstance(c);
+    dlclose(lib);
+    return 0;
+}
+"""
+
+
+def test_runs_in_a_c_host_without_python(native_fmus, tmp_path):
+    path, _ = native_fmus["elastic"]
+    folder = Path(fmpy.extract(str(path), unzipdir=str(tmp_path / "fmu")))
+    binary = next(folder.glob("binaries/linux64/*.so"))
+    source = tmp_path / "host.c"
+    source.write_text(HOST)
+    host = tmp_path / "host"
+    include = Path(fmpy.__file__).parent / "c-code"
+    subprocess.run(
+        ["cc", "-std=c99", "-O2", f"-I{include}", str(source), "-o", str(host), "-ldl"], check=True
+    )
+    assert "python" not in subprocess.run(["ldd", str(host)], capture_output=True, text=True).stdout.lower()
+    h = 7.3e-4
+    t = np.arange(0.0, 0.2 + 1e-12, h)
+    u = chug(t)
+    guid = read_model_description(str(path)).guid
+    run = subprocess.run(
+        [str(host), str(binary), guid, repr(h)],
+        input="\n".join(repr(float(v)) for v in u[:-1]),
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert run.returncode == 0, run.stderr
+    values = np.array([[float(x) for x in line.split()] for line in run.stdout.splitlines()])
+    reference = run_fmu(path, t, u, "booster_torque", OUTPUTS)
+    # Same binary, same inputs; fmpy interpolates its input at the sample times, which can move the last bits.
+    for i, name in enumerate(OUTPUTS):
+        scale = np.abs(reference.outputs[name]).max()
+        assert np.abs(values[:, i] - reference.outputs[name][1:]).max() <= 1e-13 * scale
+
+
+def test_cli_backend_and_bad_backend(capsys, tmp_path):
+    from tests.response.test_cli import run
+
+    target = tmp_path / "n.fmu"
+    code, out, _ = run(
+        capsys,
+        "fmu",
+        "disc-shaft-neoprene",
+        "--assumption",
+        "elastic",
+        "--backend",
+        "native",
+        "-o",
+        str(target),
+    )
+    assert code == 0 and "native backend" in out and validate_fmu(str(target)) == []
+    from modal_model import InputError, load_case
+
+    with pytest.raises(InputError, match="unknown backend"):
+        build_fmu(
+            load_case("atlas-fire").statespace("rigid"),
+            tmp_path / "x.fmu",
+            case_name="a",
+            attach_station="29",
+            backend="fortran",
+        )
