@@ -20,6 +20,7 @@ import numpy as np
 from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
+from tests.fmu_build.libcosim import compile_c_host
 
 STEPS = 100_000
 H = 1e-4
@@ -79,73 +80,13 @@ def libcosim_cost(path: Path, steps: int = STEPS) -> float:
     return (time.perf_counter() - start) / steps
 
 
-C_HOST = r"""
-#include <dlfcn.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <math.h>
-#include <time.h>
-#include "fmi2Functions.h"
-static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status s, fmi2String c, fmi2String m, ...) {
-    (void)e; (void)n; (void)s; (void)c; fprintf(stderr, "%s\n", m);
-}
-#define LOAD(name) name##TYPE *name = (name##TYPE *)dlsym(lib, #name); if (!name) return 2;
-int main(int argc, char **argv) {
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 1; }
-    LOAD(fmi2Instantiate) LOAD(fmi2SetupExperiment) LOAD(fmi2EnterInitializationMode)
-    LOAD(fmi2ExitInitializationMode) LOAD(fmi2SetReal) LOAD(fmi2DoStep) LOAD(fmi2GetReal)
-    LOAD(fmi2Terminate) LOAD(fmi2FreeInstance)
-    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
-    fmi2Component c = fmi2Instantiate("bench", fmi2CoSimulation, argv[2], argv[3], &cb, fmi2False, fmi2False);
-    if (!c) return 3;
-    long n = atol(argv[4]);
-    double h = 1e-4, u, y[8];
-    fmi2ValueReference in = 0, out[8] = {1, 2, 3, 4, 5, 6, 7, 8};
-    fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
-    fmi2EnterInitializationMode(c);
-    fmi2ExitInitializationMode(c);
-    struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    for (long k = 0; k < n; k++) {
-        u = 1e5 * sin(2 * M_PI * 40 * k * h);
-        fmi2SetReal(c, &in, 1, &u);
-        if (fmi2DoStep(c, k * h, h, fmi2True) != fmi2OK) return 4;
-        fmi2GetReal(c, out, 8, y);
-    }
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    printf("%.9g\n", ((t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec)) / n);
-    fmi2Terminate(c);
-    fmi2FreeInstance(c);
-    return 0;
-}
-"""
-
-
 def c_host_cost(path: Path, folder: Path, steps: int = STEPS) -> float:
     """Per-step cost of fmi2SetReal + fmi2DoStep + fmi2GetReal(8) in a plain C loop (no master overhead)."""
     import subprocess
 
     import fmpy
 
-    host = folder / "c_host"
-    if not host.exists():
-        (folder / "c_host.c").write_text(C_HOST)
-        include = Path(fmpy.__file__).parent / "c-code"
-        subprocess.run(
-            [
-                "cc",
-                "-O2",
-                "-std=gnu99",
-                f"-I{include}",
-                str(folder / "c_host.c"),
-                "-o",
-                str(host),
-                "-ldl",
-                "-lm",
-            ],
-            check=True,
-        )
+    host = compile_c_host(folder)
     unzipped = Path(fmpy.extract(str(path), unzipdir=str(folder / f"x-{path.stem}")))
     md = fmpy.read_model_description(str(path))
     binary = next(unzipped.glob("binaries/linux64/*.so"))
@@ -158,7 +99,7 @@ def c_host_cost(path: Path, folder: Path, steps: int = STEPS) -> float:
             Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
         )
         env["PYTHONPATH"] = sysconfig.get_paths()["purelib"]
-    command = [str(host), str(binary), md.guid, resources, str(steps)]
+    command = [str(host), "time", str(binary), md.guid, resources, str(steps)]
     out = subprocess.run(command, capture_output=True, text=True, check=True, env=env)
     return float(out.stdout.strip())
 

@@ -234,6 +234,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _compare_text(comparison, out) -> str:
+    from .compare import SUMMARY_QUANTITIES
     from .report import summary
 
     data = summary(comparison)
@@ -246,14 +247,7 @@ def _compare_text(comparison, out) -> str:
         ),
         f"{'':42s}" + "".join(f"{n:>14s}" for n in names),
     ]
-    for key in (
-        "peak_attach_accel_rad_s2",
-        "rms_attach_accel_rad_s2",
-        "peak_propellant_interface_torque_n_m",
-        "peak_propellant_interface_shear_stress_pa",
-        "peak_propellant_twist_rad",
-        "peak_twist_rad",
-    ):
+    for key in SUMMARY_QUANTITIES:
         lines.append(f"{key:42s}" + "".join(f"{data['assumptions'][n][key]:>14.4g}" for n in names))
     if comparison.verification is not None:
         lines.append(

@@ -24,6 +24,16 @@ from .progress import Progress
 from .run import TimeHistory, max_relative_difference, run_fmu, run_statespace
 from .signals import Chug
 
+#: The summary's quantities in report order, with their units.
+SUMMARY_QUANTITIES = {
+    "peak_attach_accel_rad_s2": "rad/s²",
+    "rms_attach_accel_rad_s2": "rad/s²",
+    "peak_propellant_interface_torque_n_m": "N·m",
+    "peak_propellant_interface_shear_stress_pa": "Pa",
+    "peak_propellant_twist_rad": "rad",
+    "peak_twist_rad": "rad",
+}
+
 #: Outputs whose peaks the summary reports, with their summary key.
 PEAK_KEYS = {
     "attach_accel": "peak_attach_accel_rad_s2",

@@ -18,7 +18,7 @@ import numpy as np
 
 from modal_model import InputError
 
-from .compare import PEAK_KEYS, Comparison
+from .compare import PEAK_KEYS, SUMMARY_QUANTITIES, Comparison
 from .plots import plot_bode, plot_sweep, plot_time_histories
 
 MARKER = ".lvtorsion-output"
@@ -114,16 +114,8 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
     case = comparison.case
     signal = data["input"]
     names = list(comparison.results)
-    unit = {
-        "peak_attach_accel_rad_s2": "rad/s²",
-        "rms_attach_accel_rad_s2": "rad/s²",
-        "peak_propellant_interface_torque_n_m": "N·m",
-        "peak_propellant_interface_shear_stress_pa": "Pa",
-        "peak_propellant_twist_rad": "rad",
-        "peak_twist_rad": "rad",
-    }
     rows = [["quantity", *names]]
-    for key, u in unit.items():
+    for key, u in SUMMARY_QUANTITIES.items():
         rows.append(
             [f"{key.replace('_', ' ')} [{u}]", *(f"{data['assumptions'][n][key]:.4g}" for n in names)]
         )

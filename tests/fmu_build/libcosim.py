@@ -1,4 +1,4 @@
-"""Run an FMU in libcosimpy (libcosim's C++ stepping loop, FMI Library inside): the second importer."""
+"""Test and benchmark hosts: libcosimpy (libcosim's C++ stepping loop) and a plain C host (no Python)."""
 
 from __future__ import annotations
 
@@ -32,3 +32,22 @@ def run_libcosim(fmu: str | Path, time: np.ndarray, torque: np.ndarray, input_na
             raise RuntimeError(f"libcosim step {k} failed")
         values[k] = observer.last_real_values(slave, vr_out)
     return {name: values[:, i] for i, name in enumerate(outputs)}
+
+
+C_HOST_SOURCE = Path(__file__).parent / "fmi_c_host.c"
+
+
+def compile_c_host(folder: Path) -> Path:
+    """Compile tests/fmu_build/fmi_c_host.c (a Python-free FMI 2.0 host) with fmpy's FMI headers."""
+    import subprocess
+
+    import fmpy
+
+    host = folder / "fmi_c_host"
+    if not host.exists():
+        include = Path(fmpy.__file__).parent / "c-code"
+        subprocess.run(
+            ["cc", "-O2", "-std=gnu99", f"-I{include}", str(C_HOST_SOURCE), "-o", str(host), "-ldl", "-lm"],
+            check=True,
+        )
+    return host

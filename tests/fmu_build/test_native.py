@@ -15,7 +15,7 @@ from fmpy.validation import validate_fmu
 
 from fmu_build.builder import build_fmu
 from response.run import max_relative_difference, run_fmu, run_statespace
-from tests.fmu_build.libcosim import run_libcosim
+from tests.fmu_build.libcosim import compile_c_host, run_libcosim
 from tests.fmu_build.test_fmu import OUTPUTS, Slave, chug
 
 # The viscoelastic reference is uncertain at ~3e-11 (three ZOH methods disagree by that much, VALIDATION).
@@ -114,66 +114,18 @@ def test_binary_has_no_python(native_fmus, tmp_path):
     assert not [line for line in symbols.splitlines() if "Py" in line.split()[-1]]
 
 
-HOST = r"""
-#include <dlfcn.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include "fmi2Functions.h"
-
-static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status s, fmi2String c, fmi2String m, ...) {
-    (void)e; (void)n; (void)s; (void)c; fprintf(stderr, "%s\n", m);
-}
-
-#define LOAD(name) name##TYPE *name = (name##TYPE *)dlsym(lib, #name); if (!name) return 2;
-
-int main(int argc, char **argv) {
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 1; }
-    LOAD(fmi2Instantiate) LOAD(fmi2SetupExperiment) LOAD(fmi2EnterInitializationMode)
-    LOAD(fmi2ExitInitializationMode) LOAD(fmi2SetReal) LOAD(fmi2DoStep) LOAD(fmi2GetReal)
-    LOAD(fmi2Terminate) LOAD(fmi2FreeInstance)
-    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
-    fmi2Component c = fmi2Instantiate("host", fmi2CoSimulation, argv[2], "", &cb, fmi2False, fmi2True);
-    if (!c) return 3;
-    double h = atof(argv[3]), u, y[8];
-    fmi2ValueReference in = 0, out[8] = {1, 2, 3, 4, 5, 6, 7, 8};
-    fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
-    fmi2EnterInitializationMode(c);
-    fmi2ExitInitializationMode(c);
-    int k = 0;
-    while (scanf("%lf", &u) == 1) {
-        fmi2SetReal(c, &in, 1, &u);
-        if (fmi2DoStep(c, k * h, h, fmi2True) != fmi2OK) return 4;
-        fmi2GetReal(c, out, 8, y);
-        for (int i = 0; i < 8; i++) printf("%.17g%c", y[i], i == 7 ? '\n' : ' ');
-        k++;
-    }
-    fmi2Terminate(c);
-    fmi2FreeInstance(c);
-    dlclose(lib);
-    return 0;
-}
-"""
-
-
 def test_runs_in_a_c_host_without_python(native_fmus, tmp_path):
     path, _ = native_fmus["elastic"]
     folder = Path(fmpy.extract(str(path), unzipdir=str(tmp_path / "fmu")))
     binary = next(folder.glob("binaries/linux64/*.so"))
-    source = tmp_path / "host.c"
-    source.write_text(HOST)
-    host = tmp_path / "host"
-    include = Path(fmpy.__file__).parent / "c-code"
-    subprocess.run(
-        ["cc", "-std=c99", "-O2", f"-I{include}", str(source), "-o", str(host), "-ldl"], check=True
-    )
+    host = compile_c_host(tmp_path)
     assert "python" not in subprocess.run(["ldd", str(host)], capture_output=True, text=True).stdout.lower()
     h = 7.3e-4
     t = np.arange(0.0, 0.2 + 1e-12, h)
     u = chug(t)
     guid = read_model_description(str(path)).guid
     run = subprocess.run(
-        [str(host), str(binary), guid, repr(h)],
+        [str(host), "run", str(binary), guid, (folder / "resources").as_uri(), repr(h)],
         input="\n".join(repr(float(v)) for v in u[:-1]),
         capture_output=True,
         text=True,
