@@ -24,14 +24,14 @@ from .progress import Progress
 from .run import TimeHistory, max_relative_difference, run_fmu, run_statespace
 from .signals import Chug
 
-#: The summary's quantities in report order, with their units.
+#: The summary's quantities in report order: key -> (label, unit).
 SUMMARY_QUANTITIES = {
-    "peak_attach_accel_rad_s2": "rad/s²",
-    "rms_attach_accel_rad_s2": "rad/s²",
-    "peak_propellant_interface_torque_n_m": "N·m",
-    "peak_propellant_interface_shear_stress_pa": "Pa",
-    "peak_propellant_twist_rad": "rad",
-    "peak_twist_rad": "rad",
+    "peak_attach_accel_rad_s2": ("peak roll acceleration at the attachment", "rad/s²"),
+    "rms_attach_accel_rad_s2": ("RMS roll acceleration at the attachment", "rad/s²"),
+    "peak_propellant_interface_torque_n_m": ("peak torque through the propellant bond", "N·m"),
+    "peak_propellant_interface_shear_stress_pa": ("peak bond shear stress", "Pa"),
+    "peak_propellant_twist_rad": ("peak propellant twist (bore vs outer radius)", "rad"),
+    "peak_twist_rad": ("peak vehicle twist (attachment vs input station)", "rad"),
 }
 
 #: Outputs whose peaks the summary reports, with their summary key.

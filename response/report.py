@@ -115,18 +115,14 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
     signal = data["input"]
     names = list(comparison.results)
     rows = [["quantity", *names]]
-    for key, u in SUMMARY_QUANTITIES.items():
-        rows.append(
-            [f"{key.replace('_', ' ')} [{u}]", *(f"{data['assumptions'][n][key]:.4g}" for n in names)]
-        )
+    for key, (label, u) in SUMMARY_QUANTITIES.items():
+        rows.append([f"{label} [{u}]", *(f"{data['assumptions'][n][key]:.4g}" for n in names)])
     amplitude = signal.get("amplitude_n_m") or 1.0
     per_unit = [["peak per unit input torque", *names]]
-    for key, u in (("peak_attach_accel_rad_s2", "rad/s²"), ("peak_propellant_interface_torque_n_m", "N·m")):
+    for key in ("peak_attach_accel_rad_s2", "peak_propellant_interface_torque_n_m"):
+        label, u = SUMMARY_QUANTITIES[key]
         per_unit.append(
-            [
-                f"{key.replace('_', ' ')} [{u}/(N·m)]",
-                *(f"{data['assumptions'][n][key] / amplitude:.4g}" for n in names),
-            ]
+            [f"{label} [{u}/(N·m)]", *(f"{data['assumptions'][n][key] / amplitude:.4g}" for n in names)]
         )
     freqs = [["mode", *names]]
     for k in range(6):

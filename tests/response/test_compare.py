@@ -95,7 +95,9 @@ def test_cli_writes_the_report(capsys, tmp_path):
     assert all(keys <= set(v) for v in data["assumptions"].values())
     assert data["verification"]["max_rel_diff_fmu_vs_statespace"] < 1e-9
     report = (out / "report.md").read_text()
-    assert "![sweep](sweep.png)" in report and "| peak attach accel rad s2 [rad/s²] |" in report
+    assert (
+        "![sweep](sweep.png)" in report and "| peak roll acceleration at the attachment [rad/s²] |" in report
+    )
     header = (out / "time_histories.csv").read_text().splitlines()[0]
     assert header.startswith("time [s],booster_torque [N*m],elastic.attach_angle [rad]")
     # the folder is ours now: a second run may replace it without --force
