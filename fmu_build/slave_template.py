@@ -88,25 +88,34 @@ class ZohStepper:
             if j != i and not a[j].any() and np.count_nonzero(a[:, j]) == 1:
                 rigid.append((i, j))
         self.rigid = rigid
-        rest = np.setdiff1d(np.arange(n), [k for pair in rigid for k in pair])
+        pairs = np.array([k for pair in rigid for k in pair], dtype=int)
+        rest = np.setdiff1d(np.arange(n), pairs)
         self.rest = rest
         self.modal = False
-        coupled = a[np.ix_(rest, [k for pair in rigid for k in pair])].any() if rigid else False
+        coupled = a[np.ix_(rest, pairs)].any() if rigid else False
         if rest.size and not coupled:
             lam, v = np.linalg.eig(a[np.ix_(rest, rest)])
             if np.linalg.cond(v) < 1e8:
                 self.modal = True
                 self.lam = lam
-                v_inv = np.linalg.inv(v)
-                self.g = v_inv @ self.b[rest]
+                self.g = np.linalg.inv(v) @ self.b[rest]
                 self.cv = c[:, rest] @ v
+                # Re(cv z) as one real product with z viewed as interleaved (re, im) pairs.
+                self.cv_interleaved = np.empty((c.shape[0], 2 * rest.size))
+                self.cv_interleaved[:, 0::2] = self.cv.real
+                self.cv_interleaved[:, 1::2] = -self.cv.imag
+                self.c_rigid = c[:, pairs]  # outputs from the rigid pairs' (position, velocity) states
+                self.rigid_rate = np.array([a[i, j] for i, j in rigid])
+                self.rigid_gain = np.array([self.b[j] for _, j in rigid])
         self._cache: list[tuple[float, tuple]] = []
         self.reset()
 
     def reset(self) -> None:
-        n = self.a.shape[0]
-        self.x = np.zeros(n)  # dense form, and the rigid pairs of the modal form
-        self.z = np.zeros(self.rest.size, dtype=complex) if self.modal else None
+        if self.modal:
+            self.xr = np.zeros(2 * len(self.rigid))  # (position, velocity) of each rigid pair
+            self.z = np.zeros(self.rest.size, dtype=complex)
+        else:
+            self.x = np.zeros(self.a.shape[0])
 
     def _factors(self, h: float) -> tuple:
         for step, factors in self._cache:
@@ -123,15 +132,32 @@ class ZohStepper:
         self._cache = [(h, factors), *self._cache[: CACHE_SIZE - 1]]
         return factors
 
+    def _step_rigid(self, xr: np.ndarray, u, h: float) -> None:
+        """ẋ_pos = rate x_vel, ẋ_vel = gain u, exactly, in place (xr rows: pos0, vel0, pos1, ...).
+
+        `u` is a scalar (one history: plain float arithmetic, cheaper than numpy on a few numbers) or a
+        row of inputs (several histories at once).
+        """
+        if xr.ndim == 1:
+            for k, (rate, gain) in enumerate(
+                zip(self.rigid_rate.tolist(), self.rigid_gain.tolist(), strict=True)
+            ):
+                pos, vel = float(xr[2 * k]), float(xr[2 * k + 1])
+                xr[2 * k] = pos + rate * h * (vel + 0.5 * gain * u * h)
+                xr[2 * k + 1] = vel + gain * u * h
+            return
+        drive = (self.rigid_gain * h)[:, None] * u
+        xr[0::2] += (self.rigid_rate * h)[:, None] * (xr[1::2] + 0.5 * drive)
+        xr[1::2] += drive
+
     def step(self, u: float, h: float) -> None:
         """Advance by h with the input u held."""
         if self.modal:
             decay, drive = self._factors(h)
-            self.z = decay * self.z + drive * u
-            for i, j in self.rigid:  # ẋ_i = a x_j, ẋ_j = b u
-                rate, gain = self.a[i, j], self.b[j]
-                self.x[i] += rate * h * (self.x[j] + 0.5 * gain * u * h)
-                self.x[j] += gain * u * h
+            self.z *= decay
+            self.z += drive * u
+            if self.rigid:
+                self._step_rigid(self.xr, u, h)
         else:
             phi, gamma = self._factors(h)
             self.x = phi @ self.x + gamma * u
@@ -139,7 +165,7 @@ class ZohStepper:
     def outputs(self, u: float) -> np.ndarray:
         """y = C x + D u at the current state."""
         if self.modal:
-            return (self.cv @ self.z).real + self.c @ self.x + self.d * u
+            return self.cv_interleaved @ self.z.view(np.float64) + self.c_rigid @ self.xr + self.d * u
         return self.c @ self.x + self.d * u
 
     def simulate(self, u: np.ndarray, h: float) -> np.ndarray:
@@ -161,40 +187,39 @@ class ZohStepper:
         single = u.ndim == 1
         u2 = u[:, None] if single else u
         n_t, k = u2.shape
-        x = np.zeros((self.a.shape[0], k))
         y = np.empty((n_t, self.c.shape[0], k))
         if self.modal:
             decay, drive = self._factors(h)
             z = np.zeros((self.rest.size, k), dtype=complex)
+            xr = np.zeros((2 * len(self.rigid), k))
+            for i in range(n_t):
+                ui = u2[i]
+                y[i] = (self.cv @ z).real + self.c_rigid @ xr + np.outer(self.d, ui)
+                z = decay[:, None] * z + drive[:, None] * ui
+                if self.rigid:
+                    self._step_rigid(xr, ui, h)
         else:
             phi, gamma = self._factors(h)
-        for i in range(n_t):
-            ui = u2[i]
-            if self.modal:
-                y[i] = (self.cv @ z).real + self.c @ x + np.outer(self.d, ui)
-                z = decay[:, None] * z + drive[:, None] * ui
-                for p, q in self.rigid:
-                    rate, gain = self.a[p, q], self.b[q]
-                    x[p] += rate * h * (x[q] + 0.5 * gain * ui * h)
-                    x[q] += gain * ui * h
-            else:
-                y[i] = self.c @ x + np.outer(self.d, ui)
-                x = phi @ x + np.outer(gamma, ui)
+            x = np.zeros((self.a.shape[0], k))
+            for i in range(n_t):
+                y[i] = self.c @ x + np.outer(self.d, u2[i])
+                x = phi @ x + np.outer(gamma, u2[i])
         return y[:, :, 0] if single else y
 
     def state(self) -> list[float]:
         """The full internal state as plain floats (exact round trip)."""
-        values = self.x.tolist()
         if self.modal:
-            values += self.z.real.tolist() + self.z.imag.tolist()
-        return values
+            return self.xr.tolist() + self.z.real.tolist() + self.z.imag.tolist()
+        return self.x.tolist()
 
     def set_state(self, values: list[float]) -> None:
-        n = self.a.shape[0]
-        self.x = np.array(values[:n], dtype=float)
+        values = np.array(values, dtype=float)
         if self.modal:
-            m = self.rest.size
-            self.z = np.array(values[n : n + m], dtype=float) + 1j * np.array(values[n + m :], dtype=float)
+            p, m = 2 * len(self.rigid), self.rest.size
+            self.xr = values[:p].copy()
+            self.z = values[p : p + m] + 1j * values[p + m :]
+        else:
+            self.x = values.copy()
 
 
 class TorsionSlave(Fmi2Slave):
