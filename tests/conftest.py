@@ -9,6 +9,18 @@ from modal_model import load_case
 
 BUILTIN_GEOMETRIES = ("atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel")
 
+#: The output signals of the atlas-fire models, in contract order (shared with the FMUs).
+CONTRACT_OUTPUTS = [
+    "attach_angle",
+    "attach_rate",
+    "attach_accel",
+    "booster_angle",
+    "twist",
+    "propellant_interface_torque",
+    "propellant_interface_shear_stress",
+    "propellant_twist",
+]
+
 
 @pytest.fixture(params=BUILTIN_GEOMETRIES)
 def builtin_cylinder(request):

@@ -28,18 +28,10 @@ from fmu_build.builder import build_fmu, model_identifier
 from fmu_build.slave_template import expm, zoh
 from modal_model import InputError, load_case
 from response.run import FmuRunError, max_relative_difference, run_fmu, run_statespace
+from tests.conftest import CONTRACT_OUTPUTS
 from tests.fmu_build.libcosim import run_libcosim
 
-OUTPUTS = [
-    "attach_angle",
-    "attach_rate",
-    "attach_accel",
-    "booster_angle",
-    "twist",
-    "propellant_interface_torque",
-    "propellant_interface_shear_stress",
-    "propellant_twist",
-]
+OUTPUTS = CONTRACT_OUTPUTS
 
 
 def chug(t, f=42.0, amplitude=2e5, onset=0.02):

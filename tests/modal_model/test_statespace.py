@@ -12,19 +12,11 @@ from modal_model import InputError, load_case
 from modal_model.coupling import couple
 from modal_model.damping import UNDAMPED, Damping
 from modal_model.statespace import reduce, second_order_model, to_statespace
+from tests.conftest import CONTRACT_OUTPUTS
 
 ATLAS = load_case("atlas-fire")
 NEOPRENE = load_case("disc-shaft-neoprene")
-OUTPUTS = [
-    "attach_angle",
-    "attach_rate",
-    "attach_accel",
-    "booster_angle",
-    "twist",
-    "propellant_interface_torque",
-    "propellant_interface_shear_stress",
-    "propellant_twist",
-]
+OUTPUTS = CONTRACT_OUTPUTS
 
 
 def test_signal_names_and_units():
