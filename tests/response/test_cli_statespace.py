@@ -115,3 +115,19 @@ def test_bad_truncation_options_exit_2(argv):
     with pytest.raises(SystemExit) as info:
         main(argv)
     assert info.value.code == 2
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["fmu", "atlas-fire", "--assumption", "plastic"], "unknown assumption"),
+        (["fmu", "disc-shaft-steel", "--assumption", "viscoelastic"], "viscoelastic needs"),
+        (["fmu", "atlas-fire", "--assumption", "rigid", "-o", "/nonexistent/dir/x.fmu"], "does not exist"),
+        (["fmu", "atlas-fire", "--assumption", "rigid", "-o", "model.zip"], "end in .fmu"),
+    ],
+)
+def test_fmu_build_bad_input_exits_2(capsys, tmp_path, monkeypatch, argv, fragment):
+    monkeypatch.chdir(tmp_path)
+    code, _out, err = run(capsys, *argv)
+    assert code == 2 and fragment in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
