@@ -480,12 +480,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``lvtorsion`` console script."""
+    from .run import FmuRunError
+
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)
     except InputError as exc:
         print(f"lvtorsion: error: {exc}", file=sys.stderr)
         return 2
+    except FmuRunError as exc:  # an FMU stopped early: an internal failure, said in one line
+        print(f"lvtorsion: FMU run failed: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("lvtorsion: interrupted (nothing half-written was left)", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -140,8 +140,8 @@ def test_refuses_a_foreign_folder_and_writes_nothing_on_error(capsys, tmp_path, 
 
     monkeypatch.setattr(report, "plot_bode", boom)
     target = tmp_path / "interrupted"
-    with pytest.raises(KeyboardInterrupt):
-        main(["compare", "--out", str(target), "--duration", "0.4", "--no-sweep"])
+    assert main(["compare", "--out", str(target), "--duration", "0.4", "--no-sweep"]) == 130
+    assert "interrupted" in capsys.readouterr().err
     assert not target.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["foreign"]  # no partial folder
 
