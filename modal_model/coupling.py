@@ -427,11 +427,14 @@ def couple(
         omega, z = _solve_lagrange(m, k, g, system.propellant.outer_radius, eta)
     if stress_constraint:
         # The λ2 row carries ω² (eq 3-49): at ω = 0 it is void, so the rigid roll survives it.
-        omega, z = _prepend_rigid_roll(system, comps, omega, z)
+        omega, z = _prepend_rigid_roll(comps, omega, z)
     return _modes_from_coordinates(system, comps, assumption, method, omega, z, blocks, settings)
 
 
-def _prepend_rigid_roll(system, comps, omega, z):
+def _prepend_rigid_roll(
+    comps: ComponentModes, omega: np.ndarray, z: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Add the rigid roll (ω = 0: every slice and the vehicle turn together) in front of the modes."""
     rigid = np.zeros(z.shape[1])
     offset = 0
     for modes in comps.propellant:
