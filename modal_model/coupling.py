@@ -280,12 +280,12 @@ def _modes_from_coordinates(
     z: np.ndarray,
     blocks: list[slice],
     settings: dict,
+    m: np.ndarray,
 ) -> SystemModes:
-    """Build SystemModes from component coordinates z (n_modes, n_coords)."""
+    """Build SystemModes from component coordinates z (n_modes, n_coords); m: diagonal component inertia."""
     n_v = comps.vehicle.n_modes
     c = z[:, -n_v:]
     vehicle_shapes = c @ comps.vehicle.shapes
-    m, _ = _diagonal_model(comps)
     factor = _normalize(vehicle_shapes, np.einsum("ij,j,ij->i", z, m, z))
     z = z * factor[:, None]
     vehicle_shapes = vehicle_shapes * factor[:, None]
@@ -428,7 +428,7 @@ def couple(
     if stress_constraint:
         # The λ2 row carries ω² (eq 3-49): at ω = 0 it is void, so the rigid roll survives it.
         omega, z = _prepend_rigid_roll(comps, omega, z)
-    return _modes_from_coordinates(system, comps, assumption, method, omega, z, blocks, settings)
+    return _modes_from_coordinates(system, comps, assumption, method, omega, z, blocks, settings, m)
 
 
 def _prepend_rigid_roll(

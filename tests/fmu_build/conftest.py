@@ -1,4 +1,4 @@
-"""Atlas FUMs built once per test session (about 1 s each)."""
+"""Atlas FMUs built once per test session (about 1 s each), from one set of models."""
 
 from __future__ import annotations
 
@@ -9,28 +9,29 @@ from modal_model import load_case
 
 
 @pytest.fixture(scope="session")
-def atlas_fmus(tmp_path_factory):
-    """assumption -> (FMU path, the TorsionStateSpace it was built from), default damping."""
+def atlas_models():
+    """assumption -> TorsionStateSpace of atlas-fire, default damping."""
     case = load_case("atlas-fire")
-    folder = tmp_path_factory.mktemp("fmus")
-    built = {}
-    for assumption in case.assumptions():
-        model = case.statespace(assumption)
-        path = build_fmu(model, folder / f"{assumption}.fmu", case_name=case.name, attach_station="29")
-        built[assumption] = (path, model)
-    return built
+    return {a: case.statespace(a) for a in case.assumptions()}
+
+
+def _build(models, folder, backend):
+    return {
+        a: (
+            build_fmu(m, folder / f"{a}.fmu", case_name="atlas-fire", attach_station="29", backend=backend),
+            m,
+        )
+        for a, m in models.items()
+    }
 
 
 @pytest.fixture(scope="session")
-def native_fmus(tmp_path_factory):
-    """assumption -> (native FMU path, model), built from the same models as `atlas_fmus` would be."""
-    case = load_case("atlas-fire")
-    folder = tmp_path_factory.mktemp("native")
-    built = {}
-    for assumption in case.assumptions():
-        model = case.statespace(assumption)
-        path = build_fmu(
-            model, folder / f"{assumption}.fmu", case_name=case.name, attach_station="29", backend="native"
-        )
-        built[assumption] = (path, model)
-    return built
+def atlas_fmus(atlas_models, tmp_path_factory):
+    """assumption -> (pythonfmu FMU path, the model it was built from)."""
+    return _build(atlas_models, tmp_path_factory.mktemp("fmus"), "pythonfmu")
+
+
+@pytest.fixture(scope="session")
+def native_fmus(atlas_models, tmp_path_factory):
+    """assumption -> (native FMU path, the same model as in `atlas_fmus`)."""
+    return _build(atlas_models, tmp_path_factory.mktemp("native"), "native")
