@@ -99,7 +99,8 @@ def c_host_cost(path: Path, folder: Path, steps: int = STEPS) -> float:
             Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
         )
         env["PYTHONPATH"] = sysconfig.get_paths()["purelib"]
-    command = [str(host), "time", str(binary), md.guid, resources, str(steps)]
+    n_outputs = sum(v.causality == "output" for v in md.modelVariables)
+    command = [str(host), "time", str(binary), md.guid, resources, str(steps), str(n_outputs)]
     out = subprocess.run(command, capture_output=True, text=True, check=True, env=env)
     return float(out.stdout.strip())
 

@@ -26,8 +26,11 @@ def main() -> None:
     print(f"Atlas, three assumptions, default settings (warm): {best_of(three, repeat=5) * 1e3:8.1f} ms")
     for a in ("elastic", "viscoelastic", "rigid"):
         print(f"  {a:12s} {best_of(lambda a=a: couple(system, a), repeat=5) * 1e3:8.1f} ms")
-    t = best_of(lambda: couple(system, "elastic", method="lagrange"), repeat=3)
-    print(f"  elastic, lagrange  {t * 1e3:8.1f} ms")
+    for basis in ("free-free",):
+        t = best_of(lambda basis=basis: couple(system, "elastic", basis=basis), repeat=3)
+        print(f"  elastic, {basis} (40 modes) {t * 1e3:8.1f} ms")
+    t = best_of(lambda: couple(system, "elastic", basis="free-free", method="lagrange"), repeat=3)
+    print(f"  elastic, free-free lagrange  {t * 1e3:8.1f} ms")
     for n in (40, 60):
         t = best_of(lambda n=n: couple(system, "elastic", method="fe", fe_elements=n), repeat=3)
         print(f"FE reference, 4 slices x {n} cubic elements: {t * 1e3:8.1f} ms")

@@ -21,7 +21,7 @@ from xml.etree import ElementTree
 import numpy as np
 
 from modal_model import InputError
-from modal_model.statespace import TorsionStateSpace
+from modal_model.statespace import TorsionStateSpace, slice_output
 
 from . import slave_template
 
@@ -43,9 +43,16 @@ DESCRIPTIONS = {
     "attach_accel": "vehicle roll acceleration at the propellant attachment station {attach}",
     "angle": "vehicle roll angle at the input station {station}",
     "twist": "attach_angle minus the roll angle at the input station",
-    "propellant_interface_torque": "torque carried by the propellant-case bond, all slices",
-    "propellant_interface_shear_stress": "propellant_interface_torque / (2 pi R0^2 l)",
-    "propellant_twist": "rotation of the propellant bore relative to its outer radius (first slice)",
+    "propellant_interface_torque": "torque carried by the propellant bonds, all slices",
+}
+
+#: Per-slice outputs: prefix -> description of the slice bonded at {slice}.
+SLICE_DESCRIPTIONS = {
+    "propellant_twist": "rotation of the free face of the propellant slice at station {slice} relative to "
+    "its bonded face",
+    "propellant_interface_torque": "torque carried by the bond of the propellant slice at station {slice}",
+    "propellant_interface_shear_stress": "bond shear stress of the propellant slice at station {slice}: its "
+    "bond torque / (2 pi a^2 l_s)",
 }
 
 
@@ -64,8 +71,16 @@ def tool_version() -> str:
 def variable_descriptions(model: TorsionStateSpace, attach: str) -> dict[str, str]:
     """Signal name -> description, input first, then the outputs in value-reference order."""
     station = model.settings.get("input_station", "?")
+    slices = {}
+    if model.second_order is not None:
+        for s in model.second_order.coupled.slices:
+            for prefix in SLICE_DESCRIPTIONS:
+                slices[slice_output(prefix, s.station)] = SLICE_DESCRIPTIONS[prefix].format(slice=s.station)
     out = {}
     for name in [*model.input_units, *model.output_units]:
+        if name in slices:
+            out[name] = slices[name]
+            continue
         key = "torque" if name.endswith("_torque") and name != "propellant_interface_torque" else name
         key = "angle" if name.endswith("_angle") and name != "attach_angle" else key
         out[name] = DESCRIPTIONS[key].format(station=station, attach=attach)

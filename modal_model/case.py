@@ -13,11 +13,11 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .coupling import Attachment, PropellantVehicle
 from .damping import UNDAMPED, Damping
 from .errors import InputError
 from .propellant import HollowCylinder
 from .statespace import Signals, TorsionStateSpace, to_statespace
+from .system import DEFAULT_BASIS, Attachment, Basis, PropellantVehicle, check_basis
 from .units import parse_quantity, require_finite
 from .vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
 from .viscoelastic import ViscoelasticModulus
@@ -59,6 +59,8 @@ class Case:
         The input station and signal name (``[vehicle] input_station``, ``input_name``).
     damping : Damping
         The ``[damping]`` section (all zero when absent).
+    basis : {"fixed-interface", "free-free"}
+        ``[coupling] basis``: the propellant's component basis (default fixed-interface).
     document : dict
         The raw TOML document, for sections read by other layers.
     """
@@ -73,6 +75,7 @@ class Case:
     system: PropellantVehicle | None = None
     signals: Signals | None = None
     damping: Damping = field(default_factory=Damping)
+    basis: Basis = DEFAULT_BASIS
     document: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def require_system(self) -> PropellantVehicle:
@@ -90,15 +93,25 @@ class Case:
         assumption: str,
         *,
         undamped: bool = False,
+        basis: Basis | None = None,
+        propellant_modes: int | None = None,
+        vehicle_modes: int | None = None,
         max_modes: int | None = None,
         cutoff_hz: float | None = None,
     ) -> TorsionStateSpace:
-        """The case's state-space model for one assumption, with its ``[damping]`` unless `undamped`."""
+        """The case's state-space model for one assumption, with its ``[damping]`` unless `undamped`.
+
+        `basis` overrides the case's ``[coupling] basis``; the other arguments are those of
+        :func:`modal_model.statespace.to_statespace`.
+        """
         return to_statespace(
             self.require_system(),
             assumption,
             self.require_signals(),
             UNDAMPED if undamped else self.damping,
+            basis=self.basis if basis is None else basis,
+            propellant_modes=propellant_modes,
+            vehicle_modes_count=vehicle_modes,
             max_modes=max_modes,
             cutoff_hz=cutoff_hz,
         )
@@ -311,7 +324,14 @@ def _damping(table: object) -> Damping:
         table,
         where,
         set(),
-        {"vehicle_ratio", "propellant", "propellant_ratio", "propellant_coefficients", "discrete_dampers"},
+        {
+            "vehicle_ratio",
+            "propellant",
+            "propellant_ratio",
+            "propellant_viscosity",
+            "propellant_coefficients",
+            "discrete_dampers",
+        },
     )
     coefficients = table.get("propellant_coefficients", [])
     if not isinstance(coefficients, list):
@@ -323,6 +343,15 @@ def _damping(table: object) -> Damping:
     propellant = table.get("propellant", "none")
     if propellant == "ratio" and "propellant_ratio" not in table:
         raise InputError(f"{where}.propellant_ratio", "missing (required with propellant = 'ratio')")
+    if propellant == "kelvin-voigt" and "propellant_viscosity" not in table:
+        raise InputError(
+            f"{where}.propellant_viscosity", "missing (required with propellant = 'kelvin-voigt')"
+        )
+    viscosity = (
+        parse_quantity(table["propellant_viscosity"], "Pa*s", f"{where}.propellant_viscosity", positive=False)
+        if "propellant_viscosity" in table
+        else 0.0
+    )
     if propellant == "coefficients" and not k:
         raise InputError(
             f"{where}.propellant_coefficients", "missing (required with propellant = 'coefficients')"
@@ -334,6 +363,7 @@ def _damping(table: object) -> Damping:
         vehicle_ratio=table.get("vehicle_ratio", 0.0),
         propellant=propellant,
         propellant_ratio=table.get("propellant_ratio", 0.0),
+        propellant_viscosity=viscosity,
         propellant_coefficients=k,
         discrete_dampers=dampers,
     )
@@ -343,7 +373,7 @@ def _coupling(
     table: object, vehicle: TorsionVehicle, with_propellant: dict[str, float]
 ) -> tuple[Attachment, ...]:
     where = "coupling"
-    table = check_keys(table, where, {"stations"}, {"attachment_radius"})
+    table = check_keys(table, where, {"stations"}, {"attachment_radius", "basis"})
     names = table["stations"]
     if not (isinstance(names, list) and names and all(isinstance(n, str) for n in names)):
         raise InputError(f"{where}.stations", f"must be a non-empty array of station names; got {names!r}")
@@ -395,7 +425,7 @@ def load_case(case: str | Path) -> Case:
     if not isinstance(title, str):
         raise InputError("title", f"must be a string; got {title!r}")
     cylinder, visco = _propellant(document["propellant"])
-    vehicle, with_propellant, system, signals = None, {}, None, None
+    vehicle, with_propellant, system, signals, basis = None, {}, None, None, DEFAULT_BASIS
     if "vehicle" in document:
         vehicle, with_propellant = _vehicle(document["vehicle"])
         signals = _signals(document["vehicle"], vehicle)
@@ -405,7 +435,22 @@ def load_case(case: str | Path) -> Case:
         attachments = _coupling(document["coupling"], vehicle, with_propellant)
         radius = document["coupling"].get("attachment_radius", "outer")
         system = PropellantVehicle(cylinder, vehicle, attachments, radius, visco)
+        try:
+            basis = check_basis(document["coupling"].get("basis", DEFAULT_BASIS))
+        except InputError as exc:
+            raise InputError("coupling.basis", exc.message) from None
     damping = _damping(document["damping"]) if "damping" in document else Damping()
     return Case(
-        name, title, source, cylinder, visco, vehicle, with_propellant, system, signals, damping, document
+        name,
+        title,
+        source,
+        cylinder,
+        visco,
+        vehicle,
+        with_propellant,
+        system,
+        signals,
+        damping,
+        basis,
+        document,
     )

@@ -33,113 +33,44 @@ from typing import Literal, get_args
 import numpy as np
 from scipy import linalg
 
+from .assembly import CoupledModel, assemble, undamped_modes
 from .errors import InputError
-from .propellant import HollowCylinder, ShearModes, check_modes, shear_modes
+from .propellant import ShearModes, check_modes, shear_modes
 from .radial_fe import radial_mesh
-from .vehicle import TorsionVehicle, VehicleModes, vehicle_modes
-from .viscoelastic import ViscoelasticModulus, viscoelastic_frequency
+from .system import (
+    ASSUMPTIONS,
+    BASES,
+    DEFAULT_BASIS,
+    DEFAULT_PROPELLANT_MODES,
+    Assumption,
+    Attachment,
+    Basis,
+    PropellantVehicle,
+    check_basis,
+)
+from .vehicle import VehicleModes, vehicle_modes
+from .viscoelastic import viscoelastic_frequency
 
-Assumption = Literal["elastic", "viscoelastic", "rigid"]
-ASSUMPTIONS: tuple[str, ...] = get_args(Assumption)
+__all__ = [
+    "ASSUMPTIONS",
+    "BASES",
+    "DEFAULT_BASIS",
+    "DEFAULT_PROPELLANT_MODES",
+    "METHODS",
+    "Attachment",
+    "PropellantVehicle",
+    "StressConstraintWarning",
+    "SystemModes",
+    "couple",
+    "fe_reference",
+]
+
 Method = Literal["primal", "lagrange", "fe"]
 METHODS: tuple[str, ...] = get_args(Method)
-
-#: Recommended numbers of component modes (converged, see docs/VALIDATION.md section 2).
-DEFAULT_PROPELLANT_MODES = 40
 
 
 class StressConstraintWarning(UserWarning):
     """The report's stress-continuity condition (λ2) is in use: it pins the vehicle at the attachment."""
-
-
-@dataclass(frozen=True)
-class Attachment:
-    """One propellant slice: the vehicle station it is bonded to and its share of the propellant length."""
-
-    station: str
-    share: float
-
-    def __post_init__(self) -> None:
-        if not 0.0 < self.share <= 1.0:
-            raise InputError(f"coupling.{self.station}", f"share must lie in (0, 1]; got {self.share!r}")
-
-
-@dataclass(frozen=True)
-class PropellantVehicle:
-    """The coupled system's inputs (SI).
-
-    Parameters
-    ----------
-    propellant : HollowCylinder
-        The whole propellant; it is split into slices of length ``share · l``.
-    vehicle : TorsionVehicle
-        The vehicle *without* the propellant's inertia.
-    attachments : tuple of Attachment
-        Where the slices sit; shares add up to 1.
-    attachment_radius : {"outer", "inner"}
-        Bond at R0 (vehicle case) or at Ri (the disc-shaft rig's disc on its shaft).
-    viscoelastic : ViscoelasticModulus or None
-        Needed for the viscoelastic assumption.
-    """
-
-    propellant: HollowCylinder
-    vehicle: TorsionVehicle
-    attachments: tuple[Attachment, ...]
-    attachment_radius: Literal["outer", "inner"] = "outer"
-    viscoelastic: ViscoelasticModulus | None = None
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "attachments", tuple(self.attachments))
-        if not self.attachments:
-            raise InputError("coupling.stations", "at least one attachment station is required")
-        index = self.vehicle.index
-        for a in self.attachments:
-            if a.station not in index:
-                raise InputError("coupling.stations", f"unknown vehicle station {a.station!r}")
-        names = [a.station for a in self.attachments]
-        if len(set(names)) != len(names):
-            raise InputError("coupling.stations", "a station is listed twice")
-        total = sum(a.share for a in self.attachments)
-        if abs(total - 1.0) > 1e-9:
-            raise InputError("coupling.stations", f"slice shares must add up to 1; got {total:.12g}")
-        if self.attachment_radius not in ("outer", "inner"):
-            raise InputError(
-                "coupling.attachment_radius", f"must be 'outer' or 'inner'; got {self.attachment_radius!r}"
-            )
-
-    @property
-    def radius(self) -> float:
-        """The attachment radius r_a [m]."""
-        c = self.propellant
-        return c.outer_radius if self.attachment_radius == "outer" else c.inner_radius
-
-    @property
-    def slices(self) -> list[HollowCylinder]:
-        """One pure-shear cylinder per attachment, of length share · l."""
-        c = self.propellant
-        return [
-            HollowCylinder(c.outer_radius, c.inner_radius, c.length * a.share, c.density, c.shear_modulus)
-            for a in self.attachments
-        ]
-
-    def rigid_vehicle(self) -> TorsionVehicle:
-        """The vehicle with each slice's rigid polar inertia lumped at its station (rigid assumption)."""
-        return self.vehicle.with_added_inertia(
-            {a.station: s.polar_inertia for a, s in zip(self.attachments, self.slices, strict=True)}
-        )
-
-    def check_assumption(self, assumption: str) -> Assumption:
-        """Return `assumption` if this system has the data for it, else raise :class:`InputError`."""
-        if assumption not in ASSUMPTIONS:
-            raise InputError(
-                "assumption", f"unknown assumption {assumption!r}; allowed: {', '.join(ASSUMPTIONS)}"
-            )
-        if assumption == "viscoelastic" and self.viscoelastic is None:
-            raise InputError(
-                "assumption",
-                "viscoelastic needs [propellant.viscoelastic] constants, which this case does not have",
-            )
-        return assumption  # type: ignore[return-value]
 
 
 @dataclass(frozen=True, eq=False)
@@ -164,7 +95,7 @@ class ComponentModes:
 def component_modes(
     system: PropellantVehicle,
     assumption: Assumption,
-    propellant_modes: int = DEFAULT_PROPELLANT_MODES,
+    propellant_modes: int = DEFAULT_PROPELLANT_MODES["free-free"],
     vehicle_modes_count: int | None = None,
 ) -> ComponentModes:
     """Free-free component modes of every slice and of the vehicle for the elastic or viscoelastic case."""
@@ -334,27 +265,36 @@ def _solve_lagrange(
     return np.sqrt(np.clip(omega2[ascending], 0.0, None)), vectors[ascending]
 
 
-def _rigid_modes(system: PropellantVehicle, settings: dict) -> SystemModes:
-    modes = vehicle_modes(system.rigid_vehicle())
-    vehicle = system.rigid_vehicle()
-    shapes = modes.shapes
-    factor = _normalize(shapes, np.einsum("ij,j,ij->i", shapes, vehicle.inertias, shapes))
-    shapes = shapes * factor[:, None]
-    index = system.vehicle.index
-    stations = [index[a.station] for a in system.attachments]
+def _modes_from_model(
+    model: CoupledModel, system: PropellantVehicle, method: str, settings: dict
+) -> SystemModes:
+    """SystemModes of an assembled (fixed-interface or rigid) model: eigh, then normalized like the others."""
+    omega, z = undamped_modes(model)
+    vehicle_shapes = z @ model.vehicle.T
+    factor = _normalize(vehicle_shapes, np.einsum("ij,jk,ik->i", z, model.mass, z))
+    z = z * factor[:, None]
 
     def deflection(r: np.ndarray, k: int) -> np.ndarray:
-        return shapes[:, [stations[k]]] * np.atleast_1d(r)[None, :]  # rigid: ρ = r θ(station)
+        return z @ model.slices[k].deflection(r).T
 
-    return SystemModes("rigid", "rigid", modes.omega, shapes, deflection, system, settings)
+    return SystemModes(
+        model.assumption,
+        method,
+        omega,
+        vehicle_shapes * factor[:, None],
+        deflection,
+        system,
+        settings | model.settings,
+    )
 
 
 def couple(
     system: PropellantVehicle,
     assumption: Assumption = "elastic",
     *,
+    basis: Basis = DEFAULT_BASIS,
     method: Method = "primal",
-    propellant_modes: int = DEFAULT_PROPELLANT_MODES,
+    propellant_modes: int | None = None,
     vehicle_modes_count: int | None = None,
     stress_constraint: bool = False,
     eta: float | None = None,
@@ -367,18 +307,24 @@ def couple(
     ----------
     system : PropellantVehicle
     assumption : {"elastic", "viscoelastic", "rigid"}
-        Free-free shear modes at G0; at the viscoelastic frequencies of eq 2-39 (same shapes); or the
-        propellant's inertia lumped at its stations (no propellant coordinates).
+        Shear modes at G0; at the viscoelastic frequencies of eq 2-39 (same shapes); or the propellant's
+        inertia lumped at its stations (no propellant coordinates).
+    basis : {"fixed-interface", "free-free"}
+        The propellant's component modes (:mod:`modal_model.assembly`): fixed-interface (Craig–Bampton,
+        the default, converges fast) or the report's free-free synthesis (ch. III).
     method : {"primal", "lagrange", "fe"}
-        Null-space elimination; the report's Lagrange multipliers with frequency shift; or the radial FE
-        propellant assembled into the lumped vehicle with no modal truncation (elastic only).
-    propellant_modes : int
-        Free-free shear modes per slice, rigid rotation included (default 40, converged; the report
-        used 9).
+        Null-space elimination of the free-free bond (for the fixed-interface basis: the direct solve, it
+        has no constraint); the report's Lagrange multipliers with frequency shift (free-free only); or the
+        radial FE propellant assembled into the lumped vehicle with no modal truncation (elastic only,
+        any basis).
+    propellant_modes : int, optional
+        Shear modes per slice (default by basis: :data:`modal_model.system.DEFAULT_PROPELLANT_MODES`; the
+        report used 9 free-free modes, the rigid rotation included).
     vehicle_modes_count : int, optional
         Vehicle modes (default all: the lumped vehicle is then represented exactly; the report used 12).
     stress_constraint : bool
-        Add the report's λ2 condition (not independent, pins the vehicle at the attachment; warns).
+        Add the report's λ2 condition (free-free only; not independent, pins the vehicle at the
+        attachment; warns).
     eta : float, optional
         Frequency shift η [rad²/s²] of eq 3-52 (lagrange only); default: the square of the lowest
         nonzero component frequency.
@@ -390,8 +336,19 @@ def couple(
     SystemModes
     """
     assumption = system.check_assumption(assumption)
+    basis = check_basis(basis)
     if method not in METHODS:
         raise InputError("method", f"unknown method {method!r}; allowed: {', '.join(METHODS)}")
+    if basis == "fixed-interface" and method == "lagrange":
+        raise InputError(
+            "method",
+            "lagrange is the report's multiplier form of the free-free synthesis; use basis free-free",
+        )
+    if basis == "fixed-interface" and stress_constraint and method != "fe":
+        raise InputError(
+            "stress-constraint",
+            "the report's stress multiplier belongs to the free-free synthesis; use basis free-free",
+        )
     if stress_constraint:
         warnings.warn(
             "the stress-continuity multiplier (eqs 3-26..3-32) is not an independent condition for free-free "
@@ -400,9 +357,7 @@ def couple(
             stacklevel=2,
         )
     settings: dict = {"method": method}
-    if assumption == "rigid":
-        return _rigid_modes(system, settings)
-    if method == "fe":
+    if method == "fe" and assumption != "rigid":
         if assumption != "elastic":
             raise InputError(
                 "method",
@@ -412,9 +367,20 @@ def couple(
         return fe_reference(
             system, n_elements=fe_elements, degree=fe_degree, stress_constraint=stress_constraint
         )
+    if assumption == "rigid" or basis == "fixed-interface":
+        model = assemble(
+            system,
+            assumption,
+            basis,
+            propellant_modes=propellant_modes,
+            vehicle_modes_count=vehicle_modes_count,
+        )
+        return _modes_from_model(model, system, "rigid" if assumption == "rigid" else method, settings)
+    if propellant_modes is None:
+        propellant_modes = DEFAULT_PROPELLANT_MODES["free-free"]
     comps = component_modes(system, assumption, propellant_modes, vehicle_modes_count)
     m, k, g, blocks = synthesis_matrices(system, comps, stress_constraint)
-    settings.update(propellant_modes=propellant_modes, vehicle_modes=comps.vehicle.n_modes)
+    settings.update(basis="free-free", propellant_modes=propellant_modes, vehicle_modes=comps.vehicle.n_modes)
     if method == "primal":
         omega, z = _solve_primal(m, k, g)
     else:

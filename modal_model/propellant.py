@@ -267,6 +267,11 @@ class ShearModes:
         M_Fn = 2π l δ ∫ r p_n² dr [kg] (eq B-9 with the length l that C-2 and program A2168 include).
     normalization_radius : float
         Radius where p_n = 1: R0, except free-pinned (p(R0) = 0 there), normalized at Ri.
+    rigid_coupling : numpy.ndarray or None
+        L_n = 2π l δ ∫ r² p_n dr [kg·m], the mass coupling of each mode with the rigid rotation (the
+        angular momentum per unit modal velocity); closed form for the exact modes, None for the
+        asymptotic ones. Zero for the elastic free-free modes (orthogonal to p = r), J_p / R0 for their
+        rigid rotation.
     """
 
     cylinder: HollowCylinder
@@ -276,6 +281,7 @@ class ShearModes:
     generalized_mass: np.ndarray
     normalization_radius: float
     evaluator: ShapeEvaluator = field(repr=False)
+    rigid_coupling: np.ndarray | None = None
 
     @property
     def n_modes(self) -> int:
@@ -303,6 +309,25 @@ class ShearModes:
     def slope(self, r: np.ndarray) -> np.ndarray:
         """Derivatives p_n'(r) [1/m], shape (n_modes, len(r))."""
         return self.evaluator(np.atleast_1d(np.asarray(r, dtype=float)), True)
+
+    def subset(self, index: slice) -> ShearModes:
+        """The modes `index` (a slice of mode numbers) as their own ShearModes."""
+        evaluator = self.evaluator
+
+        def part(r: np.ndarray, derivative: bool) -> np.ndarray:
+            return evaluator(r, derivative)[index]
+
+        coupling = None if self.rigid_coupling is None else self.rigid_coupling[index]
+        return ShearModes(
+            self.cylinder,
+            self.boundary,
+            self.method,
+            self.eigenvalues[index],
+            self.generalized_mass[index],
+            self.normalization_radius,
+            part,
+            coupling,
+        )
 
     def shear_strain(self, r: np.ndarray) -> np.ndarray:
         """γ_n(r) = p_n' − p_n / r (eqs 2-6, 2-10), shape (n_modes, len(r))."""
@@ -378,6 +403,24 @@ class _BesselShapes:
         out[self.elastic] = 2.0 * np.pi * c.length * c.density * integral[:, 0]
         return out
 
+    def rigid_coupling(self) -> np.ndarray:
+        """L_n = 2π l δ ∫ r² p_n dr in closed form.
+
+        d/dx [x² C2(x)] = x² C1(x) for any cylinder function, so ∫ r² C1(λr) dr = r² C2(λr) / λ; the rigid
+        rotation p = r/R0 gives J_p / R0. Checked against Gauss–Legendre quadrature in the tests.
+        """
+        c = self.cylinder
+        out = np.empty(self.elastic.size)
+        out[~self.elastic] = c.polar_inertia / c.outer_radius
+        lam = self.lam
+
+        def antiderivative(r: float) -> np.ndarray:
+            return r**2 * self.cylinder_function(2, lam * r)
+
+        integral = (antiderivative(c.outer_radius) - antiderivative(c.inner_radius)) / (lam * self.norm)
+        out[self.elastic] = 2.0 * np.pi * c.length * c.density * integral[:, 0]
+        return out
+
 
 def shear_modes(cylinder: HollowCylinder, n_modes: int = 9, boundary: Boundary = "free-free") -> ShearModes:
     """Pure circumferential shear modes of a hollow cylinder (eqs A-13, A-14, B-9), exact Bessel solution.
@@ -410,4 +453,24 @@ def shear_modes(cylinder: HollowCylinder, n_modes: int = 9, boundary: Boundary =
         lam[n_rigid:] = roots / cylinder.thickness
     r_norm = normalization_radius(cylinder, boundary)
     shapes = _BesselShapes(cylinder, boundary, lam, r_norm)
-    return ShearModes(cylinder, boundary, "exact", lam, shapes.generalized_mass(), r_norm, shapes)
+    return ShearModes(
+        cylinder, boundary, "exact", lam, shapes.generalized_mass(), r_norm, shapes, shapes.rigid_coupling()
+    )
+
+
+Bond = Literal["outer", "inner"]
+
+
+def fixed_interface_boundary(bond: Bond) -> Boundary:
+    """The boundary of the fixed-interface modes: the bonded face pinned, the other free."""
+    return "free-pinned" if bond == "outer" else "pinned-free"
+
+
+def free_radius(cylinder: HollowCylinder, bond: Bond) -> float:
+    """The radius of the free face of a slice bonded at `bond`."""
+    return cylinder.inner_radius if bond == "outer" else cylinder.outer_radius
+
+
+def bond_radius(cylinder: HollowCylinder, bond: Bond) -> float:
+    """The bonded radius a: R0 for a case bond, Ri for a bore bond (the disc rig)."""
+    return cylinder.outer_radius if bond == "outer" else cylinder.inner_radius

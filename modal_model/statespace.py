@@ -1,56 +1,54 @@
-"""State-space torsion model of the coupled system (primal form), with optional damping.
+"""State-space torsion model of the coupled system, with optional damping.
 
 Construction:
 
-1. Component coordinates z = [q of every slice, c of the vehicle] with diagonal inertia and stiffness
-   (eqs 3-40, 3-41), the damping matrix of :mod:`modal_model.damping`, and the bond G z = 0 (eq 3-46);
-   the rigid assumption has only vehicle coordinates (propellant inertia lumped) and no constraint.
-2. z = Z y with Z an orthonormal null-space basis of G (the primal form of :func:`couple`).
+1. The coupled model in component coordinates z (:mod:`modal_model.assembly`): mass, stiffness and
+   damping matrices, the free-free bond G z = 0 where that basis is used, output rows.
+2. z = Z y with Z an orthonormal null-space basis of G (the identity without a constraint).
 3. The undamped modes of (Zᵀ K Z, Zᵀ M Z), mass-normalized: y = Φ u, so that M̃ = I, K̃ = diag(ω²) and
    C̃ = Φᵀ Zᵀ C Z Φ, a full matrix: non-proportional damping is kept exactly.
-4. Balanced modal states x = [ω u; u̇] (u itself for the rigid roll, ω = 0): ẋ = A x + B T with
+4. Balanced modal states x = [ω u (u for the rigid roll); u̇]: ẋ = A x + B T with
    A = [[0, Ω'], [−Ω, −C̃]] (Ω' = Ω with 1 for the rigid roll), B = [0; Φᵀ Zᵀ f].
 
 The free-free rigid roll stays in the model as a double integrator (ω = 0, undamped): angle outputs are
-absolute (inertial) rotations and grow under a net torque; ``twist`` and ``propellant_twist`` are
-relative and stay bounded. Truncation keeps the lowest system modes; it drops the quasi-static (residual)
-flexibility of the discarded modes, so the static twist per torque is slightly low (measured in
-docs/VALIDATION.md).
+absolute (inertial) rotations and grow under a net torque; twists are relative and stay bounded.
+Truncation keeps the lowest system modes; it drops the quasi-static (residual) flexibility of the
+discarded modes, so the static twist per torque is slightly low (measured in docs/VALIDATION.md).
 
-Signals (names are a contract shared with the FMU):
+Signals (names are a contract shared with the FMU), :func:`output_units`:
 
 * input ``<name>_torque`` [N·m]: roll torque at the input station (``booster_torque`` at the aft end of the
   booster branch for atlas-fire, ``shaker_torque`` for the disc-shaft rig);
-* outputs ``attach_angle`` [rad], ``attach_rate`` [rad/s], ``attach_accel`` [rad/s²] at the first
-  attachment station; ``<name>_angle`` [rad] at the input station; ``twist`` = attach_angle − <name>_angle;
-  ``propellant_interface_torque`` [N·m], the torque through the propellant–case bond summed over slices;
-  ``propellant_interface_shear_stress`` [Pa] = that torque / (2π R0² l); ``propellant_twist`` [rad], the
-  bore's rotation relative to the outer radius, φ(Ri) − φ(R0), of the first slice (0 when rigid).
+* ``attach_angle`` [rad], ``attach_rate`` [rad/s], ``attach_accel`` [rad/s²] at the first attachment
+  station; ``<name>_angle`` [rad] at the input station; ``twist`` = attach_angle − <name>_angle;
+  ``propellant_interface_torque`` [N·m], the torque through all the bonds;
+* per slice, named by its station s: ``propellant_twist_<s>`` [rad], the free face's rotation relative to
+  the bonded face (the bore against the case for a case bond); ``propellant_interface_torque_<s>`` [N·m];
+  ``propellant_interface_shear_stress_<s>`` [Pa] = that torque / (2π a² l_s), a the bond radius.
 
-The interface torque is the rate of change of the propellant's angular momentum H = 2π l δ ∫ r² ρ̇ dr. By
-orthogonality (eq B-8) with the rigid rotation p_0 = r/R0, only q_0 contributes: H = J_p q̇_0, so the torque
-is J_p q̈_0 per slice (the bond stress cannot be had from p_n' − p_n/R0, which is zero at R0 for every
-free-free mode).
+The bond torque of a slice is the rate of change of its angular momentum H = 2π l δ ∫ r² ρ̇ dr, an
+acceleration-type output. Accelerations feed through: D = r · z̈ for a unit torque with the states at rest,
+solved from the mass matrix itself (and the bond) on the part of the structure the input reaches, so D is
+exactly zero where no input acts at the output's station; a truncated model uses the kept modes' sum.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
+from typing import Literal
 
 import control
 import numpy as np
 from scipy import linalg
+from scipy.sparse import csgraph
 
-from .coupling import (
-    DEFAULT_PROPELLANT_MODES,
-    Assumption,
-    PropellantVehicle,
-    component_modes,
-    synthesis_matrices,
-)
-from .damping import Damping, propellant_modal_damping
+from .assembly import CoupledModel, assemble
+from .damping import Damping
 from .errors import InputError
-from .vehicle import VehicleModes, vehicle_modes
+from .system import DEFAULT_BASIS, Assumption, Basis, PropellantVehicle
+
+OutputKind = Literal["angle", "rate", "accel"]
 
 
 @dataclass(frozen=True)
@@ -68,26 +66,50 @@ class Signals:
     def input_angle(self) -> str:
         return f"{self.name}_angle"
 
-    def output_units(self) -> dict[str, str]:
-        """Output names in contract order with their units."""
-        return {
-            "attach_angle": "rad",
-            "attach_rate": "rad/s",
-            "attach_accel": "rad/s^2",
-            self.input_angle: "rad",
-            "twist": "rad",
-            "propellant_interface_torque": "N*m",
-            "propellant_interface_shear_stress": "Pa",
-            "propellant_twist": "rad",
-        }
+    @staticmethod
+    def slice_label(station: str) -> str:
+        """The suffix of a slice's outputs: its station name with non-identifier characters as ``_``."""
+        return re.sub(r"\W", "_", station)
+
+
+#: Per-slice output kinds: prefix -> unit.
+SLICE_OUTPUTS = {
+    "propellant_twist": "rad",
+    "propellant_interface_torque": "N*m",
+    "propellant_interface_shear_stress": "Pa",
+}
+
+
+def slice_output(prefix: str, station: str) -> str:
+    """The name of one slice's output, e.g. ``propellant_twist_36``."""
+    return f"{prefix}_{Signals.slice_label(station)}"
+
+
+def output_units(signals: Signals, system: PropellantVehicle) -> dict[str, str]:
+    """Output names in contract order with their units (see the module docstring)."""
+    stations = [a.station for a in system.attachments]
+    labels = [Signals.slice_label(s) for s in stations]
+    if len(set(labels)) != len(labels):
+        raise InputError("coupling.stations", f"slice output names collide: {', '.join(stations)}")
+    units = {
+        "attach_angle": "rad",
+        "attach_rate": "rad/s",
+        "attach_accel": "rad/s^2",
+        signals.input_angle: "rad",
+        "twist": "rad",
+        "propellant_interface_torque": "N*m",
+    }
+    for prefix, unit in SLICE_OUTPUTS.items():
+        units |= {slice_output(prefix, s): unit for s in stations}
+    return units
 
 
 @dataclass(frozen=True, eq=False)
 class SecondOrderModel:
     """M z̈ + C ż + K z = f T subject to G z = 0, with output rows (result object, component coordinates).
 
-    ``displacement_rows[name] · z`` gives an angle-type output, ``acceleration_rows[name] · z̈`` an
-    acceleration-type one; rates are displacement rows applied to ż.
+    ``outputs[name] = (kind, row)``: an angle-type output is row · z, a rate row · ż, an acceleration-type
+    one row · z̈.
     """
 
     mass: np.ndarray
@@ -95,15 +117,9 @@ class SecondOrderModel:
     damping: np.ndarray
     constraint: np.ndarray
     force: np.ndarray
-    displacement_rows: dict[str, np.ndarray]
-    acceleration_rows: dict[str, np.ndarray]
-
-
-def _vehicle_damping(vm: VehicleModes, damping: Damping) -> np.ndarray:
-    c = np.diag(2.0 * damping.vehicle_ratio * vm.omega * vm.generalized_inertia)
-    if damping.discrete_dampers and vm.vehicle.dampers:
-        c += vm.shapes @ vm.vehicle.damping_matrix() @ vm.shapes.T
-    return c
+    outputs: dict[str, tuple[OutputKind, np.ndarray]]
+    output_units: dict[str, str]
+    coupled: CoupledModel = field(repr=False)
 
 
 def second_order_model(
@@ -112,70 +128,64 @@ def second_order_model(
     signals: Signals,
     damping: Damping,
     *,
-    propellant_modes: int = DEFAULT_PROPELLANT_MODES,
+    basis: Basis = DEFAULT_BASIS,
+    propellant_modes: int | None = None,
     vehicle_modes_count: int | None = None,
 ) -> SecondOrderModel:
     """The damped second-order model in component coordinates, before the constraint is eliminated."""
-    assumption = system.check_assumption(assumption)
     index = system.vehicle.index
     if signals.input_station not in index:
         raise InputError("vehicle.input_station", f"unknown station {signals.input_station!r}")
-    slices = system.slices
-    stress_area = 2.0 * np.pi * system.propellant.outer_radius**2 * system.propellant.length
-    first = system.attachments[0].station
-    if assumption == "rigid":
-        vm = vehicle_modes(system.rigid_vehicle(), vehicle_modes_count)
-        n = vm.n_modes
-        torque = sum(
-            s.polar_inertia * vm.at(a.station) for a, s in zip(system.attachments, slices, strict=True)
-        )
-        disp = {
-            "attach": vm.at(first),
-            "input": vm.at(signals.input_station),
-            "propellant_twist": np.zeros(n),
-        }
-        return SecondOrderModel(
-            np.diag(vm.generalized_inertia),
-            np.diag(vm.generalized_inertia * vm.omega**2),
-            _vehicle_damping(vm, damping),
-            np.zeros((0, n)),
-            vm.at(signals.input_station).copy(),
-            disp,
-            {"torque": torque, "stress": torque / stress_area},
-        )
-    comps = component_modes(system, assumption, propellant_modes, vehicle_modes_count)
-    m, k, g, blocks = synthesis_matrices(system, comps)
-    n = m.size
-    n_v = comps.vehicle.n_modes
-    c = np.zeros((n, n))
-    storage = assumption == "viscoelastic"
-    for a, block, modes, omega in zip(
-        system.attachments, blocks, comps.propellant, comps.propellant_omega, strict=True
-    ):
-        c[block, block] = np.diag(
-            propellant_modal_damping(
-                damping, modes, omega, system.propellant.shear_modulus, system.viscoelastic, storage, a.share
-            )
-        )
-    c[-n_v:, -n_v:] = _vehicle_damping(comps.vehicle, damping)
-
-    def vehicle_row(station: str) -> np.ndarray:
-        row = np.zeros(n)
-        row[-n_v:] = comps.vehicle.at(station)
-        return row
-
-    torque = np.zeros(n)
-    for block, s in zip(blocks, slices, strict=True):
-        torque[block.start] = s.polar_inertia  # H = J_p q̇_0 (orthogonality with p_0)
-    twist = np.zeros(n)
-    cyl = system.propellant
-    faces = comps.propellant[0].shape(np.array([cyl.inner_radius, cyl.outer_radius]))
-    twist[blocks[0]] = cyl.outer_radius * (faces[:, 0] / cyl.inner_radius - faces[:, 1] / cyl.outer_radius)
-    force = vehicle_row(signals.input_station)
-    disp = {"attach": vehicle_row(first), "input": force.copy(), "propellant_twist": twist}
-    return SecondOrderModel(
-        np.diag(m), np.diag(k), c, g, force, disp, {"torque": torque, "stress": torque / stress_area}
+    model = assemble(
+        system,
+        assumption,
+        basis,
+        propellant_modes=propellant_modes,
+        vehicle_modes_count=vehicle_modes_count,
+        damping=damping,
     )
+    attach = model.vehicle[index[system.attachments[0].station]]
+    force = model.vehicle[index[signals.input_station]].copy()
+    rows: dict[str, tuple[OutputKind, np.ndarray]] = {
+        "attach_angle": ("angle", attach),
+        "attach_rate": ("rate", attach),
+        "attach_accel": ("accel", attach),
+        signals.input_angle: ("angle", force),
+        "twist": ("angle", attach - force),
+        "propellant_interface_torque": ("accel", sum(s.momentum for s in model.slices)),
+    }
+    for s in model.slices:
+        rows[slice_output("propellant_twist", s.station)] = ("angle", s.twist)
+        rows[slice_output("propellant_interface_torque", s.station)] = ("accel", s.momentum)
+        rows[slice_output("propellant_interface_shear_stress", s.station)] = (
+            "accel",
+            s.momentum / s.bond_area_moment,
+        )
+    units = output_units(signals, system)
+    outputs = {name: rows[name] for name in units}
+    return SecondOrderModel(
+        model.mass, model.stiffness, model.damping, model.constraint, force, outputs, units, model
+    )
+
+
+def feedthrough(model: SecondOrderModel) -> np.ndarray:
+    """z̈ for a unit input torque with the states at rest: M z̈ + Gᵀ μ = f, G z̈ = 0.
+
+    Solved only on the coordinates that the input reaches through the mass matrix and the bond (a
+    connected component of their sparsity graph); every other entry is exactly zero, so outputs at
+    stations the input does not act on have no feedthrough at all, not a round-off one.
+    """
+    n, n_c = model.mass.shape[0], model.constraint.shape[0]
+    saddle = np.zeros((n + n_c, n + n_c))
+    saddle[:n, :n] = model.mass
+    saddle[:n, n:] = model.constraint.T
+    saddle[n:, :n] = model.constraint
+    _, label = csgraph.connected_components(saddle != 0.0, directed=False)
+    rhs = np.concatenate([model.force, np.zeros(n_c)])
+    reached = np.isin(label, np.unique(label[rhs != 0.0]))
+    x = np.zeros(n + n_c)
+    x[reached] = linalg.solve(saddle[np.ix_(reached, reached)], rhs[reached])
+    return x[:n]
 
 
 @dataclass(frozen=True, eq=False)
@@ -229,7 +239,8 @@ def to_statespace(
     signals: Signals,
     damping: Damping,
     *,
-    propellant_modes: int = DEFAULT_PROPELLANT_MODES,
+    basis: Basis = DEFAULT_BASIS,
+    propellant_modes: int | None = None,
     vehicle_modes_count: int | None = None,
     max_modes: int | None = None,
     cutoff_hz: float | None = None,
@@ -244,8 +255,10 @@ def to_statespace(
         Input station and signal names.
     damping : Damping
         All-zero (:data:`modal_model.damping.UNDAMPED`) gives the report's undamped system.
-    propellant_modes, vehicle_modes_count : int
-        Component modes (defaults as in :func:`modal_model.coupling.couple`).
+    basis : {"fixed-interface", "free-free"}
+        The propellant's component basis (:func:`modal_model.assembly.assemble`).
+    propellant_modes, vehicle_modes_count : int, optional
+        Component modes (defaults as in :func:`modal_model.assembly.assemble`).
     max_modes : int, optional
         Keep only the lowest `max_modes` system modes (rigid roll included; >= 1).
     cutoff_hz : float, optional
@@ -261,14 +274,11 @@ def to_statespace(
         assumption,
         signals,
         damping,
+        basis=basis,
         propellant_modes=propellant_modes,
         vehicle_modes_count=vehicle_modes_count,
     )
-    settings = {
-        "propellant_modes": propellant_modes if assumption != "rigid" else 0,
-        "vehicle_modes": vehicle_modes_count or len(system.vehicle.stations),
-        "input_station": signals.input_station,
-    }
+    settings = model.coupled.settings | {"input_station": signals.input_station}
     return reduce(model, signals, assumption, damping, settings, max_modes=max_modes, cutoff_hz=cutoff_hz)
 
 
@@ -314,33 +324,21 @@ def reduce(
     scale = np.where(omega > 0.0, omega, 1.0)
     a = np.block([[np.zeros((n, n)), np.diag(scale)], [-np.diag(omega), -c_modal]])
     b = np.concatenate([np.zeros(n), f_modal])[:, None]
-
-    def disp(row: np.ndarray) -> np.ndarray:
-        return np.concatenate([(row @ t) / scale, np.zeros(n)])
-
-    def rate(row: np.ndarray) -> np.ndarray:
-        return np.concatenate([np.zeros(n), row @ t])
-
-    def accel(row: np.ndarray) -> tuple[np.ndarray, float]:
-        r = row @ t  # ü = −Ω (ω u) − C̃ u̇ + f̃ T
-        return np.concatenate([-r * omega, -r @ c_modal]), float(r @ f_modal)
-
-    rows = model.displacement_rows
-    acc_attach, d_attach = accel(rows["attach"])
-    acc_torque, d_torque = accel(model.acceleration_rows["torque"])
-    acc_stress, d_stress = accel(model.acceleration_rows["stress"])
-    c_rows = [
-        disp(rows["attach"]),
-        rate(rows["attach"]),
-        acc_attach,
-        disp(rows["input"]),
-        disp(rows["attach"] - rows["input"]),
-        acc_torque,
-        acc_stress,
-        disp(rows["propellant_twist"]),
-    ]
-    d_rows = [0.0, 0.0, d_attach, 0.0, 0.0, d_torque, d_stress, 0.0]
-    output_units = signals.output_units()
+    # Untruncated: the exact feedthrough from the structure; truncated: the kept modes' own sum.
+    static_accel = feedthrough(model) if keep.all() else t @ f_modal
+    c_rows, d_rows = [], []
+    for kind, row in model.outputs.values():
+        r = row @ t
+        if kind == "angle":
+            c_rows.append(np.concatenate([r / scale, np.zeros(n)]))
+            d_rows.append(0.0)
+        elif kind == "rate":
+            c_rows.append(np.concatenate([np.zeros(n), r]))
+            d_rows.append(0.0)
+        else:  # ü = −Ω (ω u) − C̃ u̇ + f̃ T
+            c_rows.append(np.concatenate([-r * omega, -r @ c_modal]))
+            d_rows.append(float(row @ static_accel))
+    units = model.output_units
     state_units = {f"mode{k}_x": "kg^0.5*m*rad/s" if omega[k] > 0 else "kg^0.5*m*rad" for k in range(n)} | {
         f"mode{k}_v": "kg^0.5*m*rad/s" for k in range(n)
     }
@@ -350,11 +348,11 @@ def reduce(
         np.array(c_rows),
         np.array(d_rows)[:, None],
         inputs=[signals.input],
-        outputs=list(output_units),
+        outputs=list(units),
         states=list(state_units),
         name=f"lvtorsion_{assumption}",
     )
     settings = settings | {"system_modes_kept": n, "max_modes": max_modes, "cutoff_hz": cutoff_hz}
     return TorsionStateSpace(
-        ss, {signals.input: "N*m"}, output_units, state_units, omega, assumption, damping, settings, model
+        ss, {signals.input: "N*m"}, units, state_units, omega, assumption, damping, settings, model
     )

@@ -6,6 +6,7 @@ Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 1 inte
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import warnings
 from collections.abc import Sequence
@@ -14,6 +15,7 @@ from modal_model import BOUNDARIES, InputError, load_case, shear_modes
 from modal_model.asymptotic import asymptotic_shear_modes
 from modal_model.coupling import (
     ASSUMPTIONS,
+    BASES,
     DEFAULT_PROPELLANT_MODES,
     METHODS,
     StressConstraintWarning,
@@ -59,6 +61,7 @@ def _system_modes(args: argparse.Namespace):
         modes = couple(
             system,
             args.assumption,
+            basis=args.basis or case.basis,
             method=args.method,
             propellant_modes=args.propellant_modes,
             vehicle_modes_count=args.vehicle_modes,
@@ -91,7 +94,11 @@ def _cmd_statespace(args: argparse.Namespace) -> int:
 
     case = load_case(args.case)
     model = case.statespace(
-        args.assumption, undamped=args.undamped, max_modes=args.modes, cutoff_hz=args.cutoff_hz
+        args.assumption,
+        undamped=args.undamped,
+        max_modes=args.modes,
+        cutoff_hz=args.cutoff_hz,
+        **_model_options(args),
     )
     arrays = model.arrays()
     if args.npz:
@@ -113,17 +120,19 @@ def _cmd_bode(args: argparse.Namespace) -> int:
     from .plots import plot_bode
 
     case = load_case(args.case)
-    models = {a: case.statespace(a, undamped=args.undamped) for a in case.assumptions()}
-    fr = frequency_response(models, args.output, default_band(models, points=args.points))
+    models = {
+        a: case.statespace(a, undamped=args.undamped, **_model_options(args)) for a in case.assumptions()
+    }
+    fr = frequency_response(models, args.signal, default_band(models, points=args.points))
     if args.csv:
         with atomic_path(args.csv, "--csv") as tmp:
             statespace_report.write_response_csv(fr, tmp)
         print(f"wrote {args.csv}")
-    if args.png:
-        with atomic_path(args.png, "-o") as tmp:
+    if args.output:
+        with atomic_path(args.output, "-o") as tmp:
             plot_bode(fr, tmp, title=f"{case.title}: {fr.output} per unit {fr.input}")
-        print(f"wrote {args.png}")
-    if not (args.csv or args.png):
+        print(f"wrote {args.output}")
+    if not (args.csv or args.output):
         print(statespace_report.response_peaks(fr))
     return 0
 
@@ -134,7 +143,7 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
     case = load_case(args.case)
     assumption = case.require_system().check_assumption(args.assumption)
     target = args.output or f"{model_identifier(case.name, assumption)}.fmu"
-    model = case.statespace(assumption, undamped=args.undamped)
+    model = case.statespace(assumption, undamped=args.undamped, **_model_options(args))
     path = build_fmu(
         model,
         target,
@@ -227,7 +236,9 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     settings = Settings(
         sweep=args.sweep, verify=args.verify, sweep_points=args.sweep_points, sweep_band=band, **run
     )
-    comparison = run_comparison(case, signal, settings, sweep_chug=chug, backend=args.backend)
+    comparison = run_comparison(
+        case, signal, settings, sweep_chug=chug, backend=args.backend, model_options=_model_options(args)
+    )
     write_outputs(comparison, out, force=args.force)
     print(_compare_text(comparison, out))
     return 0
@@ -270,23 +281,32 @@ def _positive_float(text: str) -> float:
     return value
 
 
-def _add_system_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("case", metavar="CASE", help="built-in case name (e.g. atlas-fire) or path to a TOML file")
-    p.add_argument("--assumption", choices=ASSUMPTIONS, required=True, help="propellant assumption (ch. V)")
+def _model_options(args: argparse.Namespace) -> dict:
+    """The model-building options shared by every command that builds a model."""
+    return {
+        "basis": args.basis,
+        "propellant_modes": args.propellant_modes,
+        "vehicle_modes": args.vehicle_modes,
+    }
+
+
+def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--method",
-        choices=METHODS,
-        default="primal",
-        help="primal: constraint eliminated by a null-space basis (default); lagrange: the report's "
-        "multipliers with frequency shift (eqs 3-48..3-54); fe: radial FE propellant in the lumped vehicle, "
-        "no modal truncation (elastic only)",
+        "--basis",
+        choices=BASES,
+        default=None,
+        help="propellant component modes: fixed-interface (Craig-Bampton with a residual vector, converged "
+        "with few modes) or the report's free-free synthesis (default: the case's [coupling] basis, else "
+        "fixed-interface)",
     )
     p.add_argument(
         "--propellant-modes",
         type=_positive_int,
-        default=DEFAULT_PROPELLANT_MODES,
-        help=f"free-free shear modes per propellant slice, rigid rotation included (default "
-        f"{DEFAULT_PROPELLANT_MODES}: frequencies within 0.5 %% of the FE reference; the report used 9)",
+        default=None,
+        help="shear modes per propellant slice (default "
+        + ", ".join(f"{n} {b}" for b, n in DEFAULT_PROPELLANT_MODES.items())
+        + "; first 8 Atlas frequencies within 1e-5 and 0.5 %% of the FE reference; the report used 9 "
+        "free-free)",
     )
     p.add_argument(
         "--vehicle-modes",
@@ -294,6 +314,20 @@ def _add_system_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="vehicle modes (default: all, which represents the lumped vehicle exactly; the report used 12)",
     )
+
+
+def _add_system_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("case", metavar="CASE", help="built-in case name (e.g. atlas-fire) or path to a TOML file")
+    p.add_argument("--assumption", choices=ASSUMPTIONS, required=True, help="propellant assumption (ch. V)")
+    p.add_argument(
+        "--method",
+        choices=METHODS,
+        default="primal",
+        help="primal: the direct solve (free-free basis: constraint eliminated by a null-space basis; "
+        "default); lagrange: the report's multipliers with frequency shift (eqs 3-48..3-54, free-free "
+        "basis); fe: radial FE propellant in the lumped vehicle, no modal truncation (elastic only)",
+    )
+    _add_model_options(p)
     p.add_argument(
         "--stress-constraint",
         action="store_true",
@@ -376,6 +410,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--mat", metavar="FILE", help="write the same arrays as a MATLAB .mat file")
     p.add_argument("--json", action="store_true", help="print a JSON summary (sizes, poles)")
+    _add_model_options(p)
     p.set_defaults(run=_cmd_statespace)
 
     p = sub.add_parser(
@@ -385,11 +420,17 @@ def build_parser() -> argparse.ArgumentParser:
         "has data for (python-control).",
     )
     p.add_argument("case", metavar="CASE", help="built-in case name or path to a TOML file")
-    p.add_argument("--output", default="attach_accel", help="output signal (default attach_accel)")
-    p.add_argument("-o", "--png", metavar="FILE.png", help="write the Bode figure")
+    p.add_argument(
+        "--signal",
+        default="attach_accel",
+        help="output signal, e.g. propellant_twist_36 (default attach_accel; `lvtorsion statespace CASE "
+        "--assumption rigid` lists them)",
+    )
+    p.add_argument("-o", "--output", metavar="FILE.png", help="write the Bode figure")
     p.add_argument("--csv", metavar="FILE", help="write frequency, magnitude and phase per assumption")
     p.add_argument("--points", type=_positive_int, default=400, help="number of frequencies (default 400)")
     p.add_argument("--undamped", action="store_true", help="all damping zero")
+    _add_model_options(p)
     p.set_defaults(run=_cmd_bode)
 
     p = sub.add_parser(
@@ -412,6 +453,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="pythonfmu (default; needs Python with numpy where it runs) or native (C compiled here, "
         "no Python at run time; needs cmake and a C compiler to build)",
     )
+    _add_model_options(p)
     p.set_defaults(run=_cmd_fmu)
 
     p = sub.add_parser(
@@ -474,6 +516,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="pythonfmu",
         help="which FMUs to run (default pythonfmu)",
     )
+    _add_model_options(p)
     p.set_defaults(run=_cmd_compare)
     return parser
 
@@ -494,6 +537,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("lvtorsion: interrupted (nothing half-written was left)", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. `lvtorsion ... --json | head`: the reader left; end quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

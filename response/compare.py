@@ -16,7 +16,7 @@ import numpy as np
 
 from fmu_build.slave_template import ZohStepper
 from modal_model import Case, InputError
-from modal_model.statespace import TorsionStateSpace
+from modal_model.statespace import SLICE_OUTPUTS, TorsionStateSpace, slice_output
 
 from .fmu_cache import cached_fmu
 from .frequency import FrequencyResponse, default_band, frequency_response
@@ -28,13 +28,14 @@ from .signals import Chug
 SUMMARY_QUANTITIES = {
     "peak_attach_accel_rad_s2": ("peak roll acceleration at the attachment", "rad/s²"),
     "rms_attach_accel_rad_s2": ("RMS roll acceleration at the attachment", "rad/s²"),
-    "peak_propellant_interface_torque_n_m": ("peak torque through the propellant bond", "N·m"),
-    "peak_propellant_interface_shear_stress_pa": ("peak bond shear stress", "Pa"),
-    "peak_propellant_twist_rad": ("peak propellant twist (bore vs outer radius)", "rad"),
+    "peak_propellant_interface_torque_n_m": ("peak torque through the propellant bonds, all slices", "N·m"),
+    "peak_propellant_interface_shear_stress_pa": ("peak bond shear stress, worst slice", "Pa"),
+    "peak_propellant_twist_rad": ("peak propellant twist (free face vs bond), worst slice", "rad"),
     "peak_twist_rad": ("peak vehicle twist (attachment vs input station)", "rad"),
 }
 
-#: Outputs whose peaks the summary reports, with their summary key.
+#: Outputs whose peaks the summary reports, with their summary key. A per-slice prefix
+#: (:data:`SLICE_PEAKS`) means the peak over the slices, and the summary says which slice it is.
 PEAK_KEYS = {
     "attach_accel": "peak_attach_accel_rad_s2",
     "propellant_interface_torque": "peak_propellant_interface_torque_n_m",
@@ -42,6 +43,19 @@ PEAK_KEYS = {
     "propellant_twist": "peak_propellant_twist_rad",
     "twist": "peak_twist_rad",
 }
+SLICE_PEAKS = ("propellant_twist", "propellant_interface_shear_stress")
+
+
+def slice_outputs(model: TorsionStateSpace, prefix: str) -> dict[str, str]:
+    """Station -> output name of one per-slice quantity (e.g. ``propellant_twist``) of `model`."""
+    if prefix not in SLICE_OUTPUTS:
+        raise KeyError(prefix)
+    return {s.station: slice_output(prefix, s.station) for s in model.second_order.coupled.slices}
+
+
+def output_unit(model: TorsionStateSpace, name: str) -> str:
+    """The unit of an output or of a per-slice prefix."""
+    return model.output_units.get(name) or SLICE_OUTPUTS[name]
 
 
 @dataclass(frozen=True)
@@ -92,8 +106,21 @@ class AssumptionResult:
     def system_frequencies_rad_s(self) -> list[float]:
         return [float(w) for w in self.model.omega[1:]]
 
+    def worst_slice(self, prefix: str) -> str:
+        """The station of the slice whose `prefix` output peaks highest."""
+        names = slice_outputs(self.model, prefix)
+        return max(names, key=lambda station: np.abs(self.history.outputs[names[station]]).max())
+
+    def series(self, name: str) -> tuple[np.ndarray, str]:
+        """An output's history, or for a per-slice prefix the worst slice's; with a label suffix."""
+        if name in self.history.outputs:
+            return self.history.outputs[name], ""
+        station = self.worst_slice(name)
+        return self.history.outputs[slice_outputs(self.model, name)[station]], f" (slice {station})"
+
     def peak(self, output: str) -> float:
-        return float(np.abs(self.history.outputs[output]).max())
+        """Peak |output|; for a per-slice prefix the peak over the slices."""
+        return float(np.abs(self.series(output)[0]).max())
 
     def rms(self, output: str) -> float:
         return float(np.sqrt(np.mean(self.history.outputs[output] ** 2)))
@@ -106,6 +133,7 @@ class Sweep:
     frequency_hz: np.ndarray
     chug: Chug
     peaks: dict[str, dict[str, np.ndarray]]
+    worst_station: dict[str, dict[str, list[str]]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, eq=False)
@@ -139,18 +167,30 @@ def _sweep(
     freqs = np.linspace(band[0], band[1], settings.sweep_points)
     inputs = np.stack([chug.with_frequency(f).torque(t) for f in freqs], axis=1)
     peaks: dict[str, dict[str, np.ndarray]] = {}
+    worst: dict[str, dict[str, list[str]]] = {}
     for name, model in models.items():
         stepper = ZohStepper(
             *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
         )
         y = stepper.simulate(inputs, settings.step)  # (time, output, frequency)
         peaks[name] = {out: np.abs(y[:, i, :]).max(axis=0) for i, out in enumerate(model.output_units)}
+        worst[name] = {}
+        for prefix in SLICE_PEAKS:  # the peak over slices at each frequency, and which slice
+            names = slice_outputs(model, prefix)
+            stack = np.array([peaks[name][n] for n in names.values()])
+            peaks[name][prefix] = stack.max(axis=0)
+            worst[name][prefix] = [list(names)[k] for k in stack.argmax(axis=0)]
         progress.advance(note=f"sweep {name}")
-    return Sweep(freqs, chug, peaks)
+    return Sweep(freqs, chug, peaks, worst)
 
 
 def run_comparison(
-    case: Case, signal, settings: Settings, sweep_chug: Chug | None = None, backend: str = "pythonfmu"
+    case: Case,
+    signal,
+    settings: Settings,
+    sweep_chug: Chug | None = None,
+    backend: str = "pythonfmu",
+    model_options: dict | None = None,
 ) -> Comparison:
     """Run the comparison for every assumption the case has data for.
 
@@ -166,6 +206,8 @@ def run_comparison(
         chug at the signal's amplitude).
     backend : {"pythonfmu", "native"}
         Which FMUs run the time histories.
+    model_options : dict, optional
+        Keyword arguments of :meth:`modal_model.Case.statespace` (basis, numbers of modes).
     """
     timings: dict[str, float] = {}
     start = clock.perf_counter()
@@ -176,7 +218,7 @@ def run_comparison(
         raise InputError("input", "the torque signal has non-finite values")
     steps = len(assumptions) * (2 if settings.sweep else 1) + (len(assumptions) if settings.verify else 0) + 1
     progress = Progress(steps, f"compare {case.name}")
-    models = {a: case.statespace(a) for a in assumptions}
+    models = {a: case.statespace(a, **(model_options or {})) for a in assumptions}
     timings["models_s"] = clock.perf_counter() - start
     results = {}
     attach = case.system.attachments[0].station

@@ -13,6 +13,8 @@ import numpy as np
 
 from modal_model.coupling import SystemModes
 
+from .compare import output_unit
+
 
 def plot_system_modes(modes: SystemModes, path: str | Path, count: int = 6, title: str = "") -> Path:
     """System mode shapes like the report's figs. 19–24: vehicle rotation along the stations (eq 3-56,
@@ -113,7 +115,6 @@ COLORS = {"elastic": "tab:red", "viscoelastic": "tab:blue", "rigid": "tab:gray"}
 def plot_time_histories(comparison, outputs: list[str], path: str | Path, title: str = "") -> Path:
     """One axes per output, the assumptions overlaid, plus the input torque on top."""
     first = next(iter(comparison.results.values()))
-    units = first.model.output_units
     t = comparison.time
     fig, axes = plt.subplots(
         len(outputs) + 1,
@@ -126,10 +127,11 @@ def plot_time_histories(comparison, outputs: list[str], path: str | Path, title:
     axes[0].set_ylabel(f"{first.history.input_name}\n[kN·m]")
     for ax, output in zip(axes[1:], outputs, strict=True):
         for name, result in comparison.results.items():
-            ax.plot(t, result.history.outputs[output], color=COLORS.get(name), lw=0.9, label=name)
-        ax.set_ylabel(f"{output}\n[{units[output]}]")
+            values, suffix = result.series(output)
+            ax.plot(t, values, color=COLORS.get(name), lw=0.9, label=name + suffix)
+        ax.set_ylabel(f"{output}\n[{output_unit(first.model, output)}]")
+        ax.legend(title="propellant", fontsize=7, loc="upper right")
         ax.grid(True, alpha=0.3)
-    axes[1].legend(title="propellant", fontsize=8, loc="upper right")
     axes[-1].set_xlabel("time [s]")
     axes[0].set_title(title)
     fig.tight_layout()
@@ -142,7 +144,6 @@ def plot_sweep(comparison, path: str | Path) -> Path:
     """Peak of the key outputs against chug frequency, per assumption, with the system frequencies marked."""
     sweep = comparison.sweep
     first = next(iter(comparison.results.values()))
-    units = first.model.output_units
     outputs = ["attach_accel", "propellant_interface_torque", "propellant_twist", "twist"]
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
     for ax, output in zip(axes.ravel(), outputs, strict=True):
@@ -152,7 +153,8 @@ def plot_sweep(comparison, path: str | Path) -> Path:
                 f = w / (2 * np.pi)
                 if sweep.frequency_hz[0] <= f <= sweep.frequency_hz[-1]:
                     ax.axvline(f, color=COLORS.get(name), lw=0.5, ls=":")
-        ax.set_title(f"peak |{output}| [{units[output]}]", fontsize=10)
+        worst = " (worst slice)" if output in sweep.worst_station.get(first.assumption, {}) else ""
+        ax.set_title(f"peak |{output}|{worst} [{output_unit(first.model, output)}]", fontsize=10)
         ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("chug frequency [Hz]")

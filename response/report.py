@@ -18,7 +18,7 @@ import numpy as np
 
 from modal_model import InputError
 
-from .compare import PEAK_KEYS, SUMMARY_QUANTITIES, Comparison
+from .compare import PEAK_KEYS, SLICE_PEAKS, SUMMARY_QUANTITIES, Comparison
 from .plots import plot_bode, plot_sweep, plot_time_histories
 
 MARKER = ".lvtorsion-output"
@@ -27,9 +27,9 @@ TIME_FIGURES = {
     "time_attach.png": (["attach_accel", "attach_rate"], "Attachment station"),
     "time_interface.png": (
         ["propellant_interface_torque", "propellant_interface_shear_stress"],
-        "Propellant-case bond",
+        "Propellant bonds (total torque; shear stress of the worst slice)",
     ),
-    "time_twist.png": (["propellant_twist", "twist"], "Twist"),
+    "time_twist.png": (["propellant_twist", "twist"], "Twist (propellant: worst slice)"),
 }
 
 
@@ -57,6 +57,8 @@ def summary(comparison: Comparison) -> dict:
     assumptions = {}
     for name, result in comparison.results.items():
         entry = {key: result.peak(output) for output, key in PEAK_KEYS.items()}
+        for prefix in SLICE_PEAKS:  # which slice the peak over slices comes from
+            entry[f"peak_{prefix}_station"] = result.worst_slice(prefix)
         entry["rms_attach_accel_rad_s2"] = result.rms("attach_accel")
         entry["system_frequencies_rad_s"] = result.system_frequencies_rad_s[:12]
         entry["fmu"] = Path(result.fmu).name
@@ -74,15 +76,20 @@ def summary(comparison: Comparison) -> dict:
         sweep = comparison.sweep
         out["sweep"] = {
             "frequency_hz": [float(f) for f in sweep.frequency_hz],
-            "worst_case": {
-                a: {
-                    output: {"peak": float(np.max(v)), "at_hz": float(sweep.frequency_hz[int(np.argmax(v))])}
-                    for output, v in peaks.items()
-                    if output in PEAK_KEYS
-                }
-                for a, peaks in sweep.peaks.items()
-            },
+            "worst_case": {a: _worst_case(sweep, a) for a in sweep.peaks},
         }
+    return out
+
+
+def _worst_case(sweep, assumption: str) -> dict:
+    """Per summary output: the largest peak over the sweep, its chug frequency (and slice)."""
+    out = {}
+    for output in PEAK_KEYS:
+        values = sweep.peaks[assumption][output]
+        k = int(np.argmax(values))
+        out[output] = {"peak": float(values[k]), "at_hz": float(sweep.frequency_hz[k])}
+        if output in SLICE_PEAKS:
+            out[output]["station"] = sweep.worst_station[assumption][output][k]
     return out
 
 
@@ -124,6 +131,14 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         per_unit.append(
             [f"{label} [{u}/(N·m)]", *(f"{data['assumptions'][n][key] / amplitude:.4g}" for n in names)]
         )
+    stations = [["slice with the peak", *names]]
+    for prefix in SLICE_PEAKS:
+        stations.append(
+            [
+                prefix.replace("_", " "),
+                *(str(data["assumptions"][n][f"peak_{prefix}_station"]) for n in names),
+            ]
+        )
     freqs = [["mode", *names]]
     for k in range(6):
         freqs.append(
@@ -142,6 +157,8 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         "",
         _table(per_unit),
         "",
+        _table(stations),
+        "",
         "## System frequencies [rad/s] (undamped, rigid roll excluded)",
         "",
         _table(freqs),
@@ -154,8 +171,12 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         for output in ("attach_accel", "propellant_interface_torque", "propellant_twist"):
             sweep_rows.append(
                 [
-                    f"peak {output}",
-                    *(f"{worst[n][output]['peak']:.4g} at {worst[n][output]['at_hz']:.1f} Hz" for n in names),
+                    f"peak {output}" + (" (worst slice)" if output in SLICE_PEAKS else ""),
+                    *(
+                        f"{worst[n][output]['peak']:.4g} at {worst[n][output]['at_hz']:.1f} Hz"
+                        + (f", slice {worst[n][output]['station']}" if output in SLICE_PEAKS else "")
+                        for n in names
+                    ),
                 ]
             )
         lines += [

@@ -13,6 +13,9 @@ from modal_model.coupling import Attachment, PropellantVehicle, couple
 from modal_model.units import parse_quantity
 from modal_model.vehicle import Spring, Station, TorsionVehicle, uniform_shaft, vehicle_modes
 
+#: These tables document the report's free-free synthesis (issue 3); the default basis: validate_basis.py.
+FREE_FREE = "free-free"
+
 TABLE_V = {
     "elastic": np.array([297, 322, 476, 502, 588, 696.0]),
     "viscoelastic": np.array([252, 382, 511, 696, 742, 886.0]),
@@ -86,10 +89,10 @@ def atlas_variants(case):
     print("| assumption | model | ω1..ω6 | residuals against Table V |")
     print("|---|---|---|---|")
     for assumption in ("elastic", "viscoelastic", "rigid"):
-        w = elastic_modes(couple(s, assumption))
+        w = elastic_modes(couple(s, assumption, basis=FREE_FREE))
         print(f"| {assumption} | ours (default) | {cells(w)} | {residuals(w, TABLE_V[assumption])} |")
         print(f"| {assumption} | report | {cells(TABLE_V[assumption], '{:.0f}')} | |")
-        w = elastic_modes(couple(s, assumption, propellant_modes=9, vehicle_modes_count=12))
+        w = elastic_modes(couple(s, assumption, propellant_modes=9, vehicle_modes_count=12, basis=FREE_FREE))
         print(
             f"| {assumption} | ours, report's 9 propellant / 12 vehicle modes | {cells(w)} | "
             f"{residuals(w, TABLE_V[assumption])} |"
@@ -109,7 +112,10 @@ def atlas_variants(case):
         (f"all propellant at {st}", (Attachment(st, 1.0),)) for st in ("29", "36", "37", "38")
     ]:
         sys = PropellantVehicle(s.propellant, vehicle, atts, "outer", s.viscoelastic)
-        we, wr = elastic_modes(couple(sys, "elastic")), elastic_modes(couple(sys, "rigid"))
+        we, wr = (
+            elastic_modes(couple(sys, "elastic", basis=FREE_FREE)),
+            elastic_modes(couple(sys, "rigid", basis=FREE_FREE)),
+        )
         print(
             f"| {label} | {cells(we)} | {residuals(we, TABLE_V['elastic'])} | {cells(wr)} | "
             f"{residuals(wr, TABLE_V['rigid'])} |"
@@ -133,7 +139,13 @@ def convergence(case):
     print("|---|---|---|---|")
     for n_p in (5, 9, 20, 40, 80, 160):
         for n_v in (12, 40):
-            e = couple(s, "elastic", propellant_modes=n_p, vehicle_modes_count=n_v).omega[1:9] / ref - 1
+            e = (
+                couple(s, "elastic", propellant_modes=n_p, vehicle_modes_count=n_v, basis=FREE_FREE).omega[
+                    1:9
+                ]
+                / ref
+                - 1
+            )
             print(f"| {n_p} | {n_v} | {e.max():.1e} | {bool(np.all(e > 0))} |")
     print()
 
@@ -162,13 +174,15 @@ def disc_shaft():
     for g_psi in (6.4e6, 5.6e6):
         g = g_psi * 6894.757293168
         x = optimize.brentq(
-            lambda xd, g=g: couple(rig(xd * inch, g, steel), "elastic").frequency_hz[1] - 266.0,
+            lambda xd, g=g: (
+                couple(rig(xd * inch, g, steel), "elastic", basis=FREE_FREE).frequency_hz[1] - 266.0
+            ),
             0.5,
             22.0,
             xtol=1e-5,
         )
-        fs = couple(rig(x * inch, g, steel), "elastic").frequency_hz[1:3]
-        fn = couple(rig(x * inch, g, neo), "elastic").frequency_hz[1:8]
+        fs = couple(rig(x * inch, g, steel), "elastic", basis=FREE_FREE).frequency_hz[1:3]
+        fn = couple(rig(x * inch, g, neo), "elastic", basis=FREE_FREE).frequency_hz[1:8]
         print(f"| {g_psi:.2g} | {x:.2f} | {cells(fs)} | {cells(fn)} |")
     print(
         "\nThe ratio f2/f1 of the rigid steel disc does not depend on G; Table II's 741.7/266.5 = 2.78 "
@@ -179,8 +193,8 @@ def disc_shaft():
     print("### Table II with the case files (G = 6.4e6 psi, disc at 16.34 in)\n")
     analytical = np.array([100, 162, 224, 286, 348, 399.0])
     experimental = np.array([107, 162, 230, 278, 350, 424.0])
-    fn = couple(neo.system, "elastic").frequency_hz
-    fn9 = couple(neo.system, "elastic", propellant_modes=9).frequency_hz
+    fn = couple(neo.system, "elastic", basis=FREE_FREE).frequency_hz
+    fn9 = couple(neo.system, "elastic", propellant_modes=9, basis=FREE_FREE).frequency_hz
     fe = couple(neo.system, "elastic", method="fe", fe_elements=60).frequency_hz
     print("| | mode 1 | report modes 1..6 = our modes 2..7 |")
     print("|---|---|---|")
@@ -201,7 +215,7 @@ def disc_shaft():
         f"between shaft+collars ({j_hub:.4g} kg·m²) and the disc ({c.polar_inertia:.4g} kg·m²): "
         f"{two_inertia:.2f} Hz.\n"
     )
-    fs = couple(steel.system, "elastic").frequency_hz[1:3]
+    fs = couple(steel.system, "elastic", basis=FREE_FREE).frequency_hz[1:3]
     print(
         f"Steel disc: ours {cells(fs)} Hz; report analytical 266.5, 741.7; experimental 266, -; "
         f"residuals {residuals(fs, [266.5, 741.7])} (analytical), "

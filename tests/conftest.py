@@ -10,6 +10,7 @@ from modal_model import load_case
 BUILTIN_GEOMETRIES = ("atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel")
 
 #: The output signals of the atlas-fire models, in contract order (shared with the FMUs).
+ATLAS_SLICES = ("29", "36", "37", "38")
 CONTRACT_OUTPUTS = [
     "attach_angle",
     "attach_rate",
@@ -17,8 +18,9 @@ CONTRACT_OUTPUTS = [
     "booster_angle",
     "twist",
     "propellant_interface_torque",
-    "propellant_interface_shear_stress",
-    "propellant_twist",
+    *(f"propellant_twist_{s}" for s in ATLAS_SLICES),
+    *(f"propellant_interface_torque_{s}" for s in ATLAS_SLICES),
+    *(f"propellant_interface_shear_stress_{s}" for s in ATLAS_SLICES),
 ]
 
 

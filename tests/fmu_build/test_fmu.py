@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import os
 import subprocess
 import sys
 import textwrap
@@ -82,15 +83,17 @@ def test_fmus_validate_and_declare_units(atlas_fmus):
         assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
         units = {v.name: v.unit for v in md.modelVariables}
         assert units["booster_torque"] == "N.m" and units["attach_accel"] == "rad/s2"
-        assert units["propellant_interface_shear_stress"] == "Pa"
+        assert units["propellant_interface_shear_stress_36"] == "Pa"
         assert [v.name for v in md.modelVariables] == ["booster_torque", *OUTPUTS]
-        assert [v.valueReference for v in md.modelVariables] == list(range(9))
+        assert [v.valueReference for v in md.modelVariables] == list(range(len(OUTPUTS) + 1))
         assert all(v.description for v in md.modelVariables)
         assert f'"assumption": "{assumption}"' in md.description and '"vehicle_ratio": 0.02' in md.description
         root = ElementTree.fromstring(zipfile.ZipFile(path).read("modelDescription.xml"))
         assert [e.tag for e in root][:2] == ["CoSimulation", "UnitDefinitions"]
         initial = root.find("ModelStructure/InitialUnknowns")
-        assert [u.get("index") for u in initial] == [str(i) for i in range(2, 10)]
+        assert [u.get("index") for u in initial] == [str(i) for i in range(2, len(OUTPUTS) + 2)]
+        # No output feeds through from the booster torque at station 24 (D is exactly zero there).
+        assert all(u.get("dependencies") == "" for u in root.find("ModelStructure/Outputs"))
 
 
 @pytest.mark.parametrize("h", [1e-3, 7.3e-4, 0.0021])
@@ -111,7 +114,7 @@ def test_three_fmus_in_one_process_give_their_own_results(atlas_fmus):
     for assumption, (path, model) in atlas_fmus.items():
         results[assumption] = run_fmu(path, t, u, "booster_torque", OUTPUTS)
         assert max_relative_difference(results[assumption], run_statespace(model, t, u)) < 1e-9
-    twist = {a: np.abs(r.outputs["propellant_twist"]).max() for a, r in results.items()}
+    twist = {a: np.abs(r.outputs["propellant_twist_36"]).max() for a, r in results.items()}
     assert twist["rigid"] == 0.0 and twist["elastic"] > 10 * twist["viscoelastic"] > 0.0
 
 
@@ -248,8 +251,14 @@ def test_twenty_processes_load_and_run_three_fmus_and_exit_cleanly(atlas_fmus, t
     """)
     )
 
+    # One BLAS thread per process: two processes whose OpenBLAS threads spin for the cores (numpy's default
+    # is a thread per core) take about 20 s each here instead of 0.7 s (docs/FMU.md).
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+
     def one(_):
-        return subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+        return subprocess.run(
+            [sys.executable, str(script)], capture_output=True, text=True, timeout=120, env=env
+        )
 
     with ThreadPoolExecutor(max_workers=2) as pool:  # two at a time on a 2-core machine
         runs = list(pool.map(one, range(20)))

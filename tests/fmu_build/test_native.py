@@ -125,7 +125,7 @@ def test_runs_in_a_c_host_without_python(native_fmus, tmp_path):
     u = chug(t)
     guid = read_model_description(str(path)).guid
     run = subprocess.run(
-        [str(host), "run", str(binary), guid, (folder / "resources").as_uri(), repr(h)],
+        [str(host), "run", str(binary), guid, (folder / "resources").as_uri(), repr(h), str(len(OUTPUTS))],
         input="\n".join(repr(float(v)) for v in u[:-1]),
         capture_output=True,
         text=True,

@@ -29,8 +29,8 @@ def neoprene():
 
 @pytest.mark.parametrize("assumption", ["elastic", "viscoelastic"])
 def test_primal_and_lagrange_agree_on_atlas(atlas, assumption):
-    p = couple(atlas, assumption)
-    lg = couple(atlas, assumption, method="lagrange")
+    p = couple(atlas, assumption, basis="free-free")
+    lg = couple(atlas, assumption, basis="free-free", method="lagrange")
     assert p.rigid.sum() == lg.rigid.sum() == 1
     np.testing.assert_allclose(lg.omega[1:], p.omega[1:], rtol=1e-8)
     # Same shapes (normalization and sign are fixed the same way).
@@ -38,8 +38,8 @@ def test_primal_and_lagrange_agree_on_atlas(atlas, assumption):
 
 
 def test_primal_and_lagrange_agree_on_the_inner_radius_rig(neoprene):
-    p = couple(neoprene, "elastic", propellant_modes=20)
-    lg = couple(neoprene, "elastic", method="lagrange", propellant_modes=20)
+    p = couple(neoprene, "elastic", basis="free-free", propellant_modes=20)
+    lg = couple(neoprene, "elastic", basis="free-free", method="lagrange", propellant_modes=20)
     np.testing.assert_allclose(lg.omega[1:], p.omega[1:], rtol=1e-8)
 
 
@@ -82,7 +82,7 @@ def test_propellant_on_a_rigid_ring_matches_the_exact_bessel_solution():
     np.testing.assert_allclose(fe.omega[1:6], exact, rtol=1e-8)
     previous = None
     for n in (10, 20, 40, 80):
-        synth = couple(system, "elastic", propellant_modes=n).omega[1:6]
+        synth = couple(system, "elastic", basis="free-free", propellant_modes=n).omega[1:6]
         error = synth / exact - 1
         assert np.all(error > -1e-12), "the synthesis is a Ritz method: it converges from above"
         if previous is not None:
@@ -97,11 +97,11 @@ def test_synthesis_converges_to_the_fe_reference_from_above(atlas):
     np.testing.assert_allclose(fe.omega[1:9], fe_finer.omega[1:9], rtol=1e-9)  # mesh-converged
     errors = []
     for n in (10, 20, 40):
-        e = couple(atlas, "elastic", propellant_modes=n).omega[1:9] / fe_finer.omega[1:9] - 1
-        assert np.all(e > 0)
-        errors.append(e.max())
+        e = couple(atlas, "elastic", basis="free-free", propellant_modes=n).omega[1:9] / fe_finer.omega[1:9]
+        assert np.all(e - 1 > 0)
+        errors.append((e - 1).max())
     assert errors[0] > errors[1] > errors[2]
-    assert errors[2] < 5e-3  # the default, 40 modes per slice
+    assert errors[2] < 5e-3  # the free-free default, 40 modes per slice
 
 
 def test_stiff_elastic_propellant_tends_to_rigid(atlas):
@@ -134,20 +134,20 @@ def test_constant_storage_modulus_equals_a_stiffer_elastic_propellant(atlas):
     stiffer = HollowCylinder(c.outer_radius, c.inner_radius, c.length, c.density, 1.5 * c.shear_modulus)
     elastic = PropellantVehicle(stiffer, atlas.vehicle, atlas.attachments, "outer")
     np.testing.assert_allclose(
-        couple(visco, "viscoelastic").omega, couple(elastic, "elastic").omega, rtol=1e-10
+        couple(visco, "viscoelastic").omega, couple(elastic, "elastic").omega, rtol=1e-9
     )
 
 
 def test_stress_constraint_warns_and_pins_the_vehicle(atlas):
     with pytest.warns(StressConstraintWarning):
-        pinned = couple(atlas, "elastic", propellant_modes=10, stress_constraint=True)
+        pinned = couple(atlas, "elastic", basis="free-free", propellant_modes=10, stress_constraint=True)
     index = atlas.vehicle.index
     stations = [index[a.station] for a in atlas.attachments]
     assert pinned.omega[0] == 0.0
     assert np.abs(pinned.vehicle_shapes[1:, stations]).max() < 1e-8
     with pytest.warns(StressConstraintWarning):
         fe = couple(atlas, "elastic", method="fe", fe_elements=20, stress_constraint=True)
-        finer = couple(atlas, "elastic", propellant_modes=40, stress_constraint=True)
+        finer = couple(atlas, "elastic", basis="free-free", propellant_modes=40, stress_constraint=True)
     # The pinned system, too, is approached from above by the synthesis.
     coarse_error = pinned.omega[1:5] / fe.omega[1:5] - 1
     fine_error = finer.omega[1:5] / fe.omega[1:5] - 1
@@ -164,8 +164,27 @@ TABLE_V = {
 
 @pytest.mark.parametrize("assumption", ["rigid", "viscoelastic"])
 def test_table_v_rigid_and_viscoelastic_columns_within_3_percent(atlas, assumption):
-    omega = couple(atlas, assumption).omega[1:7]
+    """In the report's free-free basis (the rigid assumption has no propellant basis)."""
+    omega = couple(atlas, assumption, basis="free-free").omega[1:7]
     assert np.abs(omega / np.array(TABLE_V[assumption]) - 1).max() < 0.03
+
+
+def test_the_quasi_elastic_law_depends_on_the_basis(atlas):
+    """Eq 2-39 freezes G at each component mode's own frequency, so the answer depends on which modes.
+
+    The elastic propellant (a material law) gives the same system in both bases; the quasi-elastic one does
+    not: the first fixed-interface mode (294 rad/s at G0) gets its modulus at 1141 rad/s, the first
+    free-free one (407 rad/s) at 2124 rad/s, and the sixth Atlas system frequency falls by 8 %.
+    """
+    elastic = [
+        couple(atlas, "elastic", basis=b, propellant_modes=60).omega[1:7]
+        for b in ("fixed-interface", "free-free")
+    ]
+    np.testing.assert_allclose(elastic[0], elastic[1], rtol=3e-3)  # free-free still converging
+    fixed = couple(atlas, "viscoelastic", basis="fixed-interface").omega[1:7]
+    free = couple(atlas, "viscoelastic", basis="free-free").omega[1:7]
+    np.testing.assert_allclose(fixed[:5], free[:5], rtol=0.03)
+    assert fixed[5] < 0.95 * free[5]
 
 
 def test_table_ii_disc_shaft(neoprene):

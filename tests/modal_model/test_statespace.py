@@ -12,7 +12,7 @@ from modal_model import InputError, load_case
 from modal_model.coupling import couple
 from modal_model.damping import UNDAMPED, Damping
 from modal_model.statespace import reduce, second_order_model, to_statespace
-from tests.conftest import CONTRACT_OUTPUTS
+from tests.conftest import ATLAS_SLICES, CONTRACT_OUTPUTS
 
 ATLAS = load_case("atlas-fire")
 NEOPRENE = load_case("disc-shaft-neoprene")
@@ -45,6 +45,7 @@ def direct_response(model, omega, output):
     """Solve [[K − ω²M + iωC, Gᵀ], [G, 0]] [z; μ] = [f; 0] in component coordinates (no null space, no
     modes), symmetrically equilibrated: the viscoelastic stiffnesses span eight decades."""
     n, n_c = model.mass.shape[0], model.constraint.shape[0]
+    kind, row = model.outputs[output]
     out = []
     for w in omega:
         big = np.zeros((n + n_c, n + n_c), dtype=complex)
@@ -57,25 +58,26 @@ def direct_response(model, omega, output):
             d[n:] = 1.0 / np.abs(big[n:, :n] * d[:n]).max(axis=1)
         rhs = np.concatenate([model.force, np.zeros(n_c)])
         z = d[:n] * np.linalg.solve(d[:, None] * big * d[None, :], d * rhs)[:n]
-        rows, acc = model.displacement_rows, model.acceleration_rows
-        value = {
-            "attach_angle": rows["attach"] @ z,
-            "attach_rate": 1j * w * rows["attach"] @ z,
-            "attach_accel": -(w**2) * rows["attach"] @ z,
-            "twist": (rows["attach"] - rows["input"]) @ z,
-            "propellant_interface_torque": -(w**2) * acc["torque"] @ z,
-            "propellant_twist": rows["propellant_twist"] @ z,
-        }[output]
-        out.append(value)
+        out.append({"angle": 1.0, "rate": 1j * w, "accel": -(w**2)}[kind] * (row @ z))
     return np.array(out)
 
 
+@pytest.mark.parametrize("basis", ["fixed-interface", "free-free"])
 @pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
 @pytest.mark.parametrize(
-    "output", ["attach_angle", "attach_accel", "twist", "propellant_interface_torque", "propellant_twist"]
+    "output",
+    [
+        "attach_angle",
+        "attach_rate",
+        "attach_accel",
+        "twist",
+        "propellant_interface_torque",
+        "propellant_twist_36",
+        "propellant_interface_shear_stress_29",
+    ],
 )
-def test_frequency_response_equals_direct_solve(assumption, output):
-    m = ATLAS.statespace(assumption)
+def test_frequency_response_equals_direct_solve(assumption, output, basis):
+    m = ATLAS.statespace(assumption, basis=basis)
     omega = 2 * np.pi * np.geomspace(5.0, 300.0, 40)
     h = np.asarray(control.frequency_response(m.ss[OUTPUTS.index(output), 0], omega).complex).reshape(-1)
     ref = direct_response(m.second_order, omega, output)
@@ -83,9 +85,9 @@ def test_frequency_response_equals_direct_solve(assumption, output):
     if scale == 0.0:  # propellant twist of the rigid propellant
         assert np.abs(h).max() == 0.0
         return
-    # Viscoelastic: 5e-8, the limit of a dense double-precision eigensolver for stiffnesses that span eight
-    # decades (shear modes up to 2e6 rad/s); tried and measured in docs/VALIDATION.md. Others reach ~1e-12.
-    tolerance = 5e-8 if assumption == "viscoelastic" else 1e-8
+    # Viscoelastic free-free: 5e-8, the limit of a dense double-precision eigensolver for stiffnesses that
+    # span eight decades (shear modes up to 2e6 rad/s); tried and measured in docs/VALIDATION.md.
+    tolerance = 5e-8 if (assumption, basis) == ("viscoelastic", "free-free") else 1e-8
     assert np.abs(h - ref).max() / scale < tolerance
 
 
@@ -98,7 +100,9 @@ def test_low_frequency_limit_is_the_whole_vehicle_rigid_body(assumption):
     w = np.array([2 * np.pi * 0.01])
     angle = np.asarray(control.frequency_response(m.ss[0, 0], w).complex).reshape(-1)[0]
     assert angle.real * -(w[0] ** 2) * j_total == pytest.approx(1.0, rel=1e-4)
-    torque = np.asarray(control.frequency_response(m.ss[5, 0], w).complex).reshape(-1)[0]
+    torque = np.asarray(
+        control.frequency_response(m.ss[OUTPUTS.index("propellant_interface_torque"), 0], w).complex
+    ).reshape(-1)[0]
     assert torque.real == pytest.approx(system.propellant.polar_inertia / j_total, rel=1e-4)
 
 
@@ -109,7 +113,8 @@ def test_rigid_assumption_is_the_with_propellant_vehicle_alone():
     np.testing.assert_allclose(
         m.omega, vehicle_modes(ATLAS.system.rigid_vehicle()).omega, rtol=1e-12, atol=1e-9
     )
-    assert np.asarray(m.ss.C)[OUTPUTS.index("propellant_twist")].max() == 0.0
+    for station in ATLAS_SLICES:
+        assert not np.asarray(m.ss.C)[OUTPUTS.index(f"propellant_twist_{station}")].any()
 
 
 def test_light_rayleigh_damping_gives_minus_zeta_omega():
@@ -125,11 +130,26 @@ def test_light_rayleigh_damping_gives_minus_zeta_omega():
     np.testing.assert_allclose(-eig.real, 0.5 * beta * wn**2, rtol=1e-6)
 
 
-def test_modal_damping_ratio_of_the_rigid_assumption_is_exact():
+def test_vehicle_damping_is_the_bare_vehicles_modal_ratio():
+    """The vehicle damping matrix gives every elastic mode of the bare vehicle exactly ζ; the rigid
+    assumption (propellant inertia added, same structural damping) stays stable and damped."""
+    from modal_model.damping import vehicle_damping_matrix
+    from modal_model.vehicle import vehicle_modes
+
+    vehicle = ATLAS.system.vehicle
+    c = vehicle_damping_matrix(vehicle, Damping(vehicle_ratio=0.03, discrete_dampers=False))
+    modes = vehicle_modes(vehicle)
+    modal = modes.shapes @ c @ modes.shapes.T
+    np.testing.assert_allclose(
+        np.diag(modal)[1:], 2 * 0.03 * modes.omega[1:] * modes.generalized_inertia[1:], rtol=1e-9
+    )
+    off = modal - np.diag(np.diag(modal))
+    assert np.abs(off).max() < 1e-9 * np.abs(modal).max()
     m = to_statespace(ATLAS.system, "rigid", ATLAS.signals, Damping(vehicle_ratio=0.03))
     eig = np.linalg.eigvals(np.asarray(m.ss.A))
     eig = eig[eig.imag > 1.0]
-    np.testing.assert_allclose(-eig.real / np.abs(eig), 0.03, rtol=1e-9)
+    zeta = -eig.real / np.abs(eig)
+    assert np.all(zeta > 0.0) and np.median(zeta) == pytest.approx(0.03, rel=0.2)
 
 
 def test_damping_options_change_the_poles():
@@ -141,7 +161,7 @@ def test_damping_options_change_the_poles():
     for damping, sys in (
         (Damping(propellant="ratio", propellant_ratio=0.05), system),
         (Damping(propellant="loss-modulus"), with_loss),
-        (Damping(propellant="coefficients", propellant_coefficients=(0.0, 3e4, 3e4)), system),
+        (Damping(propellant="kelvin-voigt", propellant_viscosity=300.0), system),
         (Damping(vehicle_ratio=0.02), system),
     ):
         m = to_statespace(sys, "elastic", ATLAS.signals, damping)
@@ -151,6 +171,11 @@ def test_damping_options_change_the_poles():
         assert m.omega.size == base.omega.size
     with pytest.raises(InputError, match="loss_coefficient"):
         to_statespace(system, "elastic", ATLAS.signals, Damping(propellant="loss-modulus"))
+    coefficients = Damping(propellant="coefficients", propellant_coefficients=(0.0, 3e4, 3e4))
+    m = to_statespace(system, "elastic", ATLAS.signals, coefficients, basis="free-free")
+    assert np.linalg.eigvals(np.asarray(m.ss.A)).real.min() < -1.0
+    with pytest.raises(InputError, match="free-free modes"):  # the report's k_n belong to its basis
+        to_statespace(system, "elastic", ATLAS.signals, coefficients)
 
 
 def test_truncation_keeps_the_lowest_modes_and_its_static_effect_is_small():

@@ -57,8 +57,8 @@ def test_bode_figure_and_csv(capsys, tmp_path):
         capsys,
         "bode",
         "atlas-fire",
-        "--output",
-        "propellant_twist",
+        "--signal",
+        "propellant_twist_36",
         "-o",
         str(png),
         "--csv",
@@ -82,7 +82,9 @@ def test_bode_text_for_a_case_without_viscoelastic_data(capsys):
 @pytest.mark.parametrize(
     ("argv", "fragment"),
     [
-        (["bode", "atlas-fire", "--output", "nose_angle"], "unknown output 'nose_angle'"),
+        (["bode", "atlas-fire", "--signal", "nose_angle"], "unknown output 'nose_angle'"),
+        (["bode", "atlas-fire", "--signal", "propellant_twist"], "propellant_twist_29"),  # says what exists
+        (["statespace", "atlas-fire", "--assumption", "rigid", "--vehicle-modes", "41"], "[1, 40]"),
         (
             ["statespace", "atlas-fire", "--assumption", "rigid", "--npz", "/nonexistent/dir/m.npz"],
             "does not exist",
@@ -109,6 +111,9 @@ def test_bad_damping_in_case_exits_2(capsys, tmp_path):
     [
         ["statespace", "atlas-fire", "--assumption", "rigid", "--modes", "0"],
         ["statespace", "atlas-fire", "--assumption", "rigid", "--cutoff-hz", "-3"],
+        ["statespace", "atlas-fire", "--assumption", "rigid", "--basis", "plastic"],
+        ["statespace", "disc-shaft-neoprene", "--assumption", "elastic", "--propellant-modes", "0"],
+        ["bode", "atlas-fire", "--vehicle-modes", "-1"],
     ],
 )
 def test_bad_truncation_options_exit_2(argv):
@@ -131,3 +136,32 @@ def test_fmu_build_bad_input_exits_2(capsys, tmp_path, monkeypatch, argv, fragme
     code, _out, err = run(capsys, *argv)
     assert code == 2 and fragment in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("command", "extra"),
+    [
+        ("statespace", ["--assumption", "elastic", "--json"]),
+        ("bode", ["--points", "20"]),
+        ("fmu", ["--assumption", "elastic"]),
+    ],
+)
+def test_every_model_command_takes_the_basis_and_mode_counts(capsys, tmp_path, monkeypatch, command, extra):
+    monkeypatch.chdir(tmp_path)
+    argv = [command, "atlas-fire", *extra, "--basis", "free-free", "--propellant-modes", "5"]
+    code, out, err = run(capsys, *argv, "--vehicle-modes", "30")
+    assert code == 0, err
+    if command == "statespace":
+        doc = json.loads(out)
+        assert doc["settings"]["basis"] == "free-free" and doc["settings"]["propellant_modes"] == 5
+        assert doc["states"] == 2 * (30 + 4 * 5 - 4)  # four bond constraints
+
+
+def test_json_into_a_closed_pipe_ends_quietly(tmp_path):
+    """`lvtorsion ... --json | head -1`: no BrokenPipe traceback, exit 0."""
+    import subprocess
+    import sys
+
+    command = f"{sys.executable} -m response.cli statespace atlas-fire --assumption elastic --json | head -1"
+    done = subprocess.run(command, shell=True, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and done.stdout.strip() == "{" and "Traceback" not in done.stderr

@@ -22,8 +22,16 @@ def test_system_json_contract(capsys):
     assert omega == sorted(omega)
 
 
-@pytest.mark.parametrize("method", ["primal", "lagrange", "fe"])
-def test_system_methods_agree(capsys, method):
+@pytest.mark.parametrize(
+    ("method", "basis"),
+    [
+        ("primal", "fixed-interface"),
+        ("primal", "free-free"),
+        ("lagrange", "free-free"),
+        ("fe", "fixed-interface"),
+    ],
+)
+def test_system_methods_agree(capsys, method, basis):
     code, out, _ = run(
         capsys,
         "system",
@@ -32,13 +40,20 @@ def test_system_methods_agree(capsys, method):
         "elastic",
         "--method",
         method,
+        "--basis",
+        basis,
         "--propellant-modes",
         "10",
         "--json",
     )
     assert code == 0
     first = json.loads(out)["modes"][1]["omega_rad_s"]
-    assert first == pytest.approx(226, rel=0.02)
+    assert first == pytest.approx(225.5, rel=0.02)
+
+
+def test_lagrange_needs_the_free_free_basis(capsys):
+    code, _out, err = run(capsys, "system", "atlas-fire", "--assumption", "elastic", "--method", "lagrange")
+    assert code == 2 and "use basis free-free" in err
 
 
 def test_stress_constraint_prints_a_warning(capsys):
@@ -50,6 +65,8 @@ def test_stress_constraint_prints_a_warning(capsys):
         "elastic",
         "--propellant-modes",
         "5",
+        "--basis",
+        "free-free",
         "--stress-constraint",
     )
     assert code == 0 and "warning" in err and "pins the vehicle" in err

@@ -206,7 +206,9 @@ def test_native_backend_gives_the_same_answer(capsys, tmp_path):
         assert outs[backend]["backend"] == backend
     for name, values in outs["native"]["assumptions"].items():
         for key, value in values.items():
-            if key.startswith(("peak", "rms")):
+            if key.endswith("_station"):
+                assert value == outs["pythonfmu"]["assumptions"][name][key]
+            elif key.startswith(("peak", "rms")):
                 assert value == pytest.approx(
                     outs["pythonfmu"]["assumptions"][name][key], rel=1e-10, abs=1e-300
                 )

@@ -1,0 +1,366 @@
+"""The coupled propellant–vehicle model in component coordinates, for each basis and assumption.
+
+Coordinates z = [vehicle coordinates c; the modal coordinates of each slice]. The station rotations are
+θ = T_v c, with T_v the identity (all stations, the default: the lumped vehicle itself) or the lowest
+free-free vehicle modes (``vehicle_modes_count``).
+
+* **fixed-interface** (Craig–Bampton, the default): a slice bonded at radius a deflects as
+  ρ(r) = r θ_s + Σ a_n p_n(r): its rigid rotation with the bond face (the static constraint mode: it
+  carries no strain) plus the exact shear modes with the bonded face pinned and the other face free
+  (free-pinned for a case bond, pinned-free for a bore bond). The bond holds by construction; the slice
+  adds its polar inertia J_p to its station and the mass couplings L_n = 2π l δ ∫ r² p_n dr between θ_s
+  and a_n (kinetic energy ½ J_p θ̇_s² + θ̇_s Σ L_n ȧ_n + ½ Σ M_n ȧ_n²); strain energy ½ Σ M_n ω_n² a_n².
+  The vehicle modes, where truncated, are those of the vehicle with the propellant's rigid inertia.
+* **free-free** (the report, ch. III): each slice in its free-free shear modes q_n = a_n / R0 (generalized
+  inertia M_Fn R0², eq 3-49), the bond a constraint G z = 0 (eqs 3-24, 3-25, 3-46). Vehicle modes, where
+  truncated, are the bare vehicle's.
+* **rigid**: no propellant coordinates; each slice's J_p lumped at its station.
+
+The viscoelastic assumption (eq 2-39) gives each propellant mode its own viscoelastic frequency, in
+either basis. Damping (:mod:`modal_model.damping`): the vehicle's as one physical matrix on the stations,
+the propellant's per mode.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import linalg
+
+from .damping import UNDAMPED, Damping, propellant_modal_damping, vehicle_damping_matrix
+from .errors import InputError
+from .fixed_interface import FixedInterfaceModes, fixed_interface_modes
+from .propellant import HollowCylinder, ShearModes, bond_radius, check_modes, free_radius, shear_modes
+from .system import DEFAULT_PROPELLANT_MODES, Assumption, Basis, PropellantVehicle, check_basis
+from .vehicle import TorsionVehicle, vehicle_modes
+from .viscoelastic import viscoelastic_frequency
+
+
+@dataclass(frozen=True, eq=False)
+class BondedSlice:
+    """One slice expressed in the coupled model's coordinates z (result object).
+
+    Attributes
+    ----------
+    station : str
+        The vehicle station it is bonded to.
+    cylinder : HollowCylinder
+        The slice (its own length).
+    bond : {"outer", "inner"}
+    twist : numpy.ndarray
+        Row: φ(r_f) − φ(a) = twist · z, the free face's rotation relative to the bonded face [rad].
+    momentum : numpy.ndarray
+        Row: the slice's angular momentum H = 2π l δ ∫ r² ρ̇ dr = momentum · ż [kg·m²·rad/s]; the torque
+        through the bond is momentum · z̈.
+    deflection : callable
+        ``deflection(r)`` -> matrix (len(r), n): ρ(r) = deflection(r) @ z [m].
+    modes : ShearModes, FixedInterfaceModes or None
+        The component shapes (None for the rigid assumption).
+    """
+
+    station: str
+    cylinder: HollowCylinder
+    bond: str
+    twist: np.ndarray
+    momentum: np.ndarray
+    deflection: Callable[[np.ndarray], np.ndarray] = field(repr=False)
+    modes: ShearModes | FixedInterfaceModes | None = None
+
+    @property
+    def bond_radius(self) -> float:
+        return bond_radius(self.cylinder, self.bond)  # type: ignore[arg-type]
+
+    @property
+    def bond_area_moment(self) -> float:
+        """2π a² l [m³]: bond shear stress = bond torque / this."""
+        return 2.0 * np.pi * self.bond_radius**2 * self.cylinder.length
+
+
+@dataclass(frozen=True, eq=False)
+class CoupledModel:
+    """M z̈ + C ż + K z = forces, subject to G z = 0 (result object).
+
+    Attributes
+    ----------
+    assumption, basis : str
+    mass, stiffness, damping : numpy.ndarray
+        (n, n), SI in the coordinates' own units.
+    constraint : numpy.ndarray
+        G, shape (n_c, n): the free-free bond; empty for the other bases.
+    vehicle : numpy.ndarray
+        V, shape (n_stations, n): station rotations θ = V z.
+    slices : tuple of BondedSlice
+    settings : dict
+        What produced it (basis, numbers of modes).
+    """
+
+    assumption: str
+    basis: str
+    mass: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    constraint: np.ndarray
+    vehicle: np.ndarray
+    slices: tuple[BondedSlice, ...]
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def size(self) -> int:
+        return int(self.mass.shape[0])
+
+
+def vehicle_coordinates(vehicle: TorsionVehicle, count: int | None) -> np.ndarray:
+    """T_v (n_stations, n_v): the identity for all stations, else the lowest `count` free-free modes."""
+    n = len(vehicle.stations)
+    if count is None:
+        return np.eye(n)
+    return vehicle_modes(vehicle, count).shapes.T  # validates count
+
+
+def _place(rows: int, columns: int, offset: int, block: np.ndarray) -> np.ndarray:
+    """A (rows, columns) zero matrix with `block` in the columns offset..offset + block.shape[1]."""
+    out = np.zeros((rows, columns))
+    out[:, offset : offset + block.shape[1]] = block
+    return out
+
+
+def _component_frequencies(
+    system: PropellantVehicle, assumption: Assumption, modes: ShearModes | FixedInterfaceModes
+) -> np.ndarray:
+    if assumption == "viscoelastic":
+        return viscoelastic_frequency(modes.omega, system.propellant.shear_modulus, system.viscoelastic)
+    return modes.omega
+
+
+def _propellant_damping(
+    system: PropellantVehicle, assumption: Assumption, damping: Damping, modes, omega, share
+) -> np.ndarray:
+    return propellant_modal_damping(
+        damping,
+        modes,
+        omega,
+        system.propellant.shear_modulus,
+        system.viscoelastic,
+        assumption == "viscoelastic",
+        share,
+    )
+
+
+def _fixed_interface(
+    system: PropellantVehicle,
+    assumption: Assumption,
+    damping: Damping,
+    n_modes: int,
+    count: int | None,
+    residual: bool = True,
+) -> CoupledModel:
+    if damping.propellant == "coefficients":
+        raise InputError(
+            "damping.propellant",
+            "'coefficients' are the report's k_n of its free-free modes (eq 3-23); use basis = 'free-free' "
+            "or another propellant damping",
+        )
+    bond = system.attachment_radius
+    index = system.vehicle.index
+    loaded = system.rigid_vehicle()
+    t_v = vehicle_coordinates(loaded, count)
+    n_v = t_v.shape[1]
+    slices = system.slices
+    modes = [fixed_interface_modes(s, bond, n_modes, residual=residual) for s in slices]
+    starts = np.cumsum([n_v] + [m.n_modes for m in modes])
+    n = int(starts[-1])
+    mass = np.zeros((n, n))
+    stiffness = np.zeros((n, n))
+    prop_damping = np.zeros(n)
+    mass[:n_v, :n_v] = t_v.T @ loaded.mass_matrix() @ t_v
+    stiffness[:n_v, :n_v] = t_v.T @ loaded.stiffness_matrix() @ t_v
+    vehicle = _place(len(loaded.stations), n, 0, t_v)
+    out = []
+    for k, (att, s, m) in enumerate(zip(system.attachments, slices, modes, strict=True)):
+        block = slice(int(starts[k]), int(starts[k + 1]))
+        omega = _component_frequencies(system, assumption, m)
+        theta = vehicle[index[att.station]]
+        mass[block, block] = np.diag(m.generalized_mass)
+        stiffness[block, block] = np.diag(m.generalized_mass * omega**2)
+        coupling = np.outer(theta[:n_v], m.rigid_coupling)
+        mass[:n_v, block] = coupling
+        mass[block, :n_v] = coupling.T
+        prop_damping[block] = m.generalized_mass * _propellant_damping(
+            system, assumption, damping, m, omega, att.share
+        )
+        r_f = free_radius(s, bond)
+        twist = np.zeros(n)
+        twist[block] = m.shape(np.array([r_f]))[:, 0] / r_f  # p_n vanishes at the bond
+        momentum = s.polar_inertia * theta
+        momentum[block] += m.rigid_coupling
+
+        def deflection(r, theta=theta, block=block, m=m):
+            r = np.atleast_1d(np.asarray(r, dtype=float))
+            rows = r[:, None] * theta[None, :]
+            rows[:, block] += m.shape(r).T
+            return rows
+
+        out.append(BondedSlice(att.station, s, bond, twist, momentum, deflection, m))
+    c = vehicle.T @ vehicle_damping_matrix(system.vehicle, damping) @ vehicle + np.diag(prop_damping)
+    settings = {
+        "basis": "fixed-interface",
+        "propellant_modes": n_modes,
+        "residual_vector": residual,
+        "vehicle_modes": n_v,
+    }
+    return CoupledModel(
+        assumption, "fixed-interface", mass, stiffness, c, np.zeros((0, n)), vehicle, tuple(out), settings
+    )
+
+
+def _free_free(
+    system: PropellantVehicle,
+    assumption: Assumption,
+    damping: Damping,
+    n_modes: int,
+    count: int | None,
+) -> CoupledModel:
+    bond = system.attachment_radius
+    index = system.vehicle.index
+    t_v = vehicle_coordinates(system.vehicle, count)
+    n_v = t_v.shape[1]
+    slices = system.slices
+    modes = [shear_modes(s, n_modes, "free-free") for s in slices]
+    n = n_v + n_modes * len(slices)
+    mass = np.zeros((n, n))
+    stiffness = np.zeros((n, n))
+    prop_damping = np.zeros(n)
+    mass[:n_v, :n_v] = t_v.T @ system.vehicle.mass_matrix() @ t_v
+    stiffness[:n_v, :n_v] = t_v.T @ system.vehicle.stiffness_matrix() @ t_v
+    vehicle = _place(len(system.vehicle.stations), n, 0, t_v)
+    constraint = np.zeros((len(slices), n))
+    r_0 = system.propellant.outer_radius
+    a = system.radius
+    out = []
+    for k, (att, s, m) in enumerate(zip(system.attachments, slices, modes, strict=True)):
+        block = slice(n_v + k * n_modes, n_v + (k + 1) * n_modes)
+        omega = _component_frequencies(system, assumption, m)
+        theta = vehicle[index[att.station]]
+        inertia = m.generalized_inertia  # q_n = a_n / R0
+        mass[block, block] = np.diag(inertia)
+        stiffness[block, block] = np.diag(inertia * omega**2)
+        prop_damping[block] = inertia * _propellant_damping(system, assumption, damping, m, omega, att.share)
+        # The bond (eq 3-46): Σ q_n (R0 / a) p_n(a) − θ_s = 0.
+        constraint[k, block] = (r_0 / a) * m.shape(np.array([a]))[:, 0]
+        constraint[k] -= theta
+        r_f = free_radius(s, bond)
+        faces = m.shape(np.array([r_f, a]))
+        twist = np.zeros(n)
+        twist[block] = r_0 * (faces[:, 0] / r_f - faces[:, 1] / a)
+        # H = J_p q̇_0: by orthogonality with p_0 = r / R0 (eq B-8) only the rigid rotation carries momentum.
+        momentum = np.zeros(n)
+        momentum[block.start] = s.polar_inertia
+
+        def deflection(r, block=block, m=m):
+            r = np.atleast_1d(np.asarray(r, dtype=float))
+            rows = np.zeros((r.size, n))
+            rows[:, block] = r_0 * m.shape(r).T  # ρ = R0 Σ q_n p_n (eq 3-55)
+            return rows
+
+        out.append(BondedSlice(att.station, s, bond, twist, momentum, deflection, m))
+    c = vehicle.T @ vehicle_damping_matrix(system.vehicle, damping) @ vehicle + np.diag(prop_damping)
+    settings = {"basis": "free-free", "propellant_modes": n_modes, "vehicle_modes": n_v}
+    return CoupledModel(
+        assumption, "free-free", mass, stiffness, c, constraint, vehicle, tuple(out), settings
+    )
+
+
+def _rigid(system: PropellantVehicle, damping: Damping, count: int | None, basis: Basis) -> CoupledModel:
+    loaded = system.rigid_vehicle()
+    index = system.vehicle.index
+    t_v = vehicle_coordinates(loaded, count)
+    n = t_v.shape[1]
+    vehicle = t_v
+    out = []
+    for att, s in zip(system.attachments, system.slices, strict=True):
+        theta = vehicle[index[att.station]]
+
+        def deflection(r, theta=theta):
+            return np.atleast_1d(np.asarray(r, dtype=float))[:, None] * theta[None, :]  # ρ = r θ
+
+        out.append(
+            BondedSlice(
+                att.station, s, system.attachment_radius, np.zeros(n), s.polar_inertia * theta, deflection
+            )
+        )
+    c = vehicle.T @ vehicle_damping_matrix(system.vehicle, damping) @ vehicle
+    settings = {"basis": basis, "propellant_modes": 0, "vehicle_modes": n}
+    return CoupledModel(
+        "rigid",
+        basis,
+        t_v.T @ loaded.mass_matrix() @ t_v,
+        t_v.T @ loaded.stiffness_matrix() @ t_v,
+        c,
+        np.zeros((0, n)),
+        vehicle,
+        tuple(out),
+        settings,
+    )
+
+
+def assemble(
+    system: PropellantVehicle,
+    assumption: Assumption,
+    basis: Basis = "fixed-interface",
+    *,
+    propellant_modes: int | None = None,
+    vehicle_modes_count: int | None = None,
+    damping: Damping | None = None,
+    residual: bool = True,
+) -> CoupledModel:
+    """The coupled model of `system` for one assumption in one basis.
+
+    Parameters
+    ----------
+    system : PropellantVehicle
+    assumption : {"elastic", "viscoelastic", "rigid"}
+    basis : {"fixed-interface", "free-free"}
+        The propellant's component basis (the rigid assumption has none: the basis is only recorded).
+    propellant_modes : int, optional
+        Shear modes per slice (default :data:`modal_model.system.DEFAULT_PROPELLANT_MODES` of the basis).
+    vehicle_modes_count : int, optional
+        Vehicle coordinates: default all stations (the lumped vehicle exactly), else its lowest modes.
+    damping : Damping, optional
+        Default: undamped.
+    residual : bool
+        Fixed-interface basis: add each slice's residual inertia vector (default; False gives the plain
+        Craig–Bampton basis, for the convergence study).
+
+    Returns
+    -------
+    CoupledModel
+    """
+
+    assumption = system.check_assumption(assumption)
+    basis = check_basis(basis)
+    damping = UNDAMPED if damping is None else damping
+    if assumption == "rigid":
+        return _rigid(system, damping, vehicle_modes_count, basis)
+    n_modes = check_modes(DEFAULT_PROPELLANT_MODES[basis] if propellant_modes is None else propellant_modes)
+    if basis == "fixed-interface":
+        return _fixed_interface(system, assumption, damping, n_modes, vehicle_modes_count, residual)
+    return _free_free(system, assumption, damping, n_modes, vehicle_modes_count)
+
+
+def undamped_modes(model: CoupledModel) -> tuple[np.ndarray, np.ndarray]:
+    """System frequencies ω [rad/s] (ascending) and mode shapes z (rows), mass-normalized in z.
+
+    The bond, where it is a constraint, is eliminated with an orthonormal null-space basis (the primal
+    form); then ``eigh(K, M)``.
+    """
+    if model.constraint.shape[0]:
+        basis = linalg.null_space(model.constraint)
+    else:
+        basis = np.eye(model.size)
+    km = basis.T @ model.stiffness @ basis
+    mm = basis.T @ model.mass @ basis
+    omega2, y = linalg.eigh(0.5 * (km + km.T), 0.5 * (mm + mm.T))
+    omega2[0] = 0.0  # the one rigid roll of the connected free-free system (round-off otherwise)
+    return np.sqrt(np.clip(omega2, 0.0, None)), (basis @ y).T

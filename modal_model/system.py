@@ -1,0 +1,123 @@
+"""The coupled system's definition: propellant, vehicle, where the slices are bonded, and the choices a
+model is built with (propellant assumption, component basis)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, get_args
+
+from .errors import InputError
+from .propellant import Bond, HollowCylinder
+from .vehicle import TorsionVehicle
+from .viscoelastic import ViscoelasticModulus
+
+Assumption = Literal["elastic", "viscoelastic", "rigid"]
+ASSUMPTIONS: tuple[str, ...] = get_args(Assumption)
+
+#: Component bases of the propellant: the fixed-interface (Craig–Bampton) one and the report's free-free.
+Basis = Literal["fixed-interface", "free-free"]
+BASES: tuple[str, ...] = get_args(Basis)
+DEFAULT_BASIS: Basis = "fixed-interface"
+
+#: Shear modes per slice by basis (docs/VALIDATION.md section 2). Fixed-interface: 9 put the first 8 system
+#: frequencies of every built-in case within 1e-5 of the FE reference, 11 the elastic Atlas propellant
+#: twists within 1e-3 of the exact frequency response; 12 for margin. Free-free: the first version's 40,
+#: within 0.5 % in frequency.
+DEFAULT_PROPELLANT_MODES: dict[str, int] = {"fixed-interface": 12, "free-free": 40}
+
+
+def check_basis(basis: str) -> Basis:
+    """Return `basis` if it is one of :data:`BASES`, else raise :class:`InputError`."""
+    if basis not in BASES:
+        raise InputError("basis", f"unknown basis {basis!r}; allowed: {', '.join(BASES)}")
+    return basis  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class Attachment:
+    """One propellant slice: the vehicle station it is bonded to and its share of the propellant length."""
+
+    station: str
+    share: float
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.share <= 1.0:
+            raise InputError(f"coupling.{self.station}", f"share must lie in (0, 1]; got {self.share!r}")
+
+
+@dataclass(frozen=True)
+class PropellantVehicle:
+    """The coupled system's inputs (SI).
+
+    Parameters
+    ----------
+    propellant : HollowCylinder
+        The whole propellant; it is split into slices of length ``share · l``.
+    vehicle : TorsionVehicle
+        The vehicle *without* the propellant's inertia.
+    attachments : tuple of Attachment
+        Where the slices sit; shares add up to 1.
+    attachment_radius : {"outer", "inner"}
+        Bond at R0 (vehicle case) or at Ri (the disc-shaft rig's disc on its shaft).
+    viscoelastic : ViscoelasticModulus or None
+        Needed for the viscoelastic assumption.
+    """
+
+    propellant: HollowCylinder
+    vehicle: TorsionVehicle
+    attachments: tuple[Attachment, ...]
+    attachment_radius: Bond = "outer"
+    viscoelastic: ViscoelasticModulus | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "attachments", tuple(self.attachments))
+        if not self.attachments:
+            raise InputError("coupling.stations", "at least one attachment station is required")
+        index = self.vehicle.index
+        for a in self.attachments:
+            if a.station not in index:
+                raise InputError("coupling.stations", f"unknown vehicle station {a.station!r}")
+        names = [a.station for a in self.attachments]
+        if len(set(names)) != len(names):
+            raise InputError("coupling.stations", "a station is listed twice")
+        total = sum(a.share for a in self.attachments)
+        if abs(total - 1.0) > 1e-9:
+            raise InputError("coupling.stations", f"slice shares must add up to 1; got {total:.12g}")
+        if self.attachment_radius not in ("outer", "inner"):
+            raise InputError(
+                "coupling.attachment_radius", f"must be 'outer' or 'inner'; got {self.attachment_radius!r}"
+            )
+
+    @property
+    def radius(self) -> float:
+        """The attachment radius r_a [m]."""
+        c = self.propellant
+        return c.outer_radius if self.attachment_radius == "outer" else c.inner_radius
+
+    @property
+    def slices(self) -> list[HollowCylinder]:
+        """One pure-shear cylinder per attachment, of length share · l."""
+        c = self.propellant
+        return [
+            HollowCylinder(c.outer_radius, c.inner_radius, c.length * a.share, c.density, c.shear_modulus)
+            for a in self.attachments
+        ]
+
+    def rigid_vehicle(self) -> TorsionVehicle:
+        """The vehicle with each slice's rigid polar inertia lumped at its station (rigid assumption)."""
+        return self.vehicle.with_added_inertia(
+            {a.station: s.polar_inertia for a, s in zip(self.attachments, self.slices, strict=True)}
+        )
+
+    def check_assumption(self, assumption: str) -> Assumption:
+        """Return `assumption` if this system has the data for it, else raise :class:`InputError`."""
+        if assumption not in ASSUMPTIONS:
+            raise InputError(
+                "assumption", f"unknown assumption {assumption!r}; allowed: {', '.join(ASSUMPTIONS)}"
+            )
+        if assumption == "viscoelastic" and self.viscoelastic is None:
+            raise InputError(
+                "assumption",
+                "viscoelastic needs [propellant.viscoelastic] constants, which this case does not have",
+            )
+        return assumption  # type: ignore[return-value]
