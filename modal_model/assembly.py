@@ -92,6 +92,10 @@ class CoupledModel:
     vehicle : numpy.ndarray
         V, shape (n_stations, n): station rotations θ = V z.
     slices : tuple of BondedSlice
+    relaxation : tuple of (float, numpy.ndarray)
+        The prony assumption's Maxwell branches: (τ_i [s], the diagonal stiffness k_j g_i / G0 it adds to
+        each propellant coordinate j, zero elsewhere). A branch acts through an internal coordinate b_i:
+        force k (z − b_i), τ_i ḃ_i = z − b_i. Empty for the other assumptions.
     settings : dict
         What produced it (basis, numbers of modes).
     """
@@ -104,6 +108,7 @@ class CoupledModel:
     constraint: np.ndarray
     vehicle: np.ndarray
     slices: tuple[BondedSlice, ...]
+    relaxation: tuple[tuple[float, np.ndarray], ...] = ()
     settings: dict = field(default_factory=dict)
 
     @property
@@ -129,6 +134,9 @@ def _place(rows: int, columns: int, offset: int, block: np.ndarray) -> np.ndarra
 def _component_frequencies(
     system: PropellantVehicle, assumption: Assumption, modes: ShearModes | FixedInterfaceModes
 ) -> np.ndarray:
+    """The frequencies whose squares give each mode's stiffness: elastic (G0), eq 2-39, or relaxed (G∞)."""
+    if assumption == "prony":
+        return modes.omega * np.sqrt(system.prony.long_term_modulus / system.propellant.shear_modulus)
     if assumption == "viscoelastic":
         return viscoelastic_frequency(modes.omega, system.propellant.shear_modulus, system.viscoelastic)
     return modes.omega
@@ -137,6 +145,10 @@ def _component_frequencies(
 def _propellant_damping(
     system: PropellantVehicle, assumption: Assumption, damping: Damping, modes, omega, share
 ) -> np.ndarray:
+    if (
+        assumption == "prony"
+    ):  # the material's own loss damps it: the [damping] propellant settings do not apply
+        return np.zeros(modes.n_modes)
     return propellant_modal_damping(
         damping,
         modes,
@@ -145,6 +157,20 @@ def _propellant_damping(
         system.viscoelastic,
         assumption == "viscoelastic",
         share,
+    )
+
+
+def _relaxation(
+    system: PropellantVehicle, assumption: Assumption, elastic_stiffness: np.ndarray
+) -> tuple[tuple[float, np.ndarray], ...]:
+    """Maxwell branches of the prony assumption: k_j g_i / G0 on each propellant coordinate (correspondence
+    principle: a homogeneous propellant's stiffness in any fixed shapes scales with its modulus)."""
+    if assumption != "prony":
+        return ()
+    g0 = system.propellant.shear_modulus
+    series = system.prony
+    return tuple(
+        (tau, elastic_stiffness * g / g0) for g, tau in zip(series.moduli, series.times, strict=True)
     )
 
 
@@ -174,6 +200,7 @@ def _fixed_interface(
     mass = np.zeros((n, n))
     stiffness = np.zeros((n, n))
     prop_damping = np.zeros(n)
+    elastic = np.zeros(n)  # propellant stiffness at G0 per coordinate
     mass[:n_v, :n_v] = t_v.T @ loaded.mass_matrix() @ t_v
     stiffness[:n_v, :n_v] = t_v.T @ loaded.stiffness_matrix() @ t_v
     vehicle = _place(len(loaded.stations), n, 0, t_v)
@@ -184,6 +211,7 @@ def _fixed_interface(
         theta = vehicle[index[att.station]]
         mass[block, block] = np.diag(m.generalized_mass)
         stiffness[block, block] = np.diag(m.generalized_mass * omega**2)
+        elastic[block] = m.generalized_stiffness
         coupling = np.outer(theta[:n_v], m.rigid_coupling)
         mass[:n_v, block] = coupling
         mass[block, :n_v] = coupling.T
@@ -211,7 +239,16 @@ def _fixed_interface(
         "vehicle_modes": n_v,
     }
     return CoupledModel(
-        assumption, "fixed-interface", mass, stiffness, c, np.zeros((0, n)), vehicle, tuple(out), settings
+        assumption,
+        "fixed-interface",
+        mass,
+        stiffness,
+        c,
+        np.zeros((0, n)),
+        vehicle,
+        tuple(out),
+        _relaxation(system, assumption, elastic),
+        settings,
     )
 
 
@@ -232,6 +269,7 @@ def _free_free(
     mass = np.zeros((n, n))
     stiffness = np.zeros((n, n))
     prop_damping = np.zeros(n)
+    elastic = np.zeros(n)
     mass[:n_v, :n_v] = t_v.T @ system.vehicle.mass_matrix() @ t_v
     stiffness[:n_v, :n_v] = t_v.T @ system.vehicle.stiffness_matrix() @ t_v
     vehicle = _place(len(system.vehicle.stations), n, 0, t_v)
@@ -246,6 +284,7 @@ def _free_free(
         inertia = m.generalized_inertia  # q_n = a_n / R0
         mass[block, block] = np.diag(inertia)
         stiffness[block, block] = np.diag(inertia * omega**2)
+        elastic[block] = inertia * m.omega**2
         prop_damping[block] = inertia * _propellant_damping(system, assumption, damping, m, omega, att.share)
         # The bond (eq 3-46): Σ q_n (R0 / a) p_n(a) − θ_s = 0.
         constraint[k, block] = (r_0 / a) * m.shape(np.array([a]))[:, 0]
@@ -268,7 +307,16 @@ def _free_free(
     c = vehicle.T @ vehicle_damping_matrix(system.vehicle, damping) @ vehicle + np.diag(prop_damping)
     settings = {"basis": "free-free", "propellant_modes": n_modes, "vehicle_modes": n_v}
     return CoupledModel(
-        assumption, "free-free", mass, stiffness, c, constraint, vehicle, tuple(out), settings
+        assumption,
+        "free-free",
+        mass,
+        stiffness,
+        c,
+        constraint,
+        vehicle,
+        tuple(out),
+        _relaxation(system, assumption, elastic),
+        settings,
     )
 
 
@@ -301,6 +349,7 @@ def _rigid(system: PropellantVehicle, damping: Damping, count: int | None, basis
         np.zeros((0, n)),
         vehicle,
         tuple(out),
+        (),
         settings,
     )
 
@@ -320,7 +369,9 @@ def assemble(
     Parameters
     ----------
     system : PropellantVehicle
-    assumption : {"elastic", "viscoelastic", "rigid"}
+    assumption : {"elastic", "viscoelastic", "prony", "rigid"}
+        prony: the modal stiffnesses at G∞ plus one Maxwell branch per term on every propellant coordinate
+        (:attr:`CoupledModel.relaxation`); the [damping] propellant settings do not apply to it.
     basis : {"fixed-interface", "free-free"}
         The propellant's component basis (the rigid assumption has none: the basis is only recorded).
     propellant_modes : int, optional

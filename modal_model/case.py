@@ -6,6 +6,7 @@ missing and unknown keys (typos are caught with a suggestion); all values come o
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import tomllib
 from dataclasses import dataclass, field
@@ -15,10 +16,19 @@ from typing import Any
 
 from .damping import UNDAMPED, Damping
 from .errors import InputError
+from .prony import (
+    WLF,
+    PronyMaterial,
+    PronySeries,
+    check_band,
+    fit_prony,
+    read_master_curve,
+    storage_law_data,
+)
 from .propellant import HollowCylinder
 from .statespace import Signals, TorsionStateSpace, to_statespace
 from .system import DEFAULT_BASIS, Attachment, Basis, PropellantVehicle, check_basis
-from .units import parse_quantity, require_finite
+from .units import parse_quantity, parse_temperature, require_finite
 from .vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
 from .viscoelastic import ViscoelasticModulus
 
@@ -61,6 +71,8 @@ class Case:
         The ``[damping]`` section (all zero when absent).
     basis : {"fixed-interface", "free-free"}
         ``[coupling] basis``: the propellant's component basis (default fixed-interface).
+    prony : PronyMaterial or None
+        The ``[propellant.prony]`` section (terms at the reference temperature, fit, WLF, temperature).
     document : dict
         The raw TOML document, for sections read by other layers.
     """
@@ -76,6 +88,7 @@ class Case:
     signals: Signals | None = None
     damping: Damping = field(default_factory=Damping)
     basis: Basis = DEFAULT_BASIS
+    prony: PronyMaterial | None = None
     document: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def require_system(self) -> PropellantVehicle:
@@ -85,8 +98,19 @@ class Case:
         return self.system
 
     def assumptions(self) -> list[str]:
-        """The propellant assumptions this case has data for."""
-        return ["elastic", "viscoelastic", "rigid"] if self.viscoelastic is not None else ["elastic", "rigid"]
+        """The propellant assumptions this case has data for, in report order."""
+        have = {"viscoelastic": self.viscoelastic is not None, "prony": self.prony is not None}
+        return [a for a in ("elastic", "viscoelastic", "prony", "rigid") if have.get(a, True)]
+
+    def with_temperature(self, temperature: float) -> Case:
+        """The same case at another temperature [K]: the Prony terms shifted by the case's WLF constants."""
+        if self.prony is None:
+            raise InputError("--temperature", f"case {self.name!r} has no [propellant.prony] to shift")
+        if self.prony.wlf is None:
+            raise InputError("--temperature", f"case {self.name!r} has no [propellant.prony.wlf] constants")
+        material = dataclasses.replace(self.prony, temperature=temperature)
+        system = None if self.system is None else dataclasses.replace(self.system, prony=material.at())
+        return dataclasses.replace(self, prony=material, system=system)
 
     def statespace(
         self,
@@ -177,7 +201,7 @@ def read_document(case: str | Path) -> tuple[str, str, dict[str, Any]]:
 
 def _propellant(table: object) -> tuple[HollowCylinder, ViscoelasticModulus | None]:
     keys = {"outer_radius", "inner_radius", "length", "density", "shear_modulus"}
-    table = check_keys(table, "propellant", keys, {"viscoelastic"})
+    table = check_keys(table, "propellant", keys, {"viscoelastic", "prony", "temperature"})
     units = {
         "outer_radius": "m",
         "inner_radius": "m",
@@ -218,6 +242,102 @@ def _propellant(table: object) -> tuple[HollowCylinder, ViscoelasticModulus | No
     if k2 < 0.0:
         raise InputError(f"{where}.loss_coefficient", f"must be >= 0; got {visco['loss_coefficient']!r}")
     return cylinder, ViscoelasticModulus(k1, kappa, k2, epsilon)
+
+
+PRONY_SOURCES = ("terms", "fit", "master_curve")
+
+
+def _wlf(table: object, where: str) -> WLF:
+    table = check_keys(table, where, {"c1", "c2", "reference_temperature", "valid_range"})
+    span = table["valid_range"]
+    if not (isinstance(span, list) and len(span) == 2):
+        raise InputError(
+            f"{where}.valid_range", f'must be two temperatures, e.g. ["-40 degC", "60 degC"]; got {span!r}'
+        )
+    return WLF(
+        require_finite(table["c1"], f"{where}.c1"),
+        parse_quantity(table["c2"], "K", f"{where}.c2"),
+        parse_temperature(table["reference_temperature"], f"{where}.reference_temperature"),
+        tuple(parse_temperature(t, f"{where}.valid_range") for t in span),
+    )
+
+
+def _prony(
+    table: dict, cylinder: HollowCylinder, visco: ViscoelasticModulus | None, folder: Path | None
+) -> PronyMaterial | None:
+    """``[propellant.prony]``: explicit terms, a fit to the storage law, or to a measured master curve."""
+    temperature = (
+        parse_temperature(table["temperature"], "propellant.temperature") if "temperature" in table else None
+    )
+    if "prony" not in table:
+        return None
+    where = "propellant.prony"
+    prony = check_keys(
+        table["prony"],
+        where,
+        set(),
+        {"long_term_modulus", "terms", "fit", "band", "terms_per_decade", "master_curve", "wlf"},
+    )
+    given = [k for k in PRONY_SOURCES if k in prony]
+    if len(given) != 1:
+        raise InputError(
+            where, "give exactly one of terms (with long_term_modulus), fit = 'storage-law', master_curve"
+        )
+    band = None
+    if "band" in prony:
+        span = prony["band"]
+        if not (isinstance(span, list) and len(span) == 2):
+            raise InputError(
+                f"{where}.band", f'must be two frequencies, e.g. ["1 Hz", "3000 Hz"]; got {span!r}'
+            )
+        band = check_band(tuple(parse_quantity(v, "Hz", f"{where}.band") for v in span), f"{where}.band")
+    per_decade = require_finite(prony.get("terms_per_decade", 2.0), f"{where}.terms_per_decade")
+    fit = None
+    if given == ["terms"]:
+        if "long_term_modulus" not in prony:
+            raise InputError(f"{where}.long_term_modulus", "missing (required with terms)")
+        terms = prony["terms"]
+        if not isinstance(terms, list) or not terms:
+            raise InputError(f"{where}.terms", "must be a non-empty array of { modulus = ..., time = ... }")
+        moduli, times = [], []
+        for k, term in enumerate(terms):
+            w = f"{where}.terms[{k}]"
+            term = check_keys(term, w, {"modulus", "time"})
+            modulus = parse_quantity(term["modulus"], "Pa", f"{w}.modulus", positive=False)
+            if modulus < 0.0:
+                raise InputError(f"{w}.modulus", f"must be >= 0; got {term['modulus']!r}")
+            moduli.append(modulus)
+            times.append(parse_quantity(term["time"], "s", f"{w}.time"))
+        series = PronySeries(
+            parse_quantity(prony["long_term_modulus"], "Pa", f"{where}.long_term_modulus", positive=False),
+            tuple(moduli),
+            tuple(times),
+        )
+    elif given == ["fit"]:
+        if prony["fit"] != "storage-law":
+            raise InputError(f"{where}.fit", f"only 'storage-law' can be fitted; got {prony['fit']!r}")
+        if visco is None:
+            raise InputError(f"{where}.fit", "fitting the storage law needs [propellant.viscoelastic]")
+        if band is None:
+            raise InputError(f"{where}.band", "missing (required with fit = 'storage-law')")
+        loss = visco.loss if visco.loss_coefficient > 0.0 else None
+        f, storage, loss_data = storage_law_data(cylinder.shear_modulus, visco.storage, loss, band)
+        fit = fit_prony(
+            f, storage, loss_data, terms_per_decade=per_decade, source="storage law (eqs 2-37, 2-38)"
+        )
+        series = fit.series
+    else:
+        name = prony["master_curve"]
+        if not isinstance(name, str) or not name:
+            raise InputError(f"{where}.master_curve", f"must be a file name; got {name!r}")
+        path = (folder / name) if folder is not None and not Path(name).is_absolute() else Path(name)
+        f, storage, loss_data = read_master_curve(path)
+        fit = fit_prony(f, storage, loss_data, band_hz=band, terms_per_decade=per_decade, source=path.name)
+        series = fit.series
+    wlf = _wlf(prony["wlf"], f"{where}.wlf") if "wlf" in prony else None
+    material = PronyMaterial(series, fit, wlf, temperature)
+    material.at()  # refuses a temperature outside the WLF data range now, naming the field
+    return material
 
 
 def _entries(table: dict, key: str, where: str) -> list:
@@ -425,6 +545,8 @@ def load_case(case: str | Path) -> Case:
     if not isinstance(title, str):
         raise InputError("title", f"must be a string; got {title!r}")
     cylinder, visco = _propellant(document["propellant"])
+    folder = None if source.startswith("builtin:") else Path(source).parent
+    material = _prony(document["propellant"], cylinder, visco, folder)
     vehicle, with_propellant, system, signals, basis = None, {}, None, None, DEFAULT_BASIS
     if "vehicle" in document:
         vehicle, with_propellant = _vehicle(document["vehicle"])
@@ -434,7 +556,9 @@ def load_case(case: str | Path) -> Case:
             raise InputError("coupling", "needs a [vehicle] section")
         attachments = _coupling(document["coupling"], vehicle, with_propellant)
         radius = document["coupling"].get("attachment_radius", "outer")
-        system = PropellantVehicle(cylinder, vehicle, attachments, radius, visco)
+        system = PropellantVehicle(
+            cylinder, vehicle, attachments, radius, visco, None if material is None else material.at()
+        )
         try:
             basis = check_basis(document["coupling"].get("basis", DEFAULT_BASIS))
         except InputError as exc:
@@ -452,5 +576,6 @@ def load_case(case: str | Path) -> Case:
         signals,
         damping,
         basis,
+        material,
         document,
     )

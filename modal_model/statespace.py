@@ -121,6 +121,11 @@ class SecondOrderModel:
     output_units: dict[str, str]
     coupled: CoupledModel = field(repr=False)
 
+    @property
+    def relaxation(self) -> tuple[tuple[float, np.ndarray], ...]:
+        """The Maxwell branches (τ_i, stiffness per coordinate) of a prony model; empty otherwise."""
+        return self.coupled.relaxation
+
 
 def second_order_model(
     system: PropellantVehicle,
@@ -322,26 +327,50 @@ def reduce(
     # 1 for the rigid roll. Entries stay of order ω instead of ω², which keeps the matrix exponential of the
     # FMU and any importer's integrator well conditioned.
     scale = np.where(omega > 0.0, omega, 1.0)
-    a = np.block([[np.zeros((n, n)), np.diag(scale)], [-np.diag(omega), -c_modal]])
-    b = np.concatenate([np.zeros(n), f_modal])[:, None]
+    # ü = −Ω (ω u) − C̃ u̇ − Σ_i Eᵢᵀ (Eᵢ u − βᵢ) + f̃ T  and  τᵢ β̇ᵢ = Eᵢ u − βᵢ  for the Maxwell branches of a
+    # prony model: Eᵢ = sqrt(kᵢ) (rows of the coordinates the branch acts on) times t, βᵢ = sqrt(kᵢ) bᵢ, so
+    # the internal states carry the units of the modal ones and the branch forces stay symmetric.
+    couplings = []
+    for tau, k_branch in model.relaxation:
+        acting = np.flatnonzero(k_branch)
+        e = np.sqrt(k_branch[acting])[:, None] * t[acting]  # Eᵢ, per u
+        e[:, 0] = 0.0  # the rigid roll strains nothing (round-off otherwise, as for the damping)
+        couplings.append((tau, e))
+    n_b = sum(e.shape[0] for _, e in couplings)
+    acc_x = -np.diag(omega) - sum((e.T @ e) / scale[None, :] for _, e in couplings)  # per ω u
+    acc_beta = np.hstack([e.T for _, e in couplings]) if couplings else np.zeros((n, 0))
+    a = np.zeros((2 * n + n_b, 2 * n + n_b))
+    a[:n, n : 2 * n] = np.diag(scale)
+    a[n : 2 * n, :n] = acc_x
+    a[n : 2 * n, n : 2 * n] = -c_modal
+    a[n : 2 * n, 2 * n :] = acc_beta
+    start = 2 * n
+    for tau, e in couplings:
+        rows = slice(start, start + e.shape[0])
+        a[rows, :n] = e / scale[None, :] / tau
+        a[rows, rows] = -np.eye(e.shape[0]) / tau
+        start += e.shape[0]
+    b = np.concatenate([np.zeros(n), f_modal, np.zeros(n_b)])[:, None]
     # Untruncated: the exact feedthrough from the structure; truncated: the kept modes' own sum.
     static_accel = feedthrough(model) if keep.all() else t @ f_modal
     c_rows, d_rows = [], []
     for kind, row in model.outputs.values():
         r = row @ t
         if kind == "angle":
-            c_rows.append(np.concatenate([r / scale, np.zeros(n)]))
+            c_rows.append(np.concatenate([r / scale, np.zeros(n + n_b)]))
             d_rows.append(0.0)
         elif kind == "rate":
-            c_rows.append(np.concatenate([np.zeros(n), r]))
+            c_rows.append(np.concatenate([np.zeros(n), r, np.zeros(n_b)]))
             d_rows.append(0.0)
-        else:  # ü = −Ω (ω u) − C̃ u̇ + f̃ T
-            c_rows.append(np.concatenate([-r * omega, -r @ c_modal]))
+        else:
+            c_rows.append(np.concatenate([r @ acc_x, -r @ c_modal, r @ acc_beta]))
             d_rows.append(float(row @ static_accel))
     units = model.output_units
     state_units = {f"mode{k}_x": "kg^0.5*m*rad/s" if omega[k] > 0 else "kg^0.5*m*rad" for k in range(n)} | {
         f"mode{k}_v": "kg^0.5*m*rad/s" for k in range(n)
     }
+    for i, (_, e) in enumerate(couplings):
+        state_units |= {f"relax{i}_{j}": "kg^0.5*m*rad/s" for j in range(e.shape[0])}
     ss = control.ss(
         a,
         b,

@@ -7,11 +7,12 @@ from dataclasses import dataclass
 from typing import Literal, get_args
 
 from .errors import InputError
+from .prony import PronySeries
 from .propellant import Bond, HollowCylinder
 from .vehicle import TorsionVehicle
 from .viscoelastic import ViscoelasticModulus
 
-Assumption = Literal["elastic", "viscoelastic", "rigid"]
+Assumption = Literal["elastic", "viscoelastic", "prony", "rigid"]
 ASSUMPTIONS: tuple[str, ...] = get_args(Assumption)
 
 #: Component bases of the propellant: the fixed-interface (Craig–Bampton) one and the report's free-free.
@@ -60,7 +61,9 @@ class PropellantVehicle:
     attachment_radius : {"outer", "inner"}
         Bond at R0 (vehicle case) or at Ri (the disc-shaft rig's disc on its shaft).
     viscoelastic : ViscoelasticModulus or None
-        Needed for the viscoelastic assumption.
+        Needed for the viscoelastic assumption (the report's quasi-elastic law, eq 2-39).
+    prony : PronySeries or None
+        Needed for the prony assumption (the causal material), at the case's temperature.
     """
 
     propellant: HollowCylinder
@@ -68,6 +71,7 @@ class PropellantVehicle:
     attachments: tuple[Attachment, ...]
     attachment_radius: Bond = "outer"
     viscoelastic: ViscoelasticModulus | None = None
+    prony: PronySeries | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "attachments", tuple(self.attachments))
@@ -119,5 +123,9 @@ class PropellantVehicle:
             raise InputError(
                 "assumption",
                 "viscoelastic needs [propellant.viscoelastic] constants, which this case does not have",
+            )
+        if assumption == "prony" and self.prony is None:
+            raise InputError(
+                "assumption", "prony needs a [propellant.prony] section, which this case does not have"
             )
         return assumption  # type: ignore[return-value]

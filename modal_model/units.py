@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import csv
 import math
+import re
 from functools import cache
+from pathlib import Path
 
+import numpy as np
 import pint
 
 from .errors import InputError
@@ -73,3 +77,84 @@ def require_finite(value: float, field: str, *, positive: bool = True, minimum: 
     if minimum is not None and number < minimum:
         raise InputError(field, f"must be >= {minimum}; got {value!r}")
     return number
+
+
+def parse_temperature(value: object, field: str) -> float:
+    """An absolute temperature such as ``"-20 degC"``, ``"250 K"`` or ``"70 degF"``, in kelvin (> 0).
+
+    pint reads ``"25 degC"`` as 25 times an offset unit, which is ambiguous, so the number and the unit are
+    taken apart first.
+    """
+    ureg = registry()
+    text = value.strip() if isinstance(value, str) else None
+    parts = text.split(None, 1) if text else []
+    try:
+        magnitude = float(parts[0])
+        quantity = ureg.Quantity(magnitude, parts[1])
+        kelvin = float(quantity.to("K").magnitude)
+    except (IndexError, ValueError, pint.PintError, AttributeError, TypeError):
+        raise InputError(
+            field, f'must be a temperature with units, e.g. "-20 degC" or "250 K"; got {value!r}'
+        ) from None
+    if not (math.isfinite(kelvin) and kelvin > 0.0):
+        raise InputError(field, f"must be above absolute zero; got {value!r}")
+    return kelvin
+
+
+_HEADER = re.compile(r"^\s*(?P<name>[^\[\]]+?)\s*\[(?P<unit>[^\]]+)\]\s*$")
+
+
+def read_table(path: str | Path, units: tuple[str, ...], field: str, example: str) -> np.ndarray:
+    """A CSV whose header names every column's unit in brackets (``time [ms], torque [kN*m]``), in SI.
+
+    Parameters
+    ----------
+    path : str or Path
+    units : tuple of str
+        The SI unit of each column, e.g. ``("s", "N*m")``; the header's units must have their dimensions.
+    field : str
+        Named in every error, e.g. ``--input-csv``.
+    example : str
+        A header to show in errors.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (rows, len(units)), finite, in `units`.
+
+    Raises
+    ------
+    InputError
+        For a missing or unreadable file, a header without units or with wrong dimensions, fewer than two
+        rows, non-numeric or non-finite values (naming the line).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(field, f"no such file {str(path)!r}")
+    try:
+        with path.open(newline="") as handle:
+            rows = [r for r in csv.reader(handle) if r and any(c.strip() for c in r)]
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise InputError(field, f"cannot read {str(path)!r}: {exc}") from None
+    if len(rows) < 3:
+        raise InputError(field, f"{path.name}: needs a header '{example}' and at least two rows")
+    if len(rows[0]) != len(units):
+        raise InputError(field, f"{path.name}: the header must have {len(units)} columns, '{example}'")
+    scales = []
+    for column, si in zip(rows[0], units, strict=True):
+        match = _HEADER.match(column)
+        if not match:
+            raise InputError(
+                field, f"{path.name}: header {column!r} must name its unit in brackets ('{example}')"
+            )
+        scales.append(parse_quantity(f"1 {match['unit']}", si, f"{field} header {column!r}"))
+    try:
+        data = np.array([[float(c) for c in r] for r in rows[1:]])
+    except ValueError as exc:
+        raise InputError(field, f"{path.name}: not a number ({exc})") from None
+    if data.ndim != 2 or data.shape[1] != len(units):
+        raise InputError(field, f"{path.name}: every row needs {len(units)} values")
+    if not np.all(np.isfinite(data)):
+        bad = int(np.flatnonzero(~np.all(np.isfinite(data), axis=1))[0]) + 2
+        raise InputError(field, f"{path.name}: non-finite value on line {bad}")
+    return data * np.array(scales)[None, :]

@@ -6,6 +6,7 @@ Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 1 inte
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import warnings
@@ -38,8 +39,31 @@ def _positive_int(text: str) -> int:
     return value
 
 
-def _cmd_propellant(args: argparse.Namespace) -> int:
+def _load_case(args: argparse.Namespace):
+    """The case, at ``--temperature`` where given (the Prony terms shifted by its WLF constants)."""
     case = load_case(args.case)
+    temperature = getattr(args, "temperature", None)
+    if temperature is not None:
+        from modal_model.units import parse_temperature
+
+        case = case.with_temperature(parse_temperature(temperature, "--temperature"))
+    return case
+
+
+def _cmd_propellant(args: argparse.Namespace) -> int:
+    case = _load_case(args)
+    if args.model == "prony":
+        report = propellant_report.prony_report(case)
+        if args.output:
+            from .plots import plot_prony
+
+            with atomic_path(args.output, "-o") as tmp:
+                plot_prony(report, tmp)
+        text = propellant_report.prony_table(report)
+        print(json.dumps(propellant_report.prony_records(report), indent=2) if args.json else text)
+        if args.output and not args.json:
+            print(f"wrote {args.output}")
+        return 0
     solve = asymptotic_shear_modes if args.method == "asymptotic" else shear_modes
     modes = solve(case.propellant, args.modes, args.boundary)
     if args.model == "viscoelastic":
@@ -54,7 +78,7 @@ def _cmd_propellant(args: argparse.Namespace) -> int:
 
 
 def _system_modes(args: argparse.Namespace):
-    case = load_case(args.case)
+    case = _load_case(args)
     system = case.require_system()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", StressConstraintWarning)
@@ -73,6 +97,12 @@ def _system_modes(args: argparse.Namespace):
 
 
 def _cmd_system(args: argparse.Namespace) -> int:
+    if args.assumption == "prony":  # a lossy material: complex poles, not real undamped modes
+        case = _load_case(args)
+        model = case.statespace("prony", undamped=True, **_model_options(args))
+        render = system_report.poles_json if args.json else system_report.poles_table
+        print(render(case, model, args.count))
+        return 0
     case, modes = _system_modes(args)
     render = system_report.to_json if args.json else system_report.to_table
     print(render(case, modes, args.count))
@@ -92,7 +122,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 def _cmd_statespace(args: argparse.Namespace) -> int:
     import numpy as np
 
-    case = load_case(args.case)
+    case = _load_case(args)
     model = case.statespace(
         args.assumption,
         undamped=args.undamped,
@@ -140,7 +170,7 @@ def _cmd_bode(args: argparse.Namespace) -> int:
 def _cmd_fmu(args: argparse.Namespace) -> int:
     from fmu_build.builder import build_fmu, model_identifier
 
-    case = load_case(args.case)
+    case = _load_case(args)
     assumption = case.require_system().check_assumption(args.assumption)
     target = args.output or f"{model_identifier(case.name, assumption)}.fmu"
     model = case.statespace(assumption, undamped=args.undamped, **_model_options(args))
@@ -208,7 +238,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from .report import check_output_dir, write_outputs
     from .signals import Chirp, Chug, SineDwell, read_trace
 
-    case = load_case(args.case)
+    case = _load_case(args)
     case.require_signals()
     out = check_output_dir(args.out or f"out/{case.name}", args.force)
     values = _chug_settings(case, args)
@@ -233,8 +263,27 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     band = None
     if args.sweep_band:
         band = tuple(_option_quantity(v, "Hz", "--sweep-band") for v in args.sweep_band)
+    temperatures = None
+    if args.temperature_sweep:
+        from modal_model.units import parse_temperature
+
+        low, high, count = args.temperature_sweep
+        try:
+            count = int(count)
+        except ValueError:
+            raise InputError("--temperature-sweep", f"N must be an integer; got {count!r}") from None
+        temperatures = (
+            parse_temperature(low, "--temperature-sweep"),
+            parse_temperature(high, "--temperature-sweep"),
+            count,
+        )
     settings = Settings(
-        sweep=args.sweep, verify=args.verify, sweep_points=args.sweep_points, sweep_band=band, **run
+        sweep=args.sweep,
+        verify=args.verify,
+        sweep_points=args.sweep_points,
+        sweep_band=band,
+        temperature_sweep=temperatures,
+        **run,
     )
     comparison = run_comparison(
         case, signal, settings, sweep_chug=chug, backend=args.backend, model_options=_model_options(args)
@@ -314,11 +363,27 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="vehicle modes (default: all, which represents the lumped vehicle exactly; the report used 12)",
     )
+    _add_temperature_option(p)
+
+
+def _add_temperature_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--temperature",
+        metavar="T",
+        help="propellant temperature, e.g. '-20 degC' (shifts the prony terms by the case's WLF constants; "
+        "default: the case's [propellant] temperature)",
+    )
 
 
 def _add_system_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("case", metavar="CASE", help="built-in case name (e.g. atlas-fire) or path to a TOML file")
-    p.add_argument("--assumption", choices=ASSUMPTIONS, required=True, help="propellant assumption (ch. V)")
+    p.add_argument(
+        "--assumption",
+        choices=ASSUMPTIONS,
+        required=True,
+        help="propellant assumption: elastic, viscoelastic (the report's quasi-elastic eq 2-39), prony "
+        "(causal material; prints complex poles), rigid",
+    )
     p.add_argument(
         "--method",
         choices=METHODS,
@@ -360,10 +425,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--model",
-        choices=("elastic", "viscoelastic"),
+        choices=("elastic", "viscoelastic", "prony"),
         default="elastic",
-        help="frequencies at G0, or from the storage modulus via eq 2-39 (default elastic)",
+        help="frequencies at G0, or from the storage modulus via eq 2-39 (default elastic); prony: the "
+        "causal material's terms, fit and loss factor",
     )
+    p.add_argument(
+        "-o", "--output", metavar="FILE.png", help="prony: write a figure of G', G'' and tan(delta)"
+    )
+    _add_temperature_option(p)
     p.add_argument(
         "--method",
         choices=("exact", "asymptotic"),
@@ -441,7 +511,7 @@ def build_parser() -> argparse.ArgumentParser:
         "Python with numpy (see docs/FMU.md).",
     )
     p.add_argument("case", metavar="CASE", help="built-in case name or path to a TOML file")
-    p.add_argument("--assumption", required=True, help="elastic, viscoelastic or rigid")
+    p.add_argument("--assumption", required=True, help="elastic, viscoelastic, prony or rigid")
     p.add_argument(
         "-o", "--output", metavar="FILE.fmu", help="default: lvtorsion_<case>_<assumption>.fmu here"
     )
@@ -509,6 +579,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--verify",
         action="store_true",
         help="also run control.forced_response and report the largest relative difference",
+    )
+    p.add_argument(
+        "--temperature-sweep",
+        nargs=3,
+        metavar=("LOW", "HIGH", "N"),
+        help="peak propellant twist and bond stress of the prony model at N temperatures from LOW to HIGH, "
+        "e.g. '-40 degC' '60 degC' 11 (the case's WLF shift)",
     )
     p.add_argument(
         "--backend",

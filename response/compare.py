@@ -74,6 +74,7 @@ class Settings:
     sweep_points: int = 60
     sweep_band: tuple[float, float] | None = None
     verify: bool = False
+    temperature_sweep: tuple[float, float, int] | None = None
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.duration) and self.duration > 0):
@@ -90,6 +91,12 @@ class Settings:
             lo, hi = self.sweep_band
             if not (0 < lo < hi and np.isfinite(hi)):
                 raise InputError("--sweep-band", f"needs 0 < low < high; got {self.sweep_band!r}")
+        if self.temperature_sweep is not None:
+            lo, hi, n = self.temperature_sweep
+            if not (0 < lo < hi and np.isfinite(hi)):
+                raise InputError("--temperature-sweep", "needs LOW < HIGH (absolute temperatures above 0 K)")
+            if not 2 <= n <= 200:
+                raise InputError("--temperature-sweep", f"N must lie in [2, 200]; got {n}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,6 +144,108 @@ class Sweep:
 
 
 @dataclass(frozen=True, eq=False)
+class TemperatureSweep:
+    """Peaks of the causal (prony) model against the propellant temperature (result object).
+
+    Attributes
+    ----------
+    temperature_k : numpy.ndarray
+    peaks : dict
+        Output or per-slice prefix -> peak per temperature (the worst slice's for a prefix).
+    stations : dict
+        Per-slice prefix -> the worst slice per temperature.
+    """
+
+    temperature_k: np.ndarray
+    peaks: dict[str, np.ndarray]
+    stations: dict[str, list[str]]
+
+
+#: What the causal comparison and the temperature sweep report: output or per-slice prefix.
+CAUSAL_OUTPUTS = (
+    "attach_accel",
+    "propellant_interface_torque",
+    "propellant_twist",
+    "propellant_interface_shear_stress",
+)
+
+
+def _peaks_over_slices(model: TorsionStateSpace, y: np.ndarray) -> tuple[dict[str, float], dict[str, str]]:
+    """Peak |y| of each causal output of one run (y: time x outputs); for a prefix the worst slice's."""
+    names = list(model.output_units)
+    peaks, stations = {}, {}
+    for output in CAUSAL_OUTPUTS:
+        if output in model.output_units:
+            peaks[output] = float(np.abs(y[:, names.index(output)]).max())
+            continue
+        by_station = {
+            s: float(np.abs(y[:, names.index(n)]).max()) for s, n in slice_outputs(model, output).items()
+        }
+        stations[output] = max(by_station, key=by_station.get)
+        peaks[output] = by_station[stations[output]]
+    return peaks, stations
+
+
+def _temperature_sweep(
+    case: Case, model_options: dict, settings: Settings, t: np.ndarray, torque: np.ndarray, progress: Progress
+) -> TemperatureSweep:
+    low, high, n = settings.temperature_sweep
+    temperatures = np.linspace(low, high, n)
+    peaks: dict[str, list[float]] = {o: [] for o in CAUSAL_OUTPUTS}
+    stations: dict[str, list[str]] = {}
+    for temperature in temperatures:
+        model = case.with_temperature(float(temperature)).statespace("prony", **model_options)
+        stepper = ZohStepper(
+            *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+        )
+        values, where = _peaks_over_slices(model, stepper.simulate(torque, settings.step))
+        for output, value in values.items():
+            peaks[output].append(value)
+        for output, station in where.items():
+            stations.setdefault(output, []).append(station)
+    progress.advance(note="temperature sweep")
+    return TemperatureSweep(temperatures, {k: np.array(v) for k, v in peaks.items()}, stations)
+
+
+def _causal_comparison(
+    models: dict[str, TorsionStateSpace], sweep: Sweep | None, frequency_hz: float
+) -> dict:
+    """How far the report's quasi-elastic propellant (eq 2-39) is from the causal one: the ratio
+    viscoelastic / prony of each output's response per unit torque at the chug frequency (worst slice for
+    the per-slice ones), and of the sweep's peaks, min and max over the band."""
+    import control
+
+    w = np.array([2.0 * np.pi * frequency_hz])
+
+    def gain(model: TorsionStateSpace, output: str) -> float:
+        names = [output] if output in model.output_units else list(slice_outputs(model, output).values())
+        return max(
+            abs(
+                complex(
+                    np.asarray(
+                        control.frequency_response(model.ss[list(model.output_units).index(n), 0], w).complex
+                    ).ravel()[0]
+                )
+            )
+            for n in names
+        )
+
+    quasi, causal = models["viscoelastic"], models["prony"]
+    out = {
+        "causal_assumption": "prony",
+        "quasi_elastic_assumption": "viscoelastic",
+        "at_chug_frequency_hz": frequency_hz,
+        "ratio_at_chug": {o: gain(quasi, o) / gain(causal, o) for o in CAUSAL_OUTPUTS},
+    }
+    if sweep is not None:
+        out["ratio_over_sweep"] = {}
+        for o in CAUSAL_OUTPUTS:
+            ratio = sweep.peaks["viscoelastic"][o] / sweep.peaks["prony"][o]
+            out["ratio_over_sweep"][o] = {"min": float(ratio.min()), "max": float(ratio.max())}
+    return out
+
+
+@dataclass(frozen=True, eq=False)
 class Comparison:
     """Everything the report shows (result object)."""
 
@@ -149,6 +258,8 @@ class Comparison:
     verification: float | None = None
     timings: dict[str, float] = field(default_factory=dict)
     backend: str = "pythonfmu"
+    causal: dict | None = None
+    temperatures: TemperatureSweep | None = None
 
     @property
     def time(self) -> np.ndarray:
@@ -216,7 +327,12 @@ def run_comparison(
     torque = signal.torque(t)
     if not np.all(np.isfinite(torque)):
         raise InputError("input", "the torque signal has non-finite values")
-    steps = len(assumptions) * (2 if settings.sweep else 1) + (len(assumptions) if settings.verify else 0) + 1
+    steps = (
+        len(assumptions) * (2 if settings.sweep else 1)
+        + (len(assumptions) if settings.verify else 0)
+        + (1 if settings.temperature_sweep else 0)
+        + 1
+    )
     progress = Progress(steps, f"compare {case.name}")
     models = {a: case.statespace(a, **(model_options or {})) for a in assumptions}
     timings["models_s"] = clock.perf_counter() - start
@@ -251,6 +367,21 @@ def run_comparison(
     bode = frequency_response(models, "attach_accel", default_band(models, points=240))
     progress.advance(note="frequency response")
     timings["bode_s"] = clock.perf_counter() - t0
+    causal = None
+    if {"viscoelastic", "prony"} <= set(models):
+        chug_f = getattr(signal, "frequency", None) or (
+            sweep_chug.frequency if sweep_chug else Chug().frequency
+        )
+        causal = _causal_comparison(models, sweep, float(chug_f))
+    temperatures = None
+    if settings.temperature_sweep is not None:
+        if "prony" not in models:
+            raise InputError("--temperature-sweep", f"case {case.name!r} has no prony propellant to sweep")
+        t0 = clock.perf_counter()
+        temperatures = _temperature_sweep(case, model_options or {}, settings, t, torque, progress)
+        timings["temperature_sweep_s"] = clock.perf_counter() - t0
     progress.close()
     timings["total_compute_s"] = clock.perf_counter() - start
-    return Comparison(case, signal, settings, results, bode, sweep, verification, timings, backend)
+    return Comparison(
+        case, signal, settings, results, bode, sweep, verification, timings, backend, causal, temperatures
+    )

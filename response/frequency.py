@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from fmu_build.slave_template import ZohStepper
 from modal_model import InputError
 from modal_model.statespace import TorsionStateSpace
 
@@ -52,14 +53,29 @@ def frequency_response(
         raise InputError("frequency", "frequencies must be finite and > 0 Hz")
     k = names.index(output)
     omega = 2.0 * np.pi * frequency_hz
-    response = {
-        name: np.asarray(control.frequency_response(m.ss[k, 0], omega).complex).reshape(-1)
-        for name, m in models.items()
-    }
+    response = {name: output_response(m, k, omega) for name, m in models.items()}
     system = {name: m.omega[1:] for name, m in models.items()}
     return FrequencyResponse(
         output, first.output_units[output], next(iter(first.input_units)), frequency_hz, response, system
     )
+
+
+def output_response(model: TorsionStateSpace, k: int, omega: np.ndarray) -> np.ndarray:
+    """H_k(iω) of output k per unit input, in the modal form of the exact stepper: the rigid roll's double
+    integrator in closed form, the rest of A diagonalized (Σ cv g / (iω − λ)), O(n) per frequency after one
+    eigendecomposition (the prony models have 700 states); python-control's dense solve per frequency where
+    that form does not exist (ill-conditioned eigenvectors)."""
+    stepper = ZohStepper(
+        *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+    )
+    if not stepper.modal:
+        return np.asarray(control.frequency_response(model.ss[k, 0], omega).complex).reshape(-1)
+    s = 1j * omega[:, None]
+    h = ((stepper.cv[k] * stepper.g)[None, :] / (s - stepper.lam[None, :])).sum(axis=1) + stepper.d[k]
+    for (i, j), rate, gain in zip(stepper.rigid, stepper.rigid_rate, stepper.rigid_gain, strict=True):
+        velocity = gain / s[:, 0]  # ẋ_j = gain u, ẋ_i = rate x_j
+        h = h + stepper.c[k, j] * velocity + stepper.c[k, i] * rate * velocity / s[:, 0]
+    return h
 
 
 def default_band(models: dict[str, TorsionStateSpace], n_modes: int = 8, points: int = 400) -> np.ndarray:

@@ -16,6 +16,18 @@ from modal_model.coupling import SystemModes
 from .compare import output_unit
 
 
+def _save(fig, path: str | Path, dpi: int) -> Path:
+    """Lay out, write and close a figure."""
+    fig.tight_layout()
+    fig.savefig(Path(path), dpi=dpi)
+    plt.close(fig)
+    return Path(path)
+
+
+#: One color per propellant assumption in every figure.
+COLORS = {"elastic": "tab:red", "viscoelastic": "tab:blue", "prony": "tab:green", "rigid": "tab:gray"}
+
+
 def plot_system_modes(modes: SystemModes, path: str | Path, count: int = 6, title: str = "") -> Path:
     """System mode shapes like the report's figs. 19–24: vehicle rotation along the stations (eq 3-56,
     springs drawn as lines, so branches show) and propellant rotation φ = ρ/r across the radius (eq 3-55)
@@ -57,11 +69,7 @@ def plot_system_modes(modes: SystemModes, path: str | Path, count: int = 6, titl
     if len(system.attachments) > 1:
         axes[0, 1].legend(fontsize=7)
     fig.suptitle(title or f"System modes, {modes.assumption} propellant ({modes.method})")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 120)
 
 
 def plot_bode(fr, path: str | Path, title: str = "") -> Path:
@@ -72,7 +80,7 @@ def plot_bode(fr, path: str | Path, title: str = "") -> Path:
     fig, (ax_m, ax_p) = plt.subplots(
         2, 1, figsize=(9, 6.5), sharex=True, gridspec_kw={"height_ratios": [2, 1]}
     )
-    colors = {"elastic": "tab:red", "viscoelastic": "tab:blue", "rigid": "tab:gray"}
+    colors = COLORS
     f = fr.frequency_hz
     for name, h in fr.response.items():
         color = colors.get(name)
@@ -102,14 +110,7 @@ def plot_bode(fr, path: str | Path, title: str = "") -> Path:
         bbox={"facecolor": "white", "alpha": 0.8, "lw": 0},
     )
     ax_m.set_title(title or f"{fr.output} per unit {fr.input}")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
-
-
-COLORS = {"elastic": "tab:red", "viscoelastic": "tab:blue", "rigid": "tab:gray"}
+    return _save(fig, path, 120)
 
 
 def plot_time_histories(comparison, outputs: list[str], path: str | Path, title: str = "") -> Path:
@@ -134,10 +135,7 @@ def plot_time_histories(comparison, outputs: list[str], path: str | Path, title:
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("time [s]")
     axes[0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(Path(path), dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, path, 110)
 
 
 def plot_sweep(comparison, path: str | Path) -> Path:
@@ -166,7 +164,56 @@ def plot_sweep(comparison, path: str | Path) -> Path:
         "dotted: system frequencies",
         fontsize=10,
     )
-    fig.tight_layout()
-    fig.savefig(Path(path), dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, path, 110)
+
+
+def plot_prony(report, path: str | Path) -> Path:
+    """Fitted G′ and G″ (and tan δ) against the data or law they were fitted to, log–log."""
+    fit = report.material.fit
+    g = report.modulus
+    f = report.frequency_hz
+    fig, (ax, ax_t) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    ax.loglog(f, g.real, color="tab:blue", label="G′ Prony series")
+    ax.loglog(
+        f,
+        g.imag,
+        color="tab:red",
+        label="G″ Prony series (implied)" if fit and fit.loss is None else "G″ Prony series",
+    )
+    if fit is not None:
+        targets = (("G′", fit.storage, "tab:blue"), ("G″", fit.loss, "tab:red"))
+        for label, values, color in targets:
+            if values is not None:
+                f_data = fit.frequency_hz / report.shift
+                ax.loglog(f_data, values, "o", ms=2.5, color=color, alpha=0.5, label=f"{label} {fit.source}")
+    ax.set_ylabel("modulus [Pa]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax_t.semilogx(f, g.imag / g.real, color="k")
+    ax_t.set_ylabel("tan δ = G″/G′")
+    ax_t.set_xlabel("frequency [Hz]")
+    ax_t.grid(True, which="both", alpha=0.3)
+    temperature = "" if report.temperature_k is None else f" at {report.temperature_k - 273.15:.1f} °C"
+    ax.set_title(f"{report.case.name}: Prony series{temperature} ({report.series.n_terms} terms)")
+    return _save(fig, path, 110)
+
+
+def plot_temperature_sweep(comparison, path: str | Path) -> Path:
+    """Peak propellant twist and bond shear stress (worst slices) of the prony model against temperature."""
+    ts = comparison.temperatures
+    celsius = ts.temperature_k - 273.15
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, (key, label) in zip(
+        axes,
+        (
+            ("propellant_twist", "peak propellant twist [rad]"),
+            ("propellant_interface_shear_stress", "peak bond shear stress [Pa]"),
+        ),
+        strict=True,
+    ):
+        ax.plot(celsius, ts.peaks[key], "o-", color=COLORS["prony"])
+        ax.set_xlabel("propellant temperature [°C]")
+        ax.set_ylabel(label + " (worst slice)")
+        ax.grid(True, alpha=0.3)
+    fig.suptitle(f"{comparison.case.name}: causal (prony) propellant against launch temperature (WLF shift)")
+    return _save(fig, path, 110)

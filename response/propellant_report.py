@@ -7,7 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from modal_model import Case, ShearModes
+from modal_model import Case, InputError, ShearModes
+from modal_model.prony import PronyMaterial, PronySeries
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,4 +84,118 @@ def to_table(result: PropellantModes) -> str:
         lines.append(line)
     if m.boundary == "free-pinned":
         lines.append("(free-pinned shapes are normalized to 1 at Ri: they vanish at R0)")
+    return "\n".join(lines)
+
+
+@dataclass(frozen=True, eq=False)
+class PronyReport:
+    """A case's Prony series at its temperature and what it implies over a band (result object).
+
+    Attributes
+    ----------
+    case : Case
+    series : PronySeries
+        At the case's temperature.
+    temperature_k : float or None
+    shift : float
+        The WLF shift factor a_T applied to the reference terms (1 without WLF).
+    frequency_hz : numpy.ndarray
+        The band shown (the fit's band, else 1 Hz to 3 kHz).
+    """
+
+    case: Case
+    series: PronySeries
+    temperature_k: float | None
+    shift: float
+    frequency_hz: np.ndarray
+
+    @property
+    def material(self) -> PronyMaterial:
+        return self.case.prony
+
+    @property
+    def modulus(self) -> np.ndarray:
+        return self.series.complex_modulus(2.0 * np.pi * self.frequency_hz)
+
+
+def prony_report(case: Case) -> PronyReport:
+    """The Prony series of `case` at its temperature, or :class:`InputError` if it has none."""
+    if case.prony is None:
+        raise InputError("model", f"case {case.name!r} has no [propellant.prony] section")
+    material = case.prony
+    series = material.at()
+    shift = series.times[0] / material.reference.times[0]
+    band = material.fit.band_hz if material.fit is not None else (1.0, 3000.0)
+    return PronyReport(case, series, material.temperature, shift, np.geomspace(*band, 61))
+
+
+def prony_records(report: PronyReport) -> dict:
+    """The ``--json`` contract of ``lvtorsion propellant --model prony``."""
+    material = report.material
+    fit = material.fit
+    g = report.modulus
+    return {
+        "case": report.case.name,
+        "model": "prony",
+        "temperature_k": report.temperature_k,
+        "wlf_shift": report.shift,
+        "long_term_modulus_pa": report.series.long_term_modulus,
+        "glassy_modulus_pa": report.series.glassy_modulus,
+        "terms": [
+            {"modulus_pa": m, "time_s": t}
+            for m, t in zip(report.series.moduli, report.series.times, strict=True)
+        ],
+        "fit": None
+        if fit is None
+        else {
+            "source": fit.source,
+            "band_hz": list(fit.band_hz),
+            "storage_error": fit.storage_error,
+            "loss_error": fit.loss_error,
+        },
+        "frequency_hz": [float(f) for f in report.frequency_hz],
+        "storage_pa": [float(x) for x in g.real],
+        "loss_pa": [float(x) for x in g.imag],
+        "loss_factor": [float(x) for x in g.imag / g.real],
+    }
+
+
+def prony_table(report: PronyReport) -> str:
+    """The readable form: terms, fit, and the loss factor across the band."""
+    data = prony_records(report)
+    g0 = report.case.propellant.shear_modulus
+    lines = [
+        f"Prony series: {report.case.name} ({report.case.title})",
+        (
+            f"temperature {report.temperature_k - 273.15:.1f} degC, WLF shift a_T = {report.shift:.4g}"
+            if report.temperature_k is not None
+            else "no temperature given (reference terms)"
+        ),
+        f"G_inf = {data['long_term_modulus_pa']:.5g} Pa ({data['long_term_modulus_pa'] / g0:.3f} G0), "
+        f"glassy G_inf + sum g_i = {data['glassy_modulus_pa']:.5g} Pa "
+        f"({data['glassy_modulus_pa'] / g0:.4g} G0)",
+        "",
+        f"{'term':>5} {'g_i [Pa]':>14} {'tau_i [s]':>14}",
+    ]
+    for k, term in enumerate(data["terms"]):
+        lines.append(f"{k:>5} {term['modulus_pa']:>14.6g} {term['time_s']:>14.6g}")
+    fit = data["fit"]
+    if fit is not None:
+        loss = "not fitted (no loss data)" if fit["loss_error"] is None else f"{fit['loss_error']:.2e}"
+        lines += [
+            "",
+            f"fitted to {fit['source']} over {fit['band_hz'][0]:g} to {fit['band_hz'][1]:g} Hz: "
+            f"max relative error storage {fit['storage_error']:.2e}, loss {loss}",
+        ]
+    tan = np.array(data["loss_factor"])
+    lines += [
+        f"loss factor tan(delta) = G''/G' over the band: {tan.min():.3g} to {tan.max():.3g}",
+        "",
+        f"{'f [Hz]':>10} {'G_storage [Pa]':>16} {'G_loss [Pa]':>14} {'tan(delta)':>11}",
+    ]
+    for i in range(0, len(data["frequency_hz"]), 10):
+        lines.append(
+            f"{data['frequency_hz'][i]:>10.4g} {data['storage_pa'][i]:>16.6g} {data['loss_pa'][i]:>14.6g} "
+            f"{data['loss_factor'][i]:>11.3f}"
+        )
     return "\n".join(lines)

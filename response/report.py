@@ -19,7 +19,7 @@ import numpy as np
 from modal_model import InputError
 
 from .compare import PEAK_KEYS, SLICE_PEAKS, SUMMARY_QUANTITIES, Comparison
-from .plots import plot_bode, plot_sweep, plot_time_histories
+from .plots import plot_bode, plot_sweep, plot_temperature_sweep, plot_time_histories
 
 MARKER = ".lvtorsion-output"
 
@@ -72,6 +72,16 @@ def summary(comparison: Comparison) -> dict:
         "backend": comparison.backend,
         "timings_s": {k: round(v, 3) for k, v in comparison.timings.items()},
     }
+    if comparison.causal is not None:
+        out["causal"] = comparison.causal
+    if comparison.temperatures is not None:
+        ts = comparison.temperatures
+        out["temperature_sweep"] = {
+            "assumption": "prony",
+            "temperature_c": [float(t - 273.15) for t in ts.temperature_k],
+            **{f"peak_{k}": [float(v) for v in values] for k, values in ts.peaks.items()},
+            **{f"peak_{k}_station": stations for k, stations in ts.stations.items()},
+        }
     if comparison.sweep is not None:
         sweep = comparison.sweep
         out["sweep"] = {
@@ -187,6 +197,58 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
             "![sweep](sweep.png)",
             "",
         ]
+    if comparison.causal is not None:
+        causal = comparison.causal
+        rows = [["viscoelastic (quasi-elastic, eq 2-39) / prony (causal)", "at the chug frequency"]]
+        if "ratio_over_sweep" in causal:
+            rows[0].append("over the sweep (min to max)")
+        for output, ratio in causal["ratio_at_chug"].items():
+            row = [output + (" (worst slice)" if output in SLICE_PEAKS else ""), f"{ratio:.3g}"]
+            if "ratio_over_sweep" in causal:
+                span = causal["ratio_over_sweep"][output]
+                row.append(f"{span['min']:.3g} to {span['max']:.3g}")
+            rows.append(row)
+        lines += [
+            "## Causal propellant",
+            "",
+            "`prony` is the causal assumption: a Prony-series (generalized Maxwell) propellant, damped by "
+            "its own loss. `viscoelastic` is the report's quasi-elastic law, which freezes the storage "
+            "modulus at each shear mode's own frequency and has no loss. How far apart they are, per unit "
+            "torque at "
+            f"{causal['at_chug_frequency_hz']:g} Hz and over the sweep's peaks:",
+            "",
+            _table(rows),
+            "",
+        ]
+    if comparison.temperatures is not None:
+        ts = data["temperature_sweep"]
+        rows = [
+            [
+                "temperature [°C]",
+                "peak propellant twist [rad]",
+                "slice",
+                "peak bond shear stress [Pa]",
+                "slice",
+            ]
+        ]
+        for k, temp in enumerate(ts["temperature_c"]):
+            rows.append(
+                [
+                    f"{temp:.1f}",
+                    f"{ts['peak_propellant_twist'][k]:.4g}",
+                    ts["peak_propellant_twist_station"][k],
+                    f"{ts['peak_propellant_interface_shear_stress'][k]:.4g}",
+                    ts["peak_propellant_interface_shear_stress_station"][k],
+                ]
+            )
+        lines += [
+            "## Launch temperature (prony propellant, WLF shift)",
+            "",
+            _table(rows),
+            "",
+            "![temperature](temperature.png)",
+            "",
+        ]
     lines += [
         "## Time histories",
         "",
@@ -232,6 +294,8 @@ def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = 
             plot_time_histories(comparison, outputs, tmp / filename, title=f"{comparison.case.name}: {title}")
         if comparison.sweep is not None:
             plot_sweep(comparison, tmp / "sweep.png")
+        if comparison.temperatures is not None:
+            plot_temperature_sweep(comparison, tmp / "temperature.png")
         plot_bode(
             comparison.bode,
             tmp / "bode.png",

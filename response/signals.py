@@ -6,7 +6,6 @@ doubles every response, so results are also reported per unit torque where that 
 
 from __future__ import annotations
 
-import csv
 import math
 import re
 from dataclasses import asdict, dataclass
@@ -15,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from modal_model import InputError
-from modal_model.units import parse_quantity, require_finite
+from modal_model.units import read_table, require_finite
 
 
 def _positive(value: float, field: str) -> float:
@@ -195,36 +194,7 @@ def read_trace(path: str | Path) -> MeasuredTrace:
     """
     path = Path(path)
     field = "--input-csv"
-    if not path.is_file():
-        raise InputError(field, f"no such file {str(path)!r}")
-    try:
-        with path.open(newline="") as handle:
-            rows = [r for r in csv.reader(handle) if r and any(c.strip() for c in r)]
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise InputError(field, f"cannot read {str(path)!r}: {exc}") from None
-    if len(rows) < 3:
-        raise InputError(field, f"{path.name}: needs a header and at least two rows")
-    header = rows[0]
-    if len(header) != 2:
-        raise InputError(field, f"{path.name}: header must have two columns 'time [unit], torque [unit]'")
-    scales = []
-    for column, si in zip(header, ("s", "N*m"), strict=True):
-        match = _HEADER.match(column)
-        if not match:
-            raise InputError(
-                field, f"{path.name}: header {column!r} must name its unit in brackets, e.g. 'time [s]'"
-            )
-        scales.append(parse_quantity(f"1 {match['unit']}", si, f"{field} header {column!r}"))
-    try:
-        data = np.array([[float(c) for c in r] for r in rows[1:]])
-    except ValueError as exc:
-        raise InputError(field, f"{path.name}: not a number ({exc})") from None
-    if data.ndim != 2 or data.shape[1] != 2:
-        raise InputError(field, f"{path.name}: every row needs two values")
-    time, torque = data[:, 0] * scales[0], data[:, 1] * scales[1]
-    if not (np.all(np.isfinite(time)) and np.all(np.isfinite(torque))):
-        bad = int(np.flatnonzero(~(np.isfinite(time) & np.isfinite(torque)))[0]) + 2
-        raise InputError(field, f"{path.name}: non-finite value on line {bad}")
+    time, torque = read_table(path, ("s", "N*m"), field, "time [unit], torque [unit]").T
     if np.any(np.diff(time) <= 0.0):
         bad = int(np.flatnonzero(np.diff(time) <= 0.0)[0]) + 3
         raise InputError(field, f"{path.name}: time must increase strictly (line {bad})")

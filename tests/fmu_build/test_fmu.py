@@ -59,7 +59,7 @@ def test_numpy_expm_equals_scipy(size):
     assert np.abs(expm(a) - ref).max() / np.abs(ref).max() < 5e-13
 
 
-@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
+@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
 @pytest.mark.parametrize("h", [1e-3, 7.3e-4, 0.0021])
 def test_zoh_of_the_models_equals_scipy(atlas_fmus, assumption, h):
     model = atlas_fmus[assumption][1]
@@ -70,9 +70,11 @@ def test_zoh_of_the_models_equals_scipy(atlas_fmus, assumption, h):
     block[:n, :n], block[:n, n:] = a * h, b * h
     ref = linalg.expm(block)
     # Measured 2e-16 .. 7e-13, growing with the number of squarings (the viscoelastic model's ‖A h‖ reaches
-    # 5e3 at 2.1 ms: 10 squarings); neither implementation is the reference at that level (VALIDATION).
-    assert np.abs(phi - ref[:n, :n]).max() / np.abs(ref[:n, :n]).max() < 1e-12
-    assert np.abs(gamma - ref[:n, n:]).max() / np.abs(ref[:n, n:]).max() < 1e-12
+    # 5e3 at 2.1 ms: 10 squarings); neither implementation is the reference at that level (VALIDATION). The
+    # prony model (704 states, relaxation poles to 5.8e4 rad/s) measured 3e-12 .. 1.5e-11.
+    tolerance = 5e-11 if assumption == "prony" else 1e-12
+    assert np.abs(phi - ref[:n, :n]).max() / np.abs(ref[:n, :n]).max() < tolerance
+    assert np.abs(gamma - ref[:n, n:]).max() / np.abs(ref[:n, n:]).max() < tolerance
 
 
 def test_fmus_validate_and_declare_units(atlas_fmus):
@@ -277,7 +279,7 @@ def test_bad_build_input(atlas_fmus, tmp_path):
         load_case("atlas-fire").statespace("plastic")
 
 
-@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
+@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
 def test_modal_and_dense_stepping_agree_and_match_c2d(atlas_fmus, assumption):
     """The modal form (rigid roll in closed form, the rest diagonalized) and the dense expm form are the
     same exact ZOH; both match control's c2d reference."""
@@ -289,7 +291,7 @@ def test_modal_and_dense_stepping_agree_and_match_c2d(atlas_fmus, assumption):
     dense = ZohStepper(a, b, c, d)
     dense.modal = False
     dense.reset()
-    assert modal.modal and modal.rigid == [(0, a.shape[0] // 2)]
+    assert modal.modal and modal.rigid == [(0, model.omega.size)]  # (ω u_0, u̇_0) of the rigid roll
     h = 7.3e-4
     t = np.arange(0.0, 0.2 + 1e-12, h)
     u = chug(t)

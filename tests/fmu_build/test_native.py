@@ -19,7 +19,10 @@ from tests.fmu_build.libcosim import compile_c_host, run_libcosim
 from tests.fmu_build.test_fmu import OUTPUTS, Slave, chug
 
 # The viscoelastic reference is uncertain at ~3e-11 (three ZOH methods disagree by that much, VALIDATION).
-REFERENCE_TOLERANCE = {"elastic": 1e-12, "viscoelastic": 1e-10, "rigid": 1e-12}
+# Against scipy's c2d: viscoelastic to 1e-10 (its matrix exponential accumulates round-off over 400 lightly
+# damped steps: docs/VALIDATION.md section 7); prony to 3e-10 (measured 1.2e-10: relaxation poles up to
+# 5.8e4 rad/s make ‖A h‖ about 60 at 1 ms, and c2d squares its way down); the others to 1e-12.
+REFERENCE_TOLERANCE = {"elastic": 1e-12, "viscoelastic": 1e-10, "prony": 3e-10, "rigid": 1e-12}
 
 
 def test_validates_with_the_same_interface_as_the_pythonfmu_fmu(native_fmus, atlas_fmus):
@@ -44,7 +47,7 @@ def test_validates_with_the_same_interface_as_the_pythonfmu_fmu(native_fmus, atl
         } <= set(names)
 
 
-@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
+@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
 @pytest.mark.parametrize("h", [1e-3, 7.3e-4])
 def test_equals_the_pythonfmu_fmu_and_the_zoh_reference(native_fmus, atlas_fmus, assumption, h):
     path, model = native_fmus[assumption]

@@ -42,14 +42,17 @@ def test_undamped_eigenvalues_are_the_system_frequencies(case, assumption):
 
 
 def direct_response(model, omega, output):
-    """Solve [[K − ω²M + iωC, Gᵀ], [G, 0]] [z; μ] = [f; 0] in component coordinates (no null space, no
-    modes), symmetrically equilibrated: the viscoelastic stiffnesses span eight decades."""
+    """Solve [[K − ω²M + iωC + K_relax(ω), Gᵀ], [G, 0]] [z; μ] = [f; 0] in component coordinates (no null
+    space, no modes, the prony branches as complex stiffness), symmetrically equilibrated: the viscoelastic
+    stiffnesses span eight decades."""
     n, n_c = model.mass.shape[0], model.constraint.shape[0]
     kind, row = model.outputs[output]
     out = []
     for w in omega:
         big = np.zeros((n + n_c, n + n_c), dtype=complex)
         big[:n, :n] = model.stiffness - w**2 * model.mass + 1j * w * model.damping
+        for tau, k in model.relaxation:  # a Maxwell branch: k iωτ / (1 + iωτ) on its coordinates
+            big[:n, :n] += np.diag(k * 1j * w * tau / (1 + 1j * w * tau))
         big[:n, n:] = model.constraint.T
         big[n:, :n] = model.constraint
         d = np.ones(n + n_c)
@@ -62,8 +65,14 @@ def direct_response(model, omega, output):
     return np.array(out)
 
 
-@pytest.mark.parametrize("basis", ["fixed-interface", "free-free"])
-@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
+MODELS = [
+    (a, b) for a in ("elastic", "viscoelastic", "prony", "rigid") for b in ("fixed-interface", "free-free")
+]
+# The free-free prony model has 1952 states (40 modes x 4 slices x 10 terms): its own lighter test below.
+MODELS.remove(("prony", "free-free"))
+
+
+@pytest.mark.parametrize(("assumption", "basis"), MODELS)
 @pytest.mark.parametrize(
     "output",
     [
@@ -91,7 +100,16 @@ def test_frequency_response_equals_direct_solve(assumption, output, basis):
     assert np.abs(h - ref).max() / scale < tolerance
 
 
-@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "rigid"])
+def test_free_free_prony_frequency_response_equals_direct_solve():
+    m = ATLAS.statespace("prony", basis="free-free")
+    omega = 2 * np.pi * np.geomspace(5.0, 300.0, 8)
+    for output in ("attach_accel", "propellant_twist_36"):
+        h = np.asarray(control.frequency_response(m.ss[OUTPUTS.index(output), 0], omega).complex).reshape(-1)
+        ref = direct_response(m.second_order, omega, output)
+        assert np.abs(h - ref).max() / np.abs(ref).max() < 1e-8
+
+
+@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
 def test_low_frequency_limit_is_the_whole_vehicle_rigid_body(assumption):
     """Angle per torque → −1/(J_total ω²); the interface torque per torque → J_propellant / J_total."""
     system = ATLAS.system

@@ -24,7 +24,25 @@ def default_run():
 
 def test_fmu_runs_equal_the_state_space_forced_response(default_run):
     assert default_run.verification is not None and default_run.verification < 1e-9
-    assert set(default_run.results) == {"elastic", "viscoelastic", "rigid"}
+    assert set(default_run.results) == {"elastic", "viscoelastic", "prony", "rigid"}
+
+
+def test_the_causal_comparison_is_the_frequency_response_ratio(default_run):
+    """ratio_at_chug = |H_viscoelastic| / |H_prony| at 40 Hz, recomputed here from the models."""
+    import control
+
+    causal = default_run.causal
+    assert causal["causal_assumption"] == "prony" and causal["at_chug_frequency_hz"] == 40.0
+    w = np.array([2 * np.pi * 40.0])
+    gains = {}
+    for name in ("viscoelastic", "prony"):
+        model = default_run.results[name].model
+        k = list(model.output_units).index("attach_accel")
+        gains[name] = abs(np.asarray(control.frequency_response(model.ss[k, 0], w).complex).ravel()[0])
+    assert causal["ratio_at_chug"]["attach_accel"] == pytest.approx(
+        gains["viscoelastic"] / gains["prony"], rel=1e-9
+    )
+    assert set(causal["ratio_over_sweep"]) == set(causal["ratio_at_chug"])
 
 
 def test_rigid_propellant_does_not_twist(default_run):
@@ -91,13 +109,15 @@ def test_cli_writes_the_report(capsys, tmp_path):
         "peak_twist_rad",
         "system_frequencies_rad_s",
     }
-    assert set(data["assumptions"]) == {"elastic", "viscoelastic", "rigid"}
+    assert set(data["assumptions"]) == {"elastic", "viscoelastic", "prony", "rigid"}
+    assert data["causal"]["causal_assumption"] == "prony"
     assert all(keys <= set(v) for v in data["assumptions"].values())
     assert data["verification"]["max_rel_diff_fmu_vs_statespace"] < 1e-9
     report = (out / "report.md").read_text()
     assert (
         "![sweep](sweep.png)" in report and "| peak roll acceleration at the attachment [rad/s²] |" in report
     )
+    assert "## Causal propellant" in report
     header = (out / "time_histories.csv").read_text().splitlines()[0]
     assert header.startswith("time [s],booster_torque [N*m],elastic.attach_angle [rad]")
     # the folder is ours now: a second run may replace it without --force
@@ -212,3 +232,44 @@ def test_native_backend_gives_the_same_answer(capsys, tmp_path):
                 assert value == pytest.approx(
                     outs["pythonfmu"]["assumptions"][name][key], rel=1e-10, abs=1e-300
                 )
+
+
+def test_temperature_sweep(capsys, tmp_path):
+    """The prony model against launch temperature: colder is stiffer (WLF), so the propellant twists less."""
+    out = tmp_path / "cold-hot"
+    code, _, err = run(
+        capsys,
+        "compare",
+        "--out",
+        str(out),
+        "--duration",
+        "0.4",
+        "--no-sweep",
+        "--temperature-sweep",
+        "-20 degC",
+        "50 degC",
+        "3",
+    )
+    assert code == 0, err
+    data = json.loads((out / "summary.json").read_text())["temperature_sweep"]
+    assert data["temperature_c"] == pytest.approx([-20.0, 15.0, 50.0])
+    twist = data["peak_propellant_twist"]
+    assert twist[0] < twist[1] < twist[2]
+    assert (out / "temperature.png").stat().st_size > 10_000
+    assert "## Launch temperature" in (out / "report.md").read_text()
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--temperature-sweep", "-80 degC", "20 degC", "3"], "outside the WLF data range"),
+        (["--temperature-sweep", "20 degC", "-20 degC", "3"], "LOW < HIGH"),
+        (["--temperature-sweep", "-20 degC", "20 degC", "x"], "N must be an integer"),
+        (["--temperature", "90 degC"], "outside the WLF data range"),
+        (["--temperature", "hot"], "temperature with units"),
+    ],
+)
+def test_bad_temperatures_exit_2_and_write_nothing(capsys, tmp_path, argv, fragment):
+    out = tmp_path / "x"
+    code, _, err = run(capsys, "compare", "--out", str(out), "--duration", "0.2", "--no-sweep", *argv)
+    assert code == 2 and fragment in err and not out.exists()

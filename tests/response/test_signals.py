@@ -54,7 +54,7 @@ def test_csv_trace_with_units(tmp_path):
         ("time [s], torque [N*m]\n0,0\n1,abc\n", "not a number"),
         ("time [s], torque [N*m]\n0,0\n1,nan\n2,0\n", "non-finite value on line 3"),
         ("time [s], torque [N*m]\n0,0\n2,1\n1,0\n", "increase strictly (line 4)"),
-        ("time [s]\n0\n1\n", "two columns"),
+        ("time [s]\n0\n1\n", "2 columns"),
     ],
 )
 def test_bad_csv(tmp_path, text, fragment):
