@@ -46,7 +46,10 @@ def _load_case(args: argparse.Namespace):
     if temperature is not None:
         from modal_model.units import parse_temperature
 
-        case = case.with_temperature(parse_temperature(temperature, "--temperature"))
+        try:
+            case = case.with_temperature(parse_temperature(temperature, "--temperature"))
+        except InputError as exc:
+            raise InputError("--temperature", exc.message) from None
     return case
 
 

@@ -59,12 +59,19 @@ def to_text(data: dict, count: int = 12) -> str:
         "input:   " + ", ".join(f"{k} [{v}]" for k, v in data["inputs"].items()),
         "outputs: " + ", ".join(f"{k} [{v}]" for k, v in data["outputs"].items()),
         "damping: " + ", ".join(f"{k} {v}" for k, v in data["damping"].items()),
+        *(
+            ["(prony: damped by the material's own loss; the propellant damping settings are not used)"]
+            if data["assumption"] == "prony"
+            else []
+        ),
         "",
         f"{'pole':>5} {'omega_n [rad/s]':>16} {'f [Hz]':>10} {'zeta':>8}",
     ]
     for k, p in enumerate(data["poles"][:count]):
         zeta = "-" if p["damping_ratio"] is None else f"{p['damping_ratio']:.4f}"
-        lines.append(f"{k:>5} {p['omega_n_rad_s']:>16.4f} {p['frequency_hz']:>10.4f} {zeta:>8}")
+        real = p["damping_ratio"] is not None and p["damping_ratio"] >= 1.0 - 1e-9
+        note = "  real (relaxation)" if real else ""
+        lines.append(f"{k:>5} {p['omega_n_rad_s']:>16.4f} {p['frequency_hz']:>10.4f} {zeta:>8}{note}")
     if len(data["poles"]) > count:
         lines.append(f"... {len(data['poles']) - count} more pole pairs (--json lists all)")
     return "\n".join(lines)
