@@ -9,10 +9,12 @@ and the build metadata in the description.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import re
 import shutil
 import tempfile
+import uuid
 import zipfile
 from importlib import metadata
 from pathlib import Path
@@ -96,12 +98,27 @@ def slave_source(identifier: str) -> str:
     return re.sub(pattern, f"class {identifier}(Fmi2Slave):", source, flags=re.M)
 
 
-def finish_model_description(root: ElementTree.Element, model: TorsionStateSpace, description: str) -> bytes:
-    """Complete a modelDescription tree: description, version, units, model structure; return the XML bytes.
+def model_guid(model: TorsionStateSpace, identifier: str, description: str, backend: str) -> str:
+    """A GUID that is a hash of the model (matrices, names, units), its metadata, the backend and the tool
+    version: the same inputs always build the same FMU, a different model never shares a GUID."""
+    digest = hashlib.sha256(f"{identifier}|{backend}|{tool_version()}|{description}".encode())
+    for name, array in sorted(model.arrays().items()):
+        digest.update(name.encode())
+        digest.update(np.ascontiguousarray(array).tobytes())
+    return str(uuid.UUID(digest.hexdigest()[:32]))
 
-    Shared by both backends: the pythonfmu one parses what pythonfmu wrote, the native one starts from
+
+def finish_model_description(
+    root: ElementTree.Element, model: TorsionStateSpace, description: str, guid: str
+) -> bytes:
+    """Complete a modelDescription tree: GUID, description, version, units, model structure; return the XML.
+
+    Shared by both backends: the pythonfmu one parses what pythonfmu wrote (its random, time-based GUID and
+    its build time are replaced, so the file is reproducible), the native one starts from
     :func:`base_model_description`.
     """
+    root.set("guid", guid)
+    root.attrib.pop("generationDateAndTime", None)
     root.set("description", description)
     root.set("version", tool_version())
     units = {**model.input_units, **model.output_units}
@@ -234,6 +251,7 @@ def _build_pythonfmu(
         for item in source.infolist():
             data = source.read(item.filename)
             if item.filename == "modelDescription.xml":
-                data = finish_model_description(ElementTree.fromstring(data), model, description)
+                guid = model_guid(model, identifier, description, "pythonfmu")
+                data = finish_model_description(ElementTree.fromstring(data), model, description, guid)
             target.writestr(item, data)
     return final

@@ -15,7 +15,6 @@ import contextlib
 import os
 import shutil
 import sys
-import uuid
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
@@ -25,7 +24,7 @@ import numpy as np
 from modal_model import InputError
 from modal_model.statespace import TorsionStateSpace
 
-from .builder import finish_model_description
+from .builder import finish_model_description, model_guid
 from .slave_template import ZohStepper
 
 SOURCE = Path(__file__).parent / "native" / "lvtorsion_fmu.c"
@@ -165,7 +164,7 @@ def build_native(
     """Lay out the FMU in `tmp`, compile its binary with the build machine's C compiler, zip it."""
     from fmpy.build import build_platform_binary
 
-    guid = str(uuid.uuid4())
+    guid = model_guid(model, identifier, description, "native")
     root = tmp / "fmu"
     sources = root / "sources"
     sources.mkdir(parents=True)
@@ -173,7 +172,7 @@ def build_native(
     (sources / HEADER).write_text(model_header(model, guid))
     (sources / "buildDescription.xml").write_bytes(build_description(identifier))
     xml = finish_model_description(
-        base_model_description(model, identifier, guid, descriptions), model, description
+        base_model_description(model, identifier, guid, descriptions), model, description, guid
     )
     (root / "modelDescription.xml").write_bytes(xml)
     build = tmp / "build"

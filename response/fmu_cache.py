@@ -6,7 +6,7 @@ import hashlib
 import os
 from pathlib import Path
 
-from fmu_build import native, slave_template
+import fmu_build
 from fmu_build.builder import build_fmu, model_identifier, tool_version
 from modal_model.statespace import TorsionStateSpace
 
@@ -17,16 +17,23 @@ def cache_dir() -> Path:
     return Path(root)
 
 
+#: Everything that shapes an FMU besides the model: the builders, the runtimes, the C skeleton.
+SOURCES = sorted(p for p in Path(fmu_build.__file__).parent.rglob("*") if p.suffix in (".py", ".c", ".h"))
+
+
 def model_key(
     model: TorsionStateSpace, case_name: str, attach_station: str, backend: str = "pythonfmu"
 ) -> str:
-    """SHA-256 over the matrices, names, units, metadata, the runtime's source, backend and tool version."""
+    """SHA-256 over the matrices, names, units, metadata, every source of :mod:`fmu_build` (builders and
+    runtimes: a fix to the modelDescription writer must not keep serving stale FMUs), backend and tool
+    version."""
     digest = hashlib.sha256()
     digest.update(f"{model_identifier(case_name, model.assumption)}|{backend}".encode())
     digest.update(f"{tool_version()}|{attach_station}|{sorted(model.damping.describe().items())}".encode())
     digest.update(repr(sorted(model.settings.items())).encode())
-    digest.update(Path(slave_template.__file__).read_bytes())
-    digest.update(native.SOURCE.read_bytes())
+    for source in SOURCES:
+        digest.update(source.name.encode())
+        digest.update(source.read_bytes())
     for name, array in sorted(model.arrays().items()):
         digest.update(name.encode())
         digest.update(array.tobytes())

@@ -320,3 +320,36 @@ def test_stepper_falls_back_to_dense_for_a_defective_matrix():
     stepper.step(1.0, 0.1)
     exact = linalg.expm(np.block([[a * 0.1, np.array([[0.0], [0.1]])], [np.zeros((1, 3))]]))[:2, 2]
     np.testing.assert_allclose(stepper.outputs(1.0), exact, rtol=1e-13)
+
+
+@pytest.mark.parametrize("backend", ["pythonfmu", "native"])
+def test_the_same_model_builds_the_same_model_description(atlas_models, tmp_path, backend):
+    """Deterministic GUID (a hash of the model and the tool version) and no build time: byte-identical XML;
+    another model, another GUID."""
+    model = atlas_models["rigid"]
+    xml = []
+    for k in range(2):
+        path = build_fmu(
+            model, tmp_path / f"{k}.fmu", case_name="atlas-fire", attach_station="29", backend=backend
+        )
+        xml.append(zipfile.ZipFile(path).read("modelDescription.xml"))
+    assert xml[0] == xml[1] and b"generationDateAndTime" not in xml[0]
+    other = build_fmu(
+        atlas_models["elastic"],
+        tmp_path / "e.fmu",
+        case_name="atlas-fire",
+        attach_station="29",
+        backend=backend,
+    )
+    assert read_model_description(str(other)).guid != ElementTree.fromstring(xml[0]).get("guid")
+
+
+def test_a_change_of_the_builder_changes_the_cache_key(atlas_models, tmp_path, monkeypatch):
+    from response import fmu_cache
+
+    model = atlas_models["rigid"]
+    before = fmu_cache.model_key(model, "atlas-fire", "29")
+    edited = tmp_path / "builder.py"
+    edited.write_text(fmu_cache.SOURCES[1].read_text() + "\n# a fix\n")
+    monkeypatch.setattr(fmu_cache, "SOURCES", [*fmu_cache.SOURCES[:1], edited, *fmu_cache.SOURCES[2:]])
+    assert fmu_cache.model_key(model, "atlas-fire", "29") != before
