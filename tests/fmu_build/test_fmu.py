@@ -138,7 +138,7 @@ def test_libcosim_equals_fmpy(atlas_fmus, assumption):
 class Slave:
     """A low-level fmpy instance with its log messages captured."""
 
-    def __init__(self, path):
+    def __init__(self, path, *, start=True, logging=True):
         self.md = read_model_description(str(path))
         self.messages = []
 
@@ -159,8 +159,9 @@ class Slave:
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName="probe",
         )
-        self.fmu.instantiate(callbacks=callbacks, loggingOn=True)
-        self.start()
+        self.fmu.instantiate(callbacks=callbacks, loggingOn=logging)
+        if start:
+            self.start()
 
     def start(self):
         self.fmu.setupExperiment(startTime=0.0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import subprocess
 import zipfile
@@ -11,9 +12,11 @@ import fmpy
 import numpy as np
 import pytest
 from fmpy import read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from fmu_build.builder import build_fmu
+from modal_model import load_case
 from response.run import max_relative_difference, run_fmu, run_statespace
 from tests.fmu_build.libcosim import compile_c_host, run_libcosim
 from tests.fmu_build.test_fmu import OUTPUTS, Slave, chug
@@ -96,13 +99,16 @@ def test_state_reset_faults_and_instances(native_fmus):
     a.start()
     fresh = Slave(path)
     np.testing.assert_array_equal(a.run(0.0, u, h), fresh.run(0.0, u, h))
-    for torque, step, fragment in ((math.nan, h, "is not finite"), (1.0, 0.0, "must be finite and > 0")):
-        probe = Slave(path)
-        probe.fmu.setReal([0], [torque])
-        with pytest.raises(Exception, match="fmi2DoStep"):
-            probe.fmu.doStep(0.0, step)
-        assert any(fragment in m for m in probe.messages), probe.messages
-        probe.fmu.freeInstance()
+    probe = Slave(path)
+    with pytest.raises(Exception, match="fmi2SetReal"):  # refused when it arrives, not at the next step
+        probe.fmu.setReal([0], [math.nan])
+    assert any("is not finite" in m for m in probe.messages), probe.messages
+    probe.fmu.freeInstance()
+    probe = Slave(path)
+    with pytest.raises(Exception, match="fmi2DoStep"):
+        probe.fmu.doStep(0.0, 0.0)
+    assert any("must be finite and > 0" in m for m in probe.messages), probe.messages
+    probe.fmu.freeInstance()
     for s in (a, b, fresh):
         s.close()
 
@@ -169,3 +175,113 @@ def test_cli_backend_and_bad_backend(capsys, tmp_path):
             attach_station="29",
             backend="fortran",
         )
+
+
+def _status(call, *args) -> int:
+    """The FMI status of a call (fmpy raises on fmi2Error and worse)."""
+    try:
+        call(*args)
+    except FMICallException as exc:
+        return exc.status
+    return 0
+
+
+ERROR = 3
+
+
+def test_native_state_machine_refuses_misuse(native_fmus):
+    """The misuse probes of issue 12 and more of the FMI 2.0 co-simulation state table: each forbidden call
+    returns fmi2Error with a message naming the call and the state; the instance stays usable for diagnosis,
+    reset and free."""
+    path, _ = native_fmus["rigid"]
+    probe = Slave(path, start=False)
+    probe.fmu.setupExperiment(startTime=0.0)
+    probe.fmu.enterInitializationMode()
+    assert _status(probe.fmu.doStep, 0.0, 1e-3) == ERROR  # a step before fmi2ExitInitializationMode
+    assert any("fmi2DoStep is not allowed in state initialization mode" in m for m in probe.messages)
+    assert _status(probe.fmu.getReal, [1]) == 0  # diagnosis still allowed in the error state
+    probe.fmu.reset()
+    probe.start()
+    probe.run(0.0, [1.0, 2.0], 1e-3)  # usable again after fmi2Reset
+    probe.fmu.freeInstance()
+    cases = [
+        (lambda f: f.setReal([3], [1.0]), "only the input"),  # an output
+        (lambda f: f.doStep(0.0, -1e-3), "must be finite and > 0"),  # a negative step
+        (lambda f: f.setReal([0], [math.inf]), "is not finite"),  # an infinite input
+        (
+            lambda f: (f.terminate(), f.doStep(0.0, 1e-3)),
+            "not allowed in state terminated",
+        ),  # after terminate
+        (lambda f: f.setupExperiment(startTime=0.0), "not allowed in state step complete"),
+        (lambda f: f.enterInitializationMode(), "not allowed in state step complete"),
+        (lambda f: f.setDebugLogging(True, ["logNonsense"]), "unknown log category"),
+    ]
+    for call, fragment in cases:
+        probe = Slave(path)
+        assert _status(call, probe.fmu) == ERROR, fragment
+        assert any(fragment in m for m in probe.messages), (fragment, probe.messages)
+        assert _status(probe.fmu.doStep, 0.0, 1e-3) == ERROR  # the error state holds until fmi2Reset
+        probe.fmu.freeInstance()
+
+
+def test_logging_honours_logging_on(native_fmus):
+    path, _ = native_fmus["rigid"]
+    quiet = Slave(path, logging=False)
+    assert _status(quiet.fmu.doStep, 0.0, -1.0) == ERROR and quiet.messages == []
+    quiet.fmu.freeInstance()
+
+
+def test_serialized_state_of_another_model_is_refused(native_fmus):
+    """The elastic and viscoelastic models have the same number of states (so the same state size): the
+    header's GUID tells them apart."""
+    a, b = Slave(native_fmus["elastic"][0]), Slave(native_fmus["viscoelastic"][0])
+    blob = a.fmu.serializeFMUstate(a.fmu.getFMUstate())
+    assert len(blob) == len(b.fmu.serializeFMUstate(b.fmu.getFMUstate()))
+    assert _status(b.fmu.deSerializeFMUstate, blob) == ERROR
+    assert any("belongs to another model" in m for m in b.messages)
+    a.close()
+    b.fmu.freeInstance()
+
+
+def test_outputs_follow_a_direct_feedthrough_input_at_once(tmp_path):
+    """With the input at the attachment station attach_accel feeds through (D != 0): after fmi2SetReal and
+    before any step fmi2GetReal returns D u, not the value from before the input changed."""
+    case = load_case("atlas-fire")
+    signals = dataclasses.replace(case.signals, input_station="29")
+    model = dataclasses.replace(case, signals=signals).statespace("rigid")
+    path = build_fmu(
+        model, tmp_path / "fed.fmu", case_name="atlas-fire", attach_station="29", backend="native"
+    )
+    d = np.asarray(model.ss.D)[list(model.output_units).index("attach_accel"), 0]
+    assert d > 0
+    probe = Slave(path)
+    vr = probe.vr["attach_accel"]
+    assert probe.fmu.getReal([vr])[0] == 0.0
+    probe.fmu.setReal([0], [250.0])
+    assert probe.fmu.getReal([vr])[0] == pytest.approx(250.0 * d, rel=1e-12)
+    probe.fmu.freeInstance()
+
+
+def test_native_sources_compile_clean_with_all_warnings_as_errors(native_fmus, tmp_path):
+    """-Wall -Wextra -Werror -pedantic under C99, with the FMU's own generated header."""
+    folder = Path(fmpy.extract(str(native_fmus["prony"][0]), unzipdir=str(tmp_path / "src")))
+    include = Path(fmpy.__file__).parent / "c-code"
+    done = subprocess.run(
+        [
+            "cc",
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            f"-I{include}",
+            f"-I{folder / 'sources'}",
+            "-c",
+            str(folder / "sources" / "lvtorsion_fmu.c"),
+            "-o",
+            str(tmp_path / "fmu.o"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
