@@ -241,37 +241,47 @@ class TorsionSlave(Fmi2Slave):
                 for k, v in zip(data["description_keys"], data["description_values"], strict=True)
             }
         self._stepper = ZohStepper(self._a, self._b, self._c, self._d)
-        setattr(self, self._input, 0.0)
+        self._u = 0.0
+        self._y: list[float] | None = None  # outputs of the current input and state; None: recompute
+        # Getters and a setter instead of attributes: an output read after fmi2SetReal belongs to the new
+        # input (direct feedthrough), computed once per change, as in the native FMU.
         self.register_variable(
             Real(
                 self._input,
                 causality=Fmi2Causality.input,
                 variability=Fmi2Variability.continuous,
                 description=descriptions.get(self._input),
+                getter=lambda: self._u,
+                setter=self._set_input,
             )
         )
-        for name in self._outputs:
-            setattr(self, name, 0.0)
+        for k, name in enumerate(self._outputs):
             self.register_variable(
                 Real(
                     name,
                     causality=Fmi2Causality.output,
                     variability=Fmi2Variability.continuous,
                     description=descriptions.get(name),
+                    getter=lambda k=k: self._current_outputs()[k],
+                    setter=lambda value, name=name: self._refuse_output(name),
                 )
             )
 
-    def _update_outputs(self, u: float) -> None:
-        for name, value in zip(self._outputs, self._stepper.outputs(u).tolist(), strict=True):
-            setattr(self, name, value)
+    def _set_input(self, value: float) -> None:
+        self._u = float(value)
+        self._y = None
 
-    def exit_initialization_mode(self):
-        u = float(getattr(self, self._input))
-        if math.isfinite(u):
-            self._update_outputs(u)
+    def _refuse_output(self, name: str) -> None:
+        # Raising here would make pythonfmu's wrapper return fmi2Fatal; say it and keep the output instead.
+        self.log(f"fmi2SetReal: {name} is an output and cannot be set (ignored)", Fmi2Status.error)
+
+    def _current_outputs(self) -> list[float]:
+        if self._y is None:
+            self._y = self._stepper.outputs(self._u).tolist()
+        return self._y
 
     def do_step(self, current_time: float, step_size: float) -> bool:
-        u = float(getattr(self, self._input))
+        u = self._u
         if not math.isfinite(u):
             self.log(
                 f"input {self._input} = {u} at t = {current_time} s is not finite: step rejected",
@@ -286,16 +296,16 @@ class TorsionSlave(Fmi2Slave):
             )
             return False
         self._stepper.step(u, step_size)
-        self._update_outputs(u)
+        self._y = None
         return True
 
     # The default FMU state holds the registered variables only and would silently lose the state vector.
     def _get_fmu_state(self) -> dict:
-        state = super()._get_fmu_state()
-        state["__state__"] = self._stepper.state()
-        return state
+        # The input and the stepper's state; the outputs follow from them (and have no real setter).
+        return {self._input: self._u, "__state__": self._stepper.state()}
 
     def _set_fmu_state(self, state: dict) -> None:
         state = dict(state)
         self._stepper.set_state(state.pop("__state__"))
-        super()._set_fmu_state(state)
+        super()._set_fmu_state(state)  # the input, through its setter
+        self._y = None

@@ -145,9 +145,8 @@ def _component_frequencies(
 def _propellant_damping(
     system: PropellantVehicle, assumption: Assumption, damping: Damping, modes, omega, share
 ) -> np.ndarray:
-    if (
-        assumption == "prony"
-    ):  # the material's own loss damps it: the [damping] propellant settings do not apply
+    # prony: damped by the material's own loss, so the [damping] propellant settings do not apply.
+    if assumption == "prony":
         return np.zeros(modes.n_modes)
     return propellant_modal_damping(
         damping,
@@ -400,16 +399,17 @@ def assemble(
     return _free_free(system, assumption, damping, n_modes, vehicle_modes_count)
 
 
-def undamped_modes(model: CoupledModel) -> tuple[np.ndarray, np.ndarray]:
+def undamped_modes(model) -> tuple[np.ndarray, np.ndarray]:
     """System frequencies ω [rad/s] (ascending) and mode shapes z (rows), mass-normalized in z.
 
-    The bond, where it is a constraint, is eliminated with an orthonormal null-space basis (the primal
-    form); then ``eigh(K, M)``.
+    `model` is anything with ``mass``, ``stiffness`` and ``constraint`` (a :class:`CoupledModel`, a
+    state-space model's second-order form). The bond, where it is a constraint, is eliminated with an
+    orthonormal null-space basis (the primal form); then ``eigh(K, M)``.
     """
     if model.constraint.shape[0]:
         basis = linalg.null_space(model.constraint)
     else:
-        basis = np.eye(model.size)
+        basis = np.eye(model.mass.shape[0])
     km = basis.T @ model.stiffness @ basis
     mm = basis.T @ model.mass @ basis
     omega2, y = linalg.eigh(0.5 * (km + km.T), 0.5 * (mm + mm.T))

@@ -22,6 +22,8 @@ strain), plus deformation with the bond held: ρ(r) = r θ + Σ a_n φ_n(r). The
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -100,7 +102,39 @@ def fixed_interface_modes(
     Returns
     -------
     FixedInterfaceModes
+
+    Notes
+    -----
+    Shapes and frequencies do not depend on the length l; masses and couplings are proportional to it. The
+    basis is therefore computed once per cross-section (the 412 Bessel roots behind a residual vector are most
+    of the cost) and scaled to each slice: the Atlas slices share one cross-section.
     """
+    unit = _unit_length_modes(dataclasses.replace(cylinder, length=1.0), bond, n_modes, residual)
+    length = cylinder.length
+
+    def scaled(modes: ShearModes) -> ShearModes:
+        coupling = None if modes.rigid_coupling is None else modes.rigid_coupling * length
+        return dataclasses.replace(
+            modes,
+            cylinder=cylinder,
+            generalized_mass=modes.generalized_mass * length,
+            rigid_coupling=coupling,
+        )
+
+    return dataclasses.replace(
+        unit,
+        cylinder=cylinder,
+        shear=scaled(unit.shear),
+        generalized_mass=unit.generalized_mass * length,
+        rigid_coupling=unit.rigid_coupling * length,
+        residual=None if unit.residual is None else scaled(unit.residual),
+    )
+
+
+@functools.lru_cache(maxsize=32)
+def _unit_length_modes(
+    cylinder: HollowCylinder, bond: Bond, n_modes: int, residual: bool
+) -> FixedInterfaceModes:
     boundary = fixed_interface_boundary(bond)
     if not residual:
         modes = shear_modes(cylinder, n_modes, boundary)

@@ -43,7 +43,7 @@ import numpy as np
 from scipy import linalg
 from scipy.sparse import csgraph
 
-from .assembly import CoupledModel, assemble
+from .assembly import CoupledModel, assemble, undamped_modes
 from .damping import Damping
 from .errors import InputError
 from .system import DEFAULT_BASIS, Assumption, Basis, PropellantVehicle
@@ -298,12 +298,7 @@ def reduce(
     cutoff_hz: float | None = None,
 ) -> TorsionStateSpace:
     """Steps 2-4 of the module docstring: eliminate the bond, undamped system modes, A, B, C, D."""
-    basis = linalg.null_space(model.constraint) if model.constraint.shape[0] else np.eye(model.mass.shape[0])
-    mr = basis.T @ model.mass @ basis
-    kr = basis.T @ model.stiffness @ basis
-    omega2, phi = linalg.eigh(0.5 * (kr + kr.T), 0.5 * (mr + mr.T))
-    omega2[0] = 0.0  # the one rigid roll of a connected free-free system (round-off otherwise)
-    omega = np.sqrt(np.clip(omega2, 0.0, None))
+    omega, shapes = undamped_modes(model)
     keep = np.ones(omega.size, dtype=bool)
     if max_modes is not None:
         if isinstance(max_modes, bool) or not isinstance(max_modes, int | np.integer) or max_modes < 1:
@@ -313,7 +308,7 @@ def reduce(
         if not np.isfinite(cutoff_hz) or cutoff_hz <= 0.0:
             raise InputError("cutoff", f"must be a frequency > 0 Hz; got {cutoff_hz!r}")
         keep &= (omega / (2 * np.pi) <= cutoff_hz) | (np.arange(omega.size) == 0)
-    t = basis @ phi[:, keep]  # component coordinates per modal coordinate
+    t = shapes[keep].T  # component coordinates per modal coordinate
     omega = omega[keep]
     n = omega.size
     c_modal = t.T @ model.damping @ t

@@ -19,7 +19,7 @@ from modal_model import Case, InputError
 from modal_model.statespace import SLICE_OUTPUTS, TorsionStateSpace, slice_output
 
 from .fmu_cache import cached_fmu
-from .frequency import FrequencyResponse, default_band, frequency_response
+from .frequency import FrequencyResponse, default_band, frequency_response, output_response
 from .progress import Progress
 from .run import TimeHistory, max_relative_difference, run_fmu, run_statespace
 from .signals import Chug
@@ -213,29 +213,23 @@ def _causal_comparison(
     """How far the report's quasi-elastic propellant (eq 2-39) is from the causal one: the ratio
     viscoelastic / prony of each output's response per unit torque at the chug frequency (worst slice for
     the per-slice ones), and of the sweep's peaks, min and max over the band."""
-    import control
-
     w = np.array([2.0 * np.pi * frequency_hz])
+    responses = {
+        name: np.abs(output_response(models[name], slice(None), w)[:, 0])
+        for name in ("viscoelastic", "prony")
+    }
 
-    def gain(model: TorsionStateSpace, output: str) -> float:
+    def gain(name: str, output: str) -> float:
+        model = models[name]
         names = [output] if output in model.output_units else list(slice_outputs(model, output).values())
-        return max(
-            abs(
-                complex(
-                    np.asarray(
-                        control.frequency_response(model.ss[list(model.output_units).index(n), 0], w).complex
-                    ).ravel()[0]
-                )
-            )
-            for n in names
-        )
+        index = list(model.output_units)
+        return max(responses[name][index.index(n)] for n in names)
 
-    quasi, causal = models["viscoelastic"], models["prony"]
     out = {
         "causal_assumption": "prony",
         "quasi_elastic_assumption": "viscoelastic",
         "at_chug_frequency_hz": frequency_hz,
-        "ratio_at_chug": {o: gain(quasi, o) / gain(causal, o) for o in CAUSAL_OUTPUTS},
+        "ratio_at_chug": {o: gain("viscoelastic", o) / gain("prony", o) for o in CAUSAL_OUTPUTS},
     }
     if sweep is not None:
         out["ratio_over_sweep"] = {}

@@ -60,22 +60,26 @@ def frequency_response(
     )
 
 
-def output_response(model: TorsionStateSpace, k: int, omega: np.ndarray) -> np.ndarray:
-    """H_k(iω) of output k per unit input, in the modal form of the exact stepper: the rigid roll's double
-    integrator in closed form, the rest of A diagonalized (Σ cv g / (iω − λ)), O(n) per frequency after one
-    eigendecomposition (the prony models have 700 states); python-control's dense solve per frequency where
-    that form does not exist (ill-conditioned eigenvectors)."""
+def output_response(model: TorsionStateSpace, k: int | slice, omega: np.ndarray) -> np.ndarray:
+    """H_k(iω) of output k (or of a slice of outputs: rows) per unit input, in the modal form of the exact
+    stepper: the rigid roll's double integrator in closed form, the rest of A diagonalized
+    (Σ cv g / (iω − λ)), O(n) per frequency after one eigendecomposition (the prony models have 700
+    states); python-control's dense solve per frequency where that form does not exist (ill-conditioned
+    eigenvectors)."""
     stepper = ZohStepper(
         *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
     )
+    rows = np.atleast_1d(np.arange(len(model.output_units))[k])
     if not stepper.modal:
-        return np.asarray(control.frequency_response(model.ss[k, 0], omega).complex).reshape(-1)
-    s = 1j * omega[:, None]
-    h = ((stepper.cv[k] * stepper.g)[None, :] / (s - stepper.lam[None, :])).sum(axis=1) + stepper.d[k]
+        h = np.asarray(control.frequency_response(model.ss, omega).complex)[rows, 0]
+        return h if isinstance(k, slice) else h[0]
+    s = 1j * omega[None, :]
+    weights = stepper.cv[rows] * stepper.g[None, :]  # (outputs, modes)
+    h = weights @ (1.0 / (s - stepper.lam[:, None])) + stepper.d[rows, None]
     for (i, j), rate, gain in zip(stepper.rigid, stepper.rigid_rate, stepper.rigid_gain, strict=True):
-        velocity = gain / s[:, 0]  # ẋ_j = gain u, ẋ_i = rate x_j
-        h = h + stepper.c[k, j] * velocity + stepper.c[k, i] * rate * velocity / s[:, 0]
-    return h
+        velocity = gain / s  # ẋ_j = gain u, ẋ_i = rate x_j
+        h = h + stepper.c[rows, j, None] * velocity + stepper.c[rows, i, None] * rate * velocity / s
+    return h if isinstance(k, slice) else h[0]
 
 
 def default_band(models: dict[str, TorsionStateSpace], n_modes: int = 8, points: int = 400) -> np.ndarray:

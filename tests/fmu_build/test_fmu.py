@@ -354,3 +354,42 @@ def test_a_change_of_the_builder_changes_the_cache_key(atlas_models, tmp_path, m
     edited.write_text(fmu_cache.SOURCES[1].read_text() + "\n# a fix\n")
     monkeypatch.setattr(fmu_cache, "SOURCES", [*fmu_cache.SOURCES[:1], edited, *fmu_cache.SOURCES[2:]])
     assert fmu_cache.model_key(model, "atlas-fire", "29") != before
+
+
+@pytest.mark.parametrize("backend", ["pythonfmu", "native"])
+def test_outputs_follow_a_direct_feedthrough_input_at_once(tmp_path, backend):
+    """With the input at the attachment station attach_accel feeds through (D != 0): after fmi2SetReal and
+    before any step fmi2GetReal returns D u, not the value from before the input changed (both backends)."""
+    import dataclasses
+
+    case = load_case("atlas-fire")
+    signals = dataclasses.replace(case.signals, input_station="29")
+    model = dataclasses.replace(case, signals=signals).statespace("rigid")
+    path = build_fmu(
+        model, tmp_path / "fed.fmu", case_name="atlas-fire", attach_station="29", backend=backend
+    )
+    d = np.asarray(model.ss.D)[list(model.output_units).index("attach_accel"), 0]
+    assert d > 0
+    probe = Slave(path)
+    vr = probe.vr["attach_accel"]
+    assert probe.fmu.getReal([vr])[0] == 0.0
+    probe.fmu.setReal([0], [250.0])
+    assert probe.fmu.getReal([vr])[0] == pytest.approx(250.0 * d, rel=1e-12)
+    probe.fmu.doStep(0.0, 1e-3)
+    probe.fmu.setReal([0], [0.0])  # the step's motion remains, the feedthrough goes
+    after = probe.fmu.getReal([vr])[0]
+    probe.fmu.setReal([0], [250.0])
+    assert probe.fmu.getReal([vr])[0] == pytest.approx(after + 250.0 * d, rel=1e-9)
+    probe.fmu.freeInstance()
+
+
+def test_pythonfmu_ignores_a_write_to_an_output_and_says_so(atlas_fmus):
+    """pythonfmu's wrapper turns a Python exception into fmi2Fatal (which can take the host process down):
+    the output's setter therefore logs an error and leaves the output as it is (docs/FMU.md)."""
+    probe = Slave(atlas_fmus["rigid"][0])
+    vr = probe.vr["attach_accel"]
+    before = probe.fmu.getReal([vr])[0]
+    probe.fmu.setReal([vr], [1.0])
+    assert probe.fmu.getReal([vr])[0] == before
+    assert any("is an output" in m for m in probe.messages), probe.messages
+    probe.fmu.freeInstance()

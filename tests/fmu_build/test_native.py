@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import subprocess
 import zipfile
@@ -16,7 +15,6 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from fmu_build.builder import build_fmu
-from modal_model import load_case
 from response.run import max_relative_difference, run_fmu, run_statespace
 from tests.fmu_build.libcosim import compile_c_host, run_libcosim
 from tests.fmu_build.test_fmu import OUTPUTS, Slave, chug
@@ -241,25 +239,6 @@ def test_serialized_state_of_another_model_is_refused(native_fmus):
     assert any("belongs to another model" in m for m in b.messages)
     a.close()
     b.fmu.freeInstance()
-
-
-def test_outputs_follow_a_direct_feedthrough_input_at_once(tmp_path):
-    """With the input at the attachment station attach_accel feeds through (D != 0): after fmi2SetReal and
-    before any step fmi2GetReal returns D u, not the value from before the input changed."""
-    case = load_case("atlas-fire")
-    signals = dataclasses.replace(case.signals, input_station="29")
-    model = dataclasses.replace(case, signals=signals).statespace("rigid")
-    path = build_fmu(
-        model, tmp_path / "fed.fmu", case_name="atlas-fire", attach_station="29", backend="native"
-    )
-    d = np.asarray(model.ss.D)[list(model.output_units).index("attach_accel"), 0]
-    assert d > 0
-    probe = Slave(path)
-    vr = probe.vr["attach_accel"]
-    assert probe.fmu.getReal([vr])[0] == 0.0
-    probe.fmu.setReal([0], [250.0])
-    assert probe.fmu.getReal([vr])[0] == pytest.approx(250.0 * d, rel=1e-12)
-    probe.fmu.freeInstance()
 
 
 def test_native_sources_compile_clean_with_all_warnings_as_errors(native_fmus, tmp_path):

@@ -133,9 +133,10 @@ def test_bore_bond_stress_per_torque():
     exact = exact_response(c.system, c.signals, f, lambda w: np.full(w.shape, g0), UNDAMPED)
     model = _response(c.statespace("elastic", undamped=True), f)
     cyl = c.propellant
-    for h in (exact, model):
+    # The model's two outputs come from separate C rows, each with its own round-off: 1e-9 there.
+    for h, rtol in ((exact, 1e-12), (model, 1e-9)):
         ratio = h["propellant_interface_shear_stress_disc"] / h["propellant_interface_torque_disc"]
-        np.testing.assert_allclose(ratio, 1 / (2 * np.pi * cyl.inner_radius**2 * cyl.length), rtol=1e-12)
+        np.testing.assert_allclose(ratio, 1 / (2 * np.pi * cyl.inner_radius**2 * cyl.length), rtol=rtol)
     assert (cyl.outer_radius / cyl.inner_radius) ** 2 == pytest.approx(196.0)
 
 
