@@ -1,6 +1,6 @@
 """FMU benchmarks: per-step cost of the atlas-fire FMUs (pythonfmu and native backends) under fmpy (100,000
-steps) against a no-op pythonfmu FMU with the same variables, measured in the same run, and in libcosimpy's
-C++ stepping loop.
+steps) against a no-op pythonfmu FMU with the same variables (one input, the 18 outputs), measured in the
+same run, and in libcosimpy's C++ stepping loop.
 
     .venv/bin/python -m benchmarks.bench_fmu
 """
@@ -26,13 +26,14 @@ STEPS = 100_000
 H = 1e-4
 
 
-def noop_fmu(folder: Path) -> Path:
-    """A pythonfmu FMU with one input and eight outputs whose do_step does nothing."""
+def noop_fmu(folder: Path, outputs: list[str]) -> Path:
+    """A pythonfmu FMU with the same input and outputs as ours (plain attributes, pythonfmu's own getters
+    and setters) whose do_step does nothing: what pythonfmu itself costs per step."""
     from pythonfmu.builder import FmuBuilder
 
     script = folder / "lvtorsion_noop.py"
     script.write_text(
-        textwrap.dedent("""
+        textwrap.dedent(f"""
         from pythonfmu import Fmi2Causality, Fmi2Slave, Real
 
         class lvtorsion_noop(Fmi2Slave):
@@ -40,9 +41,9 @@ def noop_fmu(folder: Path) -> Path:
                 super().__init__(**kwargs)
                 self.booster_torque = 0.0
                 self.register_variable(Real("booster_torque", causality=Fmi2Causality.input))
-                for k in range(8):
-                    setattr(self, f"y{k}", 0.0)
-                    self.register_variable(Real(f"y{k}", causality=Fmi2Causality.output))
+                for name in {outputs!r}:
+                    setattr(self, name, 0.0)
+                    self.register_variable(Real(name, causality=Fmi2Causality.output))
 
             def do_step(self, current_time, step_size):
                 return True
@@ -52,18 +53,24 @@ def noop_fmu(folder: Path) -> Path:
 
 
 def fmpy_cost(path: Path, outputs: list[str]) -> float:
+    """Seconds per step of fmpy.simulate_fmu: the difference of a run of 2 N and one of N steps over N, so
+    that extraction, instantiation (the prony models' 700-state eigendecomposition takes about a second)
+    and the result's set-up cancel."""
     import fmpy
 
-    t = np.arange(STEPS + 1) * H
-    signal = np.zeros(t.size, dtype=[("time", "f8"), ("booster_torque", "f8")])
-    signal["time"], signal["booster_torque"] = t, 1e5 * np.sin(2 * np.pi * 40 * t)
-    start = time.perf_counter()
-    result = fmpy.simulate_fmu(
-        str(path), stop_time=t[-1], output_interval=H, input=signal, output=outputs, validate=False
-    )
-    elapsed = time.perf_counter() - start
-    assert result["time"].size == t.size
-    return elapsed / STEPS
+    def run(steps: int) -> float:
+        t = np.arange(steps + 1) * H
+        signal = np.zeros(t.size, dtype=[("time", "f8"), ("booster_torque", "f8")])
+        signal["time"], signal["booster_torque"] = t, 1e5 * np.sin(2 * np.pi * 40 * t)
+        start = time.perf_counter()
+        result = fmpy.simulate_fmu(
+            str(path), stop_time=t[-1], output_interval=H, input=signal, output=outputs, validate=False
+        )
+        elapsed = time.perf_counter() - start
+        assert result["time"].size == t.size
+        return elapsed
+
+    return (run(2 * STEPS) - run(STEPS)) / STEPS
 
 
 def libcosim_cost(path: Path, steps: int = STEPS) -> float:
@@ -81,7 +88,7 @@ def libcosim_cost(path: Path, steps: int = STEPS) -> float:
 
 
 def c_host_cost(path: Path, folder: Path, steps: int = STEPS) -> float:
-    """Per-step cost of fmi2SetReal + fmi2DoStep + fmi2GetReal(8) in a plain C loop (no master overhead)."""
+    """Per-step cost of fmi2SetReal + fmi2DoStep + fmi2GetReal(outputs) in a plain C loop (no master)."""
     import subprocess
 
     import fmpy
@@ -111,10 +118,10 @@ def main() -> None:
     outputs = list(case.statespace("rigid").output_units)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        noop = noop_fmu(folder)
-        base_fmpy = fmpy_cost(noop, [f"y{k}" for k in range(8)])
+        noop = noop_fmu(folder, outputs)
+        base_fmpy = fmpy_cost(noop, outputs)
         base_cosim = libcosim_cost(noop)
-        print(f"no-op pythonfmu FMU:       fmpy {base_fmpy * 1e6:7.1f} us/step   ", end="")
+        print(f"no-op pythonfmu FMU ({len(outputs)} outputs): fmpy {base_fmpy * 1e6:7.1f} us/step   ", end="")
         print(f"libcosim {base_cosim * 1e6:7.1f} us/step")
         python_cost = {}
         for backend in ("pythonfmu", "native"):

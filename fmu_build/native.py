@@ -1,8 +1,10 @@
 """The native backend: an FMI 2.0 co-simulation FMU compiled from C, with no Python at run time.
 
-The C source is a fixed file of this package (``native/lvtorsion_fmu.c``, written for lvtorsion); the model
-goes into a generated header ``lvtorsion_model.h``: the modal decomposition that the pythonfmu runtime
-computes at start-up (:class:`fmu_build.slave_template.ZohStepper`: rigid-body double integrators plus the
+The C sources are fixed files of this package, written for lvtorsion: ``native/fmi2.c``, the FMI 2.0
+skeleton (state machine, argument checks, logging, lazy outputs, FMU states), and ``native/model.c``, the
+equations, with ``native/model.h`` the only thing either knows of the other. The model goes into a
+generated header ``lvtorsion_model.h``, read by model.c only: the modal decomposition that the pythonfmu
+runtime computes at start-up (:class:`modal_model.zoh.ZohStepper`: rigid-body double integrators plus the
 eigenbasis of the rest of A), written as constant arrays. Steps are therefore exact for any step size,
 like the pythonfmu FMU's. The FMU carries its sources (``sources/`` with ``buildDescription.xml``, and the
 FMI 2.0 ``SourceFiles`` element) and a binary compiled on the build machine with
@@ -23,11 +25,13 @@ import numpy as np
 
 from modal_model import InputError
 from modal_model.statespace import TorsionStateSpace
+from modal_model.zoh import ZohStepper
 
-from .builder import finish_model_description, model_guid
-from .slave_template import ZohStepper
+from .model_description import model_description, tool_version
 
-SOURCE = Path(__file__).parent / "native" / "lvtorsion_fmu.c"
+NATIVE = Path(__file__).parent / "native"
+#: The FMI skeleton (state machine, checks, FMU states) and the equations; model.h is the line between them.
+SOURCES = ("fmi2.c", "model.c")
 HEADER = "lvtorsion_model.h"
 
 
@@ -61,7 +65,7 @@ def model_header(model: TorsionStateSpace, guid: str) -> str:
         f'#define MODEL_GUID "{guid}"',
         f'#define INPUT_NAME "{next(iter(model.input_units))}"',
         f"#define N_OUTPUTS {c.shape[0]}",
-        f"#define N_MODAL {stepper.rest.size}",
+        f"#define N_MODAL {stepper.lam.size}",
         f"#define N_RIGID_PAIRS {len(stepper.rigid)}",
         _array("LAMBDA_RE", stepper.lam.real),
         _array("LAMBDA_IM", stepper.lam.imag),
@@ -80,62 +84,24 @@ def model_header(model: TorsionStateSpace, guid: str) -> str:
     return "\n".join(lines)
 
 
-def base_model_description(
-    model: TorsionStateSpace, identifier: str, guid: str, descriptions: dict[str, str]
-) -> ElementTree.Element:
-    """The modelDescription skeleton of the native FMU (variables in the pythonfmu FMU's order)."""
-    root = ElementTree.Element(
-        "fmiModelDescription",
-        fmiVersion="2.0",
-        modelName=identifier,
-        guid=guid,
-        generationTool="lvtorsion (native backend)",
-        variableNamingConvention="structured",
-        author="lvtorsion",
-    )
-    cs = ElementTree.SubElement(
-        root,
-        "CoSimulation",
-        modelIdentifier=identifier,
-        needsExecutionTool="false",
-        canHandleVariableCommunicationStepSize="true",
-        canInterpolateInputs="false",
-        canBeInstantiatedOnlyOncePerProcess="false",
-        canNotUseMemoryManagementFunctions="false",
-        canGetAndSetFMUstate="true",
-        canSerializeFMUstate="true",
-    )
-    files = ElementTree.SubElement(cs, "SourceFiles")
-    ElementTree.SubElement(files, "File", name=SOURCE.name)
-    categories = ElementTree.SubElement(root, "LogCategories")
-    ElementTree.SubElement(
-        categories, "Category", name="logStatusError", description="Errors (rejected steps)"
-    )
-    variables = ElementTree.SubElement(root, "ModelVariables")
-    names = [*model.input_units, *model.output_units]
-    for vr, name in enumerate(names):
-        causality = "input" if vr == 0 else "output"
-        v = ElementTree.SubElement(
-            variables,
-            "ScalarVariable",
-            name=name,
-            valueReference=str(vr),
-            description=descriptions[name],
-            causality=causality,
-            variability="continuous",
-        )
-        ElementTree.SubElement(v, "Real", start="0") if causality == "input" else ElementTree.SubElement(
-            v, "Real"
-        )
-    ElementTree.SubElement(root, "ModelStructure")
-    return root
+#: What this backend can do, as the CoSimulation element says it.
+COSIMULATION = {
+    "needsExecutionTool": "false",
+    "canHandleVariableCommunicationStepSize": "true",
+    "canInterpolateInputs": "false",
+    "canBeInstantiatedOnlyOncePerProcess": "false",
+    "canNotUseMemoryManagementFunctions": "false",
+    "canGetAndSetFMUstate": "true",
+    "canSerializeFMUstate": "true",
+}
 
 
 def build_description(identifier: str) -> bytes:
     root = ElementTree.Element("fmiBuildDescription", fmiVersion="3.0")
     config = ElementTree.SubElement(root, "BuildConfiguration", modelIdentifier=identifier)
     files = ElementTree.SubElement(config, "SourceFileSet", language="C99")
-    ElementTree.SubElement(files, "SourceFile", name=SOURCE.name)
+    for name in SOURCES:
+        ElementTree.SubElement(files, "SourceFile", name=name)
     ElementTree.indent(root)
     return ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True)
 
@@ -159,20 +125,33 @@ def _output_to(log: Path):
 
 
 def build_native(
-    model: TorsionStateSpace, tmp: Path, identifier: str, description: str, descriptions: dict[str, str]
+    model: TorsionStateSpace,
+    tmp: Path,
+    *,
+    identifier: str,
+    guid: str,
+    description: str,
+    descriptions: dict[str, str],
 ) -> Path:
     """Lay out the FMU in `tmp`, compile its binary with the build machine's C compiler, zip it."""
     from fmpy.build import build_platform_binary
 
-    guid = model_guid(model, identifier, description, "native")
     root = tmp / "fmu"
     sources = root / "sources"
     sources.mkdir(parents=True)
-    shutil.copyfile(SOURCE, sources / SOURCE.name)
+    for name in (*SOURCES, "model.h"):
+        shutil.copyfile(NATIVE / name, sources / name)
     (sources / HEADER).write_text(model_header(model, guid))
     (sources / "buildDescription.xml").write_bytes(build_description(identifier))
-    xml = finish_model_description(
-        base_model_description(model, identifier, guid, descriptions), model, description, guid
+    xml = model_description(
+        model,
+        identifier=identifier,
+        guid=guid,
+        description=description,
+        descriptions=descriptions,
+        generation_tool=f"lvtorsion {tool_version()} (native backend)",
+        cosimulation=COSIMULATION,
+        source_files=SOURCES,
     )
     (root / "modelDescription.xml").write_bytes(xml)
     build = tmp / "build"

@@ -171,7 +171,8 @@ def _cmd_bode(args: argparse.Namespace) -> int:
 
 
 def _cmd_fmu(args: argparse.Namespace) -> int:
-    from fmu_build.builder import build_fmu, model_identifier
+    from fmu_build.builder import build_fmu
+    from fmu_build.model_description import model_identifier
 
     case = _load_case(args)
     assumption = case.require_system().check_assumption(args.assumption)

@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fmu_build.slave_template import ZohStepper
 from modal_model import Case, InputError
 from modal_model.statespace import SLICE_OUTPUTS, TorsionStateSpace, slice_output
+from modal_model.zoh import ZohStepper
 
 from .fmu_cache import cached_fmu
 from .frequency import FrequencyResponse, default_band, frequency_response, output_response

@@ -7,7 +7,9 @@ import os
 from pathlib import Path
 
 import fmu_build
-from fmu_build.builder import build_fmu, model_identifier, tool_version
+from fmu_build.builder import build_fmu
+from fmu_build.model_description import model_identifier, tool_version
+from modal_model import zoh
 from modal_model.statespace import TorsionStateSpace
 
 
@@ -17,8 +19,12 @@ def cache_dir() -> Path:
     return Path(root)
 
 
-#: Everything that shapes an FMU besides the model: the builders, the runtimes, the C skeleton.
-SOURCES = sorted(p for p in Path(fmu_build.__file__).parent.rglob("*") if p.suffix in (".py", ".c", ".h"))
+#: Everything that shapes an FMU besides the model: the builders, the runtimes, the C skeleton, and the
+#: stepper that the pythonfmu FMU carries a copy of and the native builder decomposes the model with.
+SOURCES = [
+    *sorted(p for p in Path(fmu_build.__file__).parent.rglob("*") if p.suffix in (".py", ".c", ".h")),
+    Path(zoh.__file__),
+]
 
 
 def model_key(

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from fmu_build.slave_template import ZohStepper
 from modal_model import InputError
 from modal_model.statespace import TorsionStateSpace
+from modal_model.zoh import ZohStepper
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,8 +74,13 @@ def output_response(model: TorsionStateSpace, k: int | slice, omega: np.ndarray)
         h = np.asarray(control.frequency_response(model.ss, omega).complex)[rows, 0]
         return h if isinstance(k, slice) else h[0]
     s = 1j * omega[None, :]
-    weights = stepper.cv[rows] * stepper.g[None, :]  # (outputs, modes)
+    # The stepper keeps one mode of each conjugate pair with its output weight doubled: here each kept
+    # pair mode gives back its two terms, half the weight each.
+    half = np.where(stepper.pair, 0.5, 1.0)
+    weights = stepper.cv[rows] * (stepper.g * half)[None, :]  # (outputs, modes)
     h = weights @ (1.0 / (s - stepper.lam[:, None])) + stepper.d[rows, None]
+    mirrored = np.conj(weights[:, stepper.pair])
+    h = h + mirrored @ (1.0 / (s - np.conj(stepper.lam[stepper.pair])[:, None]))
     for (i, j), rate, gain in zip(stepper.rigid, stepper.rigid_rate, stepper.rigid_gain, strict=True):
         velocity = gain / s  # ẋ_j = gain u, ẋ_i = rate x_j
         h = h + stepper.c[rows, j, None] * velocity + stepper.c[rows, i, None] * rate * velocity / s

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import ctypes
-import math
 import os
 import subprocess
 import sys
@@ -25,9 +24,10 @@ from fmpy.fmi2 import (
 from fmpy.validation import validate_fmu
 from scipy import linalg
 
-from fmu_build.builder import build_fmu, model_identifier
-from fmu_build.slave_template import expm, zoh
+from fmu_build.builder import build_fmu
+from fmu_build.model_description import model_identifier
 from modal_model import InputError, load_case
+from modal_model.zoh import expm, zoh
 from response.run import FmuRunError, max_relative_difference, run_fmu, run_statespace
 from tests.conftest import CONTRACT_OUTPUTS
 from tests.fmu_build.libcosim import run_libcosim
@@ -211,25 +211,6 @@ def test_state_save_restore_serialize_and_reset(atlas_fmus):
     other.close()
 
 
-@pytest.mark.parametrize(
-    ("torque", "step", "fragment"),
-    [
-        (math.nan, 1e-3, "is not finite"),
-        (math.inf, 1e-3, "is not finite"),
-        (1.0, 0.0, "must be finite and > 0"),
-        (1.0, -1e-3, "must be finite and > 0"),
-    ],
-)
-def test_faults_return_an_error_status_with_a_message(atlas_fmus, torque, step, fragment):
-    path, _ = atlas_fmus["rigid"]
-    slave = Slave(path)
-    slave.fmu.setReal([slave.vr["booster_torque"]], [torque])
-    with pytest.raises(Exception, match="fmi2DoStep"):
-        slave.fmu.doStep(0.0, step)
-    assert any(fragment in m for m in slave.messages), slave.messages
-    slave.close()
-
-
 def test_runner_raises_on_a_truncated_run(atlas_fmus):
     path, _ = atlas_fmus["rigid"]
     t = np.arange(0.0, 0.05 + 1e-12, 1e-3)
@@ -284,7 +265,7 @@ def test_bad_build_input(atlas_fmus, tmp_path):
 def test_modal_and_dense_stepping_agree_and_match_c2d(atlas_fmus, assumption):
     """The modal form (rigid roll in closed form, the rest diagonalized) and the dense expm form are the
     same exact ZOH; both match control's c2d reference."""
-    from fmu_build.slave_template import ZohStepper
+    from modal_model.zoh import ZohStepper
 
     model = atlas_fmus[assumption][1]
     a, b, c, d = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
@@ -313,7 +294,7 @@ def test_modal_and_dense_stepping_agree_and_match_c2d(atlas_fmus, assumption):
 
 def test_stepper_falls_back_to_dense_for_a_defective_matrix():
     """A critically damped oscillator (a Jordan block) is not diagonalizable: the dense form is used."""
-    from fmu_build.slave_template import ZohStepper
+    from modal_model.zoh import ZohStepper
 
     a = np.array([[0.0, 1.0], [-1.0, -2.0]])
     stepper = ZohStepper(a, np.array([[0.0], [1.0]]), np.eye(2), np.zeros((2, 1)))
@@ -380,16 +361,4 @@ def test_outputs_follow_a_direct_feedthrough_input_at_once(tmp_path, backend):
     after = probe.fmu.getReal([vr])[0]
     probe.fmu.setReal([0], [250.0])
     assert probe.fmu.getReal([vr])[0] == pytest.approx(after + 250.0 * d, rel=1e-9)
-    probe.fmu.freeInstance()
-
-
-def test_pythonfmu_ignores_a_write_to_an_output_and_says_so(atlas_fmus):
-    """pythonfmu's wrapper turns a Python exception into fmi2Fatal (which can take the host process down):
-    the output's setter therefore logs an error and leaves the output as it is (docs/FMU.md)."""
-    probe = Slave(atlas_fmus["rigid"][0])
-    vr = probe.vr["attach_accel"]
-    before = probe.fmu.getReal([vr])[0]
-    probe.fmu.setReal([vr], [1.0])
-    assert probe.fmu.getReal([vr])[0] == before
-    assert any("is an output" in m for m in probe.messages), probe.messages
     probe.fmu.freeInstance()

@@ -153,7 +153,7 @@ def test_step_response_is_glassy_first_and_relaxed_at_last():
     """A torque step on the chain with one slow term (τ = 2 s): for t << τ the propellant twist follows the
     elastic model with the glassy modulus, for t >> τ the one with the relaxed modulus (both their own
     exact ZOH runs; vehicle damping lets the vibration die out)."""
-    from fmu_build.slave_template import ZohStepper
+    from modal_model.zoh import ZohStepper
 
     case = load_case(CHAIN)
     g0 = case.propellant.shear_modulus
