@@ -108,7 +108,13 @@ def c_host_cost(path: Path, folder: Path, steps: int = STEPS) -> float:
         env["PYTHONPATH"] = sysconfig.get_paths()["purelib"]
     n_outputs = sum(v.causality == "output" for v in md.modelVariables)
     command = [str(host), "time", str(binary), md.guid, resources, str(steps), str(n_outputs)]
-    out = subprocess.run(command, capture_output=True, text=True, check=True, env=env)
+    out = subprocess.run(command, capture_output=True, text=True, env=env)
+    if out.returncode != 0 and out.stdout.strip():
+        # Measured after the loop, before fmi2Terminate: a pythonfmu FMU's process aborts at exit in a plain
+        # C host (heap corruption in pythonfmu's interpreter teardown, with the FMU of a4b6870 as well).
+        print(f"  (C host exit status {out.returncode} after the timed loop: pythonfmu teardown)")
+    elif out.returncode != 0:
+        raise RuntimeError(f"C host failed ({out.returncode}): {out.stderr.strip()[-300:]}")
     return float(out.stdout.strip())
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 from modal_model import InputError
 from modal_model.statespace import TorsionStateSpace
 
-from .model_description import build_metadata, model_guid, model_identifier, variable_descriptions
+from .model_description import Identity, build_metadata, model_guid, model_identifier, variable_descriptions
 from .native import build_native
 from .pythonfmu_backend import build_pythonfmu
 
@@ -60,18 +60,15 @@ def build_fmu(
         raise InputError("-o", f"folder {str(folder)!r} does not exist")
     identifier = model_identifier(case_name, model.assumption)
     description = build_metadata(model, case_name, backend)
-    descriptions = variable_descriptions(model, attach_station)
-    guid = model_guid(model, identifier, description, backend)
+    identity = Identity(
+        identifier,
+        model_guid(model, identifier, description, backend),
+        description,
+        variable_descriptions(model, attach_station),
+    )
     build = build_native if backend == "native" else build_pythonfmu
     with tempfile.TemporaryDirectory(prefix="lvtorsion_fmu_") as tmp:
-        final = build(
-            model,
-            Path(tmp),
-            identifier=identifier,
-            guid=guid,
-            description=description,
-            descriptions=descriptions,
-        )
+        final = build(model, Path(tmp), identity)
         partial = folder / f".{path.name}.partial"
         try:
             shutil.copyfile(final, partial)

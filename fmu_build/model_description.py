@@ -14,6 +14,7 @@ import json
 import re
 import uuid
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from importlib import metadata
 from xml.etree import ElementTree
 
@@ -107,13 +108,28 @@ def model_guid(model: TorsionStateSpace, identifier: str, description: str, back
     return str(uuid.UUID(digest.hexdigest()[:32]))
 
 
+@dataclass(frozen=True)
+class Identity:
+    """What names one FMU, whatever the backend.
+
+    Attributes
+    ----------
+    identifier, guid, description : str
+        Model identifier, GUID (:func:`model_guid`) and description attribute (:func:`build_metadata`).
+    descriptions : mapping
+        Variable name -> description (:func:`variable_descriptions`).
+    """
+
+    identifier: str
+    guid: str
+    description: str
+    descriptions: Mapping[str, str]
+
+
 def model_description(
     model: TorsionStateSpace,
+    identity: Identity,
     *,
-    identifier: str,
-    guid: str,
-    description: str,
-    descriptions: Mapping[str, str],
     generation_tool: str,
     cosimulation: Mapping[str, str],
     source_files: Sequence[str] = (),
@@ -125,10 +141,7 @@ def model_description(
     model : TorsionStateSpace
         Its input and outputs become the variables: value reference 0 the input, 1..n the outputs in the
         model's order; an output depends on the input where D has a nonzero entry (direct feedthrough).
-    identifier, guid, description : str
-        Model identifier, GUID (:func:`model_guid`) and description attribute (:func:`build_metadata`).
-    descriptions : mapping
-        Variable name -> description (:func:`variable_descriptions`).
+    identity : Identity
     generation_tool : str
         Who generated it (the backend says which).
     cosimulation : mapping
@@ -136,12 +149,13 @@ def model_description(
     source_files : sequence of str
         Files under ``sources/`` (FMI 2.0 ``SourceFiles``), for a backend that ships its C code.
     """
+    identifier = identity.identifier
     root = ElementTree.Element(
         "fmiModelDescription",
         fmiVersion="2.0",
         modelName=identifier,
-        guid=guid,
-        description=description,
+        guid=identity.guid,
+        description=identity.description,
         author="lvtorsion",
         version=tool_version(),
         generationTool=generation_tool,
@@ -170,7 +184,7 @@ def model_description(
             "ScalarVariable",
             name=name,
             valueReference=str(vr),
-            description=descriptions[name],
+            description=identity.descriptions[name],
             causality=causality,
             variability="continuous",
         )

@@ -27,7 +27,7 @@ from modal_model import InputError
 from modal_model.statespace import TorsionStateSpace
 from modal_model.zoh import ZohStepper
 
-from .model_description import model_description, tool_version
+from .model_description import Identity, model_description, tool_version
 
 NATIVE = Path(__file__).parent / "native"
 #: The FMI skeleton (state machine, checks, FMU states) and the equations; model.h is the line between them.
@@ -127,15 +127,12 @@ def _output_to(log: Path):
 def build_native(
     model: TorsionStateSpace,
     tmp: Path,
-    *,
-    identifier: str,
-    guid: str,
-    description: str,
-    descriptions: dict[str, str],
+    identity: Identity,
 ) -> Path:
     """Lay out the FMU in `tmp`, compile its binary with the build machine's C compiler, zip it."""
     from fmpy.build import build_platform_binary
 
+    identifier, guid = identity.identifier, identity.guid
     root = tmp / "fmu"
     sources = root / "sources"
     sources.mkdir(parents=True)
@@ -145,10 +142,7 @@ def build_native(
     (sources / "buildDescription.xml").write_bytes(build_description(identifier))
     xml = model_description(
         model,
-        identifier=identifier,
-        guid=guid,
-        description=description,
-        descriptions=descriptions,
+        identity,
         generation_tool=f"lvtorsion {tool_version()} (native backend)",
         cosimulation=COSIMULATION,
         source_files=SOURCES,

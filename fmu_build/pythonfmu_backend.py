@@ -18,7 +18,7 @@ import numpy as np
 from modal_model import zoh
 from modal_model.statespace import TorsionStateSpace
 
-from .model_description import model_description, tool_version
+from .model_description import Identity, model_description, tool_version
 from .slave_template import MODEL_FILE
 
 TEMPLATE = Path(__file__).with_name("slave_template.py")
@@ -51,30 +51,24 @@ def slave_source(identifier: str) -> str:
 def build_pythonfmu(
     model: TorsionStateSpace,
     tmp: Path,
-    *,
-    identifier: str,
-    guid: str,
-    description: str,
-    descriptions: dict[str, str],
+    identity: Identity,
 ) -> Path:
     """Lay out and zip the pythonfmu FMU of `model` in the folder `tmp`; returns its path."""
     from pythonfmu import __version__ as pythonfmu_version
     from pythonfmu.builder import FmuBuilder
 
+    identifier = identity.identifier
     script = tmp / f"{identifier}.py"
     script.write_text(slave_source(identifier))
     stepper = tmp / f"{identifier}_zoh.py"
     stepper.write_text(Path(zoh.__file__).read_text())
-    np.savez(tmp / MODEL_FILE, **model.arrays(), guid=np.array(guid))
+    np.savez(tmp / MODEL_FILE, **model.arrays(), guid=np.array(identity.guid))
     built = FmuBuilder.build_FMU(
         script, dest=tmp / "build" / f"{identifier}.fmu", project_files=[tmp / MODEL_FILE, stepper]
     )
     xml = model_description(
         model,
-        identifier=identifier,
-        guid=guid,
-        description=description,
-        descriptions=descriptions,
+        identity,
         generation_tool=f"lvtorsion {tool_version()} (pythonfmu backend, PythonFMU {pythonfmu_version})",
         cosimulation=COSIMULATION,
     )

@@ -34,7 +34,9 @@ from .viscoelastic import ViscoelasticModulus
 
 #: Top-level keys a case file may hold. ``chug`` (the input signal) is read by the response layer from
 #: ``Case.document``; it is listed here so that one check covers the whole file.
-TOP_LEVEL_KEYS = frozenset({"title", "description", "propellant", "vehicle", "coupling", "damping", "chug"})
+TOP_LEVEL_KEYS = frozenset(
+    {"title", "description", "propellant", "vehicle", "coupling", "damping", "chug", "dispersion"}
+)
 
 
 def builtin_cases() -> list[str]:
@@ -539,7 +541,15 @@ def load_case(case: str | Path) -> Case:
         For a missing file, invalid TOML, missing or unknown keys, values without units, wrong
         dimensions, NaN or non-positive values, Ri >= R0.
     """
-    name, source, document = read_document(case)
+    return case_from_document(*read_document(case))
+
+
+def case_from_document(name: str, source: str, document: dict[str, Any]) -> Case:
+    """The :class:`Case` of a parsed TOML document (what :func:`load_case` reads), with every check.
+
+    Dispersion studies build one per sample from a copy of the document with one field changed, so that
+    a sampled value passes the same validation as a value in a case file.
+    """
     check_keys(document, "", {"propellant"}, TOP_LEVEL_KEYS - {"propellant"})
     title = document.get("title", name)
     if not isinstance(title, str):

@@ -189,18 +189,6 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
     return 0
 
 
-CHUG_FIELDS = {  # name -> (SI unit, plain number allowed in the case file)
-    "frequency": ("Hz", False),
-    "amplitude": ("N*m", False),
-    "onset": ("s", False),
-    "ramp_cycles": ("", True),
-    "hold": ("s", False),
-    "decay": ("s", False),
-    "duration": ("s", False),
-    "step": ("s", False),
-}
-
-
 def _option_quantity(text: str | None, unit: str, field: str) -> float | None:
     """A command-line value with units ("40 Hz", "10 kN*m") or a bare number in `unit`."""
     from modal_model.units import parse_quantity
@@ -213,20 +201,11 @@ def _option_quantity(text: str | None, unit: str, field: str) -> float | None:
         return parse_quantity(text, unit, field, positive=False)
 
 
-def _chug_settings(case, args: argparse.Namespace) -> dict:
-    """Chug and run parameters: command line, else the case file's [chug], else the built-in defaults."""
-    from modal_model.case import check_keys
-    from modal_model.units import parse_quantity, require_finite
+def _chug_options(args: argparse.Namespace) -> dict:
+    """The chug and run parameters given on the command line (SI)."""
+    from .signals import CHUG_FIELDS
 
-    values: dict = {}
-    table = check_keys(case.document.get("chug", {}), "chug", set(), set(CHUG_FIELDS))
-    for key, value in table.items():
-        unit, plain = CHUG_FIELDS[key]
-        values[key] = (
-            require_finite(value, f"chug.{key}", positive=False)
-            if plain
-            else parse_quantity(value, unit, f"chug.{key}", positive=False)
-        )
+    values = {}
     for key, (unit, _) in CHUG_FIELDS.items():
         option = "chug_frequency" if key == "frequency" else key
         given = _option_quantity(
@@ -235,6 +214,13 @@ def _chug_settings(case, args: argparse.Namespace) -> dict:
         if given is not None:
             values[key] = given
     return values
+
+
+def _chug_settings(case, args: argparse.Namespace) -> dict:
+    """Chug and run parameters: command line, else the case file's [chug], else the built-in defaults."""
+    from .signals import chug_settings
+
+    return chug_settings(case.document) | _chug_options(args)
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
@@ -294,6 +280,57 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     )
     write_outputs(comparison, out, force=args.force)
     print(_compare_text(comparison, out))
+    return 0
+
+
+def _cmd_dispersion(args: argparse.Namespace) -> int:
+    import copy
+    import dataclasses
+
+    from .dispersion import ENGINES, make_study, output_units, run_study, statistics
+    from .dispersion_report import write_dispersion
+    from .progress import Progress
+    from .report import check_output_dir
+
+    case = _load_case(args)
+    if args.temperature is not None:  # each sample's case is built from the document: put it there
+        document = copy.deepcopy(case.document)
+        document["propellant"]["temperature"] = args.temperature
+        case = dataclasses.replace(case, document=document)
+    if args.scheduler not in ENGINES and "://" not in args.scheduler:
+        raise InputError(
+            "--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {args.scheduler!r}"
+        )
+    out = check_output_dir(args.out or f"out/{case.name}-dispersion", args.force)
+    study = make_study(
+        case,
+        args.vary,
+        samples=args.samples,
+        seed=args.seed,
+        assumptions=args.assumption,
+        model_options=_model_options(args),
+        overrides=_chug_options(args),
+    )
+    progress = Progress(study.samples, f"dispersion {case.name}")
+    try:
+        result = run_study(study, args.scheduler, args.workers, on_done=progress.advance)
+    finally:
+        progress.close()
+    if len(result.failed) == study.samples:
+        raise InputError("--vary", f"every sample failed; the first: {result.failed[0].error}")
+    write_dispersion(result, output_units(case), out, force=args.force)
+    rate = study.samples / result.seconds if result.seconds > 0 else float("nan")
+    lines = [
+        f"{study.samples} samples of {case.name} on {result.engine}: {result.seconds:.1f} s ({rate:.2f}/s)"
+        + (f", {len(result.failed)} failed (see report.md)" if result.failed else ""),
+        "P99.87 / max of the worst slice's bond shear stress [Pa]:",
+    ]
+    for assumption in study.assumptions:
+        stats = statistics(result.values(assumption, "propellant_interface_shear_stress"))
+        if stats:
+            lines.append(f"  {assumption:12s} {stats['p99_87']:10.4g} / {stats['max']:.4g}")
+    lines.append(f"wrote {out}/ (report.md, summary.json, samples.csv, exceedance.png, sensitivity.png)")
+    print("\n".join(lines))
     return 0
 
 
@@ -547,14 +584,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", metavar="DIR", help="output folder (default out/CASE)")
     p.add_argument("--force", action="store_true", help="replace a non-empty folder not created by lvtorsion")
-    p.add_argument("--chug-frequency", metavar="F", help="chug frequency [Hz]")
-    p.add_argument("--amplitude", metavar="A", help="torque amplitude [N*m]")
-    p.add_argument("--onset", metavar="T", help="chug start [s]")
-    p.add_argument("--ramp-cycles", metavar="N", help="cycles of linear build-up")
-    p.add_argument("--hold", metavar="T", help="time at full amplitude [s]")
-    p.add_argument("--decay", metavar="T", help="exponential decay time constant [s]")
-    p.add_argument("--duration", metavar="T", help="length of the run [s]")
-    p.add_argument("--step", metavar="H", help="communication step [s]")
+    _add_chug_options(p)
     kind = p.add_mutually_exclusive_group()
     kind.add_argument(
         "--input-csv", metavar="FILE", help="measured torque: CSV with header 'time [s], torque [N*m]'"
@@ -599,7 +629,68 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_model_options(p)
     p.set_defaults(run=_cmd_compare)
+
+    p = sub.add_parser(
+        "dispersion",
+        help="Monte Carlo study of the chug response (Dask): percentiles, worst case, sensitivities",
+        description="Samples the fields given by --vary (and the case file's [dispersion] table), runs the "
+        "chug transient of every sample and assumption with the exact modal stepper, and writes samples.csv, "
+        "summary.json (mean, sd, P50, P95, P99, P99.87, max and the worst sample of every output), "
+        "exceedance.png, sensitivity.png and report.md into --out. Fields are dotted case-file paths "
+        "(propellant.shear_modulus, propellant.viscoelastic.storage_coefficient, propellant.temperature, "
+        "damping.vehicle_ratio, chug.frequency, chug.amplitude, ...) or vehicle.stiffness_scale, a factor on "
+        "every vehicle spring; distributions normal(MEAN, SD), uniform(LOW, HIGH), lognormal(MEDIAN, "
+        "FACTOR), with units as in case files. The same seed gives the same samples on any engine.",
+    )
+    p.add_argument("case", metavar="CASE", help="built-in name or TOML file")
+    p.add_argument(
+        "--samples", type=_positive_int, default=None, help="N (default: [dispersion] samples, else 100)"
+    )
+    p.add_argument("--seed", type=int, default=None, help="S (default: [dispersion] seed, else 0)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default out/CASE-dispersion)")
+    p.add_argument("--force", action="store_true", help="replace a non-empty folder not created by lvtorsion")
+    p.add_argument(
+        "--vary",
+        action="append",
+        default=[],
+        metavar="FIELD=DIST(A, B)",
+        help="e.g. 'propellant.shear_modulus=uniform(150 psi, 250 psi)'; repeatable; wins over [dispersion]",
+    )
+    p.add_argument(
+        "--assumption",
+        action="append",
+        choices=ASSUMPTIONS,
+        default=None,
+        help="propellant assumption to run; repeatable (default: every one the case has data for)",
+    )
+    p.add_argument(
+        "--scheduler",
+        default="local",
+        metavar="ADDRESS|local|synchronous",
+        help="local: an embedded Dask LocalCluster (default); synchronous: in this process; tcp://HOST:PORT: "
+        "an existing Dask scheduler",
+    )
+    p.add_argument(
+        "--workers",
+        type=_positive_int,
+        default=None,
+        help="worker processes of the local cluster (default: cores)",
+    )
+    _add_chug_options(p)
+    _add_model_options(p)
+    p.set_defaults(run=_cmd_dispersion)
     return parser
+
+
+def _add_chug_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--chug-frequency", metavar="F", help="chug frequency [Hz]")
+    p.add_argument("--amplitude", metavar="A", help="torque amplitude [N*m]")
+    p.add_argument("--onset", metavar="T", help="chug start [s]")
+    p.add_argument("--ramp-cycles", metavar="N", help="cycles of linear build-up")
+    p.add_argument("--hold", metavar="T", help="time at full amplitude [s]")
+    p.add_argument("--decay", metavar="T", help="exponential decay time constant [s]")
+    p.add_argument("--duration", metavar="T", help="length of the run [s]")
+    p.add_argument("--step", metavar="H", help="communication step [s]")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -217,3 +217,52 @@ def plot_temperature_sweep(comparison, path: str | Path) -> Path:
         ax.grid(True, alpha=0.3)
     fig.suptitle(f"{comparison.case.name}: causal (prony) propellant against launch temperature (WLF shift)")
     return _save(fig, path, 110)
+
+
+def plot_exceedance(result, outputs: list[str], units: dict[str, str], path: str | Path) -> Path:
+    """Exceedance curves of a dispersion study: the fraction of samples whose peak exceeds x, per
+    assumption, one panel per output (log scale down to 1/N; the 3-sigma level 0.00135 dashed)."""
+    fig, axes = plt.subplots(1, len(outputs), figsize=(4.6 * len(outputs), 3.8), squeeze=False)
+    for ax, output in zip(axes[0], outputs, strict=True):
+        for assumption in result.study.assumptions:
+            values = np.sort(result.values(assumption, output))
+            if values.size == 0:
+                continue
+            exceed = 1.0 - np.arange(values.size) / values.size  # P(X >= x_k), >= 1/N
+            ax.step(values, exceed, where="post", color=COLORS.get(assumption), label=assumption)
+        ax.axhline(0.00135, color="k", lw=0.6, ls="--")
+        ax.annotate(
+            "3σ (0.135 %)", (0.02, 0.00135), xycoords=("axes fraction", "data"), va="bottom", fontsize=7
+        )
+        ax.set_yscale("log")
+        ax.set_xlabel(f"peak {output} [{units.get(output, '')}]")
+        ax.set_ylabel("fraction of samples exceeding")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{result.study.case_name}: {len(result.samples)} samples, seed {result.study.seed}")
+    return _save(fig, path, dpi=110)
+
+
+def plot_sensitivity(correlations: dict, labels: list[str], path: str | Path) -> Path:
+    """Rank correlation of each sampled input with each key output, per assumption.
+
+    `correlations`: output -> assumption -> list of ρ (None: no variation) in the order of `labels`.
+    """
+    outputs = list(correlations)
+    fig, axes = plt.subplots(
+        1, len(outputs), figsize=(4.6 * len(outputs), 1.0 + 0.55 * len(labels) * 1.5), squeeze=False
+    )
+    for ax, output in zip(axes[0], outputs, strict=True):
+        by_assumption = correlations[output]
+        width = 0.8 / max(len(by_assumption), 1)
+        y = np.arange(len(labels))
+        for k, (assumption, rho) in enumerate(by_assumption.items()):
+            values = [np.nan if r is None else r for r in rho]
+            ax.barh(y + k * width, values, height=width, color=COLORS.get(assumption), label=assumption)
+        ax.set_yticks(y + 0.4 - width / 2, labels, fontsize=8)
+        ax.set_xlim(-1.05, 1.05)
+        ax.axvline(0.0, color="k", lw=0.5)
+        ax.set_xlabel("Spearman rank correlation")
+        ax.set_title(f"peak {output}", fontsize=9)
+        ax.legend(fontsize=7)
+    return _save(fig, path, dpi=110)

@@ -10,8 +10,6 @@ from __future__ import annotations
 import csv
 import json
 import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +17,7 @@ import numpy as np
 from modal_model import InputError
 
 from .compare import PEAK_KEYS, SLICE_PEAKS, SUMMARY_QUANTITIES, Comparison
+from .files import atomic_folder
 from .plots import plot_bode, plot_sweep, plot_temperature_sweep, plot_time_histories
 
 MARKER = ".lvtorsion-output"
@@ -284,11 +283,7 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
 def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = False) -> Path:
     """Write all files of `comparison` into `out_dir` atomically (see the module docstring)."""
     out_dir = check_output_dir(out_dir, force)
-    parent = out_dir.parent if str(out_dir.parent) else Path(".")
-    parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.partial-", dir=parent))
-    old = None
-    try:
+    with atomic_folder(out_dir) as tmp:
         data = summary(comparison)
         for filename, (outputs, title) in TIME_FIGURES.items():
             plot_time_histories(comparison, outputs, tmp / filename, title=f"{comparison.case.name}: {title}")
@@ -305,15 +300,4 @@ def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = 
         (tmp / "summary.json").write_text(json.dumps(data, indent=2) + "\n")
         (tmp / "report.md").write_text(report_markdown(comparison, data))
         (tmp / MARKER).write_text("created by lvtorsion compare\n")
-        if out_dir.exists():
-            old = parent / f".{out_dir.name}.old-{os.getpid()}"
-            out_dir.rename(old)
-        tmp.rename(out_dir)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        if old is not None and old.exists() and not out_dir.exists():
-            old.rename(out_dir)
-        raise
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
     return out_dir

@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from modal_model import InputError
-from modal_model.units import read_table, require_finite
+from modal_model.case import check_keys
+from modal_model.units import parse_quantity, read_table, require_finite
 
 
 def _positive(value: float, field: str) -> float:
@@ -23,6 +24,32 @@ def _positive(value: float, field: str) -> float:
 
 def _non_negative(value: float, field: str) -> float:
     return require_finite(value, field, positive=False, minimum=0.0)
+
+
+CHUG_FIELDS = {  # [chug] key -> (SI unit, plain number allowed in the case file)
+    "frequency": ("Hz", False),
+    "amplitude": ("N*m", False),
+    "onset": ("s", False),
+    "ramp_cycles": ("", True),
+    "hold": ("s", False),
+    "decay": ("s", False),
+    "duration": ("s", False),
+    "step": ("s", False),
+}
+
+
+def chug_settings(document: dict) -> dict[str, float]:
+    """The case document's ``[chug]`` values in SI (chug shape, and the run's duration and step)."""
+    values: dict[str, float] = {}
+    table = check_keys(document.get("chug", {}), "chug", set(), set(CHUG_FIELDS))
+    for key, value in table.items():
+        unit, plain = CHUG_FIELDS[key]
+        values[key] = (
+            require_finite(value, f"chug.{key}", positive=False)
+            if plain
+            else parse_quantity(value, unit, f"chug.{key}", positive=False)
+        )
+    return values
 
 
 @dataclass(frozen=True)

@@ -412,13 +412,20 @@ fmi2Status fmi2CancelStep(fmi2Component c) {
     return fail(m, "fmi2CancelStep", "steps are synchronous: nothing to cancel");
 }
 
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    CHECK(c, "fmi2GetStatus", STEP_COMPLETE | STEP_FAILED | TERMINATED)
-    (void)s; (void)value;
+#define STATUS_STATES (STEP_COMPLETE | STEP_FAILED | TERMINATED)
+
+/* Steps are synchronous: there is no pending status to report (fmi2Discard, as the standard says). */
+static fmi2Status no_status(fmi2Component c, const char *call) {
+    CHECK(c, call, STATUS_STATES)
     return fmi2Discard;
 }
+
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
+    (void)s; (void)value;
+    return no_status(c, "fmi2GetStatus");
+}
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    CHECK(c, "fmi2GetRealStatus", STEP_COMPLETE | STEP_FAILED | TERMINATED)
+    CHECK(c, "fmi2GetRealStatus", STATUS_STATES)
     if (!value) return fail(m, "fmi2GetRealStatus", "NULL pointer");
     if (s == fmi2LastSuccessfulTime) {
         *value = model_time(m->model);
@@ -427,17 +434,14 @@ fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *
     return fmi2Discard;
 }
 fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
-    CHECK(c, "fmi2GetIntegerStatus", STEP_COMPLETE | STEP_FAILED | TERMINATED)
     (void)s; (void)value;
-    return fmi2Discard;
+    return no_status(c, "fmi2GetIntegerStatus");
 }
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
-    CHECK(c, "fmi2GetBooleanStatus", STEP_COMPLETE | STEP_FAILED | TERMINATED)
     (void)s; (void)value;
-    return fmi2Discard;
+    return no_status(c, "fmi2GetBooleanStatus");
 }
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
-    CHECK(c, "fmi2GetStringStatus", STEP_COMPLETE | STEP_FAILED | TERMINATED)
     (void)s; (void)value;
-    return fmi2Discard;
+    return no_status(c, "fmi2GetStringStatus");
 }

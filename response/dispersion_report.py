@@ -1,0 +1,156 @@
+"""The files of a dispersion study: samples.csv, summary.json, exceedance and sensitivity figures, report.md.
+
+Written into a temporary folder that replaces the output folder only when everything is written (the same
+contract as ``compare``): an error or Ctrl-C leaves nothing half-written.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from .dispersion import KEY_OUTPUTS, PERCENTILES, DispersionResult, rank_correlations, statistics
+from .files import atomic_folder
+from .plots import plot_exceedance, plot_sensitivity
+from .report import MARKER, check_output_dir
+
+
+def summary(result: DispersionResult, units: dict[str, str]) -> dict:
+    """The summary.json contract: per assumption and output the statistics of the peaks, and the inputs of
+    the worst sample; the study's seed, size and engine; failures; rank correlations of the key outputs."""
+    study = result.study
+    labels = [v.label for v in study.variations]
+    assumptions = {}
+    for assumption in study.assumptions:
+        entry = {}
+        ran = [s for s in result.samples if s.error is None]
+        for output in result.outputs(assumption):
+            values = result.values(assumption, output)
+            worst = ran[int(values.argmax())]
+            entry[output] = {"unit": units.get(output, ""), **statistics(values)} | {
+                "worst_sample": {"index": worst.index, "inputs": dict(zip(labels, worst.inputs, strict=True))}
+            }
+        assumptions[assumption] = entry
+    sensitivity = {
+        a: {o: dict(zip(labels, rank_correlations(result, a, o), strict=True)) for o in KEY_OUTPUTS}
+        for a in study.assumptions
+        if result.outputs(a)
+    }
+    return {
+        "case": study.case_name,
+        "samples": study.samples,
+        "seed": study.seed,
+        "variations": [v.describe() for v in study.variations],
+        "engine": result.engine,
+        "workers": result.workers,
+        "seconds": round(result.seconds, 3),
+        "samples_per_second": round(study.samples / result.seconds, 3) if result.seconds > 0 else None,
+        "percentiles": PERCENTILES,
+        "failed": [
+            {"index": s.index, "error": s.error, "inputs": dict(zip(labels, s.inputs, strict=True))}
+            for s in result.failed
+        ],
+        "assumptions": assumptions,
+        "sensitivity_spearman": sensitivity,
+    }
+
+
+def write_samples_csv(result: DispersionResult, units: dict[str, str], path: Path) -> None:
+    """One row per sample: its inputs (units in the header), every peak per assumption, its error."""
+    study = result.study
+    columns = [(a, o) for a in study.assumptions for o in result.outputs(a)]
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(
+            ["sample", *(v.label for v in study.variations)]
+            + [f"{a}.{o} [{units.get(o, '')}]" for a, o in columns]
+            + ["error"]
+        )
+        for s in result.samples:
+            peaks = [repr(s.peaks[a][o]) if s.error is None else "" for a, o in columns]
+            writer.writerow([s.index, *(repr(x) for x in s.inputs), *peaks, s.error or ""])
+
+
+def report_markdown(result: DispersionResult, data: dict) -> str:
+    study = result.study
+    lines = [
+        f"# Dispersion study: {study.case_name}",
+        "",
+        f"{study.samples} samples, seed {study.seed}, {result.engine}: {result.seconds:.1f} s "
+        f"({data['samples_per_second']} samples/s). Each sample builds the case with the sampled values, "
+        "every assumption's state-space model, and runs the chug transient with the exact ZOH stepper.",
+        "",
+        "Varied:",
+        "",
+        *(f"* `{text}`" for text in data["variations"]),
+        "",
+    ]
+    if not study.variations:
+        lines += ["Nothing is varied: every sample is the nominal case (zero spread).", ""]
+    lines += [
+        "## Peaks (3-sigma: the 99.87th percentile)",
+        "",
+        "| assumption | output | unit | mean | sd | P99.87 | max | worst sample |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for assumption, entry in data["assumptions"].items():
+        for output in KEY_OUTPUTS:
+            if output in entry:
+                e = entry[output]
+                lines.append(
+                    f"| {assumption} | {output} | {e['unit']} | {e['mean']:.4g} | {e['sd']:.3g} | "
+                    f"{e['p99_87']:.4g} | {e['max']:.4g} | {e['worst_sample']['index']} |"
+                )
+    lines += [
+        "",
+        f"P99.87 of {study.samples} samples interpolates at rank {0.9987 * (study.samples - 1):.1f} of the "
+        "sorted peaks (numpy's linear rule): below about 770 samples it lies between the two largest, so "
+        "it is resolved no better than the sample maximum; the exceedance curves show how far the tail is.",
+        "",
+        "![exceedance](exceedance.png)",
+        "",
+    ]
+    if study.variations:
+        lines += [
+            "## Which inputs drive the peaks (Spearman rank correlation)",
+            "",
+            "![sensitivity](sensitivity.png)",
+            "",
+        ]
+    if result.failed:
+        lines += [f"## Failed samples ({len(result.failed)})", ""]
+        lines += [f"* sample {f['index']}: {f['error']}" for f in data["failed"]]
+        lines.append("")
+    lines += [
+        "Every output's statistics and the worst sample's inputs are in `summary.json`; every sample in "
+        "`samples.csv` (peaks in SI units).",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_dispersion(
+    result: DispersionResult, units: dict[str, str], out_dir: str | Path, *, force: bool
+) -> Path:
+    """Write every file of the study into `out_dir` atomically."""
+    out_dir = check_output_dir(out_dir, force)
+    with atomic_folder(out_dir) as tmp:
+        data = summary(result, units)
+        write_samples_csv(result, units, tmp / "samples.csv")
+        (tmp / "summary.json").write_text(json.dumps(data, indent=2) + "\n")
+        if result.outputs(result.study.assumptions[0]) or any(
+            result.outputs(a) for a in result.study.assumptions
+        ):
+            plot_exceedance(result, list(KEY_OUTPUTS), units, tmp / "exceedance.png")
+        if result.study.variations and data["sensitivity_spearman"]:
+            correlations = {
+                o: {a: list(v[o].values()) for a, v in data["sensitivity_spearman"].items()}
+                for o in KEY_OUTPUTS
+            }
+            plot_sensitivity(
+                correlations, [v.label for v in result.study.variations], tmp / "sensitivity.png"
+            )
+        (tmp / "report.md").write_text(report_markdown(result, data))
+        (tmp / MARKER).write_text("created by lvtorsion dispersion\n")
+    return out_dir
