@@ -69,6 +69,7 @@ def tool_version() -> str:
 def variable_descriptions(model: TorsionStateSpace, attach: str) -> dict[str, str]:
     """Signal name -> description, input first, then the outputs in value-reference order."""
     station = model.settings.get("input_station", "?")
+    relative = model.settings.get("rigid_roll") == "exclude"
     slices = {}
     if model.second_order is not None:
         for s in model.second_order.coupled.slices:
@@ -82,6 +83,8 @@ def variable_descriptions(model: TorsionStateSpace, attach: str) -> dict[str, st
         key = "torque" if name.endswith("_torque") and name != "propellant_interface_torque" else name
         key = "angle" if name.endswith("_angle") and name != "attach_angle" else key
         out[name] = DESCRIPTIONS[key].format(station=station, attach=attach)
+        if relative and key in ("attach_angle", "attach_rate", "attach_accel", "angle"):
+            out[name] += ", relative to the rigid-body roll (not in this FMU)"
     return out
 
 

@@ -124,6 +124,7 @@ class Case:
         vehicle_modes: int | None = None,
         max_modes: int | None = None,
         cutoff_hz: float | None = None,
+        rigid_roll: str = "keep",
     ) -> TorsionStateSpace:
         """The case's state-space model for one assumption, with its ``[damping]`` unless `undamped`.
 
@@ -140,6 +141,7 @@ class Case:
             vehicle_modes_count=vehicle_modes,
             max_modes=max_modes,
             cutoff_hz=cutoff_hz,
+            rigid_roll=rigid_roll,
         )
 
     def require_signals(self) -> Signals:

@@ -72,6 +72,9 @@ class Signals:
         return re.sub(r"\W", "_", station)
 
 
+#: ``keep``: the rigid roll in the model (default); ``exclude``: the elastic part only (to_statespace).
+RIGID_ROLL = ("keep", "exclude")
+
 #: Per-slice output kinds: prefix -> unit.
 SLICE_OUTPUTS = {
     "propellant_twist": "rad",
@@ -204,7 +207,8 @@ class TorsionStateSpace:
     input_units, output_units, state_units : dict
         Signal name -> unit string.
     omega : numpy.ndarray
-        Undamped system frequencies of the modes kept [rad/s] (rigid roll first).
+        Undamped system frequencies of the modes kept [rad/s], the rigid roll (0) first even where the
+        model excludes it.
     assumption : str
     damping : Damping
     settings : dict
@@ -249,6 +253,7 @@ def to_statespace(
     vehicle_modes_count: int | None = None,
     max_modes: int | None = None,
     cutoff_hz: float | None = None,
+    rigid_roll: str = "keep",
 ) -> TorsionStateSpace:
     """Reduce the coupled system to a continuous-time state-space model.
 
@@ -268,6 +273,12 @@ def to_statespace(
         Keep only the lowest `max_modes` system modes (rigid roll included; >= 1).
     cutoff_hz : float, optional
         Keep only system modes with f <= cutoff_hz (the rigid roll is always kept).
+    rigid_roll : {"keep", "exclude"}
+        "exclude" leaves the rigid roll out, for a host that integrates the rigid-body roll itself
+        (inertia-relief form): the modes are the elastic ones, whose modal forces are the applied torque's
+        self-equilibrated part; angles, rates and accelerations are deformations relative to the rigid roll;
+        loads (bond torques and stresses) stay the physical ones, their rigid-acceleration part
+        (J_slice T / J_total) a direct feedthrough. Full = excluded + rigid roll (tested).
 
     Returns
     -------
@@ -284,7 +295,16 @@ def to_statespace(
         vehicle_modes_count=vehicle_modes_count,
     )
     settings = model.coupled.settings | {"input_station": signals.input_station}
-    return reduce(model, signals, assumption, damping, settings, max_modes=max_modes, cutoff_hz=cutoff_hz)
+    return reduce(
+        model,
+        signals,
+        assumption,
+        damping,
+        settings | {"rigid_roll": rigid_roll},
+        max_modes=max_modes,
+        cutoff_hz=cutoff_hz,
+        rigid_roll=rigid_roll,
+    )
 
 
 def reduce(
@@ -296,8 +316,11 @@ def reduce(
     *,
     max_modes: int | None = None,
     cutoff_hz: float | None = None,
+    rigid_roll: str = "keep",
 ) -> TorsionStateSpace:
     """Steps 2-4 of the module docstring: eliminate the bond, undamped system modes, A, B, C, D."""
+    if rigid_roll not in RIGID_ROLL:
+        raise InputError("--rigid-roll", f"must be one of {', '.join(RIGID_ROLL)}; got {rigid_roll!r}")
     omega, shapes = undamped_modes(model)
     keep = np.ones(omega.size, dtype=bool)
     if max_modes is not None:
@@ -308,6 +331,12 @@ def reduce(
         if not np.isfinite(cutoff_hz) or cutoff_hz <= 0.0:
             raise InputError("cutoff", f"must be a frequency > 0 Hz; got {cutoff_hz!r}")
         keep &= (omega / (2 * np.pi) <= cutoff_hz) | (np.arange(omega.size) == 0)
+    # The rigid roll's acceleration under the input, in component coordinates (shapes are mass-normalized).
+    rigid_accel = shapes[0] * float(shapes[0] @ model.force)
+    all_elastic = keep[1:].all()
+    if rigid_roll == "exclude":
+        keep[0] = False
+    rigid = bool(keep[0])
     t = shapes[keep].T  # component coordinates per modal coordinate
     omega = omega[keep]
     n = omega.size
@@ -315,8 +344,9 @@ def reduce(
     # The rigid roll carries no damping (no strain rate, no relative rotation); only round-off in its
     # eigenvector (up to 1e-9) leaves entries here. Zeroing them keeps the double integrator exactly
     # decoupled, which the FMU's modal stepping relies on.
-    c_modal[0, :] = 0.0
-    c_modal[:, 0] = 0.0
+    if rigid:
+        c_modal[0, :] = 0.0
+        c_modal[:, 0] = 0.0
     f_modal = t.T @ model.force
     # Balanced modal states x = [ω u (u for the rigid roll); u̇]: A = [[0, Ω'], [−Ω, −C̃]] with Ω' = Ω except
     # 1 for the rigid roll. Entries stay of order ω instead of ω², which keeps the matrix exponential of the
@@ -329,7 +359,8 @@ def reduce(
     for tau, k_branch in model.relaxation:
         acting = np.flatnonzero(k_branch)
         e = np.sqrt(k_branch[acting])[:, None] * t[acting]  # Eᵢ, per u
-        e[:, 0] = 0.0  # the rigid roll strains nothing (round-off otherwise, as for the damping)
+        if rigid:
+            e[:, 0] = 0.0  # the rigid roll strains nothing (round-off otherwise, as for the damping)
         couplings.append((tau, e))
     n_b = sum(e.shape[0] for _, e in couplings)
     acc_x = -np.diag(omega) - sum((e.T @ e) / scale[None, :] for _, e in couplings)  # per ω u
@@ -346,10 +377,15 @@ def reduce(
         a[rows, rows] = -np.eye(e.shape[0]) / tau
         start += e.shape[0]
     b = np.concatenate([np.zeros(n), f_modal, np.zeros(n_b)])[:, None]
-    # Untruncated: the exact feedthrough from the structure; truncated: the kept modes' own sum.
-    static_accel = feedthrough(model) if keep.all() else t @ f_modal
+    # The elastic modes' feedthrough: untruncated, the exact one from the structure less the rigid roll's;
+    # truncated, the kept modes' own sum. Motions take the rigid roll's part where it is kept; loads always
+    # (a bond torque is physical, whoever integrates the rigid roll).
+    elastic = t[:, 1:] @ f_modal[1:] if rigid else t @ f_modal
+    elastic_accel = feedthrough(model) - rigid_accel if all_elastic else elastic
     c_rows, d_rows = [], []
-    for kind, row in model.outputs.values():
+    for name, (kind, row) in model.outputs.items():
+        load = model.output_units[name] in ("N*m", "Pa")
+        static_accel = elastic_accel + rigid_accel if (rigid or load) else elastic_accel
         r = row @ t
         if kind == "angle":
             c_rows.append(np.concatenate([r / scale, np.zeros(n + n_b)]))
@@ -361,9 +397,10 @@ def reduce(
             c_rows.append(np.concatenate([r @ acc_x, -r @ c_modal, r @ acc_beta]))
             d_rows.append(float(row @ static_accel))
     units = model.output_units
-    state_units = {f"mode{k}_x": "kg^0.5*m*rad/s" if omega[k] > 0 else "kg^0.5*m*rad" for k in range(n)} | {
-        f"mode{k}_v": "kg^0.5*m*rad/s" for k in range(n)
-    }
+    first = 0 if rigid else 1  # state names keep the system mode numbers
+    state_units = {
+        f"mode{k + first}_x": "kg^0.5*m*rad/s" if omega[k] > 0 else "kg^0.5*m*rad" for k in range(n)
+    } | {f"mode{k + first}_v": "kg^0.5*m*rad/s" for k in range(n)}
     for i, (_, e) in enumerate(couplings):
         state_units |= {f"relax{i}_{j}": "kg^0.5*m*rad/s" for j in range(e.shape[0])}
     ss = control.ss(
@@ -377,6 +414,7 @@ def reduce(
         name=f"lvtorsion_{assumption}",
     )
     settings = settings | {"system_modes_kept": n, "max_modes": max_modes, "cutoff_hz": cutoff_hz}
+    frequencies = omega if rigid else np.concatenate([[0.0], omega])  # omega[0]: the rigid roll, always
     return TorsionStateSpace(
-        ss, {signals.input: "N*m"}, units, state_units, omega, assumption, damping, settings, model
+        ss, {signals.input: "N*m"}, units, state_units, frequencies, assumption, damping, settings, model
     )

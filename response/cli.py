@@ -22,6 +22,7 @@ from modal_model.coupling import (
     StressConstraintWarning,
     couple,
 )
+from modal_model.statespace import RIGID_ROLL
 from modal_model.viscoelastic import viscoelastic_frequency
 
 from . import propellant_report, statespace_report, system_report
@@ -372,12 +373,26 @@ def _positive_float(text: str) -> float:
 
 
 def _model_options(args: argparse.Namespace) -> dict:
-    """The model-building options shared by every command that builds a model."""
-    return {
+    """The model-building options shared by every command that builds a model (and --rigid-roll where the
+    command builds a state-space model)."""
+    options = {
         "basis": args.basis,
         "propellant_modes": args.propellant_modes,
         "vehicle_modes": args.vehicle_modes,
     }
+    if getattr(args, "rigid_roll", None) is not None:
+        options["rigid_roll"] = args.rigid_roll
+    return options
+
+
+def _add_rigid_roll_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--rigid-roll",
+        choices=RIGID_ROLL,
+        default="keep",
+        help="keep (default): the rigid-body roll in the model; exclude: the elastic part only, for a host "
+        "that integrates the rigid roll itself (motions relative to the rigid roll, loads unchanged)",
+    )
 
 
 def _add_model_options(p: argparse.ArgumentParser) -> None:
@@ -522,6 +537,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mat", metavar="FILE", help="write the same arrays as a MATLAB .mat file")
     p.add_argument("--json", action="store_true", help="print a JSON summary (sizes, poles)")
     _add_model_options(p)
+    _add_rigid_roll_option(p)
     p.set_defaults(run=_cmd_statespace)
 
     p = sub.add_parser(
@@ -542,6 +558,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--points", type=_positive_int, default=400, help="number of frequencies (default 400)")
     p.add_argument("--undamped", action="store_true", help="all damping zero")
     _add_model_options(p)
+    _add_rigid_roll_option(p)
     p.set_defaults(run=_cmd_bode)
 
     p = sub.add_parser(
@@ -565,6 +582,7 @@ def build_parser() -> argparse.ArgumentParser:
         "no Python at run time; needs cmake and a C compiler to build)",
     )
     _add_model_options(p)
+    _add_rigid_roll_option(p)
     p.set_defaults(run=_cmd_fmu)
 
     p = sub.add_parser(
@@ -628,6 +646,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="which FMUs to run (default pythonfmu)",
     )
     _add_model_options(p)
+    _add_rigid_roll_option(p)
     p.set_defaults(run=_cmd_compare)
 
     p = sub.add_parser(
@@ -678,6 +697,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_chug_options(p)
     _add_model_options(p)
+    _add_rigid_roll_option(p)
     p.set_defaults(run=_cmd_dispersion)
     return parser
 

@@ -125,9 +125,21 @@ def _field_value(document: dict, name: str) -> object:
                 f"unknown field {name!r}; fields with a value: {', '.join(variable_fields(document))}",
             )
         table = table[key]
-    if isinstance(table, bool) or not isinstance(table, str | int | float):
-        raise InputError("--vary", f"{name} is not a single number or quantity")
+    if not _is_value(table):
+        raise InputError("--vary", f"{name} is not a single number or quantity (it is {table!r})")
     return table
+
+
+def _is_value(value: object) -> bool:
+    """A plain number, or a string that is a number with units ("200 psi"); not a name such as "24"."""
+    if isinstance(value, bool):
+        return False
+    if isinstance(value, int | float):
+        return True
+    return (
+        isinstance(value, str)
+        and re.match(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*[^\d\s]", value) is not None
+    )
 
 
 def variable_fields(document: dict) -> list[str]:
@@ -138,9 +150,7 @@ def variable_fields(document: dict) -> list[str]:
         for key, value in table.items():
             if isinstance(value, dict):
                 walk(value, f"{prefix}{key}.")
-            elif isinstance(value, str | int | float) and not isinstance(value, bool):
-                if isinstance(value, str) and not re.match(r"^\s*[-+.\d]", value):
-                    continue  # a name or choice, not a quantity
+            elif _is_value(value):
                 found.append(f"{prefix}{key}")
 
     walk({k: v for k, v in document.items() if k != "dispersion"}, "")

@@ -19,14 +19,16 @@ def poles(model: TorsionStateSpace) -> list[dict]:
     eig = np.linalg.eigvals(np.asarray(model.ss.A))
     upper = eig[eig.imag >= 0.0]
     zero = np.abs(eig) <= 1e-9 * max(np.abs(eig).max(), 1.0)
-    rows = [
-        {
-            "omega_n_rad_s": 0.0,
-            "frequency_hz": 0.0,
-            "damping_ratio": None,
-            "note": "rigid roll (double integrator)",
-        }
-    ]
+    rows = []
+    if zero.any():  # the rigid roll, unless the model excludes it
+        rows.append(
+            {
+                "omega_n_rad_s": 0.0,
+                "frequency_hz": 0.0,
+                "damping_ratio": None,
+                "note": "rigid roll (double integrator)",
+            }
+        )
     for lam in sorted(upper[~zero[eig.imag >= 0.0]], key=abs):
         wn = float(abs(lam))
         rows.append(

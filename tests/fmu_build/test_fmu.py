@@ -362,3 +362,34 @@ def test_outputs_follow_a_direct_feedthrough_input_at_once(tmp_path, backend):
     probe.fmu.setReal([0], [250.0])
     assert probe.fmu.getReal([vr])[0] == pytest.approx(after + 250.0 * d, rel=1e-9)
     probe.fmu.freeInstance()
+
+
+@pytest.mark.parametrize("backend", ["pythonfmu", "native"])
+def test_an_fmu_without_the_rigid_roll_runs_the_elastic_part_exactly(tmp_path, backend, capsys):
+    """--rigid-roll exclude on the command line: no double integrator left (the angles stay bounded under a
+    net torque), the FMU equals its state-space model, validates, and says its motions are relative."""
+    from response.cli import main
+
+    path = tmp_path / "elastic-part.fmu"
+    argv = ["fmu", "atlas-fire", "--assumption", "rigid", "--rigid-roll", "exclude", "-o", str(path)]
+    assert main([*argv, "--backend", backend]) == 0, capsys.readouterr().err
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    angle = next(v for v in md.modelVariables if v.name == "attach_angle")
+    assert "relative to the rigid-body roll" in angle.description
+    model = load_case("atlas-fire").statespace("rigid", rigid_roll="exclude")
+    t = np.arange(0.0, 0.4 + 1e-12, 1e-3)
+    u = np.where(t > 0.01, 1e5, 0.0)  # a step: a net torque that would spin the whole vehicle up
+    fmu_run = run_fmu(path, t, u, "booster_torque", OUTPUTS)
+    reference = run_statespace(model, t, u)
+    # The relative acceleration feeds through (−1/J: the rigid part responds at once, the station does not).
+    # fmpy records the outputs at t_k before it sets the input of t_k, so their D u term is that of t_(k-1).
+    d = np.asarray(model.ss.D)[:, 0]
+    names = list(model.output_units)
+    assert d[names.index("attach_accel")] < 0
+    for name in OUTPUTS:
+        lagged = reference.outputs[name] + d[names.index(name)] * (np.r_[0.0, u[:-1]] - u)
+        scale = np.abs(lagged).max()
+        assert np.abs(fmu_run.outputs[name] - lagged).max() <= 1e-9 * scale, name
+    angle = fmu_run.outputs["attach_angle"]
+    assert np.abs(angle).max() < 10 * np.abs(angle[t > 0.2]).max()  # bounded, not growing as t²

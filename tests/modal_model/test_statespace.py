@@ -230,3 +230,38 @@ def test_bad_truncation(kwargs, fragment):
 def test_bad_damping(kwargs, fragment):
     with pytest.raises(InputError, match=fragment):
         Damping(**kwargs)
+
+
+@pytest.mark.parametrize("assumption", ["elastic", "prony", "rigid"])
+def test_excluding_the_rigid_roll_leaves_loads_and_removes_exactly_the_rigid_body_motion(assumption):
+    """Full model = elastic part + rigid roll: per unit torque the rigid roll turns every station by
+    1 / (J s²), J the whole vehicle's roll inertia with the propellant (ρ π L (R0⁴ − Ri⁴) / 2, closed
+    form), and twists by nothing; bond torques and stresses are the same physical loads in both forms."""
+    full = ATLAS.statespace(assumption)
+    elastic = ATLAS.statespace(assumption, rigid_roll="exclude")
+    assert elastic.ss.nstates == full.ss.nstates - 2 and elastic.settings["rigid_roll"] == "exclude"
+    assert elastic.omega[0] == 0.0 and np.array_equal(elastic.omega, full.omega)
+    p = ATLAS.propellant
+    propellant = p.density * np.pi * p.length * (p.outer_radius**4 - p.inner_radius**4) / 2
+    inertia = ATLAS.vehicle.total_inertia + propellant
+    omega = np.geomspace(5.0, 2000.0, 40)
+    s = 1j * omega
+    h_full = np.asarray(control.frequency_response(full.ss, omega).complex)[:, 0]
+    h_elastic = np.asarray(control.frequency_response(elastic.ss, omega).complex)[:, 0]
+    stations = {"attach_angle": 2, "attach_rate": 1, "attach_accel": 0, "booster_angle": 2}
+    for i, (name, unit) in enumerate(full.output_units.items()):
+        difference = h_full[i] - h_elastic[i]
+        scale = np.abs(h_full[i]).max()
+        if unit in ("N*m", "Pa"):
+            assert np.abs(difference).max() <= 1e-9 * scale, name
+        elif name in stations:
+            rigid = difference * s ** stations[name]
+            np.testing.assert_allclose(rigid, 1.0 / inertia, rtol=1e-9, err_msg=name)
+        else:  # twists: differences of rotations. 1e-8: the full model zeroes the round-off (up to 1e-9)
+            # in the rigid roll's couplings to the prony branches, measured 2.9e-9 at 5 rad/s
+            assert np.abs(difference).max() <= 1e-8 * scale, name
+
+
+def test_bad_rigid_roll_option():
+    with pytest.raises(InputError, match="--rigid-roll"):
+        ATLAS.statespace("elastic", rigid_roll="drop")
