@@ -88,7 +88,7 @@ def model_header(model: TorsionStateSpace, guid: str) -> str:
 COSIMULATION = {
     "needsExecutionTool": "false",
     "canHandleVariableCommunicationStepSize": "true",
-    "canInterpolateInputs": "false",
+    "canInterpolateInputs": "true",  # fmi2SetRealInputDerivatives, first order: exact for a linear input
     "canBeInstantiatedOnlyOncePerProcess": "false",
     "canNotUseMemoryManagementFunctions": "false",
     "canGetAndSetFMUstate": "true",

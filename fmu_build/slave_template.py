@@ -130,24 +130,18 @@ class TorsionSlave(Fmi2Slave):
         return self._y
 
     def get_real(self, vrs):
-        if self._machine == STEP_COMPLETE and vrs == self._output_vrs:  # the usual call, every step
+        if self._machine == STEP_COMPLETE and vrs == self._output_vrs:  # fmpy's call, every step
             return self._current_outputs()
         if not self._describing and not self._allowed("fmi2GetReal", *DIAGNOSIS):
             return [math.nan] * len(vrs)
         if self._machine == ERROR:
             return [math.nan] * len(vrs)
-        y = self._current_outputs()
-        n = self._n_outputs
-        values = []
-        for vr in vrs:
-            if vr == 0:
-                values.append(self._u)
-            elif 0 < vr <= n:
-                values.append(y[vr - 1])
-            else:
-                self._refuse("fmi2GetReal", f"unknown value reference {vr}")
-                return [math.nan] * len(vrs)
-        return values
+        values = [self._u, *self._current_outputs()]  # by value reference: any order (libcosim's)
+        try:
+            return [values[vr] for vr in vrs]
+        except IndexError:
+            self._refuse("fmi2GetReal", f"unknown value reference {max(vrs)}")
+            return [math.nan] * len(vrs)
 
     def set_real(self, vrs, values) -> None:
         if vrs == [0] and self._machine == STEP_COMPLETE and math.isfinite(values[0]):  # every step

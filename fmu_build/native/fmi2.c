@@ -377,11 +377,25 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 
 /* ---- FMI 2.0 co-simulation ---- */
 
+/* First-order hold: the input's derivative over the next step (canInterpolateInputs). fmi2SetReal of the
+ * input resets it to 0, so a host that sets values only gets a zero-order hold. */
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[]) {
+    size_t i;
+    char detail[160];
     CHECK(c, "fmi2SetRealInputDerivatives", INSTANTIATED | INITIALIZATION | STEP_COMPLETE)
-    (void)vr; (void)nvr; (void)order; (void)value;
-    return fail(m, "fmi2SetRealInputDerivatives", "input derivatives are not used (zero-order hold)");
+    if (nvr > 0 && (!vr || !order || !value)) return fail(m, "fmi2SetRealInputDerivatives", "NULL array");
+    for (i = 0; i < nvr; i++) {
+        if (vr[i] != 0) {
+            snprintf(detail, sizeof detail, "value reference %u is not an input", (unsigned)vr[i]);
+            return fail(m, "fmi2SetRealInputDerivatives", detail);
+        }
+        if (order[i] != 1)
+            return fail(m, "fmi2SetRealInputDerivatives", "only the first derivative (order 1) is used");
+        if (!isfinite(value[i])) return fail(m, "fmi2SetRealInputDerivatives", "the derivative is not finite");
+    }
+    if (nvr > 0) model_set_input_derivative(m->model, value[nvr - 1]);
+    return fmi2OK;
 }
 
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,

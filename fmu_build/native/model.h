@@ -21,8 +21,9 @@ void model_reset(ModelState *s);                   /* at rest, input zero, time 
 double model_time(const ModelState *s);
 void model_set_time(ModelState *s, double t);
 double model_input(const ModelState *s);
-void model_set_input(ModelState *s, double u);
+void model_set_input(ModelState *s, double u);          /* and the input derivative to 0 */
+void model_set_input_derivative(ModelState *s, double du); /* first-order hold over the next step */
 void model_outputs(const ModelState *s, double *y); /* y = C x + D u: MODEL_N_OUTPUTS values */
-void model_step(ModelState *s, double h);           /* advance by h > 0 with u held, exactly */
+void model_step(ModelState *s, double h); /* advance by h > 0, u + du t over the step, exactly; u += du h */
 
 #endif

@@ -250,7 +250,15 @@ int main(int argc, char **argv) {
                 s = fmi2GetDirectionalDerivative(c, vr, n, vr, n, dv, out);
                 break;
             }
-            case 26: s = fmi2SetRealInputDerivatives(c, vr, n, ints, values); break;
+            case 26: {
+                fmi2Integer orders[3] = {1, 1, 1};
+                if (pick(4) == 0) orders[0] = (fmi2Integer)pick(3);
+                if (pick(3)) vr[0] = 0;
+                s = fmi2SetRealInputDerivatives(c, vr, n, pick(10) ? orders : NULL, values);
+                if (s == fmi2OK)
+                    for (i = 0; i < n; i++) if (fabs(values[i]) > 1e100) wild = 1;
+                break;
+            }
             case 27: s = fmi2GetRealOutputDerivatives(c, vr, n, ints, values); break;
             case 28: s = fmi2CancelStep(c); break;
             default: /* a NULL instance: refused, nothing touched */

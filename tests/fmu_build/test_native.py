@@ -174,3 +174,42 @@ def test_native_sources_compile_clean_with_all_warnings_as_errors(native_fmus, t
         command = ["cc", *flags, "-c", str(folder / source), "-o", str(tmp_path / f"{source}.o")]
         done = subprocess.run(command, capture_output=True, text=True)
         assert done.returncode == 0, (source, done.stderr)
+
+
+def test_first_order_hold_inputs_give_the_exact_response_to_a_ramp(native_fmus):
+    """canInterpolateInputs: with fmi2SetRealInputDerivatives each step integrates u + du t exactly, so a
+    ramp input gives the exact continuous response at every communication point; the reference is the
+    matrix exponential of the model augmented with the ramp's two integrators (scipy, not our stepper).
+    With values only (zero-order hold) the same ramp lags half a step."""
+    from scipy import linalg
+
+    path, model = native_fmus["viscoelastic"]
+    assert read_model_description(str(path)).coSimulation.canInterpolateInputs
+    a, b, c, d = (np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+    n, slope, h = a.shape[0], 2e6, 1e-3  # N*m/s
+    block = np.zeros((n + 2, n + 2))
+    block[:n, :n], block[:n, n] = a, b[:, 0]
+    block[n, n + 1] = 1.0  # u' = slope (state n + 1), x' = A x + B u
+    times = h * np.arange(1, 41)
+    exact = []
+    for t in times:
+        x = linalg.expm(block * t) @ np.r_[np.zeros(n), 0.0, slope]
+        exact.append(c @ x[:n] + d[:, 0] * x[n])
+    exact = np.array(exact)
+    ramp, hold = Slave(path), Slave(path)
+    ramp_out, hold_out = [], []
+    for t in times - h:
+        for probe, out, derivative in ((ramp, ramp_out, True), (hold, hold_out, False)):
+            probe.fmu.setReal([0], [slope * t])
+            if derivative:
+                probe.fmu.setRealInputDerivatives([0], [1], [slope])
+            probe.fmu.doStep(t, h)
+            out.append(probe.fmu.getReal(list(range(1, len(OUTPUTS) + 1))))
+    scale = np.abs(exact).max(axis=0)
+    moving = scale > 0
+    ramp_error = (np.abs(np.array(ramp_out) - exact).max(axis=0)[moving] / scale[moving]).max()
+    hold_error = (np.abs(np.array(hold_out) - exact).max(axis=0)[moving] / scale[moving]).max()
+    assert ramp_error < 1e-9 and hold_error > 1e-3, (ramp_error, hold_error)
+    assert ramp.fmu.getReal([0])[0] == pytest.approx(slope * times[-1])  # the input moved along its line
+    for probe in (ramp, hold):
+        probe.close()
