@@ -28,6 +28,7 @@ def build_fmu(
     case_name: str,
     attach_station: str,
     backend: str = "pythonfmu",
+    experiment: tuple[float, float] | None = None,
 ) -> Path:
     """Write an FMI 2.0 co-simulation FMU of `model` to `path` (atomically).
 
@@ -44,6 +45,8 @@ def build_fmu(
     backend : {"pythonfmu", "native"}
         A pythonfmu FMU (needs Python with numpy where it runs) or a native one compiled from generated C
         (:mod:`fmu_build.native`).
+    experiment : tuple of float, optional
+        (stop time, communication step) [s] for the modelDescription's ``DefaultExperiment``.
 
     Returns
     -------
@@ -65,6 +68,7 @@ def build_fmu(
         model_guid(model, identifier, description, backend),
         description,
         variable_descriptions(model, attach_station),
+        experiment,
     )
     build = build_native if backend == "native" else build_pythonfmu
     with tempfile.TemporaryDirectory(prefix="lvtorsion_fmu_") as tmp:

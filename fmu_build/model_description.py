@@ -4,7 +4,7 @@ Each backend says only what is its own (the CoSimulation capabilities, its sourc
 tool); variables, units, log categories and the model structure come from the model here, so the backends
 cannot drift apart. Nothing here depends on the build time or host: the same model always gives the same
 bytes (FMI 2.0 schema, element order fmiModelDescription > CoSimulation, UnitDefinitions, LogCategories,
-ModelVariables, ModelStructure).
+DefaultExperiment, ModelVariables, ModelStructure).
 """
 
 from __future__ import annotations
@@ -121,12 +121,15 @@ class Identity:
         Model identifier, GUID (:func:`model_guid`) and description attribute (:func:`build_metadata`).
     descriptions : mapping
         Variable name -> description (:func:`variable_descriptions`).
+    experiment : tuple of float, optional
+        The ``DefaultExperiment``: (stop time, step) [s], e.g. the case's chug run.
     """
 
     identifier: str
     guid: str
     description: str
     descriptions: Mapping[str, str]
+    experiment: tuple[float, float] | None = None
 
 
 def model_description(
@@ -178,6 +181,11 @@ def model_description(
     categories = ElementTree.SubElement(root, "LogCategories")
     for name, text in LOG_CATEGORIES.items():
         ElementTree.SubElement(categories, "Category", name=name, description=text)
+    if identity.experiment is not None:
+        stop, step = identity.experiment
+        ElementTree.SubElement(
+            root, "DefaultExperiment", startTime="0", stopTime=repr(float(stop)), stepSize=repr(float(step))
+        )
     variables = ElementTree.SubElement(root, "ModelVariables")
     (input_name,) = model.input_units
     for vr, name in enumerate(units):

@@ -175,16 +175,21 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
     from fmu_build.builder import build_fmu
     from fmu_build.model_description import model_identifier
 
+    from .compare import Settings
+    from .signals import chug_settings
+
     case = _load_case(args)
     assumption = case.require_system().check_assumption(args.assumption)
     target = args.output or f"{model_identifier(case.name, assumption)}.fmu"
     model = case.statespace(assumption, undamped=args.undamped, **_model_options(args))
+    run = chug_settings(case.document)  # the case's chug run is the FMU's default experiment
     path = build_fmu(
         model,
         target,
         case_name=case.name,
         attach_station=case.system.attachments[0].station,
         backend=args.backend,
+        experiment=(run.get("duration", Settings.duration), run.get("step", Settings.step)),
     )
     print(f"wrote {path} ({args.backend} backend, {model.ss.nstates} states)")
     return 0

@@ -377,6 +377,12 @@ def test_an_fmu_without_the_rigid_roll_runs_the_elastic_part_exactly(tmp_path, b
     md = read_model_description(str(path))
     angle = next(v for v in md.modelVariables if v.name == "attach_angle")
     assert "relative to the rigid-body roll" in angle.description
+    experiment = md.defaultExperiment  # the case's [chug] run: 2 s of 0.5 ms steps
+    assert (float(experiment.startTime), float(experiment.stopTime), float(experiment.stepSize)) == (
+        0.0,
+        2.0,
+        5e-4,
+    )
     model = load_case("atlas-fire").statespace("rigid", rigid_roll="exclude")
     t = np.arange(0.0, 0.4 + 1e-12, 1e-3)
     u = np.where(t > 0.01, 1e5, 0.0)  # a step: a net torque that would spin the whole vehicle up
