@@ -93,6 +93,7 @@ COSIMULATION = {
     "canNotUseMemoryManagementFunctions": "false",
     "canGetAndSetFMUstate": "true",
     "canSerializeFMUstate": "true",
+    "providesDirectionalDerivative": "true",  # dy/du = D (co-simulation has no states to differentiate)
 }
 
 

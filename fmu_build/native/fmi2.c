@@ -367,12 +367,25 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     return fmi2OK;
 }
 
+/* Co-simulation exposes no states: the only derivatives are those of outputs with respect to the input,
+ * dy/du = D, exact. */
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
                                         const fmi2ValueReference vKnown_ref[], size_t nKnown,
                                         const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
+    size_t i;
+    double du = 0.0;
     CHECK(c, "fmi2GetDirectionalDerivative", DIAGNOSIS)
-    (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
-    return fail(m, "fmi2GetDirectionalDerivative", "not provided");
+    if ((nUnknown > 0 && (!vUnknown_ref || !dvUnknown)) || (nKnown > 0 && (!vKnown_ref || !dvKnown)))
+        return fail(m, "fmi2GetDirectionalDerivative", "NULL array");
+    for (i = 0; i < nKnown; i++) {
+        if (vKnown_ref[i] != 0) return fail(m, "fmi2GetDirectionalDerivative", "a known must be the input (0)");
+        du += dvKnown[i];
+    }
+    for (i = 0; i < nUnknown; i++)
+        if (vUnknown_ref[i] < 1 || vUnknown_ref[i] > MODEL_N_OUTPUTS)
+            return fail(m, "fmi2GetDirectionalDerivative", "an unknown must be an output");
+    for (i = 0; i < nUnknown; i++) dvUnknown[i] = model_feedthrough(vUnknown_ref[i] - 1) * du;
+    return fmi2OK;
 }
 
 /* ---- FMI 2.0 co-simulation ---- */

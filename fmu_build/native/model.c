@@ -55,6 +55,8 @@ void model_outputs(const ModelState *s, double *y) {
     }
 }
 
+double model_feedthrough(unsigned output) { return D_FEEDTHROUGH[output]; }
+
 static void step_factors(ModelState *s, double h) {
     int k;
     if (s->cached_h > 0.0 && fabs(h - s->cached_h) <= STEP_TOLERANCE * s->cached_h) return;

@@ -24,6 +24,7 @@ double model_input(const ModelState *s);
 void model_set_input(ModelState *s, double u);          /* and the input derivative to 0 */
 void model_set_input_derivative(ModelState *s, double du); /* first-order hold over the next step */
 void model_outputs(const ModelState *s, double *y); /* y = C x + D u: MODEL_N_OUTPUTS values */
+double model_feedthrough(unsigned output);           /* D of output 0..MODEL_N_OUTPUTS-1: dy/du */
 void model_step(ModelState *s, double h); /* advance by h > 0, u + du t over the step, exactly; u += du h */
 
 #endif

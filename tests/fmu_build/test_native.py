@@ -213,3 +213,31 @@ def test_first_order_hold_inputs_give_the_exact_response_to_a_ramp(native_fmus):
     assert ramp.fmu.getReal([0])[0] == pytest.approx(slope * times[-1])  # the input moved along its line
     for probe in (ramp, hold):
         probe.close()
+
+
+def test_directional_derivatives_are_the_feedthrough(tmp_path):
+    """providesDirectionalDerivative: in co-simulation dy/du is D, exactly; with the input at the attachment
+    station attach_accel feeds through (D != 0), the angles do not. Knowns other than the input and
+    unknowns other than outputs are refused."""
+    import dataclasses
+
+    from fmpy.fmi1 import FMICallException
+
+    from modal_model import load_case
+
+    case = load_case("atlas-fire")
+    model = dataclasses.replace(
+        case, signals=dataclasses.replace(case.signals, input_station="29")
+    ).statespace("elastic")
+    path = build_fmu(
+        model, tmp_path / "fed.fmu", case_name="atlas-fire", attach_station="29", backend="native"
+    )
+    assert read_model_description(str(path)).coSimulation.providesDirectionalDerivative
+    probe = Slave(path)
+    outputs = list(range(1, len(OUTPUTS) + 1))
+    derivative = probe.fmu.getDirectionalDerivative(outputs, [0], [2.0])
+    d = np.asarray(model.ss.D)[:, 0]
+    assert list(derivative) == list(2.0 * d) and d[OUTPUTS.index("attach_accel")] != 0.0
+    with pytest.raises(FMICallException):
+        probe.fmu.getDirectionalDerivative(outputs, [1], [1.0])
+    probe.fmu.freeInstance()
