@@ -118,6 +118,39 @@ def c_host_cost(path: Path, folder: Path, steps: int = STEPS) -> float:
     return float(out.stdout.strip())
 
 
+def python_breakdown(model, folder: Path, steps: int = 20_000) -> str:
+    """Where a pythonfmu step goes, in process (no wrapper, no importer): the slave's set_real, do_step and
+    get_real of every output, and inside them the stepper's step and output product."""
+    import timeit
+
+    from fmu_build.slave_template import MODEL_FILE, TorsionSlave
+
+    resources = folder / f"resources-{model.assumption}"
+    resources.mkdir()
+    np.savez(resources / MODEL_FILE, **model.arrays(), guid=np.array("bench"))
+    slave = TorsionSlave(instance_name="bench", resources=str(resources))
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    slave.exit_initialization_mode()
+    vrs = list(range(1, len(model.output_units) + 1))
+
+    def cost(call) -> float:
+        return timeit.timeit(call, number=steps) / steps * 1e6
+
+    def one_step():
+        slave.set_real([0], [1.0])
+        slave.do_step(0.0, H)
+        slave.get_real(vrs)
+
+    stepper = slave._stepper
+    return (
+        f"set+step+get {cost(one_step):5.2f} us = set {cost(lambda: slave.set_real([0], [1.0])):4.2f} + "
+        f"step {cost(lambda: slave.do_step(0.0, H)):4.2f} (stepper {cost(lambda: stepper.step(1.0, H)):4.2f})"
+        f" + get {cost(lambda: (slave.set_real([0], [1.0]), slave.get_real(vrs))):4.2f} (output product "
+        f"{cost(lambda: stepper.outputs(1.0).tolist()):4.2f}, set included)"
+    )
+
+
 def main() -> None:
     print(machine())
     case = load_case("atlas-fire")
@@ -148,6 +181,7 @@ def main() -> None:
                 if backend == "pythonfmu":
                     python_cost[assumption] = (c, own)
                     print(f"{'':9s} {'':12s} FMU alone in a C loop: {own * 1e6:7.2f} us/step")
+                    print(f"{'':9s} {'':12s} in process: {python_breakdown(model, folder)}")
                 else:
                     py_c, py_own = python_cost[assumption]
                     print(

@@ -222,7 +222,19 @@ class TorsionSlave(Fmi2Slave):
         if header != (STATE_MAGIC, STATE_VERSION, self._guid):
             self._refuse("fmi2SetFMUstate", "the state belongs to another model (GUID or version differ)")
             return
-        self._stepper.set_state(state["stepper"])
+        # The native FMU's check of a deserialized state: one known machine state, finite values of the
+        # right count (a state edited after serialization, or cut short).
+        values = state.get("stepper")
+        numbers = [state.get("time"), state.get("input"), *(values if isinstance(values, list) else [None])]
+        if (
+            state.get("machine") not in (INSTANTIATED, *DIAGNOSIS)
+            or not isinstance(values, list)
+            or len(values) != len(self._stepper.state())
+            or not all(isinstance(v, int | float) and math.isfinite(v) for v in numbers)
+        ):
+            self._refuse("fmi2SetFMUstate", "the state is corrupt (machine state or values)")
+            return
+        self._stepper.set_state(values)
         self._machine = state["machine"]
         self._time = float(state["time"])
         self._u = float(state["input"])

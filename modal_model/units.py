@@ -79,20 +79,29 @@ def require_finite(value: float, field: str, *, positive: bool = True, minimum: 
     return number
 
 
-def parse_temperature(value: object, field: str) -> float:
-    """An absolute temperature such as ``"-20 degC"``, ``"250 K"`` or ``"70 degF"``, in kelvin (> 0).
+_NUMBER_AND_UNIT = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*")
 
-    pint reads ``"25 degC"`` as 25 times an offset unit, which is ambiguous, so the number and the unit are
-    taken apart first.
+
+def number_and_unit(text: object) -> pint.Quantity:
+    """``"25 degC"``, ``"200 psi"`` or ``"0.02"`` as a pint quantity, the number and the unit taken apart
+    first: pint reads ``"25 degC"`` as 25 times an offset unit, which it refuses as ambiguous.
+
+    Raises ValueError or a pint error for anything else (the callers name the field).
     """
-    ureg = registry()
-    text = value.strip() if isinstance(value, str) else None
-    parts = text.split(None, 1) if text else []
+    match = _NUMBER_AND_UNIT.fullmatch(text) if isinstance(text, str) else None
+    if not match:
+        raise ValueError(f"not a number followed by a unit: {text!r}")
+    return registry().Quantity(float(match.group(1)), match.group(2) or "dimensionless")
+
+
+def parse_temperature(value: object, field: str) -> float:
+    """An absolute temperature such as ``"-20 degC"``, ``"250 K"`` or ``"70 degF"``, in kelvin (> 0)."""
     try:
-        magnitude = float(parts[0])
-        quantity = ureg.Quantity(magnitude, parts[1])
+        quantity = number_and_unit(value)
+        if quantity.dimensionless:
+            raise ValueError("no unit")
         kelvin = float(quantity.to("K").magnitude)
-    except (IndexError, ValueError, pint.PintError, AttributeError, TypeError):
+    except (ValueError, pint.PintError, AttributeError, TypeError):
         raise InputError(
             field, f'must be a temperature with units, e.g. "-20 degC" or "250 K"; got {value!r}'
         ) from None

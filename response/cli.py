@@ -293,7 +293,7 @@ def _cmd_dispersion(args: argparse.Namespace) -> int:
     import copy
     import dataclasses
 
-    from .dispersion import ENGINES, make_study, output_units, run_study, statistics
+    from .dispersion import make_study, output_units, run_study, statistics
     from .dispersion_report import write_dispersion
     from .progress import Progress
     from .report import check_output_dir
@@ -303,10 +303,6 @@ def _cmd_dispersion(args: argparse.Namespace) -> int:
         document = copy.deepcopy(case.document)
         document["propellant"]["temperature"] = args.temperature
         case = dataclasses.replace(case, document=document)
-    if args.scheduler not in ENGINES and "://" not in args.scheduler:
-        raise InputError(
-            "--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {args.scheduler!r}"
-        )
     out = check_output_dir(args.out or f"out/{case.name}-dispersion", args.force)
     study = make_study(
         case,

@@ -30,7 +30,7 @@ import pint
 
 from modal_model import Case, InputError
 from modal_model.case import case_from_document
-from modal_model.units import registry
+from modal_model.units import number_and_unit, registry
 from modal_model.zoh import ZohStepper
 
 from .compare import CAUSAL_OUTPUTS, Settings, slice_outputs
@@ -47,7 +47,6 @@ STIFFNESS_SCALE = "vehicle.stiffness_scale"
 PERCENTILES = {"p50": 50.0, "p95": 95.0, "p99": 99.0, "p99_87": 99.87}
 #: Outputs of the figures and the report: the worst slice's bond stress and twist, the attachment's motion.
 KEY_OUTPUTS = ("propellant_interface_shear_stress", "propellant_twist", "attach_accel")
-ENGINES = ("synchronous", "local")
 
 
 @dataclass(frozen=True)
@@ -79,7 +78,7 @@ class Variation:
         if self.distribution == "lognormal":
             second = ""  # the factor is a plain number
         elif self.distribution == "normal" and self.unit and _offset(registry().Unit(self.unit)):
-            second = f" {_difference_unit(registry().Unit(self.unit)):~}".replace("Δ°C", "K")  # a spread
+            second = " K" if self.unit == "degree_Celsius" else " delta_degF"  # a spread, not a temperature
         return f"{self.field} = {self.distribution}({self.a:g}{unit}, {self.b:g}{second})"
 
     def sample(self, rng: np.random.Generator) -> float:
@@ -159,14 +158,8 @@ def variable_fields(document: dict) -> list[str]:
 
 
 def _quantity(text: str, where: str) -> pint.Quantity:
-    """A number with optional units; number and unit taken apart first (pint reads "25 degC" as 25 times an
-    offset unit, which it refuses as ambiguous)."""
-    ureg = registry()
-    match = re.fullmatch(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*", str(text))
     try:
-        if not match:
-            raise ValueError("not a number followed by a unit")
-        value = ureg.Quantity(float(match.group(1)), match.group(2) or "dimensionless")
+        value = number_and_unit(str(text))
     except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
         raise InputError(where, f"cannot read {str(text).strip()!r} as a quantity ({exc})") from None
     if not math.isfinite(float(value.magnitude)):
@@ -439,6 +432,8 @@ def run_study(
     on_done : callable, optional
         Called with the number of samples of each finished batch (progress).
     """
+    if scheduler not in ("synchronous", "local") and not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler):
+        raise InputError("--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {scheduler!r}")
     start = clock.perf_counter()
     if scheduler == "synchronous":
         samples = []
@@ -458,10 +453,6 @@ def run_study(
         client = Client(cluster)
         engine = f"dask LocalCluster ({count} worker processes)"
     else:
-        if not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler):
-            raise InputError(
-                "--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {scheduler!r}"
-            )
         try:
             client = Client(scheduler, timeout="5s")
         except (OSError, TimeoutError) as exc:

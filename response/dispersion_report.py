@@ -21,10 +21,10 @@ def summary(result: DispersionResult, units: dict[str, str]) -> dict:
     the worst sample; the study's seed, size and engine; failures; rank correlations of the key outputs."""
     study = result.study
     labels = [v.label for v in study.variations]
+    ran = [s for s in result.samples if s.error is None]
     assumptions = {}
     for assumption in study.assumptions:
         entry = {}
-        ran = [s for s in result.samples if s.error is None]
         for output in result.outputs(assumption):
             values = result.values(assumption, output)
             worst = ran[int(values.argmax())]

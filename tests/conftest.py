@@ -30,6 +30,14 @@ def builtin_cylinder(request):
     return load_case(request.param).propellant
 
 
+def atlas_with_input_at(station: str):
+    """atlas-fire with the input torque at another station (at the attachment, 29, outputs feed through)."""
+    import dataclasses
+
+    case = load_case("atlas-fire")
+    return dataclasses.replace(case, signals=dataclasses.replace(case.signals, input_station=station))
+
+
 def gauss_legendre(a: float, b: float, n: int = 400) -> tuple[np.ndarray, np.ndarray]:
     """Nodes and weights of an n-point Gauss–Legendre rule on [a, b]."""
     x, w = np.polynomial.legendre.leggauss(n)

@@ -29,7 +29,7 @@ from fmu_build.model_description import model_identifier
 from modal_model import InputError, load_case
 from modal_model.zoh import expm, zoh
 from response.run import FmuRunError, max_relative_difference, run_fmu, run_statespace
-from tests.conftest import CONTRACT_OUTPUTS
+from tests.conftest import CONTRACT_OUTPUTS, atlas_with_input_at
 from tests.fmu_build.libcosim import run_libcosim
 
 OUTPUTS = CONTRACT_OUTPUTS
@@ -341,11 +341,7 @@ def test_a_change_of_the_builder_changes_the_cache_key(atlas_models, tmp_path, m
 def test_outputs_follow_a_direct_feedthrough_input_at_once(tmp_path, backend):
     """With the input at the attachment station attach_accel feeds through (D != 0): after fmi2SetReal and
     before any step fmi2GetReal returns D u, not the value from before the input changed (both backends)."""
-    import dataclasses
-
-    case = load_case("atlas-fire")
-    signals = dataclasses.replace(case.signals, input_station="29")
-    model = dataclasses.replace(case, signals=signals).statespace("rigid")
+    model = atlas_with_input_at("29").statespace("rigid")
     path = build_fmu(
         model, tmp_path / "fed.fmu", case_name="atlas-fire", attach_station="29", backend=backend
     )

@@ -14,6 +14,7 @@ from fmpy.validation import validate_fmu
 
 from fmu_build.builder import build_fmu
 from response.run import max_relative_difference, run_fmu, run_statespace
+from tests.conftest import atlas_with_input_at
 from tests.fmu_build.libcosim import compile_c_host, run_libcosim
 from tests.fmu_build.test_fmu import OUTPUTS, Slave, chug
 
@@ -217,27 +218,26 @@ def test_first_order_hold_inputs_give_the_exact_response_to_a_ramp(native_fmus):
 
 def test_directional_derivatives_are_the_feedthrough(tmp_path):
     """providesDirectionalDerivative: in co-simulation dy/du is D, exactly; with the input at the attachment
-    station attach_accel feeds through (D != 0), the angles do not. Knowns other than the input and
-    unknowns other than outputs are refused."""
-    import dataclasses
-
+    station attach_accel feeds through (D != 0), the angles do not. The derivative must also be what the
+    FMU does: the outputs' change per unit input change read through fmi2SetReal/fmi2GetReal. Knowns other
+    than the input and unknowns other than outputs are refused."""
     from fmpy.fmi1 import FMICallException
 
-    from modal_model import load_case
-
-    case = load_case("atlas-fire")
-    model = dataclasses.replace(
-        case, signals=dataclasses.replace(case.signals, input_station="29")
-    ).statespace("elastic")
+    model = atlas_with_input_at("29").statespace("elastic")
     path = build_fmu(
         model, tmp_path / "fed.fmu", case_name="atlas-fire", attach_station="29", backend="native"
     )
     assert read_model_description(str(path)).coSimulation.providesDirectionalDerivative
     probe = Slave(path)
     outputs = list(range(1, len(OUTPUTS) + 1))
-    derivative = probe.fmu.getDirectionalDerivative(outputs, [0], [2.0])
+    probe.run(0.0, [3e4, -1e4], 1e-3)  # a state away from rest: the derivative must not depend on it
+    derivative = np.array(probe.fmu.getDirectionalDerivative(outputs, [0], [2.0]))
     d = np.asarray(model.ss.D)[:, 0]
     assert list(derivative) == list(2.0 * d) and d[OUTPUTS.index("attach_accel")] != 0.0
+    before = np.array(probe.fmu.getReal(outputs))
+    probe.fmu.setReal([0], [probe.fmu.getReal([0])[0] + 500.0])
+    response = (np.array(probe.fmu.getReal(outputs)) - before) / 500.0
+    np.testing.assert_allclose(2.0 * response, derivative, rtol=1e-9, atol=1e-12 * np.abs(before).max())
     with pytest.raises(FMICallException):
         probe.fmu.getDirectionalDerivative(outputs, [1], [1.0])
     probe.fmu.freeInstance()

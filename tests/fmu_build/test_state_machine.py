@@ -196,3 +196,25 @@ def test_native_refuses_an_undeclared_log_category(native_fmus):
     assert status(probe.fmu.setDebugLogging, True, ["logNonsense"]) == ERROR
     assert any("unknown log category" in m for m in probe.messages)
     probe.fmu.freeInstance()
+
+
+@pytest.mark.parametrize("fmus", BACKENDS, indirect=True)
+def test_a_corrupted_serialized_state_is_refused(fmus):
+    """A state of this very model with a value made NaN after serialization: native refuses it at
+    fmi2DeSerializeFMUstate, pythonfmu (whose wrapper deserializes without asking) at fmi2SetFMUstate."""
+    import struct
+
+    backend, fmus = fmus
+    probe = Slave(fmus["elastic"][0])
+    probe.run(0.0, [1e5], 1e-3)
+    blob = bytearray(probe.fmu.serializeFMUstate(probe.fmu.getFMUstate()))
+    if backend == "native":
+        blob[-8:] = struct.pack("d", math.nan)  # the last double of the model's state block
+        assert status(probe.fmu.deSerializeFMUstate, bytes(blob)) == ERROR
+    else:
+        state = json.loads(bytes(blob))
+        state["stepper"][-1] = math.nan
+        probe.fmu.setFMUstate(probe.fmu.deSerializeFMUstate(json.dumps(state).encode()))
+        assert np.isnan(probe.fmu.getReal([1])[0])  # the error state
+    assert any("the state is corrupt" in m for m in probe.messages), probe.messages
+    probe.fmu.freeInstance()

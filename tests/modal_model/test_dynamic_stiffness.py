@@ -14,6 +14,7 @@ from modal_model import HollowCylinder, load_case, shear_modes
 from modal_model.coupling import couple
 from modal_model.damping import UNDAMPED, Damping
 from modal_model.dynamic_stiffness import bonded_slice, exact_response
+from tests.conftest import atlas_with_input_at
 
 CHAIN = Path(__file__).parents[1] / "cases" / "chain.toml"
 CYLINDER = HollowCylinder(0.4, 0.12, 0.8, 1750.0, 1.4e6)
@@ -147,10 +148,7 @@ def test_exact_feedthrough_is_structural():
             d = np.asarray(load_case("atlas-fire").statespace(assumption, basis=basis).ss.D)
             assert not d.any()
     # An input at the attachment station itself feeds through to its acceleration and bond torque.
-    c = load_case("atlas-fire")
-    model = dataclasses.replace(c, signals=dataclasses.replace(c.signals, input_station="29")).statespace(
-        "elastic"
-    )
+    model = atlas_with_input_at("29").statespace("elastic")
     d = dict(zip(model.output_units, np.asarray(model.ss.D)[:, 0], strict=True))
     assert d["attach_accel"] > 0 and d["propellant_interface_torque_29"] != 0
     assert d["propellant_interface_torque_36"] == 0.0 and d["attach_angle"] == 0.0

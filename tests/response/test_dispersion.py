@@ -149,7 +149,11 @@ def test_nothing_varied_gives_zero_spread_and_the_compare_peaks(tmp_path):
     values = chug_settings(case.document)
     step = values.pop("step")
     values.pop("duration")
-    comparison = run_comparison(case, Chug(**values), Settings(duration=0.5, step=step, sweep=False))
+    comparison = run_comparison(
+        case, Chug(**values), Settings(duration=0.5, step=step, sweep=False, verify=True)
+    )
+    # compare's FMUs step with a copy of the same stepper: tie them to control.forced_response as well.
+    assert comparison.verification < 1e-9
     for assumption, result in comparison.results.items():
         for output in ("attach_accel", "twist", "propellant_interface_shear_stress", "propellant_twist"):
             entry = data["assumptions"][assumption][output]
