@@ -41,6 +41,14 @@ DESCRIPTIONS = {
     "propellant_interface_torque": "torque carried by the propellant bonds, all slices",
 }
 
+#: Port outputs (modal_model.ports): quantity -> description at {station} (a twist: {station} minus {other}).
+PORT_DESCRIPTIONS = {
+    "angle": "vehicle roll angle at station {station}",
+    "rate": "vehicle roll rate at station {station}",
+    "accel": "vehicle roll acceleration at station {station}",
+    "twist": "roll angle at station {station} minus the roll angle at station {other}",
+}
+
 #: Per-slice outputs: prefix -> description of the slice bonded at {slice}.
 SLICE_DESCRIPTIONS = {
     "propellant_twist": "rotation of the free face of the propellant slice at station {slice} relative to "
@@ -67,18 +75,23 @@ def tool_version() -> str:
 
 
 def variable_descriptions(model: TorsionStateSpace, attach: str) -> dict[str, str]:
-    """Signal name -> description, input first, then the outputs in value-reference order."""
+    """Signal name -> description, inputs first, then the outputs in value-reference order."""
     station = model.settings.get("input_station", "?")
     relative = model.settings.get("rigid_roll") == "exclude"
-    slices = {}
+    known = {}
     if model.second_order is not None:
         for s in model.second_order.coupled.slices:
             for prefix in SLICE_DESCRIPTIONS:
-                slices[slice_output(prefix, s.station)] = SLICE_DESCRIPTIONS[prefix].format(slice=s.station)
+                known[slice_output(prefix, s.station)] = SLICE_DESCRIPTIONS[prefix].format(slice=s.station)
+    for name, at in model.settings.get("input_ports", {}).items():
+        known[name] = DESCRIPTIONS["torque"].format(station=at) + " (port)"
+    for name, (quantity, *stations) in model.settings.get("output_ports", {}).items():
+        text = PORT_DESCRIPTIONS[quantity].format(station=stations[0], other=stations[-1]) + " (port)"
+        known[name] = text + (", relative to the rigid-body roll (not in this FMU)" if relative else "")
     out = {}
     for name in [*model.input_units, *model.output_units]:
-        if name in slices:
-            out[name] = slices[name]
+        if name in known:
+            out[name] = known[name]
             continue
         key = "torque" if name.endswith("_torque") and name != "propellant_interface_torque" else name
         key = "angle" if name.endswith("_angle") and name != "attach_angle" else key
@@ -112,6 +125,27 @@ def model_guid(model: TorsionStateSpace, identifier: str, description: str, back
 
 
 @dataclass(frozen=True)
+class ContinuousStates:
+    """The continuous states of a Model Exchange FMU and the model's sparsity (indices from 0).
+
+    Attributes
+    ----------
+    names, descriptions : tuple of str
+        One per state, in value-reference order; the derivative of ``x`` is named ``der(x)``.
+    output_states, derivative_states : tuple of tuple of int
+        Per output, per state derivative: the states it depends on.
+    derivative_inputs : tuple of tuple of int
+        Per state derivative: the inputs it depends on (an output's are where D is nonzero).
+    """
+
+    names: tuple[str, ...]
+    descriptions: tuple[str, ...]
+    output_states: tuple[tuple[int, ...], ...]
+    derivative_states: tuple[tuple[int, ...], ...]
+    derivative_inputs: tuple[tuple[int, ...], ...]
+
+
+@dataclass(frozen=True)
 class Identity:
     """What names one FMU, whatever the backend.
 
@@ -139,14 +173,17 @@ def model_description(
     generation_tool: str,
     cosimulation: Mapping[str, str],
     source_files: Sequence[str] = (),
+    model_exchange: Mapping[str, str] | None = None,
+    states: ContinuousStates | None = None,
 ) -> bytes:
-    """The modelDescription.xml of `model` (FMI 2.0 co-simulation), as UTF-8 bytes.
+    """The modelDescription.xml of `model` (FMI 2.0 co-simulation, and Model Exchange), as UTF-8 bytes.
 
     Parameters
     ----------
     model : TorsionStateSpace
-        Its input and outputs become the variables: value reference 0 the input, 1..n the outputs in the
-        model's order; an output depends on the input where D has a nonzero entry (direct feedthrough).
+        Its inputs and outputs become the variables: value references 0..m-1 the inputs, m..m+n-1 the
+        outputs, in the model's order; an output depends on an input where D has a nonzero entry (direct
+        feedthrough).
     identity : Identity
     generation_tool : str
         Who generated it (the backend says which).
@@ -154,6 +191,11 @@ def model_description(
         The backend's CoSimulation capability flags, as FMI attribute name -> "true"/"false".
     source_files : sequence of str
         Files under ``sources/`` (FMI 2.0 ``SourceFiles``), for a backend that ships its C code.
+    model_exchange : mapping, optional
+        The ModelExchange capability flags, for a backend that offers it; it then needs `states`.
+    states : ContinuousStates, optional
+        The states, after the outputs in value-reference order (start 0: at rest), then their
+        derivatives; the outputs' dependencies then include the states.
     """
     identifier = identity.identifier
     root = ElementTree.Element(
@@ -167,11 +209,15 @@ def model_description(
         generationTool=generation_tool,
         variableNamingConvention="structured",
     )
-    cs = ElementTree.SubElement(root, "CoSimulation", modelIdentifier=identifier, **cosimulation)
-    if source_files:
-        files = ElementTree.SubElement(cs, "SourceFiles")
-        for name in source_files:
-            ElementTree.SubElement(files, "File", name=name)
+    interfaces = [("CoSimulation", cosimulation)]
+    if model_exchange is not None:
+        interfaces.insert(0, ("ModelExchange", model_exchange))
+    for element, flags in interfaces:
+        interface = ElementTree.SubElement(root, element, modelIdentifier=identifier, **flags)
+        if source_files:
+            files = ElementTree.SubElement(interface, "SourceFiles")
+            for name in source_files:
+                ElementTree.SubElement(files, "File", name=name)
     units = {**model.input_units, **model.output_units}
     definitions = ElementTree.SubElement(root, "UnitDefinitions")
     for ours in dict.fromkeys(units.values()):
@@ -187,9 +233,8 @@ def model_description(
             root, "DefaultExperiment", startTime="0", stopTime=repr(float(stop)), stepSize=repr(float(step))
         )
     variables = ElementTree.SubElement(root, "ModelVariables")
-    (input_name,) = model.input_units
     for vr, name in enumerate(units):
-        causality = "input" if name == input_name else "output"
+        causality = "input" if name in model.input_units else "output"
         variable = ElementTree.SubElement(
             variables,
             "ScalarVariable",
@@ -203,13 +248,52 @@ def model_description(
         if causality == "input":
             real["start"] = "0"
         ElementTree.SubElement(variable, "Real", real)
-    # ModelStructure indices are 1-based positions in ModelVariables: the input is 1, output k is k + 2.
+    n_vars = len(units)
+    names = states.names if states is not None else ()
+    for k, (name, text) in enumerate(zip(names, states.descriptions if states else (), strict=True)):
+        variable = ElementTree.SubElement(
+            variables,
+            "ScalarVariable",
+            name=name,
+            valueReference=str(n_vars + k),
+            description=text,
+            causality="local",
+            variability="continuous",
+            initial="exact",
+        )
+        ElementTree.SubElement(variable, "Real", start="0")
+    for k, name in enumerate(names):
+        variable = ElementTree.SubElement(
+            variables,
+            "ScalarVariable",
+            name=f"der({name})",
+            valueReference=str(n_vars + len(names) + k),
+            description=f"time derivative of {name}",
+            causality="local",
+            variability="continuous",
+        )
+        ElementTree.SubElement(variable, "Real", derivative=str(n_vars + k + 1))
+    # ModelStructure indices are 1-based positions in ModelVariables: input j is j + 1, output k is m + k + 1,
+    # state i is n_vars + i + 1, its derivative n_vars + n_states + i + 1.
     structure = ElementTree.SubElement(root, "ModelStructure")
     outputs = ElementTree.SubElement(structure, "Outputs")
+    derivatives = ElementTree.SubElement(structure, "Derivatives") if states is not None else None
     initial = ElementTree.SubElement(structure, "InitialUnknowns")
-    for k, feedthrough in enumerate(np.asarray(model.ss.D)[:, 0]):
-        deps = "1" if feedthrough != 0.0 else ""
-        for parent in (outputs, initial):
-            ElementTree.SubElement(parent, "Unknown", index=str(k + 2), dependencies=deps)
+    m = len(model.input_units)
+
+    def dependencies(inputs, on_states) -> str:
+        return " ".join([*(str(j + 1) for j in inputs), *(str(n_vars + i + 1) for i in on_states)])
+
+    unknowns = []
+    for k, row in enumerate(np.asarray(model.ss.D)):
+        on = states.output_states[k] if states is not None else ()
+        unknowns.append((outputs, m + k + 1, dependencies(np.flatnonzero(row), on)))
+    for i in range(len(names)):
+        deps = dependencies(states.derivative_inputs[i], states.derivative_states[i])
+        unknowns.append((derivatives, n_vars + len(names) + i + 1, deps))
+    for parent, index, deps in unknowns:
+        ElementTree.SubElement(parent, "Unknown", index=str(index), dependencies=deps)
+    for _, index, deps in unknowns:
+        ElementTree.SubElement(initial, "Unknown", index=str(index), dependencies=deps)
     ElementTree.indent(root)
     return ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True)

@@ -28,7 +28,7 @@ from modal_model.zoh import ZohStepper  # the builder points this at the FMU's o
 
 MODEL_FILE = "lvtorsion_model.npz"
 STATE_MAGIC = "LVTSTATE"
-STATE_VERSION = 1
+STATE_VERSION = 2  # 2: the inputs as a list (ports)
 
 INSTANTIATED = "instantiated"
 INITIALIZATION = "initialization mode"
@@ -39,7 +39,7 @@ DIAGNOSIS = (INITIALIZATION, STEP_COMPLETE, TERMINATED, ERROR)
 
 
 class TorsionSlave(Fmi2Slave):
-    """Co-simulation slave of an lvtorsion state-space model (one input, named outputs)."""
+    """Co-simulation slave of an lvtorsion state-space model (named inputs and outputs)."""
 
     author = "lvtorsion"
 
@@ -48,26 +48,28 @@ class TorsionSlave(Fmi2Slave):
         with np.load(f"{self.resources}/{MODEL_FILE}", allow_pickle=False) as data:
             matrices = [np.array(data[k], dtype=float) for k in ("A", "B", "C", "D")]
             self._guid = str(data["guid"])
-            self._input = str(data["input_names"][0])
+            self._inputs = [str(x) for x in data["input_names"]]
             self._outputs = [str(x) for x in data["output_names"]]
         self._stepper = ZohStepper(*matrices)
-        self._n_outputs = len(self._outputs)
-        self._output_vrs = list(range(1, self._n_outputs + 1))
+        self._n_inputs, self._n_outputs = len(self._inputs), len(self._outputs)
+        self._output_vrs = list(range(self._n_inputs, self._n_inputs + self._n_outputs))
         self._machine = INSTANTIATED
         self._time = 0.0
-        self._u = 0.0
+        self._u = np.zeros(self._n_inputs)
         self._y: list[float] | None = None  # outputs of the current input and state; None: recompute
         self._describing = False
-        # Value references: the input 0, the outputs 1..n, as in the modelDescription. get_real/set_real
-        # below serve them directly; the registered variables only describe them to pythonfmu's builder.
-        self.register_variable(
-            Real(
-                self._input,
-                causality=Fmi2Causality.input,
-                variability=Fmi2Variability.continuous,
-                getter=lambda: self._u,
+        # Value references: the inputs 0..m-1, the outputs m..m+n-1, as in the modelDescription.
+        # get_real/set_real below serve them directly; the registered variables only describe them to
+        # pythonfmu's builder.
+        for k, name in enumerate(self._inputs):
+            self.register_variable(
+                Real(
+                    name,
+                    causality=Fmi2Causality.input,
+                    variability=Fmi2Variability.continuous,
+                    getter=lambda k=k: float(self._u[k]),
+                )
             )
-        )
         for k, name in enumerate(self._outputs):
             self.register_variable(
                 Real(
@@ -136,7 +138,7 @@ class TorsionSlave(Fmi2Slave):
             return [math.nan] * len(vrs)
         if self._machine == ERROR:
             return [math.nan] * len(vrs)
-        values = [self._u, *self._current_outputs()]  # by value reference: any order (libcosim's)
+        values = [*self._u.tolist(), *self._current_outputs()]  # by value reference: any order (libcosim's)
         try:
             return [values[vr] for vr in vrs]
         except IndexError:
@@ -144,22 +146,24 @@ class TorsionSlave(Fmi2Slave):
             return [math.nan] * len(vrs)
 
     def set_real(self, vrs, values) -> None:
-        if vrs == [0] and self._machine == STEP_COMPLETE and math.isfinite(values[0]):  # every step
-            self._u = values[0]
+        m = self._n_inputs
+        if len(vrs) == 1 and self._machine == STEP_COMPLETE and vrs[0] < m and math.isfinite(values[0]):
+            self._u[vrs[0]] = values[0]  # every step
             self._y = None
             return
         if not self._allowed("fmi2SetReal", INSTANTIATED, INITIALIZATION, STEP_COMPLETE):
             return
-        for vr, value in zip(vrs, values, strict=True):
-            if vr != 0:
-                what = self._outputs[vr - 1] if 0 < vr <= self._n_outputs else f"value reference {vr}"
-                self._refuse("fmi2SetReal", f"{what} is not an input; only {self._input} (0) can be set")
+        for vr, value in zip(vrs, values, strict=True):  # all or nothing: check every value first
+            if vr >= m:
+                what = self._outputs[vr - m] if vr < m + self._n_outputs else f"value reference {vr}"
+                self._refuse("fmi2SetReal", f"{what} is not an input; inputs are value references 0..{m - 1}")
                 return
             if not math.isfinite(value):
-                self._refuse("fmi2SetReal", f"input {self._input} = {value} is not finite")
+                self._refuse("fmi2SetReal", f"input {self._inputs[vr]} = {value} is not finite")
                 return
+        for vr, value in zip(vrs, values, strict=True):
+            self._u[vr] = value
         if vrs:
-            self._u = float(values[-1])
             self._y = None
 
     def _no_such_variables(self, call: str, vrs) -> None:
@@ -213,7 +217,7 @@ class TorsionSlave(Fmi2Slave):
             "guid": self._guid,
             "machine": self._machine,
             "time": self._time,
-            "input": self._u,
+            "input": self._u.tolist(),
             "stepper": self._stepper.state(),
         }
 
@@ -224,12 +228,14 @@ class TorsionSlave(Fmi2Slave):
             return
         # The native FMU's check of a deserialized state: one known machine state, finite values of the
         # right count (a state edited after serialization, or cut short).
-        values = state.get("stepper")
-        numbers = [state.get("time"), state.get("input"), *(values if isinstance(values, list) else [None])]
+        values, inputs = state.get("stepper"), state.get("input")
+        lists = isinstance(values, list) and isinstance(inputs, list)
+        numbers = [state.get("time"), *(values + inputs if lists else [None])]
         if (
             state.get("machine") not in (INSTANTIATED, *DIAGNOSIS)
-            or not isinstance(values, list)
+            or not lists
             or len(values) != len(self._stepper.state())
+            or len(inputs) != self._n_inputs
             or not all(isinstance(v, int | float) and math.isfinite(v) for v in numbers)
         ):
             self._refuse("fmi2SetFMUstate", "the state is corrupt (machine state or values)")
@@ -237,7 +243,7 @@ class TorsionSlave(Fmi2Slave):
         self._stepper.set_state(values)
         self._machine = state["machine"]
         self._time = float(state["time"])
-        self._u = float(state["input"])
+        self._u = np.array(inputs, dtype=float)
         self._y = None
 
     @staticmethod

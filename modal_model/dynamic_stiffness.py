@@ -23,6 +23,7 @@ from scipy import special
 
 from .coupling import PropellantVehicle
 from .damping import Damping, vehicle_damping_matrix
+from .errors import InputError
 from .propellant import Bond, HollowCylinder, bond_radius, free_radius
 from .statespace import Signals, output_units
 
@@ -86,6 +87,7 @@ def exact_response(
     frequency_hz: np.ndarray,
     modulus: Modulus,
     damping: Damping | None = None,
+    input: str | None = None,
 ) -> dict[str, np.ndarray]:
     """Frequency response of every output per unit input torque, with no modal truncation anywhere.
 
@@ -105,6 +107,8 @@ def exact_response(
         (Z = −ω² J_p, no twist). Only the material's own loss damps the propellant here.
     damping : Damping, optional
         Its vehicle part only (default: undamped).
+    input : str, optional
+        Which input the unit torque is (:attr:`Signals.inputs`; default the first).
 
     Returns
     -------
@@ -131,7 +135,10 @@ def exact_response(
     for j, z in zip(stations, zs, strict=True):
         dynamic[:, j, j] += z
     force = np.zeros(len(vehicle.stations), dtype=complex)
-    force[index[signals.input_station]] = 1.0
+    stations_of = signals.inputs
+    if input is not None and input not in stations_of:
+        raise InputError("--input", f"unknown input {input!r}; allowed: {', '.join(stations_of)}")
+    force[index[stations_of[input or signals.input]]] = 1.0
     theta = np.linalg.solve(dynamic, np.broadcast_to(force, (omega.size, force.size))[..., None])[..., 0]
     attach = theta[:, stations[0]]
     angle = theta[:, index[signals.input_station]]
@@ -150,4 +157,12 @@ def exact_response(
         values[f"propellant_twist_{label}"] = twist * theta[:, j]
         values[f"propellant_interface_torque_{label}"] = torque
         values[f"propellant_interface_shear_stress_{label}"] = torque / (2.0 * np.pi * a**2 * s.length)
+    for port in signals.output_ports:
+        first = theta[:, index[port.stations[0]]]
+        if port.quantity == "twist":
+            values[port.name] = first - theta[:, index[port.stations[1]]]
+        else:
+            values[port.name] = {"angle": 1.0, "rate": 1j * omega, "accel": -(omega**2)}[
+                port.quantity
+            ] * first
     return {name: values[name] for name in output_units(signals, system)}

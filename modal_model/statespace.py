@@ -24,7 +24,9 @@ Signals (names are a contract shared with the FMU), :func:`output_units`:
   ``propellant_interface_torque`` [N·m], the torque through all the bonds;
 * per slice, named by its station s: ``propellant_twist_<s>`` [rad], the free face's rotation relative to
   the bonded face (the bore against the case for a case bond); ``propellant_interface_torque_<s>`` [N·m];
-  ``propellant_interface_shear_stress_<s>`` [Pa] = that torque / (2π a² l_s), a the bond radius.
+  ``propellant_interface_shear_stress_<s>`` [Pa] = that torque / (2π a² l_s), a the bond radius;
+* then the ports (:mod:`modal_model.ports`): inputs [N·m] after the default one, outputs (angle, rate,
+  accel at a station; twist between two) after the default ones. B and D have one column per input.
 
 The bond torque of a slice is the rate of change of its angular momentum H = 2π l δ ∫ r² ρ̇ dr, an
 acceleration-type output. Accelerations feed through: D = r · z̈ for a unit torque with the states at rest,
@@ -34,6 +36,7 @@ exactly zero where no input acts at the output's station; a truncated model uses
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from dataclasses import dataclass, field
 from typing import Literal
@@ -46,6 +49,7 @@ from scipy.sparse import csgraph
 from .assembly import CoupledModel, assemble, undamped_modes
 from .damping import Damping
 from .errors import InputError
+from .ports import InputPort, OutputPort, check_unique
 from .system import DEFAULT_BASIS, Assumption, Basis, PropellantVehicle
 
 OutputKind = Literal["angle", "rate", "accel"]
@@ -53,10 +57,13 @@ OutputKind = Literal["angle", "rate", "accel"]
 
 @dataclass(frozen=True)
 class Signals:
-    """Where the input acts and what it is called: ``<name>_torque`` in, ``<name>_angle`` out."""
+    """The model's signals: ``<name>_torque`` in at `input_station`, ``<name>_angle`` out there, and the
+    ports (:mod:`modal_model.ports`): more torque inputs and more outputs, after the default ones."""
 
     input_station: str
     name: str = "booster"
+    input_ports: tuple[InputPort, ...] = ()
+    output_ports: tuple[OutputPort, ...] = ()
 
     @property
     def input(self) -> str:
@@ -65,6 +72,19 @@ class Signals:
     @property
     def input_angle(self) -> str:
         return f"{self.name}_angle"
+
+    @property
+    def inputs(self) -> dict[str, str]:
+        """Input name -> station, the default input first."""
+        return {self.input: self.input_station} | {p.name: p.station for p in self.input_ports}
+
+    def with_ports(self, inputs: tuple[InputPort, ...] = (), outputs: tuple[OutputPort, ...] = ()) -> Signals:
+        """These signals with more ports (after the ones they have)."""
+        return dataclasses.replace(
+            self,
+            input_ports=self.input_ports + tuple(inputs),
+            output_ports=self.output_ports + tuple(outputs),
+        )
 
     @staticmethod
     def slice_label(station: str) -> str:
@@ -104,12 +124,15 @@ def output_units(signals: Signals, system: PropellantVehicle) -> dict[str, str]:
     }
     for prefix, unit in SLICE_OUTPUTS.items():
         units |= {slice_output(prefix, s): unit for s in stations}
-    return units
+    check_unique([*signals.inputs, *units, *(p.name for p in signals.output_ports)], "ports")
+    return units | {p.name: p.unit for p in signals.output_ports}
 
 
 @dataclass(frozen=True, eq=False)
 class SecondOrderModel:
-    """M z̈ + C ż + K z = f T subject to G z = 0, with output rows (result object, component coordinates).
+    """M z̈ + C ż + K z = F T subject to G z = 0, with output rows (result object, component coordinates).
+
+    ``force`` F has one column per input torque T (:attr:`Signals.inputs` order).
 
     ``outputs[name] = (kind, row)``: an angle-type output is row · z, a rate row · ż, an acceleration-type
     one row · z̈.
@@ -142,8 +165,9 @@ def second_order_model(
 ) -> SecondOrderModel:
     """The damped second-order model in component coordinates, before the constraint is eliminated."""
     index = system.vehicle.index
-    if signals.input_station not in index:
-        raise InputError("vehicle.input_station", f"unknown station {signals.input_station!r}")
+    for name, station in signals.inputs.items():
+        if station not in index:
+            raise InputError("vehicle.input_station", f"input {name}: unknown station {station!r}")
     model = assemble(
         system,
         assumption,
@@ -153,13 +177,14 @@ def second_order_model(
         damping=damping,
     )
     attach = model.vehicle[index[system.attachments[0].station]]
-    force = model.vehicle[index[signals.input_station]].copy()
+    force = np.stack([model.vehicle[index[s]] for s in signals.inputs.values()], axis=1)
+    at_input = force[:, 0]
     rows: dict[str, tuple[OutputKind, np.ndarray]] = {
         "attach_angle": ("angle", attach),
         "attach_rate": ("rate", attach),
         "attach_accel": ("accel", attach),
-        signals.input_angle: ("angle", force),
-        "twist": ("angle", attach - force),
+        signals.input_angle: ("angle", at_input),
+        "twist": ("angle", attach - at_input),
         "propellant_interface_torque": ("accel", sum(s.momentum for s in model.slices)),
     }
     for s in model.slices:
@@ -169,6 +194,12 @@ def second_order_model(
             "accel",
             s.momentum / s.bond_area_moment,
         )
+    for port in signals.output_ports:
+        row = model.vehicle[index[port.stations[0]]]
+        if port.quantity == "twist":
+            rows[port.name] = ("angle", row - model.vehicle[index[port.stations[1]]])
+        else:
+            rows[port.name] = (port.quantity, row)
     units = output_units(signals, system)
     outputs = {name: rows[name] for name in units}
     return SecondOrderModel(
@@ -177,7 +208,7 @@ def second_order_model(
 
 
 def feedthrough(model: SecondOrderModel) -> np.ndarray:
-    """z̈ for a unit input torque with the states at rest: M z̈ + Gᵀ μ = f, G z̈ = 0.
+    """z̈ for a unit torque at each input with the states at rest: M z̈ + Gᵀ μ = F, G z̈ = 0 (a column each).
 
     Solved only on the coordinates that the input reaches through the mass matrix and the bond (a
     connected component of their sparsity graph); every other entry is exactly zero, so outputs at
@@ -189,11 +220,14 @@ def feedthrough(model: SecondOrderModel) -> np.ndarray:
     saddle[:n, n:] = model.constraint.T
     saddle[n:, :n] = model.constraint
     _, label = csgraph.connected_components(saddle != 0.0, directed=False)
-    rhs = np.concatenate([model.force, np.zeros(n_c)])
-    reached = np.isin(label, np.unique(label[rhs != 0.0]))
-    x = np.zeros(n + n_c)
-    x[reached] = linalg.solve(saddle[np.ix_(reached, reached)], rhs[reached])
-    return x[:n]
+    out = np.zeros((n, model.force.shape[1]))
+    for j, column in enumerate(model.force.T):
+        rhs = np.concatenate([column, np.zeros(n_c)])
+        reached = np.isin(label, np.unique(label[rhs != 0.0]))
+        x = np.zeros(n + n_c)
+        x[reached] = linalg.solve(saddle[np.ix_(reached, reached)], rhs[reached])
+        out[:, j] = x[:n]
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -295,6 +329,11 @@ def to_statespace(
         vehicle_modes_count=vehicle_modes_count,
     )
     settings = model.coupled.settings | {"input_station": signals.input_station}
+    if signals.input_ports or signals.output_ports:
+        settings |= {
+            "input_ports": {p.name: p.station for p in signals.input_ports},
+            "output_ports": {p.name: [p.quantity, *p.stations] for p in signals.output_ports},
+        }
     return reduce(
         model,
         signals,
@@ -332,7 +371,7 @@ def reduce(
             raise InputError("cutoff", f"must be a frequency > 0 Hz; got {cutoff_hz!r}")
         keep &= (omega / (2 * np.pi) <= cutoff_hz) | (np.arange(omega.size) == 0)
     # The rigid roll's acceleration under the input, in component coordinates (shapes are mass-normalized).
-    rigid_accel = shapes[0] * float(shapes[0] @ model.force)
+    rigid_accel = np.outer(shapes[0], shapes[0] @ model.force)  # (coordinates, inputs)
     all_elastic = keep[1:].all()
     if rigid_roll == "exclude":
         keep[0] = False
@@ -376,7 +415,7 @@ def reduce(
         a[rows, :n] = e / scale[None, :] / tau
         a[rows, rows] = -np.eye(e.shape[0]) / tau
         start += e.shape[0]
-    b = np.concatenate([np.zeros(n), f_modal, np.zeros(n_b)])[:, None]
+    b = np.vstack([np.zeros((n, f_modal.shape[1])), f_modal, np.zeros((n_b, f_modal.shape[1]))])
     # The elastic modes' feedthrough: untruncated, the exact one from the structure less the rigid roll's;
     # truncated, the kept modes' own sum. Motions take the rigid roll's part where it is kept; loads always
     # (a bond torque is physical, whoever integrates the rigid roll).
@@ -389,13 +428,13 @@ def reduce(
         r = row @ t
         if kind == "angle":
             c_rows.append(np.concatenate([r / scale, np.zeros(n + n_b)]))
-            d_rows.append(0.0)
+            d_rows.append(np.zeros(b.shape[1]))
         elif kind == "rate":
             c_rows.append(np.concatenate([np.zeros(n), r, np.zeros(n_b)]))
-            d_rows.append(0.0)
+            d_rows.append(np.zeros(b.shape[1]))
         else:
             c_rows.append(np.concatenate([r @ acc_x, -r @ c_modal, r @ acc_beta]))
-            d_rows.append(float(row @ static_accel))
+            d_rows.append(row @ static_accel)
     units = model.output_units
     first = 0 if rigid else 1  # state names keep the system mode numbers
     state_units = {
@@ -407,8 +446,8 @@ def reduce(
         a,
         b,
         np.array(c_rows),
-        np.array(d_rows)[:, None],
-        inputs=[signals.input],
+        np.array(d_rows),
+        inputs=list(signals.inputs),
         outputs=list(units),
         states=list(state_units),
         name=f"lvtorsion_{assumption}",
@@ -416,5 +455,13 @@ def reduce(
     settings = settings | {"system_modes_kept": n, "max_modes": max_modes, "cutoff_hz": cutoff_hz}
     frequencies = omega if rigid else np.concatenate([[0.0], omega])  # omega[0]: the rigid roll, always
     return TorsionStateSpace(
-        ss, {signals.input: "N*m"}, units, state_units, frequencies, assumption, damping, settings, model
+        ss,
+        dict.fromkeys(signals.inputs, "N*m"),
+        units,
+        state_units,
+        frequencies,
+        assumption,
+        damping,
+        settings,
+        model,
     )

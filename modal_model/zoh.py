@@ -74,7 +74,7 @@ def _one_of_each_pair(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class ZohStepper:
-    """Exact zero-order-hold stepping of ẋ = A x + B u, y = C x + D u for any step h > 0.
+    """Exact zero-order-hold stepping of ẋ = A x + B u, y = C x + D u for any step h > 0 (u: m inputs).
 
     Modal form (the default, O(n) per step): decoupled double integrators (a state that only integrates
     another state which only integrates the input: the rigid roll) are stepped in closed form, and the rest
@@ -87,7 +87,7 @@ class ZohStepper:
     """
 
     def __init__(self, a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray):
-        self.a, self.b, self.c, self.d = a, b[:, 0], c, d[:, 0]
+        self.a, self.b, self.c, self.d = a, b, c, d
         n = a.shape[0]
         rigid = []
         for i in range(n):
@@ -108,7 +108,7 @@ class ZohStepper:
             if np.linalg.cond(v) < 1e8:
                 self.modal = True
                 keep, pair = _one_of_each_pair(lam)
-                g = (np.linalg.inv(v) @ self.b[rest])[keep]
+                g = (np.linalg.inv(v) @ b[rest])[keep]  # (modes, inputs)
                 # y = Re(cv z) over the kept modes: a conjugate pair's two terms are 2 Re of one.
                 cv = (c[:, rest] @ v)[:, keep] * np.where(pair, 2.0, 1.0)
                 # Complex modes first, then the real ones (the relaxation modes of the prony models), which
@@ -120,25 +120,32 @@ class ZohStepper:
                 cv[:, real] = cv[:, real].real
                 order = np.argsort(real, kind="stable")
                 self.lam, self.g, self.cv, self.pair = lam[keep][order], g[order], cv[:, order], pair[order]
-                self._n_complex = int((~real).sum())
+                self.n_complex = int((~real).sum())
                 self.c_rigid = c[:, pairs]  # outputs from the rigid pairs' (position, velocity) states
                 self.rigid_rate = np.array([a[i, j] for i, j in rigid])
-                self.rigid_gain = np.array([self.b[j] for _, j in rigid])
+                self.rigid_gain = b[[j for _, j in rigid]]  # (pairs, inputs)
                 # One history (the FMU's case) lives in one real buffer [complex modes as (re, im) pairs,
                 # real modes, rigid pairs, u], so that y = C x + D u is a single real product: per-call
                 # overhead, not arithmetic, is the cost at these sizes.
-                nc, nr, p = self._n_complex, self.lam.size - self._n_complex, pairs.size
-                self._buffer = np.zeros(2 * nc + nr + p + 1)
+                nc, nr, p, m = self.n_complex, self.lam.size - self.n_complex, pairs.size, b.shape[1]
+                self._buffer = np.zeros(2 * nc + nr + p + m)
+                self._u = self._buffer[2 * nc + nr + p :]
                 self._zc = self._buffer[: 2 * nc].view(np.complex128)
                 self._zr = self._buffer[2 * nc : 2 * nc + nr]
                 self.xr = self._buffer[2 * nc + nr : 2 * nc + nr + p]
                 interleaved = np.empty((c.shape[0], 2 * nc))
                 interleaved[:, 0::2] = self.cv[:, :nc].real  # Re(cv z) = Re cv Re z - Im cv Im z
                 interleaved[:, 1::2] = -self.cv[:, :nc].imag
-                self._c_buffer = np.hstack([interleaved, self.cv[:, nc:].real, self.c_rigid, self.d[:, None]])
-                self._rigid_steps = list(zip(self.rigid_rate.tolist(), self.rigid_gain.tolist(), strict=True))
+                self._c_buffer = np.hstack([interleaved, self.cv[:, nc:].real, self.c_rigid, d])
+                self._rigid_rates = self.rigid_rate.tolist()
         self._cache: list[tuple[float, tuple]] = []
         self.reset()
+
+    @property
+    def modal_output_matrix(self) -> np.ndarray:
+        """C of the real modal state vector :meth:`state` (complex modes as (Re, Im) pairs, then the real
+        ones, then the rigid pairs' position and velocity): y = this · state + D u (modal form only)."""
+        return self._c_buffer[:, : -self._u.size]
 
     def reset(self) -> None:
         if self.modal:
@@ -156,55 +163,56 @@ class ZohStepper:
             lh = self.lam * h
             small = np.abs(lh) < 1e-8
             integral = np.where(small, h * (1.0 + 0.5 * lh), np.expm1(lh) / np.where(small, 1.0, self.lam))
-            decay, drive, nc = np.exp(lh), integral * self.g, self._n_complex
+            decay, drive, nc = np.exp(lh), integral[:, None] * self.g, self.n_complex
             # All modes (several histories), then the complex and the real ones apart (one history).
             factors = (decay, drive, decay[:nc], drive[:nc], decay[nc:].real.copy(), drive[nc:].real.copy())
         else:
-            phi, gamma = zoh(self.a, self.b[:, None], h)
-            factors = (phi, gamma[:, 0])
+            factors = zoh(self.a, self.b, h)
         self._cache = [(h, factors), *self._cache[: CACHE_SIZE - 1]]
         return factors
 
-    def _step_rigid(self, xr: np.ndarray, u, h: float) -> None:
+    def _step_rigid(self, xr: np.ndarray, gu, h: float) -> None:
         """ẋ_pos = rate x_vel, ẋ_vel = gain u, exactly, in place (xr rows: pos0, vel0, pos1, ...).
 
-        `u` is a scalar (one history: plain float arithmetic, cheaper than numpy on a few numbers) or a
-        row of inputs (several histories at once).
+        `gu` is gain · u per pair: a list of floats (one history: plain float arithmetic, cheaper than numpy
+        on a few numbers) or an array (pairs, histories) for several histories at once.
         """
         if xr.ndim == 1:
-            for k, (rate, gain) in enumerate(self._rigid_steps):
-                pos, vel = float(xr[2 * k]), float(xr[2 * k + 1])
-                xr[2 * k] = pos + rate * h * (vel + 0.5 * gain * u * h)
-                xr[2 * k + 1] = vel + gain * u * h
+            for k, rate in enumerate(self._rigid_rates):
+                pos, vel, drive = float(xr[2 * k]), float(xr[2 * k + 1]), gu[k] * h
+                xr[2 * k] = pos + rate * h * (vel + 0.5 * drive)
+                xr[2 * k + 1] = vel + drive
             return
-        drive = (self.rigid_gain * h)[:, None] * u
+        drive = gu * h
         xr[0::2] += (self.rigid_rate * h)[:, None] * (xr[1::2] + 0.5 * drive)
         xr[1::2] += drive
 
-    def step(self, u: float, h: float) -> None:
-        """Advance by h with the input u held."""
+    def step(self, u, h: float) -> None:
+        """Advance by h with the inputs u (m values; a float for one input) held."""
+        if not isinstance(u, np.ndarray):
+            u = np.atleast_1d(np.asarray(u, dtype=float))
         if self.modal:
             _, _, decay, drive, decay_real, drive_real = self._factors(h)
             self._zc *= decay
-            self._zc += drive * u
+            self._zc += drive @ u
             if self._zr.size:
                 self._zr *= decay_real
-                self._zr += drive_real * u
+                self._zr += drive_real @ u
             if self.rigid:
-                self._step_rigid(self.xr, u, h)
+                self._step_rigid(self.xr, (self.rigid_gain @ u).tolist(), h)
         else:
             phi, gamma = self._factors(h)
-            self.x = phi @ self.x + gamma * u
+            self.x = phi @ self.x + gamma @ u
 
-    def outputs(self, u: float) -> np.ndarray:
-        """y = C x + D u at the current state."""
+    def outputs(self, u) -> np.ndarray:
+        """y = C x + D u at the current state (u: m values; a float for one input)."""
         if self.modal:
-            self._buffer[-1] = u
+            self._u[:] = u
             return self._c_buffer @ self._buffer
-        return self.c @ self.x + self.d * u
+        return self.c @ self.x + self.d @ np.atleast_1d(np.asarray(u, dtype=float))
 
-    def simulate(self, u: np.ndarray, h: float) -> np.ndarray:
-        """Outputs y_k = C x_k + D u_k on a uniform grid from rest, for k input histories at once.
+    def simulate(self, u: np.ndarray, h: float, input: int = 0) -> np.ndarray:
+        """Outputs y_k = C x_k + D u_k on a uniform grid from rest, for k histories of one input at once.
 
         Parameters
         ----------
@@ -212,6 +220,8 @@ class ZohStepper:
             Inputs, shape (N,) or (N, k): u[i] is held over [t_i, t_i+1).
         h : float
             Step [s].
+        input : int
+            Which input the histories drive (the others stay zero).
 
         Returns
         -------
@@ -223,33 +233,36 @@ class ZohStepper:
         u2 = u[:, None] if single else u
         n_t, k = u2.shape
         y = np.empty((n_t, self.c.shape[0], k))
+        d = self.d[:, input]
         if self.modal:
             decay, drive = self._factors(h)[:2]
+            drive = drive[:, input]
+            gain = self.rigid_gain[:, input, None] if self.rigid else None
             z = np.zeros((self.lam.size, k), dtype=complex)
             xr = np.zeros((2 * len(self.rigid), k))
             for i in range(n_t):
                 ui = u2[i]
-                y[i] = (self.cv @ z).real + self.c_rigid @ xr + np.outer(self.d, ui)
+                y[i] = (self.cv @ z).real + self.c_rigid @ xr + np.outer(d, ui)
                 z = decay[:, None] * z + drive[:, None] * ui
                 if self.rigid:
-                    self._step_rigid(xr, ui, h)
+                    self._step_rigid(xr, gain * ui, h)
         else:
             phi, gamma = self._factors(h)
             x = np.zeros((self.a.shape[0], k))
             for i in range(n_t):
-                y[i] = self.c @ x + np.outer(self.d, u2[i])
-                x = phi @ x + np.outer(gamma, u2[i])
+                y[i] = self.c @ x + np.outer(d, u2[i])
+                x = phi @ x + np.outer(gamma[:, input], u2[i])
         return y[:, :, 0] if single else y
 
     def state(self) -> list[float]:
         """The full internal state as plain floats (exact round trip)."""
         if self.modal:
-            return self._buffer[:-1].tolist()
+            return self._buffer[: -self._u.size].tolist()
         return self.x.tolist()
 
     def set_state(self, values: list[float]) -> None:
         values = np.array(values, dtype=float)
         if self.modal:
-            self._buffer[:-1] = values
+            self._buffer[: -self._u.size] = values
         else:
             self.x = values.copy()

@@ -41,27 +41,32 @@ class FrequencyResponse:
 
 
 def frequency_response(
-    models: dict[str, TorsionStateSpace], output: str, frequency_hz: np.ndarray
+    models: dict[str, TorsionStateSpace], output: str, frequency_hz: np.ndarray, input: str | None = None
 ) -> FrequencyResponse:
-    """Evaluate ``output / input`` of each model at `frequency_hz` with ``control.frequency_response``."""
+    """Evaluate ``output / input`` of each model at `frequency_hz` (`input`: default the first)."""
     first = next(iter(models.values()))
     names = list(first.output_units)
     if output not in names:
         raise InputError("output", f"unknown output {output!r}; allowed: {', '.join(names)}")
+    inputs = list(first.input_units)
+    input = inputs[0] if input is None else input
+    if input not in inputs:
+        raise InputError("--input", f"unknown input {input!r}; allowed: {', '.join(inputs)}")
     frequency_hz = np.asarray(frequency_hz, dtype=float)
     if frequency_hz.size == 0 or np.any(~np.isfinite(frequency_hz)) or np.any(frequency_hz <= 0.0):
         raise InputError("frequency", "frequencies must be finite and > 0 Hz")
     k = names.index(output)
     omega = 2.0 * np.pi * frequency_hz
-    response = {name: output_response(m, k, omega) for name, m in models.items()}
+    j = inputs.index(input)
+    response = {name: output_response(m, k, omega, j) for name, m in models.items()}
     system = {name: m.omega[1:] for name, m in models.items()}
-    return FrequencyResponse(
-        output, first.output_units[output], next(iter(first.input_units)), frequency_hz, response, system
-    )
+    return FrequencyResponse(output, first.output_units[output], input, frequency_hz, response, system)
 
 
-def output_response(model: TorsionStateSpace, k: int | slice, omega: np.ndarray) -> np.ndarray:
-    """H_k(iω) of output k (or of a slice of outputs: rows) per unit input, in the modal form of the exact
+def output_response(
+    model: TorsionStateSpace, k: int | slice, omega: np.ndarray, input: int = 0
+) -> np.ndarray:
+    """H_k(iω) of output k (or of a slice of outputs: rows) per unit `input`, in the modal form of the exact
     stepper: the rigid roll's double integrator in closed form, the rest of A diagonalized
     (Σ cv g / (iω − λ)), O(n) per frequency after one eigendecomposition (the prony models have 700
     states); python-control's dense solve per frequency where that form does not exist (ill-conditioned
@@ -71,17 +76,18 @@ def output_response(model: TorsionStateSpace, k: int | slice, omega: np.ndarray)
     )
     rows = np.atleast_1d(np.arange(len(model.output_units))[k])
     if not stepper.modal:
-        h = np.asarray(control.frequency_response(model.ss, omega).complex)[rows, 0]
+        h = np.asarray(control.frequency_response(model.ss, omega).complex)[rows, input]
         return h if isinstance(k, slice) else h[0]
     s = 1j * omega[None, :]
     # The stepper keeps one mode of each conjugate pair with its output weight doubled: here each kept
     # pair mode gives back its two terms, half the weight each.
     half = np.where(stepper.pair, 0.5, 1.0)
-    weights = stepper.cv[rows] * (stepper.g * half)[None, :]  # (outputs, modes)
-    h = weights @ (1.0 / (s - stepper.lam[:, None])) + stepper.d[rows, None]
+    weights = stepper.cv[rows] * (stepper.g[:, input] * half)[None, :]  # (outputs, modes)
+    h = weights @ (1.0 / (s - stepper.lam[:, None])) + stepper.d[rows, input, None]
     mirrored = np.conj(weights[:, stepper.pair])
     h = h + mirrored @ (1.0 / (s - np.conj(stepper.lam[stepper.pair])[:, None]))
-    for (i, j), rate, gain in zip(stepper.rigid, stepper.rigid_rate, stepper.rigid_gain, strict=True):
+    gains = stepper.rigid_gain[:, input] if stepper.rigid else ()
+    for (i, j), rate, gain in zip(stepper.rigid, stepper.rigid_rate, gains, strict=True):
         velocity = gain / s  # ẋ_j = gain u, ẋ_i = rate x_j
         h = h + stepper.c[rows, j, None] * velocity + stepper.c[rows, i, None] * rate * velocity / s
     return h if isinstance(k, slice) else h[0]

@@ -1,11 +1,15 @@
-/* The FMI 2.0 co-simulation skeleton of the lvtorsion native FMU: the state machine, argument checks,
- * logging, lazy outputs and FMU states, written once; the equations are behind model.h.
+/* The FMI 2.0 skeleton of the lvtorsion native FMU, Model Exchange and Co-Simulation: the state machine,
+ * argument checks, logging, lazy outputs and FMU states, written once; the equations are behind model.h.
  *
- * States and allowed calls follow the FMI 2.0 co-simulation state diagram (section 4.2.4 of the standard).
- * A call that is not allowed, a NULL pointer where the standard forbids one, a value reference that is not
- * the input, a non-finite input or a non-positive step returns fmi2Error, logs a message naming the call
- * (and the state), and moves the instance to the error state, where only diagnosis, FMU-state access,
- * reset and free remain allowed. No Python, no allocation outside the host's callbacks.
+ * States and allowed calls follow the FMI 2.0 state tables (sections 3.2.3 and 4.2.4 of the standard); the
+ * two interfaces' states are disjoint, so one mask per call serves both, and a Model Exchange call on a
+ * co-simulation instance (or the reverse) is refused as not allowed in its state. A call that is not
+ * allowed, a NULL pointer where the standard forbids one, a value reference that cannot be set, a
+ * non-finite value or a non-positive step returns fmi2Error, logs a message naming the call (and the
+ * state), and moves the instance to the error state, where only diagnosis, FMU-state access, reset and
+ * free remain allowed. No Python, no allocation outside the host's callbacks.
+ *
+ * Value references: inputs 0..NI-1, outputs NI..NI+NO-1, states NI+NO..NI+NO+NX-1, their derivatives after.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -21,11 +25,22 @@ typedef enum {
     STEP_COMPLETE = 1 << 2,
     STEP_FAILED = 1 << 3,
     TERMINATED = 1 << 4,
-    ERROR_STATE = 1 << 5
+    ERROR_STATE = 1 << 5,
+    EVENT_MODE = 1 << 6,     /* Model Exchange */
+    CONTINUOUS_TIME = 1 << 7 /* Model Exchange */
 } MachineState;
 
-#define DIAGNOSIS (INITIALIZATION | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR_STATE)
+#define LAST_STATE CONTINUOUS_TIME
+#define RUNNING (STEP_COMPLETE | STEP_FAILED | EVENT_MODE | CONTINUOUS_TIME)
+#define DIAGNOSIS (INITIALIZATION | RUNNING | TERMINATED | ERROR_STATE)
 #define ANY_STATE (INSTANTIATED | DIAGNOSIS)
+#define SETTABLE (INSTANTIATED | INITIALIZATION | STEP_COMPLETE | EVENT_MODE | CONTINUOUS_TIME)
+#define ME_EVALUATION (EVENT_MODE | CONTINUOUS_TIME | TERMINATED | ERROR_STATE)
+
+#define FIRST_OUTPUT MODEL_N_INPUTS
+#define FIRST_STATE (MODEL_N_INPUTS + MODEL_N_OUTPUTS)
+#define FIRST_DERIVATIVE (FIRST_STATE + MODEL_N_STATES)
+#define N_VARIABLES (FIRST_DERIVATIVE + MODEL_N_STATES)
 #define LOG_CATEGORY "logStatusError" /* the one category of the modelDescription */
 
 static const char *state_name(int s) {
@@ -35,6 +50,8 @@ static const char *state_name(int s) {
     case STEP_COMPLETE: return "step complete";
     case STEP_FAILED: return "step failed";
     case TERMINATED: return "terminated";
+    case EVENT_MODE: return "event mode";
+    case CONTINUOUS_TIME: return "continuous-time mode";
     default: return "error";
     }
 }
@@ -62,10 +79,16 @@ typedef struct {
     char name[128];
     fmi2Boolean logging;
     int state;
-    int dirty; /* outputs must be recomputed (input or state changed since the last evaluation) */
+    fmi2Type type;
+    int dirty_y, dirty_dx; /* outputs, derivatives must be recomputed (input or state changed since) */
     ModelState *model;
-    double *y;
+    double *y, *dx;
 } Instance;
+
+static void changed(Instance *m) {
+    m->dirty_y = 1;
+    m->dirty_dx = 1;
+}
 
 /* Log through the host's logger, only as the host asked. The logger is printf-like, but hosts that cannot
  * take variadic arguments (fmpy, any ctypes host) print the message as given: so the message goes as the
@@ -136,10 +159,11 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     (void)fmuResourceLocation;
     (void)visible;
     if (!functions || !functions->allocateMemory || !functions->freeMemory) return NULL;
-    if (fmuType != fmi2CoSimulation || !fmuGUID || strcmp(fmuGUID, MODEL_GUID_TEXT) != 0) {
+    if ((fmuType != fmi2CoSimulation && fmuType != fmi2ModelExchange) || !fmuGUID ||
+        strcmp(fmuGUID, MODEL_GUID_TEXT) != 0) {
         if (functions->logger)
             functions->logger(functions->componentEnvironment, instanceName ? instanceName : "", fmi2Error,
-                              LOG_CATEGORY, "fmi2Instantiate: wrong GUID or FMU type (co-simulation only)");
+                              LOG_CATEGORY, "fmi2Instantiate: wrong GUID or FMU type");
         return NULL;
     }
     m = (Instance *)functions->allocateMemory(1, sizeof(Instance));
@@ -148,17 +172,20 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     m->callbacks = *functions;
     m->model = (ModelState *)allocate(m, model_state_size());
     m->y = (double *)allocate(m, (MODEL_N_OUTPUTS + 1) * sizeof(double));
-    if (!m->model || !m->y) {
+    m->dx = (double *)allocate(m, (MODEL_N_STATES + 1) * sizeof(double));
+    if (!m->model || !m->y || !m->dx) {
         if (m->model) functions->freeMemory(m->model);
         if (m->y) functions->freeMemory(m->y);
+        if (m->dx) functions->freeMemory(m->dx);
         functions->freeMemory(m);
         return NULL;
     }
     snprintf(m->name, sizeof m->name, "%s", instanceName ? instanceName : "");
     m->logging = loggingOn;
     m->state = INSTANTIATED;
+    m->type = fmuType;
     model_reset(m->model);
-    m->dirty = 1;
+    changed(m);
     return m;
 }
 
@@ -167,6 +194,7 @@ void fmi2FreeInstance(fmi2Component c) {
     if (!m) return;
     m->callbacks.freeMemory(m->model);
     m->callbacks.freeMemory(m->y);
+    m->callbacks.freeMemory(m->dx);
     m->callbacks.freeMemory(m);
 }
 
@@ -190,12 +218,12 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     CHECK(c, "fmi2ExitInitializationMode", INITIALIZATION)
-    m->state = STEP_COMPLETE;
+    m->state = m->type == fmi2ModelExchange ? EVENT_MODE : STEP_COMPLETE;
     return fmi2OK;
 }
 
 fmi2Status fmi2Terminate(fmi2Component c) {
-    CHECK(c, "fmi2Terminate", STEP_COMPLETE | STEP_FAILED)
+    CHECK(c, "fmi2Terminate", RUNNING)
     m->state = TERMINATED;
     return fmi2OK;
 }
@@ -204,46 +232,75 @@ fmi2Status fmi2Reset(fmi2Component c) {
     CHECK(c, "fmi2Reset", ANY_STATE)
     model_reset(m->model);
     m->state = INSTANTIATED;
-    m->dirty = 1;
+    changed(m);
     return fmi2OK;
 }
 
-/* ---- variables: value reference 0 is the input, 1..MODEL_N_OUTPUTS the outputs ---- */
+/* ---- variables ---- */
+
+/* Outputs and derivatives, recomputed only after the input or the state changed. */
+static const double *outputs_of(Instance *m) {
+    if (m->dirty_y) model_outputs(m->model, m->y);
+    m->dirty_y = 0;
+    return m->y;
+}
+
+static const double *derivatives_of(Instance *m) {
+    if (m->dirty_dx) model_derivatives(m->model, m->dx);
+    m->dirty_dx = 0;
+    return m->dx;
+}
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
     size_t i;
     CHECK(c, "fmi2GetReal", DIAGNOSIS)
     if (nvr > 0 && (!vr || !value)) return fail(m, "fmi2GetReal", "NULL array");
     for (i = 0; i < nvr; i++)
-        if (vr[i] > MODEL_N_OUTPUTS) return fail(m, "fmi2GetReal", "unknown value reference");
-    if (m->dirty) { /* outputs always belong to the current input and state */
-        model_outputs(m->model, m->y);
-        m->dirty = 0;
+        if (vr[i] >= N_VARIABLES) return fail(m, "fmi2GetReal", "unknown value reference");
+    for (i = 0; i < nvr; i++) {
+        fmi2ValueReference r = vr[i];
+        if (r < FIRST_OUTPUT) {
+            value[i] = model_input(m->model, r);
+        } else if (r < FIRST_STATE) {
+            value[i] = outputs_of(m)[r - FIRST_OUTPUT];
+        } else if (r < FIRST_DERIVATIVE) {
+            value[i] = model_states(m->model)[r - FIRST_STATE];
+        } else {
+            value[i] = derivatives_of(m)[r - FIRST_DERIVATIVE];
+        }
     }
-    for (i = 0; i < nvr; i++) value[i] = vr[i] == 0 ? model_input(m->model) : m->y[vr[i] - 1];
     return fmi2OK;
 }
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
     size_t i;
-    char detail[160];
-    CHECK(c, "fmi2SetReal", INSTANTIATED | INITIALIZATION | STEP_COMPLETE)
+    char detail[200];
+    CHECK(c, "fmi2SetReal", SETTABLE)
     if (nvr > 0 && (!vr || !value)) return fail(m, "fmi2SetReal", "NULL array");
     for (i = 0; i < nvr; i++) { /* all or nothing: check every value before taking any */
-        if (vr[i] != 0) {
-            snprintf(detail, sizeof detail, "value reference %u is not an input; only %s (0) can be set",
-                     (unsigned)vr[i], MODEL_INPUT_NAME);
+        int state = vr[i] >= FIRST_STATE && vr[i] < FIRST_DERIVATIVE;
+        if (state && !(m->state & (INSTANTIATED | INITIALIZATION))) {
+            snprintf(detail, sizeof detail, "state value reference %u: initial states are set before or during "
+                     "initialization (fmi2SetContinuousStates in continuous-time mode)", (unsigned)vr[i]);
+            return fail(m, "fmi2SetReal", detail);
+        }
+        if (vr[i] >= MODEL_N_INPUTS && !state) {
+            snprintf(detail, sizeof detail, "value reference %u is not an input; inputs are 0..%u",
+                     (unsigned)vr[i], MODEL_N_INPUTS - 1);
             return fail(m, "fmi2SetReal", detail);
         }
         if (!isfinite(value[i])) {
-            snprintf(detail, sizeof detail, "input %s = %g is not finite", MODEL_INPUT_NAME, value[i]);
+            snprintf(detail, sizeof detail, "value reference %u = %g is not finite", (unsigned)vr[i], value[i]);
             return fail(m, "fmi2SetReal", detail);
         }
     }
-    if (nvr > 0) {
-        model_set_input(m->model, value[nvr - 1]);
-        m->dirty = 1;
+    for (i = 0; i < nvr; i++) {
+        if (vr[i] < MODEL_N_INPUTS)
+            model_set_input(m->model, vr[i], value[i]);
+        else
+            model_states(m->model)[vr[i] - FIRST_STATE] = value[i];
     }
+    if (nvr > 0) changed(m);
     return fmi2OK;
 }
 
@@ -297,7 +354,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     if (!FMUstate) return fail(m, "fmi2SetFMUstate", "no state");
     m->state = ((const SnapshotHead *)FMUstate)->machine;
     memcpy(m->model, SNAPSHOT_MODEL(FMUstate), model_state_size());
-    m->dirty = 1;
+    changed(m);
     return fmi2OK;
 }
 
@@ -338,7 +395,7 @@ static int plausible(const char *snapshot) {
     size_t k, n = model_state_size() / sizeof(double);
     double v;
     memcpy(&head, snapshot, sizeof head);
-    if (head.machine <= 0 || head.machine > ERROR_STATE || (head.machine & (head.machine - 1))) return 0;
+    if (head.machine <= 0 || head.machine > LAST_STATE || (head.machine & (head.machine - 1))) return 0;
     for (k = 0; k < n; k++) {
         memcpy(&v, snapshot + sizeof(SnapshotHead) + k * sizeof(double), sizeof v);
         if (!isfinite(v)) return 0;
@@ -367,24 +424,42 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedSta
     return fmi2OK;
 }
 
-/* Co-simulation exposes no states: the only derivatives are those of outputs with respect to the input,
- * dy/du = D, exact. */
+/* The model is linear: the derivative of (x', y) along a seed of (x, u) is the linear map applied to the
+ * seed, exact. Knowns are inputs and states, unknowns outputs and state derivatives. */
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
                                         const fmi2ValueReference vKnown_ref[], size_t nKnown,
                                         const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
     size_t i;
-    double du = 0.0;
-    CHECK(c, "fmi2GetDirectionalDerivative", DIAGNOSIS)
+    double *seed, *dx, *dy;
+    const char *call = "fmi2GetDirectionalDerivative";
+    CHECK(c, call, DIAGNOSIS)
     if ((nUnknown > 0 && (!vUnknown_ref || !dvUnknown)) || (nKnown > 0 && (!vKnown_ref || !dvKnown)))
-        return fail(m, "fmi2GetDirectionalDerivative", "NULL array");
+        return fail(m, call, "NULL array");
     for (i = 0; i < nKnown; i++) {
-        if (vKnown_ref[i] != 0) return fail(m, "fmi2GetDirectionalDerivative", "a known must be the input (0)");
-        du += dvKnown[i];
+        if (vKnown_ref[i] >= FIRST_OUTPUT && (vKnown_ref[i] < FIRST_STATE || vKnown_ref[i] >= FIRST_DERIVATIVE))
+            return fail(m, call, "a known must be an input or a state");
+        if (!isfinite(dvKnown[i])) return fail(m, call, "a seed is not finite");
     }
     for (i = 0; i < nUnknown; i++)
-        if (vUnknown_ref[i] < 1 || vUnknown_ref[i] > MODEL_N_OUTPUTS)
-            return fail(m, "fmi2GetDirectionalDerivative", "an unknown must be an output");
-    for (i = 0; i < nUnknown; i++) dvUnknown[i] = model_feedthrough(vUnknown_ref[i] - 1) * du;
+        if (vUnknown_ref[i] < FIRST_OUTPUT || (vUnknown_ref[i] >= FIRST_STATE && vUnknown_ref[i] < FIRST_DERIVATIVE) ||
+            vUnknown_ref[i] >= N_VARIABLES)
+            return fail(m, call, "an unknown must be an output or a state derivative");
+    /* one block: the seed [x; u], then x' and y */
+    seed = (double *)allocate(m, (2 * MODEL_N_STATES + MODEL_N_INPUTS + MODEL_N_OUTPUTS + 1) * sizeof(double));
+    if (!seed) return fail(m, call, "out of memory");
+    memset(seed, 0, (MODEL_N_STATES + MODEL_N_INPUTS) * sizeof(double));
+    dx = seed + MODEL_N_STATES + MODEL_N_INPUTS;
+    dy = dx + MODEL_N_STATES;
+    for (i = 0; i < nKnown; i++) {
+        fmi2ValueReference r = vKnown_ref[i];
+        seed[r < FIRST_OUTPUT ? MODEL_N_STATES + r : r - FIRST_STATE] += dvKnown[i];
+    }
+    model_linear(seed, seed + MODEL_N_STATES, dx, dy);
+    for (i = 0; i < nUnknown; i++) {
+        fmi2ValueReference r = vUnknown_ref[i];
+        dvUnknown[i] = r < FIRST_STATE ? dy[r - FIRST_OUTPUT] : dx[r - FIRST_DERIVATIVE];
+    }
+    m->callbacks.freeMemory(seed);
     return fmi2OK;
 }
 
@@ -397,9 +472,11 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
     size_t i;
     char detail[160];
     CHECK(c, "fmi2SetRealInputDerivatives", INSTANTIATED | INITIALIZATION | STEP_COMPLETE)
+    if (m->type != fmi2CoSimulation)
+        return fail(m, "fmi2SetRealInputDerivatives", "input derivatives are for co-simulation");
     if (nvr > 0 && (!vr || !order || !value)) return fail(m, "fmi2SetRealInputDerivatives", "NULL array");
     for (i = 0; i < nvr; i++) {
-        if (vr[i] != 0) {
+        if (vr[i] >= MODEL_N_INPUTS) {
             snprintf(detail, sizeof detail, "value reference %u is not an input", (unsigned)vr[i]);
             return fail(m, "fmi2SetRealInputDerivatives", detail);
         }
@@ -407,7 +484,7 @@ fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference
             return fail(m, "fmi2SetRealInputDerivatives", "only the first derivative (order 1) is used");
         if (!isfinite(value[i])) return fail(m, "fmi2SetRealInputDerivatives", "the derivative is not finite");
     }
-    if (nvr > 0) model_set_input_derivative(m->model, value[nvr - 1]);
+    for (i = 0; i < nvr; i++) model_set_input_derivative(m->model, vr[i], value[i]);
     return fmi2OK;
 }
 
@@ -430,7 +507,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
     }
     model_step(m->model, communicationStepSize);
     model_set_time(m->model, currentCommunicationPoint + communicationStepSize);
-    m->dirty = 1;
+    changed(m);
     return fmi2OK;
 }
 
@@ -471,4 +548,86 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boo
 fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
     (void)s; (void)value;
     return no_status(c, "fmi2GetStringStatus");
+}
+
+/* ---- FMI 2.0 Model Exchange: no events, no event indicators; the states are the model's ---- */
+
+fmi2Status fmi2EnterEventMode(fmi2Component c) {
+    CHECK(c, "fmi2EnterEventMode", EVENT_MODE | CONTINUOUS_TIME)
+    m->state = EVENT_MODE;
+    return fmi2OK;
+}
+
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
+    CHECK(c, "fmi2NewDiscreteStates", EVENT_MODE)
+    if (!info) return fail(m, "fmi2NewDiscreteStates", "NULL pointer");
+    memset(info, 0, sizeof *info); /* nothing discrete: no new states, no time events */
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
+    CHECK(c, "fmi2EnterContinuousTimeMode", EVENT_MODE)
+    m->state = CONTINUOUS_TIME;
+    return fmi2OK;
+}
+
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
+    CHECK(c, "fmi2CompletedIntegratorStep", CONTINUOUS_TIME)
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!enterEventMode || !terminateSimulation) return fail(m, "fmi2CompletedIntegratorStep", "NULL pointer");
+    *enterEventMode = fmi2False;
+    *terminateSimulation = fmi2False;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time) {
+    CHECK(c, "fmi2SetTime", EVENT_MODE | CONTINUOUS_TIME)
+    if (!isfinite(time)) return fail(m, "fmi2SetTime", "time is not finite");
+    model_set_time(m->model, time); /* the model is time invariant: nothing else changes */
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
+    size_t i;
+    CHECK(c, "fmi2SetContinuousStates", CONTINUOUS_TIME)
+    if (nx != MODEL_N_STATES) return fail(m, "fmi2SetContinuousStates", "wrong number of states");
+    if (nx > 0 && !x) return fail(m, "fmi2SetContinuousStates", "NULL array");
+    for (i = 0; i < nx; i++)
+        if (!isfinite(x[i])) return fail(m, "fmi2SetContinuousStates", "a state is not finite");
+    memcpy(model_states(m->model), x, nx * sizeof(double));
+    changed(m);
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx) {
+    CHECK(c, "fmi2GetDerivatives", ME_EVALUATION)
+    if (nx != MODEL_N_STATES) return fail(m, "fmi2GetDerivatives", "wrong number of states");
+    if (nx > 0 && !derivatives) return fail(m, "fmi2GetDerivatives", "NULL array");
+    memcpy(derivatives, derivatives_of(m), nx * sizeof(double));
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni) {
+    CHECK(c, "fmi2GetEventIndicators", INITIALIZATION | ME_EVALUATION)
+    (void)eventIndicators;
+    if (ni != 0) return fail(m, "fmi2GetEventIndicators", "this FMU has no event indicators");
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
+    CHECK(c, "fmi2GetContinuousStates", INITIALIZATION | ME_EVALUATION)
+    if (nx != MODEL_N_STATES) return fail(m, "fmi2GetContinuousStates", "wrong number of states");
+    if (nx > 0 && !x) return fail(m, "fmi2GetContinuousStates", "NULL array");
+    memcpy(x, model_states(m->model), nx * sizeof(double));
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx) {
+    size_t i;
+    CHECK(c, "fmi2GetNominalsOfContinuousStates", INSTANTIATED | ME_EVALUATION)
+    if (nx != MODEL_N_STATES) return fail(m, "fmi2GetNominalsOfContinuousStates", "wrong number of states");
+    if (nx > 0 && !x_nominal) return fail(m, "fmi2GetNominalsOfContinuousStates", "NULL array");
+    for (i = 0; i < nx; i++) x_nominal[i] = 1.0;
+    return fmi2OK;
 }

@@ -1,12 +1,12 @@
-/* The equations of the lvtorsion native FMU: exact zero-order-hold steps of a linear state-space model.
+/* The equations of the lvtorsion native FMU: a linear state-space model in modal coordinates.
  *
- * The model data (modal decomposition, output matrices) is in the generated header lvtorsion_model.h.
- * Each step advances by the exact solution for the step it is given (any h > 0) with the input linear over
- * the step, u(t) = u + du t (du = 0: zero-order hold): rigid-body double integrators in closed form, the
- * other states in the eigenbasis of A,
- * z <- exp(lambda h) z + (exp(lambda h) - 1) / lambda * g u + (exp(lambda h) - 1 - lambda h) / lambda^2 * g du,
- * with complex numbers kept as separate real and imaginary arrays. The factors of the last step size are
- * cached in the state.
+ * The model data (eigenvalues, input and output weights) is in the generated header lvtorsion_model.h.
+ * States x: each complex mode z (one of each conjugate pair) as (Re z, Im z), each real mode as z, each
+ * rigid-body double integrator as (position, velocity). So z' = lambda z + g . u, and y = C x + D u.
+ * A co-simulation step advances by the exact solution for the step it is given (any h > 0) with each input
+ * linear over the step, u(t) = u + du t (du = 0: zero-order hold): rigid pairs in closed form, modes as
+ * z <- exp(lambda h) z + (exp(lambda h) - 1) / lambda g.u + (exp(lambda h) - 1 - lambda h) / lambda^2 g.du.
+ * The factors of the last step size are cached in the state.
  */
 #include <math.h>
 #include <string.h>
@@ -15,47 +15,88 @@
 #include "model.h"
 
 #define STEP_TOLERANCE 1e-12 /* relative: steps closer than this reuse the cached factors */
+#define REAL_START N_COMPLEX                  /* x index of real mode k is k + REAL_START (k >= N_COMPLEX) */
+#define RIGID_START (N_COMPLEX + N_MODAL)      /* x index of rigid pair r's position is RIGID_START + 2 r */
 
 struct ModelState {
     double time;
-    double u;
-    double du; /* input derivative over the next step (first-order hold); 0: zero-order hold */
-    double rigid[2 * N_RIGID_PAIRS + 1]; /* position, velocity per pair (+1: never zero-sized) */
-    double z_re[N_MODAL + 1];
-    double z_im[N_MODAL + 1];
-    double cached_h; /* 0: no factors yet */
+    double u[N_INPUTS];
+    double du[N_INPUTS]; /* input derivatives over the next step (first-order hold); 0: zero-order hold */
+    double x[N_STATES + 1]; /* +1: never zero-sized */
+    double cached_h;       /* 0: no factors yet */
     double e_re[N_MODAL + 1], e_im[N_MODAL + 1]; /* exp(lambda h) */
-    double w_re[N_MODAL + 1], w_im[N_MODAL + 1]; /* (exp(lambda h) - 1) / lambda * g */
-    double q_re[N_MODAL + 1], q_im[N_MODAL + 1]; /* (exp(lambda h) - 1 - lambda h) / lambda^2 * g */
+    double f_re[N_MODAL + 1], f_im[N_MODAL + 1]; /* (exp(lambda h) - 1) / lambda */
+    double p_re[N_MODAL + 1], p_im[N_MODAL + 1]; /* (exp(lambda h) - 1 - lambda h) / lambda^2 */
 };
 
 const char *const MODEL_GUID_TEXT = MODEL_GUID;
-const char *const MODEL_INPUT_NAME = INPUT_NAME;
+const unsigned MODEL_N_INPUTS = N_INPUTS;
 const unsigned MODEL_N_OUTPUTS = N_OUTPUTS;
+const unsigned MODEL_N_STATES = N_STATES;
 
+const char *model_input_name(unsigned j) { return INPUT_NAMES[j]; }
 size_t model_state_size(void) { return sizeof(ModelState); }
 void model_reset(ModelState *s) { memset(s, 0, sizeof(ModelState)); }
 double model_time(const ModelState *s) { return s->time; }
 void model_set_time(ModelState *s, double t) { s->time = t; }
-double model_input(const ModelState *s) { return s->u; }
-void model_set_input(ModelState *s, double u) {
-    s->u = u;
-    s->du = 0.0;
+double model_input(const ModelState *s, unsigned j) { return s->u[j]; }
+void model_set_input(ModelState *s, unsigned j, double u) {
+    s->u[j] = u;
+    s->du[j] = 0.0;
 }
-void model_set_input_derivative(ModelState *s, double du) { s->du = du; }
+void model_set_input_derivative(ModelState *s, unsigned j, double du) { s->du[j] = du; }
+double *model_states(ModelState *s) { return s->x; }
 
-void model_outputs(const ModelState *s, double *y) {
-    int i, k;
-    for (i = 0; i < N_OUTPUTS; i++) {
-        double v = D_FEEDTHROUGH[i] * s->u;
-        for (k = 0; k < N_MODAL; k++) v += CV_RE[i][k] * s->z_re[k] - CV_IM[i][k] * s->z_im[k];
-        for (k = 0; k < N_RIGID_PAIRS; k++)
-            v += C_RIGID_POS[i][k] * s->rigid[2 * k] + C_RIGID_VEL[i][k] * s->rigid[2 * k + 1];
-        y[i] = v;
+/* g_k . v for mode k: the mode's complex input weight times the inputs (or their derivatives). */
+static void weighted(int k, const double *v, double *re, double *im) {
+    int j;
+    *re = 0.0;
+    *im = 0.0;
+    for (j = 0; j < N_INPUTS; j++) {
+        *re += G_RE[k][j] * v[j];
+        *im += G_IM[k][j] * v[j];
     }
 }
 
-double model_feedthrough(unsigned output) { return D_FEEDTHROUGH[output]; }
+static double mode_re(const double *x, int k) { return k < N_COMPLEX ? x[2 * k] : x[k + REAL_START]; }
+static double mode_im(const double *x, int k) { return k < N_COMPLEX ? x[2 * k + 1] : 0.0; }
+
+static void set_mode(double *x, int k, double re, double im) {
+    if (k < N_COMPLEX) {
+        x[2 * k] = re;
+        x[2 * k + 1] = im;
+    } else {
+        x[k + REAL_START] = re; /* a real mode: real eigenvalue and weights, im is 0 */
+    }
+}
+
+void model_linear(const double *x, const double *u, double *dx, double *y) {
+    int i, k, j;
+    if (dx) {
+        for (k = 0; k < N_MODAL; k++) {
+            double re = mode_re(x, k), im = mode_im(x, k), g_re, g_im;
+            weighted(k, u, &g_re, &g_im);
+            set_mode(dx, k, LAMBDA_RE[k] * re - LAMBDA_IM[k] * im + g_re, LAMBDA_IM[k] * re + LAMBDA_RE[k] * im + g_im);
+        }
+        for (k = 0; k < N_RIGID_PAIRS; k++) {
+            double force = 0.0;
+            for (j = 0; j < N_INPUTS; j++) force += RIGID_GAIN[k][j] * u[j];
+            dx[RIGID_START + 2 * k] = RIGID_RATE[k] * x[RIGID_START + 2 * k + 1];
+            dx[RIGID_START + 2 * k + 1] = force;
+        }
+    }
+    if (y) {
+        for (i = 0; i < N_OUTPUTS; i++) {
+            double v = 0.0;
+            for (j = 0; j < N_INPUTS; j++) v += D_FEEDTHROUGH[i][j] * u[j];
+            for (k = 0; k < N_STATES; k++) v += C_STATES[i][k] * x[k];
+            y[i] = v;
+        }
+    }
+}
+
+void model_outputs(const ModelState *s, double *y) { model_linear(s->x, s->u, NULL, y); }
+void model_derivatives(const ModelState *s, double *dx) { model_linear(s->x, s->u, dx, NULL); }
 
 static void step_factors(ModelState *s, double h) {
     int k;
@@ -63,44 +104,46 @@ static void step_factors(ModelState *s, double h) {
     for (k = 0; k < N_MODAL; k++) {
         double a = LAMBDA_RE[k] * h, b = LAMBDA_IM[k] * h;
         double mag = exp(a);
-        double f_re, f_im; /* (exp(lambda h) - 1) / lambda */
-        double p_re, p_im; /* (exp(lambda h) - 1 - lambda h) / lambda^2 = (f - h) / lambda */
         double d = LAMBDA_RE[k] * LAMBDA_RE[k] + LAMBDA_IM[k] * LAMBDA_IM[k];
         if (sqrt(a * a + b * b) < 1e-4) { /* series: no cancellation; error of order (lambda h)^3 h^2 */
-            f_re = h * (1.0 + 0.5 * a + (a * a - b * b) / 6.0);
-            f_im = h * (0.5 * b + a * b / 3.0);
-            p_re = h * h * (0.5 + a / 6.0 + (a * a - b * b) / 24.0);
-            p_im = h * h * (b / 6.0 + a * b / 12.0);
-        } else {
+            s->f_re[k] = h * (1.0 + 0.5 * a + (a * a - b * b) / 6.0);
+            s->f_im[k] = h * (0.5 * b + a * b / 3.0);
+            s->p_re[k] = h * h * (0.5 + a / 6.0 + (a * a - b * b) / 24.0);
+            s->p_im[k] = h * h * (b / 6.0 + a * b / 12.0);
+        } else { /* f = (exp(lambda h) - 1) / lambda, p = (f - h) / lambda */
             double n_re = expm1(a) * cos(b) - 2.0 * sin(0.5 * b) * sin(0.5 * b), n_im = mag * sin(b);
-            f_re = (n_re * LAMBDA_RE[k] + n_im * LAMBDA_IM[k]) / d;
-            f_im = (n_im * LAMBDA_RE[k] - n_re * LAMBDA_IM[k]) / d;
-            p_re = ((f_re - h) * LAMBDA_RE[k] + f_im * LAMBDA_IM[k]) / d;
-            p_im = (f_im * LAMBDA_RE[k] - (f_re - h) * LAMBDA_IM[k]) / d;
+            s->f_re[k] = (n_re * LAMBDA_RE[k] + n_im * LAMBDA_IM[k]) / d;
+            s->f_im[k] = (n_im * LAMBDA_RE[k] - n_re * LAMBDA_IM[k]) / d;
+            s->p_re[k] = ((s->f_re[k] - h) * LAMBDA_RE[k] + s->f_im[k] * LAMBDA_IM[k]) / d;
+            s->p_im[k] = (s->f_im[k] * LAMBDA_RE[k] - (s->f_re[k] - h) * LAMBDA_IM[k]) / d;
         }
         s->e_re[k] = mag * cos(b);
         s->e_im[k] = mag * sin(b);
-        s->w_re[k] = f_re * G_RE[k] - f_im * G_IM[k];
-        s->w_im[k] = f_re * G_IM[k] + f_im * G_RE[k];
-        s->q_re[k] = p_re * G_RE[k] - p_im * G_IM[k];
-        s->q_im[k] = p_re * G_IM[k] + p_im * G_RE[k];
     }
     s->cached_h = h;
 }
 
 void model_step(ModelState *s, double h) {
-    int k;
+    int k, j;
     step_factors(s, h);
     for (k = 0; k < N_MODAL; k++) {
-        double re = s->e_re[k] * s->z_re[k] - s->e_im[k] * s->z_im[k] + s->w_re[k] * s->u + s->q_re[k] * s->du;
-        double im = s->e_re[k] * s->z_im[k] + s->e_im[k] * s->z_re[k] + s->w_im[k] * s->u + s->q_im[k] * s->du;
-        s->z_re[k] = re;
-        s->z_im[k] = im;
+        double re = mode_re(s->x, k), im = mode_im(s->x, k), gu_re, gu_im, gd_re, gd_im;
+        weighted(k, s->u, &gu_re, &gu_im);
+        weighted(k, s->du, &gd_re, &gd_im);
+        set_mode(s->x, k,
+                 s->e_re[k] * re - s->e_im[k] * im + s->f_re[k] * gu_re - s->f_im[k] * gu_im + s->p_re[k] * gd_re -
+                     s->p_im[k] * gd_im,
+                 s->e_re[k] * im + s->e_im[k] * re + s->f_re[k] * gu_im + s->f_im[k] * gu_re + s->p_re[k] * gd_im +
+                     s->p_im[k] * gd_re);
     }
-    for (k = 0; k < N_RIGID_PAIRS; k++) { /* x_pos' = rate x_vel, x_vel' = gain (u + du t) */
-        double *x = &s->rigid[2 * k];
-        x[0] += RIGID_RATE[k] * h * (x[1] + RIGID_GAIN[k] * h * (0.5 * s->u + s->du * h / 6.0));
-        x[1] += RIGID_GAIN[k] * h * (s->u + 0.5 * s->du * h);
+    for (k = 0; k < N_RIGID_PAIRS; k++) { /* x_pos' = rate x_vel, x_vel' = gain . (u + du t) */
+        double *x = &s->x[RIGID_START + 2 * k], force = 0.0, slope = 0.0;
+        for (j = 0; j < N_INPUTS; j++) {
+            force += RIGID_GAIN[k][j] * s->u[j];
+            slope += RIGID_GAIN[k][j] * s->du[j];
+        }
+        x[0] += RIGID_RATE[k] * h * (x[1] + h * (0.5 * force + slope * h / 6.0));
+        x[1] += h * (force + 0.5 * slope * h);
     }
-    s->u += s->du * h; /* the input at the end of the step, on its line */
+    for (j = 0; j < N_INPUTS; j++) s->u[j] += s->du[j] * h; /* the input at the end of the step, on its line */
 }

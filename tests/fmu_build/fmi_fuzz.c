@@ -1,14 +1,15 @@
-/* A host that misuses the FMI 2.0 co-simulation API at random, built with the FMU's own sources under
- * AddressSanitizer and UndefinedBehaviorSanitizer (tests/fmu_build/test_fuzz.py).
+/* A host that misuses the FMI 2.0 API (co-simulation and Model Exchange) at random, built with the FMU's
+ * own sources under AddressSanitizer and UndefinedBehaviorSanitizer (tests/fmu_build/test_fuzz.py).
  *
- *     fmi_fuzz GUID N_OUTPUTS SEQUENCES SEED
+ *     fmi_fuzz GUID N_INPUTS N_OUTPUTS N_STATES SEQUENCES SEED
  *
- * Each sequence instantiates (sometimes wrongly), then makes up to 80 calls drawn from the whole API in any
- * order, with random arguments: valid and unknown value references, NaN, infinities, zero and negative
+ * Each sequence instantiates (sometimes wrongly; as either interface), then makes up to 80 calls drawn
+ * from the whole API, both interfaces' functions, in any order, with random arguments: valid and unknown value references, NaN, infinities, zero and negative
  * steps, NULL where the standard forbids it, serialized states that are truncated, corrupted or of another
  * size. Only what a host can never do legally and a library cannot detect is left out: dangling or wild
  * pointers, arrays shorter than their count. Besides the sanitizers, it checks what the FMU promises:
- * every status is an fmi2Status; after fmi2Error every step is refused until fmi2Reset or fmi2SetFMUstate;
+ * every status is an fmi2Status; after fmi2Error every step (fmi2DoStep, fmi2EnterContinuousTimeMode,
+ * fmi2CompletedIntegratorStep) is refused until fmi2Reset or fmi2SetFMUstate;
  * an output read with fmi2OK is finite while every accepted input and step was moderate; every allocation
  * is freed. Exit status 0: no finding; 1: a broken promise (printed).
  */
@@ -63,7 +64,7 @@ static int findings;
         }                                                                     \
     } while (0)
 
-static unsigned n_outputs;
+static unsigned n_inputs, n_outputs, n_states;
 static int wild; /* an accepted input or step was huge: outputs may overflow, legitimately */
 
 static double any_value(void) {
@@ -88,12 +89,13 @@ static double any_step(void) {
     default: return uniform(1e-6, 1e-2);
     }
 }
-static fmi2ValueReference any_vr(void) {
-    switch (pick(6)) {
-    case 0: return 0;
-    case 1: return n_outputs + 1;
+static fmi2ValueReference any_vr(void) { /* inputs, outputs, states, derivatives, and beyond */
+    switch (pick(8)) {
+    case 0: return pick(n_inputs);
+    case 1: return n_inputs + n_outputs + 2 * n_states;
     case 2: return 0xFFFFFFFFu;
-    default: return 1 + pick(n_outputs);
+    case 3: return n_inputs + n_outputs + pick(2 * n_states);
+    default: return pick(n_inputs + n_outputs);
     }
 }
 
@@ -102,16 +104,21 @@ int main(int argc, char **argv) {
     long sequences, sequence;
     fmi2CallbackFunctions callbacks = {logger, allocate, release, NULL, NULL};
     fmi2CallbackFunctions no_memory = {logger, NULL, NULL, NULL, NULL};
-    if (argc != 5) {
-        fprintf(stderr, "usage: fmi_fuzz GUID N_OUTPUTS SEQUENCES SEED\n");
+    double *x;
+    if (argc != 7) {
+        fprintf(stderr, "usage: fmi_fuzz GUID N_INPUTS N_OUTPUTS N_STATES SEQUENCES SEED\n");
         return 2;
     }
     guid = argv[1];
-    n_outputs = (unsigned)atoi(argv[2]);
-    sequences = atol(argv[3]);
-    rng_state = 0x9E3779B97F4A7C15ULL ^ (uint64_t)atoll(argv[4]);
+    n_inputs = (unsigned)atoi(argv[2]);
+    n_outputs = (unsigned)atoi(argv[3]);
+    n_states = (unsigned)atoi(argv[4]);
+    sequences = atol(argv[5]);
+    rng_state = 0x9E3779B97F4A7C15ULL ^ (uint64_t)atoll(argv[6]);
+    x = (double *)calloc(n_states + 1, sizeof(double)); /* the host's state vector */
     for (sequence = 0; sequence < sequences; sequence++) {
         fmi2Component c;
+        fmi2Type type = pick(2) ? fmi2CoSimulation : fmi2ModelExchange;
         fmi2FMUstate saved = NULL;
         fmi2Byte *blob = NULL;
         size_t blob_size = 0;
@@ -121,7 +128,7 @@ int main(int argc, char **argv) {
             PROMISE(!fmi2Instantiate("x", fmi2CoSimulation, "not-the-guid", "", &callbacks, 0, 1), "wrong GUID");
             continue;
         case 1:
-            PROMISE(!fmi2Instantiate("x", fmi2ModelExchange, guid, "", &callbacks, 0, 1), "ME instantiated");
+            PROMISE(!fmi2Instantiate("x", (fmi2Type)7, guid, "", &callbacks, 0, 1), "unknown type instantiated");
             continue;
         case 2:
             PROMISE(!fmi2Instantiate("x", fmi2CoSimulation, guid, "", NULL, 0, 1), "NULL callbacks");
@@ -130,7 +137,7 @@ int main(int argc, char **argv) {
             continue;
         default: break;
         }
-        c = fmi2Instantiate(pick(4) ? "fuzz" : NULL, fmi2CoSimulation, guid, NULL, &callbacks, 0, pick(2));
+        c = fmi2Instantiate(pick(4) ? "fuzz" : NULL, type, guid, NULL, &callbacks, 0, pick(2));
         PROMISE(c != NULL, "instantiation failed");
         if (!c) continue;
         wild = 0;
@@ -147,7 +154,7 @@ int main(int argc, char **argv) {
                 vr[i] = any_vr();
                 values[i] = any_value();
             }
-            switch (pick(30)) {
+            switch (pick(40)) {
             case 0: s = fmi2SetupExperiment(c, pick(2), any_value(), pick(3) ? 0.0 : any_value(), pick(2), any_value()); break;
             case 1: case 2: s = fmi2EnterInitializationMode(c); break;
             case 3: case 4: s = fmi2ExitInitializationMode(c); break;
@@ -162,7 +169,7 @@ int main(int argc, char **argv) {
             }
             case 11: case 12: case 13: {
                 int null_array = pick(8) == 0 && n > 0;
-                if (pick(3)) vr[0] = 0;
+                if (pick(3)) vr[0] = pick(n_inputs);
                 s = fmi2SetReal(c, null_array ? NULL : vr, n, null_array && pick(2) ? NULL : values);
                 if (s == fmi2OK)
                     for (i = 0; i < n; i++) if (fabs(values[i]) > 1e100) wild = 1;
@@ -253,7 +260,7 @@ int main(int argc, char **argv) {
             case 26: {
                 fmi2Integer orders[3] = {1, 1, 1};
                 if (pick(4) == 0) orders[0] = (fmi2Integer)pick(3);
-                if (pick(3)) vr[0] = 0;
+                if (pick(3)) vr[0] = pick(n_inputs);
                 s = fmi2SetRealInputDerivatives(c, vr, n, pick(10) ? orders : NULL, values);
                 if (s == fmi2OK)
                     for (i = 0; i < n; i++) if (fabs(values[i]) > 1e100) wild = 1;
@@ -261,6 +268,42 @@ int main(int argc, char **argv) {
             }
             case 27: s = fmi2GetRealOutputDerivatives(c, vr, n, ints, values); break;
             case 28: s = fmi2CancelStep(c); break;
+            case 29: s = fmi2EnterEventMode(c); break;
+            case 30: {
+                fmi2EventInfo info;
+                s = fmi2NewDiscreteStates(c, pick(8) ? &info : NULL);
+                break;
+            }
+            case 31: case 32: s = fmi2EnterContinuousTimeMode(c); is_step = 1; break;
+            case 33: {
+                fmi2Boolean enter = 0, stop = 0;
+                s = fmi2CompletedIntegratorStep(c, pick(2), pick(8) ? &enter : NULL, &stop);
+                is_step = 1;
+                break;
+            }
+            case 34: s = fmi2SetTime(c, pick(6) ? uniform(0.0, 10.0) : any_value()); break;
+            case 35: {
+                size_t nx = pick(8) ? n_states : n_states + 1;
+                for (i = 0; i < n_states; i++) x[i] = pick(4) ? uniform(-1.0, 1.0) : any_value();
+                s = fmi2SetContinuousStates(c, pick(10) ? x : NULL, nx);
+                if (s == fmi2OK)
+                    for (i = 0; i < n_states; i++) if (fabs(x[i]) > 1e100) wild = 1;
+                break;
+            }
+            case 36: case 37: {
+                size_t nx = pick(8) ? n_states : 0;
+                int kind = (int)pick(4);
+                for (i = 0; i < n_states; i++) x[i] = 0.0;
+                switch (kind) {
+                case 0: s = fmi2GetDerivatives(c, pick(10) ? x : NULL, nx); break;
+                case 1: s = fmi2GetContinuousStates(c, pick(10) ? x : NULL, nx); break;
+                case 2: s = fmi2GetNominalsOfContinuousStates(c, pick(10) ? x : NULL, nx); break;
+                default: s = fmi2GetEventIndicators(c, x, pick(4) ? 0 : 1); break;
+                }
+                if (s == fmi2OK && !wild && nx)
+                    for (i = 0; i < n_states; i++) PROMISE(isfinite(x[i]), "a state vector entry is %g", x[i]);
+                break;
+            }
             default: /* a NULL instance: refused, nothing touched */
                 PROMISE(fmi2DoStep(NULL, 0.0, 1e-3, 0) == fmi2Error, "NULL instance stepped");
                 PROMISE(fmi2SetReal(NULL, vr, n, values) == fmi2Error, "NULL instance set");
@@ -278,5 +321,6 @@ int main(int argc, char **argv) {
         PROMISE(outstanding == 0, "%ld allocations not freed", outstanding);
         outstanding = 0;
     }
+    free(x);
     return findings ? 1 : 0;
 }

@@ -39,14 +39,14 @@ def test_random_call_sequences_find_nothing(native_fmus, tmp_path, assumption, s
     fmu = native_fmus[assumption][0]
     host = compile_fuzz_host(fmu, tmp_path)
     md = read_model_description(str(fmu))
-    n_outputs = sum(v.causality == "output" for v in md.modelVariables)
+    counts = [sum(v.causality == c for v in md.modelVariables) for c in ("input", "output")]
     env = dict(
         os.environ,
         ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1",
         UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1",
     )
     done = subprocess.run(
-        [str(host), md.guid, str(n_outputs), str(SEQUENCES), str(seed)],
+        [str(host), md.guid, *map(str, counts), str(len(md.derivatives)), str(SEQUENCES), str(seed)],
         capture_output=True,
         text=True,
         env=env,
@@ -62,5 +62,7 @@ def test_the_fuzz_host_reports_a_broken_promise(native_fmus, tmp_path):
     UBSan, the allocation count and the finite-output promise.)"""
     fmu = native_fmus["rigid"][0]
     host = compile_fuzz_host(fmu, tmp_path)
-    done = subprocess.run([str(host), "0" * 36, "3", "50", "3"], capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [str(host), "0" * 36, "1", "3", "4", "50", "3"], capture_output=True, text=True, timeout=60
+    )
     assert done.returncode == 1 and "instantiation failed" in done.stderr

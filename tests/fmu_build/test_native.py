@@ -26,17 +26,32 @@ REFERENCE_TOLERANCE = {"elastic": 1e-12, "viscoelastic": 1e-10, "prony": 3e-10, 
 
 
 def test_validates_with_the_same_interface_as_the_pythonfmu_fmu(native_fmus, atlas_fmus):
-    for assumption, (path, _) in native_fmus.items():
+    for assumption, (path, model) in native_fmus.items():
         assert validate_fmu(str(path)) == []
         native, python = (
             read_model_description(str(path)),
             read_model_description(str(atlas_fmus[assumption][0])),
         )
         assert native.coSimulation.modelIdentifier == python.coSimulation.modelIdentifier
-        key = [(v.name, v.valueReference, v.causality, v.unit, v.description) for v in native.modelVariables]
-        assert key == [
-            (v.name, v.valueReference, v.causality, v.unit, v.description) for v in python.modelVariables
-        ]
+
+        def signals(md):
+            return [
+                (v.name, v.valueReference, v.causality, v.unit, v.description)
+                for v in md.modelVariables
+                if v.causality in ("input", "output")
+            ]
+
+        assert (
+            signals(native)
+            == signals(python)
+            == [(v.name, v.valueReference, v.causality, v.unit, v.description) for v in python.modelVariables]
+        )
+        # Model Exchange too (the pythonfmu FMU is co-simulation only), with one state per state of the model.
+        assert (
+            python.modelExchange is None
+            and native.modelExchange.modelIdentifier == python.coSimulation.modelIdentifier
+        )
+        assert len(native.derivatives) == np.asarray(model.ss.A).shape[0]
         assert native.coSimulation.canHandleVariableCommunicationStepSize
         assert not native.coSimulation.needsExecutionTool
         names = zipfile.ZipFile(path).namelist()

@@ -130,7 +130,7 @@ def test_a_refused_input_keeps_the_previous_one(fmus):
         assert probe.fmu.getReal([0]) == [5e4]
     else:
         assert np.isnan(probe.fmu.getReal([0, 1, 2])).all()
-        assert json.loads(bytes(probe.fmu.serializeFMUstate(probe.fmu.getFMUstate())))["input"] == 5e4
+        assert json.loads(bytes(probe.fmu.serializeFMUstate(probe.fmu.getFMUstate())))["input"] == [5e4]
     probe.fmu.freeInstance()
 
 

@@ -59,7 +59,7 @@ def direct_response(model, omega, output):
         d[:n] = 1.0 / np.sqrt(np.abs(np.diag(big)[:n]))
         if n_c:
             d[n:] = 1.0 / np.abs(big[n:, :n] * d[:n]).max(axis=1)
-        rhs = np.concatenate([model.force, np.zeros(n_c)])
+        rhs = np.concatenate([model.force[:, 0], np.zeros(n_c)])
         z = d[:n] * np.linalg.solve(d[:, None] * big * d[None, :], d * rhs)[:n]
         out.append({"angle": 1.0, "rate": 1j * w, "accel": -(w**2)}[kind] * (row @ z))
     return np.array(out)
