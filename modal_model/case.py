@@ -6,9 +6,11 @@ missing and unknown keys (typos are caught with a suggestion); all values come o
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import difflib
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -16,6 +18,7 @@ from typing import Any
 
 from .damping import UNDAMPED, Damping
 from .errors import InputError
+from .ports import parse_input_port, parse_output_port, ports_from_table
 from .prony import (
     WLF,
     PronyMaterial,
@@ -26,7 +29,7 @@ from .prony import (
     storage_law_data,
 )
 from .propellant import HollowCylinder
-from .statespace import Signals, TorsionStateSpace, to_statespace
+from .statespace import Signals, TorsionStateSpace, output_units, to_statespace
 from .system import DEFAULT_BASIS, Attachment, Basis, PropellantVehicle, check_basis
 from .units import parse_quantity, parse_temperature, require_finite
 from .vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
@@ -35,7 +38,7 @@ from .viscoelastic import ViscoelasticModulus
 #: Top-level keys a case file may hold. ``chug`` (the input signal) is read by the response layer from
 #: ``Case.document``; it is listed here so that one check covers the whole file.
 TOP_LEVEL_KEYS = frozenset(
-    {"title", "description", "propellant", "vehicle", "coupling", "damping", "chug", "dispersion"}
+    {"title", "description", "propellant", "vehicle", "coupling", "damping", "chug", "dispersion", "ports"}
 )
 
 
@@ -143,6 +146,26 @@ class Case:
             cutoff_hz=cutoff_hz,
             rigid_roll=rigid_roll,
         )
+
+    def with_ports(self, inputs: Sequence[str] = (), outputs: Sequence[str] = ()) -> Case:
+        """The case with more ports, given as on the command line (``--input-port NAME=STATION``,
+        ``--output-port NAME=QUANTITY:STATION[,STATION]``); they are written into the document too, so that
+        anything rebuilt from it (dispersion samples) has them."""
+        if not inputs and not outputs:
+            return self
+        signals = self.require_signals()
+        stations = list(self.require_system().vehicle.index)
+        added_in = tuple(parse_input_port(text, stations) for text in inputs)
+        added_out = tuple(parse_output_port(text, stations) for text in outputs)
+        signals = signals.with_ports(added_in, added_out)
+        output_units(signals, self.require_system())  # names unique among all signals
+        document = copy.deepcopy(self.document)
+        table = document.setdefault("ports", {})
+        table.setdefault("input", []).extend({"name": q.name, "station": q.station} for q in added_in)
+        table.setdefault("output", []).extend(
+            {"name": q.name, "quantity": q.quantity, "stations": list(q.stations)} for q in added_out
+        )
+        return dataclasses.replace(self, signals=signals, document=document)
 
     def require_signals(self) -> Signals:
         """The input definition, or :class:`InputError` if ``[vehicle] input_station`` is missing."""
@@ -563,6 +586,10 @@ def case_from_document(name: str, source: str, document: dict[str, Any]) -> Case
     if "vehicle" in document:
         vehicle, with_propellant = _vehicle(document["vehicle"])
         signals = _signals(document["vehicle"], vehicle)
+    if "ports" in document:
+        if signals is None:
+            raise InputError("ports", "needs [vehicle] input_station (the default input comes first)")
+        signals = signals.with_ports(*ports_from_table(document["ports"], list(vehicle.index)))
     if "coupling" in document:
         if vehicle is None:
             raise InputError("coupling", "needs a [vehicle] section")
@@ -576,6 +603,8 @@ def case_from_document(name: str, source: str, document: dict[str, Any]) -> Case
         except InputError as exc:
             raise InputError("coupling.basis", exc.message) from None
     damping = _damping(document["damping"]) if "damping" in document else Damping()
+    if system is not None and signals is not None:
+        output_units(signals, system)  # every signal name once, ports included
     return Case(
         name,
         title,

@@ -10,6 +10,7 @@ Written in a case file as ``[[ports.input]]`` (``name``, ``station``) and ``[[po
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .errors import InputError
@@ -39,37 +40,46 @@ class OutputPort:
         return QUANTITIES[self.quantity]
 
 
+def _field(where: str, key: str) -> str:
+    """The field an error names: a case-file key below `where`, or the command-line option itself."""
+    return where if where.startswith("--") else f"{where}.{key}"
+
+
 def _name(value: object, where: str) -> str:
     if not (isinstance(value, str) and value.isidentifier() and value.isascii()):
         raise InputError(where, f"must be an identifier such as 'gyro_rate'; got {value!r}")
     return value
 
 
-def _station(value: object, stations: set[str], where: str) -> str:
+def _station(value: object, stations: Sequence[str], where: str) -> str:
     if not isinstance(value, str) or value not in stations:
-        raise InputError(where, f"unknown station {value!r}; the vehicle has {', '.join(sorted(stations))}")
+        raise InputError(where, f"unknown station {value!r}; the vehicle has {', '.join(stations)}")
     return value
 
 
 def output_port(
-    name: object, quantity: object, stations: list, stations_known: set[str], where: str
+    name: object, quantity: object, stations: list, stations_known: Sequence[str], where: str
 ) -> OutputPort:
     """One output port, checked: an identifier, a known quantity, one station (two for a twist)."""
-    name = _name(name, f"{where}.name")
+    name = _name(name, _field(where, "name"))
     if quantity not in QUANTITIES:
-        raise InputError(f"{where}.quantity", f"must be one of {', '.join(QUANTITIES)}; got {quantity!r}")
+        raise InputError(
+            _field(where, "quantity"), f"must be one of {', '.join(QUANTITIES)}; got {quantity!r}"
+        )
     wanted = 2 if quantity == "twist" else 1
     if len(stations) != wanted:
         what = "two stations (angle of the first minus the second)" if wanted == 2 else "one station"
-        raise InputError(f"{where}.stations", f"a {quantity} output needs {what}; got {stations!r}")
-    checked = tuple(_station(s, stations_known, f"{where}.stations") for s in stations)
+        raise InputError(_field(where, "stations"), f"a {quantity} output needs {what}; got {stations!r}")
+    checked = tuple(_station(s, stations_known, _field(where, "stations")) for s in stations)
     if wanted == 2 and checked[0] == checked[1]:
-        raise InputError(f"{where}.stations", f"a twist needs two different stations; got {list(checked)}")
+        raise InputError(
+            _field(where, "stations"), f"a twist needs two different stations; got {list(checked)}"
+        )
     return OutputPort(name, str(quantity), checked)
 
 
 def ports_from_table(
-    table: object, stations: set[str]
+    table: object, stations: Sequence[str]
 ) -> tuple[tuple[InputPort, ...], tuple[OutputPort, ...]]:
     """The ``[ports]`` table of a case file: ``input`` and ``output`` arrays of tables."""
     if not isinstance(table, dict) or set(table) - {"input", "output"}:
@@ -103,7 +113,7 @@ def ports_from_table(
     return tuple(inputs), tuple(outputs)
 
 
-def parse_input_port(text: str, stations: set[str]) -> InputPort:
+def parse_input_port(text: str, stations: Sequence[str]) -> InputPort:
     """``NAME=STATION`` (``--input-port``)."""
     name, sep, station = text.partition("=")
     if not sep:
@@ -111,7 +121,7 @@ def parse_input_port(text: str, stations: set[str]) -> InputPort:
     return InputPort(_name(name.strip(), "--input-port"), _station(station.strip(), stations, "--input-port"))
 
 
-def parse_output_port(text: str, stations: set[str]) -> OutputPort:
+def parse_output_port(text: str, stations: Sequence[str]) -> OutputPort:
     """``NAME=QUANTITY:STATION[,STATION]`` (``--output-port``)."""
     name, sep, rest = text.partition("=")
     quantity, colon, where = rest.partition(":")

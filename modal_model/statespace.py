@@ -124,7 +124,8 @@ def output_units(signals: Signals, system: PropellantVehicle) -> dict[str, str]:
     }
     for prefix, unit in SLICE_OUTPUTS.items():
         units |= {slice_output(prefix, s): unit for s in stations}
-    check_unique([*signals.inputs, *units, *(p.name for p in signals.output_ports)], "ports")
+    inputs = [signals.input, *(p.name for p in signals.input_ports)]
+    check_unique([*inputs, *units, *(p.name for p in signals.output_ports)], "ports")
     return units | {p.name: p.unit for p in signals.output_ports}
 
 

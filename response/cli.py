@@ -41,8 +41,11 @@ def _positive_int(text: str) -> int:
 
 
 def _load_case(args: argparse.Namespace):
-    """The case, at ``--temperature`` where given (the Prony terms shifted by its WLF constants)."""
-    case = load_case(args.case)
+    """The case, at ``--temperature`` where given (the Prony terms shifted by its WLF constants), with the
+    ``--input-port`` and ``--output-port`` ports added to its own."""
+    case = load_case(args.case).with_ports(
+        getattr(args, "input_port", None) or (), getattr(args, "output_port", None) or ()
+    )
     temperature = getattr(args, "temperature", None)
     if temperature is not None:
         from modal_model.units import parse_temperature
@@ -153,11 +156,11 @@ def _cmd_bode(args: argparse.Namespace) -> int:
     from .frequency import default_band, frequency_response
     from .plots import plot_bode
 
-    case = load_case(args.case)
+    case = _load_case(args)
     models = {
         a: case.statespace(a, undamped=args.undamped, **_model_options(args)) for a in case.assumptions()
     }
-    fr = frequency_response(models, args.signal, default_band(models, points=args.points))
+    fr = frequency_response(models, args.signal, default_band(models, points=args.points), args.input)
     if args.csv:
         with atomic_path(args.csv, "--csv") as tmp:
             statespace_report.write_response_csv(fr, tmp)
@@ -396,6 +399,23 @@ def _add_rigid_roll_option(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_port_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--input-port",
+        action="append",
+        metavar="NAME=STATION",
+        help="one more torque input [N*m] at a station, e.g. roll_control_torque=19 (repeatable; added to "
+        "the case file's [[ports.input]])",
+    )
+    p.add_argument(
+        "--output-port",
+        action="append",
+        metavar="NAME=QUANTITY:STATION[,STATION]",
+        help="one more output: angle, rate or accel at a station (gyro_rate=rate:19), or the twist between "
+        "two (adapter_twist=twist:29,19 = angle(29) - angle(19)); repeatable, added to [[ports.output]]",
+    )
+
+
 def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--basis",
@@ -539,6 +559,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print a JSON summary (sizes, poles)")
     _add_model_options(p)
     _add_rigid_roll_option(p)
+    _add_port_options(p)
     p.set_defaults(run=_cmd_statespace)
 
     p = sub.add_parser(
@@ -556,10 +577,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("-o", "--output", metavar="FILE.png", help="write the Bode figure")
     p.add_argument("--csv", metavar="FILE", help="write frequency, magnitude and phase per assumption")
+    p.add_argument(
+        "--input",
+        default=None,
+        help="input signal: the case's default torque (default) or a port input, e.g. roll_control_torque",
+    )
     p.add_argument("--points", type=_positive_int, default=400, help="number of frequencies (default 400)")
     p.add_argument("--undamped", action="store_true", help="all damping zero")
     _add_model_options(p)
     _add_rigid_roll_option(p)
+    _add_port_options(p)
     p.set_defaults(run=_cmd_bode)
 
     p = sub.add_parser(
@@ -584,6 +611,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_model_options(p)
     _add_rigid_roll_option(p)
+    _add_port_options(p)
     p.set_defaults(run=_cmd_fmu)
 
     p = sub.add_parser(
@@ -648,6 +676,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_model_options(p)
     _add_rigid_roll_option(p)
+    _add_port_options(p)
     p.set_defaults(run=_cmd_compare)
 
     p = sub.add_parser(
@@ -699,6 +728,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_chug_options(p)
     _add_model_options(p)
     _add_rigid_roll_option(p)
+    _add_port_options(p)
     p.set_defaults(run=_cmd_dispersion)
     return parser
 

@@ -87,11 +87,16 @@ def run_fmu(
 
 
 def run_statespace(model: TorsionStateSpace, time: np.ndarray, torque: np.ndarray) -> TimeHistory:
-    """The reference: ``control.forced_response`` of ``c2d(model, step, 'zoh')`` on the same grid."""
+    """The reference: ``control.forced_response`` of ``c2d(model, step, 'zoh')`` on the same grid, the
+    torque at the first input (port inputs, if any, zero)."""
     time = np.asarray(time, dtype=float)
     step = float(time[1] - time[0])
     discrete = control.c2d(model.ss, step, "zoh")
-    response = control.forced_response(discrete, T=time - time[0], U=np.asarray(torque, dtype=float))
+    inputs = np.zeros((len(model.input_units), time.size))
+    inputs[0] = torque
+    response = control.forced_response(
+        discrete, T=time - time[0], U=inputs if inputs.shape[0] > 1 else inputs[0]
+    )
     y = np.atleast_2d(response.outputs)
     names = list(model.output_units)
     return TimeHistory(

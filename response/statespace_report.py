@@ -58,7 +58,7 @@ def to_json(data: dict) -> str:
 def to_text(data: dict, count: int = 12) -> str:
     lines = [
         f"State-space model: {data['case']}, {data['assumption']} propellant, {data['states']} states",
-        "input:   " + ", ".join(f"{k} [{v}]" for k, v in data["inputs"].items()),
+        "inputs:  " + ", ".join(f"{k} [{v}]" for k, v in data["inputs"].items()),
         "outputs: " + ", ".join(f"{k} [{v}]" for k, v in data["outputs"].items()),
         "damping: " + ", ".join(f"{k} {v}" for k, v in data["damping"].items()),
         *(

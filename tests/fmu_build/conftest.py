@@ -35,3 +35,27 @@ def atlas_fmus(atlas_models, tmp_path_factory):
 def native_fmus(atlas_models, tmp_path_factory):
     """assumption -> (native FMU path, the same model as in `atlas_fmus`)."""
     return _build(atlas_models, tmp_path_factory.mktemp("native"), "native")
+
+
+#: Ports of the examples (docs/FMU.md): roll-control torque and gyro at 19, the twist across the adapter.
+PORT_OPTIONS = (
+    ["roll_control_torque=19"],
+    ["gyro_rate=rate:19", "gyro_angle=angle:19", "booster_accel=accel:24", "adapter_twist=twist:29,19"],
+)
+
+
+@pytest.fixture(scope="session")
+def ported_fmus(tmp_path_factory):
+    """backend -> (FMU path, model): atlas-fire elastic with two inputs and the port outputs."""
+    case = load_case("atlas-fire").with_ports(*PORT_OPTIONS)
+    model = case.statespace("elastic")
+    folder = tmp_path_factory.mktemp("ported")
+    return {
+        backend: (
+            build_fmu(
+                model, folder / f"{backend}.fmu", case_name="atlas-fire", attach_station="29", backend=backend
+            ),
+            model,
+        )
+        for backend in ("pythonfmu", "native")
+    }
