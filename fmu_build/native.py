@@ -32,7 +32,9 @@ from .model_description import ContinuousStates, Identity, model_description, to
 
 NATIVE = Path(__file__).parent / "native"
 #: The FMI skeleton (state machine, checks, FMU states) and the equations; model.h is the line between them.
-SOURCES = ("fmi2.c", "model.c")
+SOURCES = ("fmi2.c", "fmu.c", "model.c")
+#: The skeleton's and the model's interfaces (fmu.h: what both FMI versions' entry points call).
+HEADERS = ("fmu.h", "model.h")
 HEADER = "lvtorsion_model.h"
 
 
@@ -196,7 +198,7 @@ def build_native(
     root = tmp / "fmu"
     sources = root / "sources"
     sources.mkdir(parents=True)
-    for name in (*SOURCES, "model.h"):
+    for name in (*SOURCES, *HEADERS):
         shutil.copyfile(NATIVE / name, sources / name)
     (sources / HEADER).write_text(model_header(model, guid))
     (sources / "buildDescription.xml").write_bytes(build_description(identifier))

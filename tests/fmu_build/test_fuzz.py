@@ -25,7 +25,7 @@ def compile_fuzz_host(fmu: Path, folder: Path) -> Path:
         "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
         "-Wall", "-Wextra", "-Werror",
         f"-I{include}", f"-I{sources}",
-        str(HOST), str(sources / "fmi2.c"), str(sources / "model.c"), "-lm", "-o", str(target),
+        str(HOST), *(str(sources / f) for f in ("fmi2.c", "fmu.c", "model.c")), "-lm", "-o", str(target),
     ]  # fmt: skip
     done = subprocess.run(command, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr

@@ -185,7 +185,7 @@ def test_native_sources_compile_clean_with_all_warnings_as_errors(native_fmus, t
     """-Wall -Wextra -Werror -pedantic under C99, with the FMU's own generated header."""
     folder = Path(fmpy.extract(str(native_fmus["prony"][0]), unzipdir=str(tmp_path / "src"))) / "sources"
     include = Path(fmpy.__file__).parent / "c-code"
-    for source in ("fmi2.c", "model.c"):
+    for source in sorted(p.name for p in folder.glob("*.c")):
         flags = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", f"-I{include}", f"-I{folder}"]
         command = ["cc", *flags, "-c", str(folder / source), "-o", str(tmp_path / f"{source}.o")]
         done = subprocess.run(command, capture_output=True, text=True)
