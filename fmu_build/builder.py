@@ -1,4 +1,4 @@
-"""Build an FMI 2.0 co-simulation FMU of a state-space torsion model, with the backend asked for.
+"""Build an FMU of a state-space torsion model, with the backend and FMI version asked for.
 
 Each backend lays out its FMU in a temporary folder (:mod:`fmu_build.pythonfmu_backend`,
 :mod:`fmu_build.native`); both take their modelDescription from :mod:`fmu_build.model_description`. This
@@ -29,8 +29,9 @@ def build_fmu(
     attach_station: str,
     backend: str = "pythonfmu",
     experiment: tuple[float, float] | None = None,
+    fmi_version: int = 2,
 ) -> Path:
-    """Write an FMI 2.0 co-simulation FMU of `model` to `path` (atomically).
+    """Write an FMU of `model` to `path` (atomically).
 
     Parameters
     ----------
@@ -47,6 +48,8 @@ def build_fmu(
         (:mod:`fmu_build.native`).
     experiment : tuple of float, optional
         (stop time, communication step) [s] for the modelDescription's ``DefaultExperiment``.
+    fmi_version : {2, 3}
+        FMI 3.0 from the native backend only (pythonfmu writes FMI 2.0).
 
     Returns
     -------
@@ -56,6 +59,10 @@ def build_fmu(
     path = Path(path)
     if backend not in BACKENDS:
         raise InputError("--backend", f"unknown backend {backend!r}; allowed: {', '.join(BACKENDS)}")
+    if fmi_version not in (2, 3):
+        raise InputError("--fmi-version", f"must be 2 or 3; got {fmi_version!r}")
+    if fmi_version == 3 and backend != "native":
+        raise InputError("--fmi-version", "FMI 3.0 FMUs come from the native backend (--backend native)")
     if path.suffix != ".fmu":
         raise InputError("-o", f"the FMU file name must end in .fmu; got {str(path)!r}")
     folder = path.parent if str(path.parent) else Path(".")
@@ -65,14 +72,16 @@ def build_fmu(
     description = build_metadata(model, case_name, backend)
     identity = Identity(
         identifier,
-        model_guid(model, identifier, description, backend),
+        model_guid(model, identifier, description, f"{backend}-fmi{fmi_version}"),
         description,
         variable_descriptions(model, attach_station),
         experiment,
     )
-    build = build_native if backend == "native" else build_pythonfmu
     with tempfile.TemporaryDirectory(prefix="lvtorsion_fmu_") as tmp:
-        final = build(model, Path(tmp), identity)
+        if backend == "native":
+            final = build_native(model, Path(tmp), identity, fmi_version)
+        else:
+            final = build_pythonfmu(model, Path(tmp), identity)
         partial = folder / f".{path.name}.partial"
         try:
             shutil.copyfile(final, partial)

@@ -29,6 +29,7 @@ UNITS = {
     "rad/s": ("rad/s", {"rad": 1, "s": -1}),
     "rad/s^2": ("rad/s2", {"rad": 1, "s": -2}),
     "Pa": ("Pa", {"kg": 1, "m": -1, "s": -2}),
+    "s": ("s", {"s": 1}),
 }
 
 DESCRIPTIONS = {
@@ -166,6 +167,62 @@ class Identity:
     experiment: tuple[float, float] | None = None
 
 
+@dataclass(frozen=True)
+class Variable:
+    """One scalar variable of either FMI version (value reference = its position)."""
+
+    name: str
+    causality: str
+    description: str
+    unit: str | None = None  # ours (UNITS)
+    start: str | None = None
+    initial: str | None = None
+    derivative_of: int | None = None  # value reference of the state
+
+
+def variables(
+    model: TorsionStateSpace, identity: Identity, states: ContinuousStates | None
+) -> list[Variable]:
+    """Inputs (start 0), outputs, then the states (start 0: at rest) and their derivatives."""
+    units = {**model.input_units, **model.output_units}
+    out = [
+        Variable(
+            name,
+            "input" if name in model.input_units else "output",
+            identity.descriptions[name],
+            unit,
+            "0" if name in model.input_units else None,
+        )
+        for name, unit in units.items()
+    ]
+    if states is not None:
+        first = len(out)
+        out += [
+            Variable(n, "local", d, None, "0", "exact")
+            for n, d in zip(states.names, states.descriptions, strict=True)
+        ]
+        out += [
+            Variable(f"der({n})", "local", f"time derivative of {n}", derivative_of=first + k)
+            for k, n in enumerate(states.names)
+        ]
+    return out
+
+
+def unknowns(model: TorsionStateSpace, states: ContinuousStates | None) -> list[tuple[str, int, list[int]]]:
+    """The model structure: (kind "output" or "derivative", value reference, the value references it
+    depends on: inputs where D (or the mode's input weight) is nonzero, and states)."""
+    m, n_signals = len(model.input_units), len(model.input_units) + len(model.output_units)
+    n_states = len(states.names) if states is not None else 0
+    out = []
+    for k, row in enumerate(np.asarray(model.ss.D)):
+        on = states.output_states[k] if states is not None else ()
+        out.append(("output", m + k, [int(j) for j in np.flatnonzero(row)] + [n_signals + i for i in on]))
+    for i in range(n_states):
+        deps = [*states.derivative_inputs[i], *(n_signals + j for j in states.derivative_states[i])]
+        out.append(("derivative", n_signals + n_states + i, deps))
+    return out
+
+
 def model_description(
     model: TorsionStateSpace,
     identity: Identity,
@@ -175,8 +232,9 @@ def model_description(
     source_files: Sequence[str] = (),
     model_exchange: Mapping[str, str] | None = None,
     states: ContinuousStates | None = None,
+    fmi_version: int = 2,
 ) -> bytes:
-    """The modelDescription.xml of `model` (FMI 2.0 co-simulation, and Model Exchange), as UTF-8 bytes.
+    """The modelDescription.xml of `model` (co-simulation, and Model Exchange), as UTF-8 bytes.
 
     Parameters
     ----------
@@ -196,13 +254,17 @@ def model_description(
     states : ContinuousStates, optional
         The states, after the outputs in value-reference order (start 0: at rest), then their
         derivatives; the outputs' dependencies then include the states.
+    fmi_version : {2, 3}
+        FMI 3.0 has the same variables and value references (``Float64``), the GUID as the instantiation
+        token, dependencies by value reference, and the independent variable ``time`` last.
     """
     identifier = identity.identifier
+    three = fmi_version == 3
     root = ElementTree.Element(
         "fmiModelDescription",
-        fmiVersion="2.0",
+        fmiVersion="3.0" if three else "2.0",
         modelName=identifier,
-        guid=identity.guid,
+        **({"instantiationToken": identity.guid} if three else {"guid": identity.guid}),
         description=identity.description,
         author="lvtorsion",
         version=tool_version(),
@@ -214,13 +276,14 @@ def model_description(
         interfaces.insert(0, ("ModelExchange", model_exchange))
     for element, flags in interfaces:
         interface = ElementTree.SubElement(root, element, modelIdentifier=identifier, **flags)
-        if source_files:
+        if source_files and not three:  # FMI 3.0 lists them in sources/buildDescription.xml only
             files = ElementTree.SubElement(interface, "SourceFiles")
             for name in source_files:
                 ElementTree.SubElement(files, "File", name=name)
-    units = {**model.input_units, **model.output_units}
+    listed = variables(model, identity, states)
+    used = [v.unit for v in listed if v.unit] + (["s"] if three else [])
     definitions = ElementTree.SubElement(root, "UnitDefinitions")
-    for ours in dict.fromkeys(units.values()):
+    for ours in dict.fromkeys(used):
         name, exponents = UNITS[ours]
         unit = ElementTree.SubElement(definitions, "Unit", name=name)
         ElementTree.SubElement(unit, "BaseUnit", {k: str(v) for k, v in exponents.items()})
@@ -232,68 +295,58 @@ def model_description(
         ElementTree.SubElement(
             root, "DefaultExperiment", startTime="0", stopTime=repr(float(stop)), stepSize=repr(float(step))
         )
-    variables = ElementTree.SubElement(root, "ModelVariables")
-    for vr, name in enumerate(units):
-        causality = "input" if name in model.input_units else "output"
-        variable = ElementTree.SubElement(
-            variables,
-            "ScalarVariable",
-            name=name,
-            valueReference=str(vr),
-            description=identity.descriptions[name],
-            causality=causality,
+    elements = ElementTree.SubElement(root, "ModelVariables")
+    for vr, v in enumerate(listed):
+        attributes = {"name": v.name, "valueReference": str(vr), "description": v.description}
+        attributes |= {"causality": v.causality, "variability": "continuous"}
+        if v.initial:
+            attributes["initial"] = v.initial
+        real = {}
+        if v.unit:
+            real["unit"] = UNITS[v.unit][0]
+        if v.start is not None:
+            real["start"] = v.start
+        if v.derivative_of is not None:  # FMI 2.0: the 1-based index of the state; 3.0: its value reference
+            real["derivative"] = str(v.derivative_of if three else v.derivative_of + 1)
+        if three:
+            ElementTree.SubElement(elements, "Float64", attributes | real)
+        else:
+            ElementTree.SubElement(
+                ElementTree.SubElement(elements, "ScalarVariable", attributes), "Real", real
+            )
+    if three:
+        ElementTree.SubElement(
+            elements,
+            "Float64",
+            name="time",
+            valueReference=str(len(listed)),
+            description="simulation time",
+            causality="independent",
             variability="continuous",
+            unit="s",
         )
-        real = {"unit": UNITS[units[name]][0]}
-        if causality == "input":
-            real["start"] = "0"
-        ElementTree.SubElement(variable, "Real", real)
-    n_vars = len(units)
-    names = states.names if states is not None else ()
-    for k, (name, text) in enumerate(zip(names, states.descriptions if states else (), strict=True)):
-        variable = ElementTree.SubElement(
-            variables,
-            "ScalarVariable",
-            name=name,
-            valueReference=str(n_vars + k),
-            description=text,
-            causality="local",
-            variability="continuous",
-            initial="exact",
-        )
-        ElementTree.SubElement(variable, "Real", start="0")
-    for k, name in enumerate(names):
-        variable = ElementTree.SubElement(
-            variables,
-            "ScalarVariable",
-            name=f"der({name})",
-            valueReference=str(n_vars + len(names) + k),
-            description=f"time derivative of {name}",
-            causality="local",
-            variability="continuous",
-        )
-        ElementTree.SubElement(variable, "Real", derivative=str(n_vars + k + 1))
-    # ModelStructure indices are 1-based positions in ModelVariables: input j is j + 1, output k is m + k + 1,
-    # state i is n_vars + i + 1, its derivative n_vars + n_states + i + 1.
+    # FMI 2.0: dependencies and unknowns by 1-based position in ModelVariables (value reference + 1);
+    # FMI 3.0: by value reference.
+    ref = (lambda vr: str(vr)) if three else (lambda vr: str(vr + 1))
     structure = ElementTree.SubElement(root, "ModelStructure")
-    outputs = ElementTree.SubElement(structure, "Outputs")
-    derivatives = ElementTree.SubElement(structure, "Derivatives") if states is not None else None
-    initial = ElementTree.SubElement(structure, "InitialUnknowns")
-    m = len(model.input_units)
+    found = unknowns(model, states)
 
-    def dependencies(inputs, on_states) -> str:
-        return " ".join([*(str(j + 1) for j in inputs), *(str(n_vars + i + 1) for i in on_states)])
+    def add(parent, tag, vr, deps):
+        key = "valueReference" if three else "index"
+        ElementTree.SubElement(parent, tag, {key: ref(vr), "dependencies": " ".join(map(ref, deps))})
 
-    unknowns = []
-    for k, row in enumerate(np.asarray(model.ss.D)):
-        on = states.output_states[k] if states is not None else ()
-        unknowns.append((outputs, m + k + 1, dependencies(np.flatnonzero(row), on)))
-    for i in range(len(names)):
-        deps = dependencies(states.derivative_inputs[i], states.derivative_states[i])
-        unknowns.append((derivatives, n_vars + len(names) + i + 1, deps))
-    for parent, index, deps in unknowns:
-        ElementTree.SubElement(parent, "Unknown", index=str(index), dependencies=deps)
-    for _, index, deps in unknowns:
-        ElementTree.SubElement(initial, "Unknown", index=str(index), dependencies=deps)
+    if three:
+        for kind, vr, deps in found:
+            add(structure, "Output" if kind == "output" else "ContinuousStateDerivative", vr, deps)
+        for _, vr, deps in found:
+            add(structure, "InitialUnknown", vr, deps)
+    else:
+        outputs = ElementTree.SubElement(structure, "Outputs")
+        derivatives = ElementTree.SubElement(structure, "Derivatives") if states is not None else None
+        initial = ElementTree.SubElement(structure, "InitialUnknowns")
+        for kind, vr, deps in found:
+            add(outputs if kind == "output" else derivatives, "Unknown", vr, deps)
+        for _, vr, deps in found:
+            add(initial, "Unknown", vr, deps)
     ElementTree.indent(root)
     return ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True)

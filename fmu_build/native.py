@@ -33,6 +33,9 @@ from .model_description import ContinuousStates, Identity, model_description, to
 NATIVE = Path(__file__).parent / "native"
 #: The FMI skeleton (state machine, checks, FMU states) and the equations; model.h is the line between them.
 SOURCES = ("fmi2.c", "fmu.c", "model.c")
+#: The same with the FMI 3.0 entry points (``--fmi-version 3``).
+SOURCES_FMI3 = ("fmi3.c", "fmu.c", "model.c")
+FMI_VERSIONS = (2, 3)
 #: The skeleton's and the model's interfaces (fmu.h: what both FMI versions' entry points call).
 HEADERS = ("fmu.h", "model.h")
 HEADER = "lvtorsion_model.h"
@@ -107,6 +110,25 @@ COSIMULATION = {
     "providesDirectionalDerivative": "true",  # exact: the model is linear
 }
 
+#: FMI 3.0's names for the same capabilities (no input interpolation: FMI 3.0 has no input derivatives call).
+COSIMULATION_FMI3 = {
+    "needsExecutionTool": "false",
+    "canBeInstantiatedOnlyOncePerProcess": "false",
+    "canGetAndSetFMUState": "true",
+    "canSerializeFMUState": "true",
+    "providesDirectionalDerivatives": "true",
+    "canHandleVariableCommunicationStepSize": "true",
+    "hasEventMode": "false",
+}
+MODEL_EXCHANGE_FMI3 = {
+    "needsExecutionTool": "false",
+    "canBeInstantiatedOnlyOncePerProcess": "false",
+    "canGetAndSetFMUState": "true",
+    "canSerializeFMUState": "true",
+    "providesDirectionalDerivatives": "true",
+    "needsCompletedIntegratorStep": "false",
+}
+
 #: The ModelExchange element's flags: no events, so the integrator step needs no call back.
 MODEL_EXCHANGE = {
     "needsExecutionTool": "false",
@@ -158,11 +180,11 @@ def continuous_states(stepper: ZohStepper) -> ContinuousStates:
     )
 
 
-def build_description(identifier: str) -> bytes:
+def build_description(identifier: str, sources: tuple[str, ...]) -> bytes:
     root = ElementTree.Element("fmiBuildDescription", fmiVersion="3.0")
     config = ElementTree.SubElement(root, "BuildConfiguration", modelIdentifier=identifier)
     files = ElementTree.SubElement(config, "SourceFileSet", language="C99")
-    for name in SOURCES:
+    for name in sources:
         ElementTree.SubElement(files, "SourceFile", name=name)
     ElementTree.indent(root)
     return ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True)
@@ -190,26 +212,33 @@ def build_native(
     model: TorsionStateSpace,
     tmp: Path,
     identity: Identity,
+    fmi_version: int = 2,
 ) -> Path:
-    """Lay out the FMU in `tmp`, compile its binary with the build machine's C compiler, zip it."""
+    """Lay out the FMU (FMI 2.0 or 3.0) in `tmp`, compile its binary with the build machine's C compiler,
+    zip it."""
     from fmpy.build import build_platform_binary
 
+    if fmi_version not in FMI_VERSIONS:
+        raise InputError("--fmi-version", f"must be 2 or 3; got {fmi_version!r}")
+    three = fmi_version == 3
+    files = SOURCES_FMI3 if three else SOURCES
     identifier, guid = identity.identifier, identity.guid
     root = tmp / "fmu"
     sources = root / "sources"
     sources.mkdir(parents=True)
-    for name in (*SOURCES, *HEADERS):
+    for name in (*files, *HEADERS):
         shutil.copyfile(NATIVE / name, sources / name)
     (sources / HEADER).write_text(model_header(model, guid))
-    (sources / "buildDescription.xml").write_bytes(build_description(identifier))
+    (sources / "buildDescription.xml").write_bytes(build_description(identifier, files))
     xml = model_description(
         model,
         identity,
         generation_tool=f"lvtorsion {tool_version()} (native backend)",
-        cosimulation=COSIMULATION,
-        source_files=SOURCES,
-        model_exchange=MODEL_EXCHANGE,
+        cosimulation=COSIMULATION_FMI3 if three else COSIMULATION,
+        source_files=files,
+        model_exchange=MODEL_EXCHANGE_FMI3 if three else MODEL_EXCHANGE,
         states=continuous_states(modal_stepper(model)),
+        fmi_version=fmi_version,
     )
     (root / "modelDescription.xml").write_bytes(xml)
     build = tmp / "build"

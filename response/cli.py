@@ -193,8 +193,11 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
         attach_station=case.system.attachments[0].station,
         backend=args.backend,
         experiment=(run.get("duration", Settings.duration), run.get("step", Settings.step)),
+        fmi_version=args.fmi_version,
     )
-    print(f"wrote {path} ({args.backend} backend, {model.ss.nstates} states)")
+    interfaces = "Model Exchange and Co-Simulation" if args.backend == "native" else "Co-Simulation"
+    states = model.ss.nstates
+    print(f"wrote {path} (FMI {args.fmi_version}.0 {interfaces}, {args.backend} backend, {states} states)")
     return 0
 
 
@@ -591,10 +594,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser(
         "fmu",
-        help="export the state-space model as an FMI 2.0 co-simulation FMU",
-        description="FMI 2.0 co-simulation FMU (pythonfmu) of the case's state-space model for one "
-        "assumption: exact zero-order-hold steps, units in the modelDescription. The importing side needs a "
-        "Python with numpy (see docs/FMU.md).",
+        help="export the state-space model as an FMU (FMI 2.0 or 3.0)",
+        description="FMU of the case's state-space model for one assumption: exact steps for any "
+        "communication step, units in the modelDescription, the case's ports. pythonfmu (co-simulation; the "
+        "importing side needs a Python with numpy) or native C (Model Exchange and co-simulation, "
+        "first-order-hold inputs, directional derivatives, FMI 2.0 or 3.0); see docs/FMU.md.",
     )
     p.add_argument("case", metavar="CASE", help="built-in case name or path to a TOML file")
     p.add_argument("--assumption", required=True, help="elastic, viscoelastic, prony or rigid")
@@ -606,8 +610,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--backend",
         choices=("pythonfmu", "native"),
         default="pythonfmu",
-        help="pythonfmu (default; needs Python with numpy where it runs) or native (C compiled here, "
-        "no Python at run time; needs cmake and a C compiler to build)",
+        help="pythonfmu (default; needs Python with numpy where it runs; co-simulation) or native (C "
+        "compiled here, no Python at run time, Model Exchange and co-simulation; needs cmake and a C "
+        "compiler)",
+    )
+    p.add_argument(
+        "--fmi-version",
+        type=int,
+        choices=(2, 3),
+        default=2,
+        help="FMI version: 2 (default) or 3 (native backend only)",
     )
     _add_model_options(p)
     _add_rigid_roll_option(p)

@@ -59,3 +59,18 @@ def ported_fmus(tmp_path_factory):
         )
         for backend in ("pythonfmu", "native")
     }
+
+
+@pytest.fixture(scope="session")
+def fmi3_fmus(ported_fmus, tmp_path_factory):
+    """version -> native FMU path of the same ported model, FMI 2.0 and FMI 3.0."""
+    _, model = ported_fmus["native"]
+    path = build_fmu(
+        model,
+        tmp_path_factory.mktemp("fmi3") / "v3.fmu",
+        case_name="atlas-fire",
+        attach_station="29",
+        backend="native",
+        fmi_version=3,
+    )
+    return {2: ported_fmus["native"][0], 3: path}
