@@ -184,7 +184,13 @@ def _cmd_fmu(args: argparse.Namespace) -> int:
     case = _load_case(args)
     assumption = case.require_system().check_assumption(args.assumption)
     target = args.output or f"{model_identifier(case.name, assumption)}.fmu"
-    model = case.statespace(assumption, undamped=args.undamped, **_model_options(args))
+    model = case.statespace(
+        assumption,
+        undamped=args.undamped,
+        max_modes=args.modes,
+        cutoff_hz=args.cutoff_hz,
+        **_model_options(args),
+    )
     run = chug_settings(case.document)  # the case's chug run is the FMU's default experiment
     path = build_fmu(
         model,
@@ -402,6 +408,16 @@ def _add_rigid_roll_option(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_truncation_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--modes", type=_positive_int, default=None, help="keep only the lowest N system modes")
+    p.add_argument(
+        "--cutoff-hz",
+        type=_positive_float,
+        default=None,
+        help="keep only modes up to this frequency (a Model Exchange host's ODE is then far less stiff)",
+    )
+
+
 def _add_port_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--input-port",
@@ -551,10 +567,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("case", metavar="CASE", help="built-in case name or path to a TOML file")
     p.add_argument("--assumption", choices=ASSUMPTIONS, required=True, help="propellant assumption")
     p.add_argument("--undamped", action="store_true", help="all damping zero: the report's undamped system")
-    p.add_argument("--modes", type=_positive_int, default=None, help="keep only the lowest N system modes")
-    p.add_argument(
-        "--cutoff-hz", type=_positive_float, default=None, help="keep only modes up to this frequency"
-    )
+    _add_truncation_options(p)
     p.add_argument(
         "--npz", metavar="FILE", help="write A, B, C, D, names and units (numpy.load(allow_pickle=False))"
     )
@@ -614,6 +627,7 @@ def build_parser() -> argparse.ArgumentParser:
         "compiled here, no Python at run time, Model Exchange and co-simulation; needs cmake and a C "
         "compiler)",
     )
+    _add_truncation_options(p)
     p.add_argument(
         "--fmi-version",
         type=int,

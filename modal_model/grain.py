@@ -1,0 +1,335 @@
+"""The propellant grain as a continuum along its length: axisymmetric torsion by finite elements.
+
+The report cuts the grain into independent pure-shear slices (ch. II); its closing chapter recommends a
+solution "which would thereby permit torsional as well as shear deflection throughout the propellant
+length". Here the circumferential displacement is u_θ(r, x) = r ψ(r, x), ψ the local rotation, in the
+meridian section Ri(x) <= r <= R0, 0 <= x <= L (any bore profile Ri(x), linear between given points). With
+γ_rθ = r ∂ψ/∂r and γ_xθ = r ∂ψ/∂x (the report's eq 2-10 with an axial term),
+
+    U = ½ ∫ G r² |∇ψ|² dV,    T = ½ ∫ δ r² ψ̇² dV,    dV = 2π r dr dx.
+
+A rigid rotation (ψ constant) strains nothing. The bore and the ends are free (their conditions are
+natural: τ_rθ = G r ∂ψ/∂r = 0, τ_xθ = 0); the bonded face r = R0 follows the case, whose rotation is
+interpolated linearly in x between the vehicle stations that span the grain.
+
+Elements and mesh: quadratic triangles (P2, scikit-fem) on a structured mesh mapped to the bore, with
+element edges at every station's x, so that the bonded face's piecewise-linear rotation is represented
+exactly and the mesh follows a conical or stepped bore without distortion at the face. Quadratic because
+the field is smooth (Bessel-like radially, trigonometric axially) and P2 eigenvalues converge as h⁴,
+measured (docs/VALIDATION.md); quadrature of order 6 integrates the r³ weight on straight-sided triangles
+exactly.
+
+The grain enters a vehicle model by a Craig–Bampton reduction (:func:`craig_bampton`) with one interface
+rotation per station: the static constraint modes (the grain's deformation under a unit rotation of one
+station, the others held) and the fixed-interface modes (bonded face held). Only the reduced matrices leave
+this module; the FE mesh never reaches a state-space model or an FMU.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import linalg, sparse
+from scipy.sparse import linalg as sparse_linalg
+
+from .errors import InputError
+
+#: Default mesh density: radial elements across the wall, and axial elements per wall thickness.
+RADIAL_ELEMENTS = 8
+AXIAL_PER_THICKNESS = 1.0
+
+
+@dataclass(frozen=True)
+class BoreProfile:
+    """The bore radius Ri(x) [m], linear between points at x [m] (x from 0, the grain's aft end, to L)."""
+
+    x: tuple[float, ...]
+    radius: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        x, r = np.asarray(self.x, dtype=float), np.asarray(self.radius, dtype=float)
+        if x.size < 2 or x.size != r.size:
+            raise InputError("coupling.bore", "needs at least two points, each with an x and a radius")
+        if not np.all(np.isfinite(x)) or not np.all(np.isfinite(r)):
+            raise InputError("coupling.bore", "every x and radius must be finite")
+        if x[0] != 0.0 or np.any(np.diff(x) <= 0.0):
+            raise InputError("coupling.bore", f"x must start at 0 and increase strictly; got {x.tolist()} m")
+        if np.any(r <= 0.0):
+            raise InputError("coupling.bore", f"radii must be > 0; got {r.tolist()} m")
+        object.__setattr__(self, "x", tuple(x.tolist()))
+        object.__setattr__(self, "radius", tuple(r.tolist()))
+
+    @classmethod
+    def uniform(cls, radius: float, length: float) -> BoreProfile:
+        return cls((0.0, length), (radius, radius))
+
+    @property
+    def length(self) -> float:
+        return self.x[-1]
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        return np.interp(x, self.x, self.radius)
+
+
+@dataclass(frozen=True)
+class Grain:
+    """A case-bonded grain: bonded radius R0 [m], bore profile, density δ [kg/m³], shear modulus G [Pa],
+    and `axial_stiffness` the factor on G for the axial shear γ_xθ (1: isotropic; → 0: the slice model's
+    assumption of no shear between neighbouring slices)."""
+
+    outer_radius: float
+    bore: BoreProfile
+    density: float
+    shear_modulus: float
+    axial_stiffness: float = 1.0
+
+    def __post_init__(self) -> None:
+        if np.max(self.bore.radius) >= self.outer_radius:
+            raise InputError(
+                "coupling.bore",
+                f"the bore must stay inside the bonded radius R0 = {self.outer_radius:g} m; "
+                f"largest bore radius {np.max(self.bore.radius):g} m",
+            )
+        for name in ("outer_radius", "density", "shear_modulus"):
+            if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0.0):
+                raise InputError(f"propellant.{name}", f"must be finite and > 0; got {getattr(self, name)!r}")
+        if not (np.isfinite(self.axial_stiffness) and self.axial_stiffness >= 0.0):
+            raise InputError("axial_stiffness", f"must be >= 0; got {self.axial_stiffness!r}")
+
+    @property
+    def length(self) -> float:
+        return self.bore.length
+
+    def polar_inertia(self) -> float:
+        """∫ δ r² dV = π δ ∫ (R0⁴ − Ri(x)⁴) / 2 dx [kg·m²] (exact for a linear Ri: Gauss–Legendre)."""
+        x = np.asarray(self.bore.x)
+        nodes, weights = np.polynomial.legendre.leggauss(4)  # Ri⁴ is quartic on each segment
+        total = 0.0
+        for a, b in itertools.pairwise(x):
+            xs = a + 0.5 * (b - a) * (nodes + 1.0)
+            total += 0.5 * (b - a) * np.sum(weights * (self.outer_radius**4 - self.bore(xs) ** 4))
+        return float(0.5 * np.pi * self.density * total)
+
+
+@dataclass(frozen=True, eq=False)
+class GrainMesh:
+    """The assembled FE model of a grain (result object; no boundary condition applied).
+
+    Attributes
+    ----------
+    grain : Grain
+    mesh, basis : skfem objects
+        The mapped P2 triangle mesh in (x, r) and its basis.
+    mass, stiffness : scipy.sparse.csr_matrix
+        Of the nodal rotations ψ [kg·m², N·m/rad].
+    location : numpy.ndarray
+        (2, n_dofs): x [m] from the aft end and r [m] of each degree of freedom.
+    bonded : numpy.ndarray
+        Indices of the degrees of freedom on the bonded face r = R0.
+    """
+
+    grain: Grain
+    mesh: object = field(repr=False)
+    basis: object = field(repr=False)
+    mass: sparse.csr_matrix = field(repr=False)
+    stiffness: sparse.csr_matrix = field(repr=False)
+    location: np.ndarray = field(repr=False)
+    bonded: np.ndarray = field(repr=False)
+
+    @property
+    def n_dofs(self) -> int:
+        return int(self.location.shape[1])
+
+    def at(self, x: float, r: float) -> int:
+        """The degree of freedom at (x, r) [m] (nearest)."""
+        return int(np.argmin((self.location[0] - x) ** 2 + (self.location[1] - r) ** 2))
+
+
+def _axial_grid(length: float, breaks: np.ndarray, n_elements: int) -> np.ndarray:
+    """Axial node positions: about `n_elements` elements, with nodes at every break point in (0, L)."""
+    cuts = np.unique(np.concatenate([[0.0, length], breaks[(breaks > 0.0) & (breaks < length)]]))
+    h = length / max(n_elements, 1)
+    pieces = [
+        np.linspace(a, b, max(1, int(np.ceil((b - a) / h - 1e-9))) + 1)[:-1]
+        for a, b in itertools.pairwise(cuts)
+    ]
+    return np.concatenate([*pieces, [length]])
+
+
+def grain_mesh(
+    grain: Grain,
+    *,
+    radial_elements: int = RADIAL_ELEMENTS,
+    axial_elements: int | None = None,
+    breaks: np.ndarray | None = None,
+) -> GrainMesh:
+    """Mesh and assemble the grain (P2 triangles on a structured mesh mapped to the bore).
+
+    Parameters
+    ----------
+    grain : Grain
+    radial_elements : int
+        Elements across the wall (>= 1).
+    axial_elements : int, optional
+        Elements along the length (default: the length over the mean wall thickness, times
+        :data:`AXIAL_PER_THICKNESS`, times `radial_elements`); nodes are added at the bore profile's points
+        and at `breaks` (the stations' x from the aft end).
+    """
+    from skfem import Basis, BilinearForm, ElementTriP2, MeshTri
+
+    if radial_elements < 1 or (axial_elements is not None and axial_elements < 1):
+        raise InputError("mesh", "needs at least one element in each direction")
+    length, r0 = grain.length, grain.outer_radius
+    thickness = r0 - float(np.mean(grain.bore.radius))
+    if axial_elements is None:
+        axial_elements = max(2, int(np.ceil(AXIAL_PER_THICKNESS * radial_elements * length / thickness)))
+    extra = np.asarray(grain.bore.x) if breaks is None else np.concatenate([grain.bore.x, breaks])
+    xs = _axial_grid(length, np.asarray(extra, dtype=float), axial_elements)
+    mesh = MeshTri.init_tensor(xs, np.linspace(0.0, 1.0, radial_elements + 1))
+    p = mesh.p.copy()
+    bore = grain.bore(p[0])
+    p[1] = bore + (r0 - bore) * p[1]
+    mesh = MeshTri(p, mesh.t)
+    basis = Basis(mesh, ElementTriP2(), intorder=6)
+    g, rho, axial = grain.shear_modulus, grain.density, grain.axial_stiffness
+
+    @BilinearForm
+    def stiffness(u, v, w):
+        r = w.x[1]
+        return 2.0 * np.pi * g * r**3 * (axial * u.grad[0] * v.grad[0] + u.grad[1] * v.grad[1])
+
+    @BilinearForm
+    def mass(u, v, w):
+        r = w.x[1]
+        return 2.0 * np.pi * rho * r**3 * u * v
+
+    location = basis.doflocs
+    bonded = np.flatnonzero(np.isclose(location[1], r0, rtol=0.0, atol=1e-12 * r0))
+    return GrainMesh(
+        grain, mesh, basis, mass.assemble(basis).tocsr(), stiffness.assemble(basis).tocsr(), location, bonded
+    )
+
+
+def _eigen(k: sparse.spmatrix, m: sparse.spmatrix, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest `n_modes` of (K, M), mass-normalized: ω [rad/s], shapes as columns."""
+    n = k.shape[0]
+    if n_modes >= n - 1:
+        from scipy import linalg
+
+        w2, v = linalg.eigh(k.toarray(), m.toarray())
+        w2, v = w2[:n_modes], v[:, :n_modes]
+    else:
+        w2, v = sparse_linalg.eigsh(k.tocsc(), k=n_modes, M=m.tocsc(), sigma=0.0, which="LM")
+        order = np.argsort(w2)
+        w2, v = w2[order], v[:, order]
+    v = v / np.sqrt(np.einsum("ij,ij->j", v, m @ v))
+    return np.sqrt(np.clip(w2, 0.0, None)), v
+
+
+def fixed_face_modes(fe: GrainMesh, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
+    """The grain's modes with the bonded face held (ψ = 0 at r = R0): ω [rad/s] and shapes over every
+    degree of freedom (zero on the face), mass-normalized."""
+    free = np.setdiff1d(np.arange(fe.n_dofs), fe.bonded)
+    omega, v = _eigen(fe.stiffness[free][:, free], fe.mass[free][:, free], n_modes)
+    shapes = np.zeros((fe.n_dofs, n_modes))
+    shapes[free] = v
+    return omega, shapes
+
+
+def interface_interpolation(fe: GrainMesh, station_x: np.ndarray) -> np.ndarray:
+    """T (bonded dofs, stations): the bonded face's rotation ψ(R0, x) = Σ_s N_s(x) θ_s, N_s the linear hat
+    functions over the stations' x (from the grain's aft end), constant beyond the outermost stations."""
+    station_x = np.asarray(station_x, dtype=float)
+    order = np.argsort(station_x)
+    x = fe.location[0, fe.bonded]
+    t = np.zeros((x.size, station_x.size))
+    for k, s in enumerate(order):
+        unit = np.zeros(station_x.size)
+        unit[k] = 1.0
+        t[:, s] = np.interp(x, station_x[order], unit)
+    return t
+
+
+@dataclass(frozen=True, eq=False)
+class GrainReduction:
+    """The grain in Craig–Bampton coordinates q = [θ_s (one per station); η (fixed-interface modes)].
+
+    Attributes
+    ----------
+    stations : tuple of str
+    station_x : numpy.ndarray
+        Their x from the grain's aft end [m].
+    mass, stiffness : numpy.ndarray
+        Reduced (n_s + n_m) square matrices; the stiffness is block diagonal (constraint modes are
+        stiffness-orthogonal to fixed-interface modes), its station block Ψᵀ K Ψ the grain's static
+        station-to-station stiffness [N·m/rad].
+    omega : numpy.ndarray
+        The fixed-interface modes' frequencies [rad/s].
+    basis : numpy.ndarray
+        (n_dofs, n_s + n_m): ψ = basis @ q over the FE degrees of freedom (for outputs and checks).
+    fe : GrainMesh
+    """
+
+    stations: tuple[str, ...]
+    station_x: np.ndarray
+    mass: np.ndarray
+    stiffness: np.ndarray
+    omega: np.ndarray
+    basis: np.ndarray = field(repr=False)
+    fe: GrainMesh = field(repr=False)
+
+    @property
+    def n_stations(self) -> int:
+        return len(self.stations)
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.omega.size)
+
+
+def craig_bampton(
+    fe: GrainMesh, stations: tuple[str, ...], station_x: np.ndarray, n_modes: int, *, residual: bool = True
+) -> GrainReduction:
+    """Reduce the grain to one rotation per station plus `n_modes` fixed-interface modes.
+
+    Constraint modes: ψ_b = T θ on the face, ψ_i = −K_ii⁻¹ K_ib T θ inside (statics, the other stations
+    held); with every θ equal they are the rigid rotation (no strain). Fixed-interface modes: the face held.
+    With `residual`, one residual inertia vector per station is added to the fixed-interface subspace (the
+    static response of the held grain to the inertia load of each constraint mode, as the slices'
+    fixed-interface basis does) and the subspace is re-diagonalized (Rayleigh–Ritz), so the modal block
+    stays diagonal while the truncated modes' static flexibility is kept.
+    """
+    station_x = np.asarray(station_x, dtype=float)
+    if station_x.size == 0:
+        raise InputError("coupling.stations", "the grain spans no station")
+    if n_modes < 0:
+        raise InputError("propellant_modes", f"must be >= 0; got {n_modes}")
+    b = fe.bonded
+    i = np.setdiff1d(np.arange(fe.n_dofs), b)
+    t = interface_interpolation(fe, station_x)
+    k, m = fe.stiffness, fe.mass
+    k_ii, m_ii = k[i][:, i].tocsc(), m[i][:, i].tocsc()
+    solve = sparse_linalg.splu(k_ii).solve
+    constraint = np.zeros((fe.n_dofs, station_x.size))
+    constraint[b] = t
+    constraint[i] = -solve(np.asarray(k[i][:, b] @ t))
+    omega, phi_i = _eigen(k_ii, m_ii, n_modes) if n_modes else (np.zeros(0), np.zeros((i.size, 0)))
+    if residual:
+        loads = np.asarray(m[i] @ constraint)  # inertia of the constraint modes on the held grain
+        subspace = np.hstack([phi_i, solve(loads)])
+        q, _ = np.linalg.qr(subspace)
+        w2, y = linalg.eigh(q.T @ (k_ii @ q), q.T @ (m_ii @ q))
+        keep = w2 > 0.0
+        phi_i = q @ y[:, keep]
+        phi_i /= np.sqrt(np.einsum("ij,ij->j", phi_i, m_ii @ phi_i))
+        omega = np.sqrt(w2[keep])
+    phi = np.zeros((fe.n_dofs, omega.size))
+    phi[i] = phi_i
+    basis = np.hstack([constraint, phi])
+    mass = basis.T @ (m @ basis)
+    stiffness = basis.T @ (k @ basis)
+    return GrainReduction(
+        tuple(stations), station_x, 0.5 * (mass + mass.T), 0.5 * (stiffness + stiffness.T), omega, basis, fe
+    )
