@@ -15,6 +15,11 @@ free-free vehicle modes (``vehicle_modes_count``).
   inertia M_Fn R0², eq 3-49), the bond a constraint G z = 0 (eqs 3-24, 3-25, 3-46). Vehicle modes, where
   truncated, are the bare vehicle's.
 * **rigid**: no propellant coordinates; each slice's J_p lumped at its station.
+* **continuum** (``coupling_model = "continuum"``, :mod:`modal_model.grain`): the grain as one
+  axisymmetric body bonded along the case, in Craig–Bampton coordinates: the station rotations of the
+  attachment stations (its constraint modes carry the grain's inertia and its static station-to-station
+  stiffness, which is no longer zero: the case twists along the bond) plus fixed-interface modes with one
+  residual vector per station. Per-station bond torques come from the vehicle side of the equilibrium.
 
 The viscoelastic assumption (eq 2-39) gives each propellant mode its own viscoelastic frequency, in
 either basis. Damping (:mod:`modal_model.damping`): the vehicle's as one physical matrix on the stations,
@@ -23,6 +28,7 @@ the propellant's per mode.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -32,8 +38,16 @@ from scipy import linalg
 from .damping import UNDAMPED, Damping, propellant_modal_damping, vehicle_damping_matrix
 from .errors import InputError
 from .fixed_interface import FixedInterfaceModes, fixed_interface_modes
+from .grain import GrainReduction, craig_bampton, grain_mesh
 from .propellant import HollowCylinder, ShearModes, bond_radius, check_modes, free_radius, shear_modes
-from .system import DEFAULT_PROPELLANT_MODES, Assumption, Basis, PropellantVehicle, check_basis
+from .system import (
+    DEFAULT_GRAIN_MODES,
+    DEFAULT_PROPELLANT_MODES,
+    Assumption,
+    Basis,
+    PropellantVehicle,
+    check_basis,
+)
 from .vehicle import TorsionVehicle, vehicle_modes
 from .viscoelastic import viscoelastic_frequency
 
@@ -58,6 +72,10 @@ class BondedSlice:
         ``deflection(r)`` -> matrix (len(r), n): ρ(r) = deflection(r) @ z [m].
     modes : ShearModes, FixedInterfaceModes or None
         The component shapes (None for the rigid assumption).
+    reaction : tuple of numpy.ndarray, optional
+        The continuum grain's stations: the bond torque is not this station's own momentum rate but what
+        the vehicle's equilibrium leaves for the bond, torque = applied − (a · z̈ + c · ż + k · z) with
+        (a, c, k) these rows (the station's inertia, damping and stiffness rows of the bare vehicle).
     """
 
     station: str
@@ -66,7 +84,8 @@ class BondedSlice:
     twist: np.ndarray
     momentum: np.ndarray
     deflection: Callable[[np.ndarray], np.ndarray] = field(repr=False)
-    modes: ShearModes | FixedInterfaceModes | None = None
+    modes: ShearModes | FixedInterfaceModes | GrainReduction | None = None
+    reaction: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     @property
     def bond_radius(self) -> float:
@@ -93,9 +112,13 @@ class CoupledModel:
         V, shape (n_stations, n): station rotations θ = V z.
     slices : tuple of BondedSlice
     relaxation : tuple of (float, numpy.ndarray)
-        The prony assumption's Maxwell branches: (τ_i [s], the diagonal stiffness k_j g_i / G0 it adds to
-        each propellant coordinate j, zero elsewhere). A branch acts through an internal coordinate b_i:
-        force k (z − b_i), τ_i ḃ_i = z − b_i. Empty for the other assumptions.
+        The prony assumption's Maxwell branches: (τ_i [s], the stiffness it adds: a vector k_j g_i / G0 per
+        propellant coordinate j, zero elsewhere, or, for the continuum grain, the matrix K_e g_i / G0 over
+        the coordinates). A branch acts through internal coordinates b_i: force K (z − b_i),
+        τ_i ḃ_i = z − b_i. Empty for the other assumptions.
+    momentum : numpy.ndarray or None
+        Row: the whole propellant's angular momentum (the torque through all the bonds is momentum · z̈);
+        None: the slices' sum.
     settings : dict
         What produced it (basis, numbers of modes).
     """
@@ -110,10 +133,16 @@ class CoupledModel:
     slices: tuple[BondedSlice, ...]
     relaxation: tuple[tuple[float, np.ndarray], ...] = ()
     settings: dict = field(default_factory=dict)
+    momentum: np.ndarray | None = None
 
     @property
     def size(self) -> int:
         return int(self.mass.shape[0])
+
+    @property
+    def propellant_momentum(self) -> np.ndarray:
+        """Row H · ż of the whole propellant's angular momentum."""
+        return self.momentum if self.momentum is not None else sum(s.momentum for s in self.slices)
 
 
 def vehicle_coordinates(vehicle: TorsionVehicle, count: int | None) -> np.ndarray:
@@ -319,6 +348,123 @@ def _free_free(
     )
 
 
+def grain_reduction(system: PropellantVehicle, n_modes: int) -> GrainReduction:
+    """The system's grain meshed and reduced to its attachment stations (cached: the FE is the cost)."""
+    stations = tuple(a.station for a in system.attachments)
+    return _reduction(system.grain(), stations, tuple(system.grain_station_x().tolist()), n_modes)
+
+
+@functools.lru_cache(maxsize=8)
+def _reduction(
+    grain, stations: tuple[str, ...], station_x: tuple[float, ...], n_modes: int
+) -> GrainReduction:
+    x = np.array(station_x)
+    return craig_bampton(grain_mesh(grain, breaks=x), stations, x, n_modes)
+
+
+def _grain_damping(
+    system: PropellantVehicle, assumption: Assumption, damping: Damping, red, omega
+) -> np.ndarray:
+    """The continuum grain's damping in its Craig–Bampton coordinates (no damping for prony, whose loss is
+    the material's): modal ratio on the fixed-interface modes; Kelvin–Voigt C = (η_v / G0) K everywhere,
+    the constraint modes' deformation included."""
+    n = red.n_stations + red.n_modes
+    if assumption == "prony" or damping.propellant == "none":
+        return np.zeros((n, n))
+    if damping.propellant == "ratio":
+        return np.diag(np.concatenate([np.zeros(red.n_stations), 2.0 * damping.propellant_ratio * omega]))
+    if damping.propellant == "kelvin-voigt":
+        return red.stiffness * damping.propellant_viscosity / system.propellant.shear_modulus
+    raise InputError(
+        "damping.propellant",
+        f"{damping.propellant!r} damping is defined per slice mode; the continuum grain takes 'ratio', "
+        "'kelvin-voigt' or 'none'",
+    )
+
+
+def _continuum(
+    system: PropellantVehicle, assumption: Assumption, damping: Damping, n_modes: int, count: int | None
+) -> CoupledModel:
+    red = grain_reduction(system, n_modes)
+    index = system.vehicle.index
+    bare = system.vehicle
+    t_v = vehicle_coordinates(system.rigid_vehicle(), count)
+    n_v, n_s = t_v.shape[1], red.n_stations
+    n = n_v + red.n_modes
+    vehicle = _place(len(bare.stations), n, 0, t_v)
+    # q (the reduction's coordinates) = Q z: the stations' rotations from the vehicle coordinates, then η.
+    q = np.zeros((n_s + red.n_modes, n))
+    q[:n_s] = vehicle[[index[s] for s in red.stations]]
+    q[n_s:, n_v:] = np.eye(red.n_modes)
+    if assumption == "viscoelastic":  # eq 2-39 per fixed-interface mode; the static block at G0
+        omega = viscoelastic_frequency(red.omega, system.propellant.shear_modulus, system.viscoelastic)
+    else:
+        omega = red.omega
+    scale = system.prony.long_term_modulus / system.propellant.shear_modulus if assumption == "prony" else 1.0
+    grain_k = red.stiffness.copy()
+    grain_k[n_s:, n_s:] = np.diag(omega**2) * scale if assumption == "prony" else np.diag(omega**2)
+    grain_k[:n_s, :n_s] *= scale
+    mass = vehicle.T @ bare.mass_matrix() @ vehicle + q.T @ red.mass @ q
+    stiffness = vehicle.T @ bare.stiffness_matrix() @ vehicle + q.T @ grain_k @ q
+    c_vehicle = vehicle.T @ vehicle_damping_matrix(bare, damping) @ vehicle
+    c = c_vehicle + q.T @ _grain_damping(system, assumption, damping, red, omega) @ q
+    relaxation = ()
+    if assumption == "prony":
+        elastic = q.T @ red.stiffness @ q  # at G0: each branch adds its share g_i / G0 of it
+        g0, series = system.propellant.shear_modulus, system.prony
+        relaxation = tuple(
+            (tau, elastic * g / g0) for g, tau in zip(series.moduli, series.times, strict=True)
+        )
+    fe = red.fe
+    grain = system.grain()
+    momentum = np.asarray(fe.mass.sum(axis=0)).ravel() @ red.basis @ q  # ∫ δ r² ψ̇ dV
+    lengths = _tributary_lengths(red.station_x, grain.length)
+    out = []
+    m_v, k_v = vehicle.T @ bare.mass_matrix(), vehicle.T @ bare.stiffness_matrix()
+    c_v = vehicle.T @ vehicle_damping_matrix(bare, damping)
+    for k, station in enumerate(red.stations):
+        j = index[station]
+        x_s = float(np.clip(red.station_x[k], 0.0, grain.length))
+        bore = fe.at(x_s, float(grain.bore(x_s)))
+        face = fe.at(x_s, grain.outer_radius)
+        twist = (red.basis[bore] - red.basis[face]) @ q  # bore against bonded face, at the station's x
+        equivalent = HollowCylinder(
+            grain.outer_radius, float(grain.bore(x_s)), lengths[k], grain.density, grain.shear_modulus
+        )
+
+        def deflection(r, x_s=x_s):
+            r = np.atleast_1d(np.asarray(r, dtype=float))
+            rows = np.array([red.basis[fe.at(x_s, float(ri))] for ri in r]) @ q
+            return r[:, None] * rows  # u_θ = r ψ
+
+        reaction = (m_v[:, j], c_v[:, j], k_v[:, j])
+        out.append(BondedSlice(station, equivalent, "outer", twist, np.zeros(n), deflection, red, reaction))
+    settings = {
+        "basis": "fixed-interface",
+        "coupling_model": "continuum",
+        "grain_modes": red.n_modes,
+        "grain_dofs": fe.n_dofs,
+        "vehicle_modes": n_v,
+    }
+    return CoupledModel(
+        assumption, "fixed-interface", mass, stiffness, c, np.zeros((0, n)), vehicle, tuple(out), relaxation,
+        settings, momentum,
+    )  # fmt: skip
+
+
+def _tributary_lengths(station_x: np.ndarray, length: float) -> np.ndarray:
+    """∫ N_s dx over the grain [m] for each station's hat function: the bond length a station holds (the
+    bond stress is its bond torque over 2π R0² times this)."""
+    x = np.linspace(0.0, length, 2001)
+    order = np.argsort(station_x)
+    out = np.zeros(station_x.size)
+    for k, s in enumerate(order):
+        unit = np.zeros(station_x.size)
+        unit[k] = 1.0
+        out[s] = np.trapezoid(np.interp(x, station_x[order], unit), x)
+    return out
+
+
 def _rigid(system: PropellantVehicle, damping: Damping, count: int | None, basis: Basis) -> CoupledModel:
     loaded = system.rigid_vehicle()
     index = system.vehicle.index
@@ -393,6 +539,9 @@ def assemble(
     damping = UNDAMPED if damping is None else damping
     if assumption == "rigid":
         return _rigid(system, damping, vehicle_modes_count, basis)
+    if system.coupling_model == "continuum":
+        n_modes = check_modes(DEFAULT_GRAIN_MODES if propellant_modes is None else propellant_modes)
+        return _continuum(system, assumption, damping, n_modes, vehicle_modes_count)
     n_modes = check_modes(DEFAULT_PROPELLANT_MODES[basis] if propellant_modes is None else propellant_modes)
     if basis == "fixed-interface":
         return _fixed_interface(system, assumption, damping, n_modes, vehicle_modes_count, residual)

@@ -18,6 +18,7 @@ from typing import Any
 
 from .damping import UNDAMPED, Damping
 from .errors import InputError
+from .grain import BoreProfile
 from .ports import parse_input_port, parse_output_port, ports_from_table
 from .prony import (
     WLF,
@@ -145,6 +146,23 @@ class Case:
             max_modes=max_modes,
             cutoff_hz=cutoff_hz,
             rigid_roll=rigid_roll,
+        )
+
+    def with_coupling_model(self, model: str | None) -> Case:
+        """The case with its grain as `model` ("slices" or "continuum", ``--coupling-model``); None: as
+        the case file says. Written into the document too, for anything rebuilt from it."""
+        if model is None or self.system is None or model == self.system.coupling_model:
+            return self
+        from .system import check_coupling_model
+
+        try:
+            check_coupling_model(model)
+        except InputError as exc:
+            raise InputError("--coupling-model", exc.message) from None
+        document = copy.deepcopy(self.document)
+        document["coupling"]["model"] = model
+        return dataclasses.replace(
+            self, system=dataclasses.replace(self.system, coupling_model=model), document=document
         )
 
     def with_ports(self, inputs: Sequence[str] = (), outputs: Sequence[str] = ()) -> Case:
@@ -520,7 +538,9 @@ def _coupling(
     table: object, vehicle: TorsionVehicle, with_propellant: dict[str, float]
 ) -> tuple[Attachment, ...]:
     where = "coupling"
-    table = check_keys(table, where, {"stations"}, {"attachment_radius", "basis"})
+    table = check_keys(
+        table, where, {"stations"}, {"attachment_radius", "basis", "model", "bore", "grain_start"}
+    )
     names = table["stations"]
     if not (isinstance(names, list) and names and all(isinstance(n, str) for n in names)):
         raise InputError(f"{where}.stations", f"must be a non-empty array of station names; got {names!r}")
@@ -546,6 +566,28 @@ def _coupling(
         shares.append(extra)
     total = sum(shares)
     return tuple(Attachment(n, e / total) for n, e in zip(names, shares, strict=True))
+
+
+def _bore(points: object, cylinder: HollowCylinder) -> BoreProfile:
+    """``bore = [{ x = "0 in", radius = "4.5 in" }, ...]``: the continuum grain's bore, linear between the
+    points, x from the grain's aft end; it must span the propellant's length."""
+    where = "coupling.bore"
+    if not isinstance(points, list) or len(points) < 2:
+        raise InputError(where, "must be an array of at least two { x, radius } tables")
+    xs, radii = [], []
+    for k, point in enumerate(points):
+        point = check_keys(point, f"{where}[{k}]", {"x", "radius"})
+        xs.append(parse_quantity(point["x"], "m", f"{where}[{k}].x", positive=False))
+        radii.append(parse_quantity(point["radius"], "m", f"{where}[{k}].radius"))
+    bore = BoreProfile(tuple(xs), tuple(radii))
+    if abs(bore.length - cylinder.length) > 1e-9 * cylinder.length:
+        raise InputError(
+            where,
+            f"must run from x = 0 to the propellant length {cylinder.length:g} m; ends at {bore.length:g} m",
+        )
+    if max(radii) >= cylinder.outer_radius:
+        raise InputError(where, f"radii must stay inside (0, R0 = {cylinder.outer_radius:g} m)")
+    return bore
 
 
 def load_case(case: str | Path) -> Case:
@@ -594,9 +636,20 @@ def case_from_document(name: str, source: str, document: dict[str, Any]) -> Case
         if vehicle is None:
             raise InputError("coupling", "needs a [vehicle] section")
         attachments = _coupling(document["coupling"], vehicle, with_propellant)
-        radius = document["coupling"].get("attachment_radius", "outer")
+        table = document["coupling"]
+        radius = table.get("attachment_radius", "outer")
         system = PropellantVehicle(
-            cylinder, vehicle, attachments, radius, visco, None if material is None else material.at()
+            cylinder,
+            vehicle,
+            attachments,
+            radius,
+            visco,
+            None if material is None else material.at(),
+            table.get("model", "slices"),
+            _bore(table["bore"], cylinder) if "bore" in table else None,
+            parse_quantity(table["grain_start"], "m", "coupling.grain_start", positive=False)
+            if "grain_start" in table
+            else None,
         )
         try:
             basis = check_basis(document["coupling"].get("basis", DEFAULT_BASIS))

@@ -115,6 +115,8 @@ def exact_response(
     dict
         Output name -> complex response (output unit per N·m), one value per frequency.
     """
+    if system.coupling_model != "slices":
+        raise InputError("coupling.model", "the exact dynamic stiffness is the slices' (closed-form Bessel)")
     vehicle = system.vehicle
     index = vehicle.index
     omega = 2.0 * np.pi * np.asarray(frequency_hz, dtype=float)

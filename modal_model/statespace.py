@@ -136,7 +136,8 @@ class SecondOrderModel:
     ``force`` F has one column per input torque T (:attr:`Signals.inputs` order).
 
     ``outputs[name] = (kind, row)``: an angle-type output is row · z, a rate row · ż, an acceleration-type
-    one row · z̈.
+    one row · z̈; ``("sum", ((kind, row), ...), gains)`` is the sum of such terms plus gains · T (the inputs
+    themselves: a bond torque from the vehicle's equilibrium at a station where an input acts).
     """
 
     mass: np.ndarray
@@ -186,14 +187,14 @@ def second_order_model(
         "attach_accel": ("accel", attach),
         signals.input_angle: ("angle", at_input),
         "twist": ("angle", attach - at_input),
-        "propellant_interface_torque": ("accel", sum(s.momentum for s in model.slices)),
+        "propellant_interface_torque": ("accel", model.propellant_momentum),
     }
     for s in model.slices:
         rows[slice_output("propellant_twist", s.station)] = ("angle", s.twist)
-        rows[slice_output("propellant_interface_torque", s.station)] = ("accel", s.momentum)
-        rows[slice_output("propellant_interface_shear_stress", s.station)] = (
-            "accel",
-            s.momentum / s.bond_area_moment,
+        torque = _bond_torque(s, signals)
+        rows[slice_output("propellant_interface_torque", s.station)] = torque
+        rows[slice_output("propellant_interface_shear_stress", s.station)] = _scaled(
+            torque, 1.0 / s.bond_area_moment
         )
     for port in signals.output_ports:
         row = model.vehicle[index[port.stations[0]]]
@@ -206,6 +207,34 @@ def second_order_model(
     return SecondOrderModel(
         model.mass, model.stiffness, model.damping, model.constraint, force, outputs, units, model
     )
+
+
+def branch_factor(k_branch: np.ndarray) -> np.ndarray:
+    """F with Fᵀ F = K for a Maxwell branch's stiffness: a vector (diagonal: one row per coordinate it acts
+    on, sqrt(k_j) there) or a symmetric positive semi-definite matrix (one row per nonzero eigenvalue)."""
+    if k_branch.ndim == 1:
+        acting = np.flatnonzero(k_branch)
+        return np.sqrt(k_branch[acting])[:, None] * np.eye(k_branch.size)[acting]
+    lam, vectors = np.linalg.eigh(0.5 * (k_branch + k_branch.T))
+    keep = lam > 1e-12 * max(lam.max(), 0.0)
+    return np.sqrt(lam[keep])[:, None] * vectors[:, keep].T
+
+
+def _bond_torque(s, signals: Signals) -> tuple:
+    """The torque through one bond: a slice's momentum rate, or, on the continuum grain, the vehicle
+    equilibrium at its station: the torques applied there minus the station's inertia, damping and spring
+    forces (a ``sum`` output: terms of each kind and a gain per input)."""
+    if s.reaction is None:
+        return ("accel", s.momentum)
+    a, c, k = s.reaction
+    gains = np.array([1.0 if station == s.station else 0.0 for station in signals.inputs.values()])
+    return ("sum", (("accel", -a), ("rate", -c), ("angle", -k)), gains)
+
+
+def _scaled(output: tuple, factor: float) -> tuple:
+    if output[0] != "sum":
+        return (output[0], output[1] * factor)
+    return ("sum", tuple((kind, row * factor) for kind, row in output[1]), output[2] * factor)
 
 
 def feedthrough(model: SecondOrderModel) -> np.ndarray:
@@ -397,8 +426,7 @@ def reduce(
     # the internal states carry the units of the modal ones and the branch forces stay symmetric.
     couplings = []
     for tau, k_branch in model.relaxation:
-        acting = np.flatnonzero(k_branch)
-        e = np.sqrt(k_branch[acting])[:, None] * t[acting]  # Eᵢ, per u
+        e = branch_factor(k_branch) @ t  # Eᵢ, per u
         if rigid:
             e[:, 0] = 0.0  # the rigid roll strains nothing (round-off otherwise, as for the damping)
         couplings.append((tau, e))
@@ -423,19 +451,26 @@ def reduce(
     elastic = t[:, 1:] @ f_modal[1:] if rigid else t @ f_modal
     elastic_accel = feedthrough(model) - rigid_accel if all_elastic else elastic
     c_rows, d_rows = [], []
-    for name, (kind, row) in model.outputs.items():
-        load = model.output_units[name] in ("N*m", "Pa")
-        static_accel = elastic_accel + rigid_accel if (rigid or load) else elastic_accel
+
+    def output_row(kind: str, row: np.ndarray, static_accel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         r = row @ t
         if kind == "angle":
-            c_rows.append(np.concatenate([r / scale, np.zeros(n + n_b)]))
-            d_rows.append(np.zeros(b.shape[1]))
-        elif kind == "rate":
-            c_rows.append(np.concatenate([np.zeros(n), r, np.zeros(n_b)]))
-            d_rows.append(np.zeros(b.shape[1]))
+            return np.concatenate([r / scale, np.zeros(n + n_b)]), np.zeros(b.shape[1])
+        if kind == "rate":
+            return np.concatenate([np.zeros(n), r, np.zeros(n_b)]), np.zeros(b.shape[1])
+        return np.concatenate([r @ acc_x, -r @ c_modal, r @ acc_beta]), row @ static_accel
+
+    for name, output in model.outputs.items():
+        load = model.output_units[name] in ("N*m", "Pa")
+        static_accel = elastic_accel + rigid_accel if (rigid or load) else elastic_accel
+        if output[0] == "sum":
+            parts = [output_row(kind, row, static_accel) for kind, row in output[1]]
+            c_rows.append(sum(p[0] for p in parts))
+            d_rows.append(sum(p[1] for p in parts) + output[2])
         else:
-            c_rows.append(np.concatenate([r @ acc_x, -r @ c_modal, r @ acc_beta]))
-            d_rows.append(row @ static_accel)
+            c_row, d_row = output_row(output[0], output[1], static_accel)
+            c_rows.append(c_row)
+            d_rows.append(d_row)
     units = model.output_units
     first = 0 if rigid else 1  # state names keep the system mode numbers
     state_units = {

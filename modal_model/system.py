@@ -6,7 +6,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, get_args
 
+import numpy as np
+
 from .errors import InputError
+from .grain import BoreProfile, Grain
 from .prony import PronySeries
 from .propellant import Bond, HollowCylinder
 from .vehicle import TorsionVehicle
@@ -25,6 +28,20 @@ DEFAULT_BASIS: Basis = "fixed-interface"
 #: twists within 1e-3 of the exact frequency response; 12 for margin. Free-free: the first version's 40,
 #: within 0.5 % in frequency.
 DEFAULT_PROPELLANT_MODES: dict[str, int] = {"fixed-interface": 12, "free-free": 40}
+
+#: How the grain meets the vehicle: the report's independent pure-shear slices, one per station, or the
+#: grain as a continuum along its length bonded to the case between the stations (:mod:`modal_model.grain`).
+CouplingModel = Literal["slices", "continuum"]
+COUPLING_MODELS: tuple[str, ...] = get_args(CouplingModel)
+#: Fixed-interface modes of the continuum grain (plus one residual vector per station); docs/VALIDATION.md
+#: section 9 has the convergence of the Atlas frequencies with it.
+DEFAULT_GRAIN_MODES = 24
+
+
+def check_coupling_model(model: str) -> CouplingModel:
+    if model not in COUPLING_MODELS:
+        raise InputError("coupling.model", f"must be one of {', '.join(COUPLING_MODELS)}; got {model!r}")
+    return model  # type: ignore[return-value]
 
 
 def check_basis(basis: str) -> Basis:
@@ -64,6 +81,13 @@ class PropellantVehicle:
         Needed for the viscoelastic assumption (the report's quasi-elastic law, eq 2-39).
     prony : PronySeries or None
         Needed for the prony assumption (the causal material), at the case's temperature.
+    coupling_model : {"slices", "continuum"}
+        The report's slices, or the grain as a continuum (:meth:`grain`) bonded along the case between the
+        attachment stations, which then only say where the case is held (their shares are not used).
+    bore : BoreProfile or None
+        The continuum's bore Ri(x) (default: the constant inner radius).
+    grain_start : float or None
+        The vehicle x [m] of the grain's aft end (default: centred on the attachment stations' span).
     """
 
     propellant: HollowCylinder
@@ -72,6 +96,9 @@ class PropellantVehicle:
     attachment_radius: Bond = "outer"
     viscoelastic: ViscoelasticModulus | None = None
     prony: PronySeries | None = None
+    coupling_model: CouplingModel = "slices"
+    bore: BoreProfile | None = None
+    grain_start: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "attachments", tuple(self.attachments))
@@ -91,6 +118,19 @@ class PropellantVehicle:
             raise InputError(
                 "coupling.attachment_radius", f"must be 'outer' or 'inner'; got {self.attachment_radius!r}"
             )
+        check_coupling_model(self.coupling_model)
+        if self.coupling_model == "continuum":
+            if self.attachment_radius != "outer":
+                raise InputError(
+                    "coupling.model", "the continuum grain is bonded at its outer radius (a case bond)"
+                )
+            x = self.grain_station_x()
+            if not np.any((x >= -1e-12) & (x <= self.grain().length + 1e-12)):
+                start, end = self.grain_start_x(), self.grain_start_x() + self.grain().length
+                raise InputError(
+                    "coupling.grain_start",
+                    f"the grain ({start:g} m to {end:g} m) spans no attachment station",
+                )
 
     @property
     def radius(self) -> float:
@@ -106,6 +146,26 @@ class PropellantVehicle:
             HollowCylinder(c.outer_radius, c.inner_radius, c.length * a.share, c.density, c.shear_modulus)
             for a in self.attachments
         ]
+
+    def grain(self) -> Grain:
+        """The propellant as a continuum grain (its bore: `bore`, else the constant inner radius)."""
+        c = self.propellant
+        bore = self.bore if self.bore is not None else BoreProfile.uniform(c.inner_radius, c.length)
+        return Grain(c.outer_radius, bore, c.density, c.shear_modulus)
+
+    def grain_start_x(self) -> float:
+        """The vehicle x [m] of the grain's aft end: `grain_start`, else centred on the stations' span."""
+        if self.grain_start is not None:
+            return self.grain_start
+        xs = [self.vehicle.stations[self.vehicle.index[a.station]].position for a in self.attachments]
+        return 0.5 * (min(xs) + max(xs) - self.grain().length)
+
+    def grain_station_x(self) -> np.ndarray:
+        """The attachment stations' x [m] from the grain's aft end."""
+        start = self.grain_start_x()
+        return np.array(
+            [self.vehicle.stations[self.vehicle.index[a.station]].position - start for a in self.attachments]
+        )
 
     def rigid_vehicle(self) -> TorsionVehicle:
         """The vehicle with each slice's rigid polar inertia lumped at its station (rigid assumption)."""

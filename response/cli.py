@@ -23,6 +23,7 @@ from modal_model.coupling import (
     couple,
 )
 from modal_model.statespace import RIGID_ROLL
+from modal_model.system import COUPLING_MODELS
 from modal_model.viscoelastic import viscoelastic_frequency
 
 from . import propellant_report, statespace_report, system_report
@@ -43,8 +44,10 @@ def _positive_int(text: str) -> int:
 def _load_case(args: argparse.Namespace):
     """The case, at ``--temperature`` where given (the Prony terms shifted by its WLF constants), with the
     ``--input-port`` and ``--output-port`` ports added to its own."""
-    case = load_case(args.case).with_ports(
-        getattr(args, "input_port", None) or (), getattr(args, "output_port", None) or ()
+    case = (
+        load_case(args.case)
+        .with_coupling_model(getattr(args, "coupling_model", None))
+        .with_ports(getattr(args, "input_port", None) or (), getattr(args, "output_port", None) or ())
     )
     temperature = getattr(args, "temperature", None)
     if temperature is not None:
@@ -436,6 +439,13 @@ def _add_port_options(p: argparse.ArgumentParser) -> None:
 
 
 def _add_model_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--coupling-model",
+        choices=COUPLING_MODELS,
+        default=None,
+        help="the grain as the report's independent slices, one per station, or as a continuum along its "
+        "length bonded to the case between the stations (default: the case's [coupling] model, else slices)",
+    )
     p.add_argument(
         "--basis",
         choices=BASES,

@@ -46,13 +46,15 @@ def direct_response(model, omega, output):
     space, no modes, the prony branches as complex stiffness), symmetrically equilibrated: the viscoelastic
     stiffnesses span eight decades."""
     n, n_c = model.mass.shape[0], model.constraint.shape[0]
-    kind, row = model.outputs[output]
+    spec = model.outputs[output]
+    # ("sum", terms, input gains) or (kind, row): a sum of kinds plus the unit input's own share
+    terms, gain = (spec[1], spec[2][0]) if spec[0] == "sum" else (((spec[0], spec[1]),), 0.0)
     out = []
     for w in omega:
         big = np.zeros((n + n_c, n + n_c), dtype=complex)
         big[:n, :n] = model.stiffness - w**2 * model.mass + 1j * w * model.damping
         for tau, k in model.relaxation:  # a Maxwell branch: k iωτ / (1 + iωτ) on its coordinates
-            big[:n, :n] += np.diag(k * 1j * w * tau / (1 + 1j * w * tau))
+            big[:n, :n] += (np.diag(k) if k.ndim == 1 else k) * 1j * w * tau / (1 + 1j * w * tau)
         big[:n, n:] = model.constraint.T
         big[n:, :n] = model.constraint
         d = np.ones(n + n_c)
@@ -61,7 +63,8 @@ def direct_response(model, omega, output):
             d[n:] = 1.0 / np.abs(big[n:, :n] * d[:n]).max(axis=1)
         rhs = np.concatenate([model.force[:, 0], np.zeros(n_c)])
         z = d[:n] * np.linalg.solve(d[:, None] * big * d[None, :], d * rhs)[:n]
-        out.append({"angle": 1.0, "rate": 1j * w, "accel": -(w**2)}[kind] * (row @ z))
+        factor = {"angle": 1.0, "rate": 1j * w, "accel": -(w**2)}
+        out.append(sum(factor[kind] * (row @ z) for kind, row in terms) + gain)
     return np.array(out)
 
 
