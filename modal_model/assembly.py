@@ -38,7 +38,7 @@ from scipy import linalg
 from .damping import UNDAMPED, Damping, propellant_modal_damping, vehicle_damping_matrix
 from .errors import InputError
 from .fixed_interface import FixedInterfaceModes, fixed_interface_modes
-from .grain import GrainReduction, craig_bampton, grain_mesh
+from .grain import RADIAL_ELEMENTS, GrainReduction, craig_bampton, grain_mesh, tributary_lengths
 from .propellant import HollowCylinder, ShearModes, bond_radius, check_modes, free_radius, shear_modes
 from .system import (
     DEFAULT_GRAIN_MODES,
@@ -119,6 +119,9 @@ class CoupledModel:
     momentum : numpy.ndarray or None
         Row: the whole propellant's angular momentum (the torque through all the bonds is momentum · z̈);
         None: the slices' sum.
+    grain : GrainReduction or None
+        The continuum grain's reduction, and `grain_field` (n_dofs, n): its rotation ψ = grain_field @ z
+        at every FE degree of freedom (for fields along the grain; the mesh stays here).
     settings : dict
         What produced it (basis, numbers of modes).
     """
@@ -134,6 +137,8 @@ class CoupledModel:
     relaxation: tuple[tuple[float, np.ndarray], ...] = ()
     settings: dict = field(default_factory=dict)
     momentum: np.ndarray | None = None
+    grain: GrainReduction | None = field(default=None, repr=False)
+    grain_field: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def size(self) -> int:
@@ -348,18 +353,19 @@ def _free_free(
     )
 
 
-def grain_reduction(system: PropellantVehicle, n_modes: int) -> GrainReduction:
+def grain_reduction(
+    system: PropellantVehicle, n_modes: int, radial_elements: int = RADIAL_ELEMENTS
+) -> GrainReduction:
     """The system's grain meshed and reduced to its attachment stations (cached: the FE is the cost)."""
     stations = tuple(a.station for a in system.attachments)
-    return _reduction(system.grain(), stations, tuple(system.grain_station_x().tolist()), n_modes)
+    x = tuple(system.grain_station_x().tolist())
+    return _reduction(system.grain(), stations, x, n_modes, radial_elements)
 
 
 @functools.lru_cache(maxsize=8)
-def _reduction(
-    grain, stations: tuple[str, ...], station_x: tuple[float, ...], n_modes: int
-) -> GrainReduction:
+def _reduction(grain, stations: tuple[str, ...], station_x: tuple[float, ...], n_modes: int, radial: int):
     x = np.array(station_x)
-    return craig_bampton(grain_mesh(grain, breaks=x), stations, x, n_modes)
+    return craig_bampton(grain_mesh(grain, radial_elements=radial, breaks=x), stations, x, n_modes)
 
 
 def _grain_damping(
@@ -383,9 +389,14 @@ def _grain_damping(
 
 
 def _continuum(
-    system: PropellantVehicle, assumption: Assumption, damping: Damping, n_modes: int, count: int | None
+    system: PropellantVehicle,
+    assumption: Assumption,
+    damping: Damping,
+    n_modes: int,
+    count: int | None,
+    radial_elements: int,
 ) -> CoupledModel:
-    red = grain_reduction(system, n_modes)
+    red = grain_reduction(system, n_modes, radial_elements)
     index = system.vehicle.index
     bare = system.vehicle
     t_v = vehicle_coordinates(system.rigid_vehicle(), count)
@@ -418,7 +429,7 @@ def _continuum(
     fe = red.fe
     grain = system.grain()
     momentum = np.asarray(fe.mass.sum(axis=0)).ravel() @ red.basis @ q  # ∫ δ r² ψ̇ dV
-    lengths = _tributary_lengths(red.station_x, grain.length)
+    lengths = tributary_lengths(grain, red.station_x)
     out = []
     m_v, k_v = vehicle.T @ bare.mass_matrix(), vehicle.T @ bare.stiffness_matrix()
     c_v = vehicle.T @ vehicle_damping_matrix(bare, damping)
@@ -448,21 +459,8 @@ def _continuum(
     }
     return CoupledModel(
         assumption, "fixed-interface", mass, stiffness, c, np.zeros((0, n)), vehicle, tuple(out), relaxation,
-        settings, momentum,
+        settings, momentum, red, red.basis @ q,
     )  # fmt: skip
-
-
-def _tributary_lengths(station_x: np.ndarray, length: float) -> np.ndarray:
-    """∫ N_s dx over the grain [m] for each station's hat function: the bond length a station holds (the
-    bond stress is its bond torque over 2π R0² times this)."""
-    x = np.linspace(0.0, length, 2001)
-    order = np.argsort(station_x)
-    out = np.zeros(station_x.size)
-    for k, s in enumerate(order):
-        unit = np.zeros(station_x.size)
-        unit[k] = 1.0
-        out[s] = np.trapezoid(np.interp(x, station_x[order], unit), x)
-    return out
 
 
 def _rigid(system: PropellantVehicle, damping: Damping, count: int | None, basis: Basis) -> CoupledModel:
@@ -508,6 +506,7 @@ def assemble(
     vehicle_modes_count: int | None = None,
     damping: Damping | None = None,
     residual: bool = True,
+    grain_radial_elements: int = RADIAL_ELEMENTS,
 ) -> CoupledModel:
     """The coupled model of `system` for one assumption in one basis.
 
@@ -528,6 +527,8 @@ def assemble(
     residual : bool
         Fixed-interface basis: add each slice's residual inertia vector (default; False gives the plain
         Craig–Bampton basis, for the convergence study).
+    grain_radial_elements : int
+        The continuum grain's mesh: elements across the wall (the mesh-convergence study).
 
     Returns
     -------
@@ -541,7 +542,7 @@ def assemble(
         return _rigid(system, damping, vehicle_modes_count, basis)
     if system.coupling_model == "continuum":
         n_modes = check_modes(DEFAULT_GRAIN_MODES if propellant_modes is None else propellant_modes)
-        return _continuum(system, assumption, damping, n_modes, vehicle_modes_count)
+        return _continuum(system, assumption, damping, n_modes, vehicle_modes_count, grain_radial_elements)
     n_modes = check_modes(DEFAULT_PROPELLANT_MODES[basis] if propellant_modes is None else propellant_modes)
     if basis == "fixed-interface":
         return _fixed_interface(system, assumption, damping, n_modes, vehicle_modes_count, residual)

@@ -35,6 +35,7 @@ from scipy import linalg, sparse
 from scipy.sparse import linalg as sparse_linalg
 
 from .errors import InputError
+from .propellant import HollowCylinder, shear_modes
 
 #: Default mesh density: radial elements across the wall, and axial elements per wall thickness.
 RADIAL_ELEMENTS = 8
@@ -238,18 +239,28 @@ def fixed_face_modes(fe: GrainMesh, n_modes: int) -> tuple[np.ndarray, np.ndarra
     return omega, shapes
 
 
-def interface_interpolation(fe: GrainMesh, station_x: np.ndarray) -> np.ndarray:
-    """T (bonded dofs, stations): the bonded face's rotation ψ(R0, x) = Σ_s N_s(x) θ_s, N_s the linear hat
-    functions over the stations' x (from the grain's aft end), constant beyond the outermost stations."""
+def hat_functions(x: np.ndarray, station_x: np.ndarray) -> np.ndarray:
+    """N (len(x), stations): the linear hat functions over the stations' x, constant beyond the outermost
+    stations; Σ_s N_s(x) = 1 (a common rotation is reproduced)."""
     station_x = np.asarray(station_x, dtype=float)
     order = np.argsort(station_x)
-    x = fe.location[0, fe.bonded]
-    t = np.zeros((x.size, station_x.size))
+    out = np.zeros((np.size(x), station_x.size))
     for k, s in enumerate(order):
-        unit = np.zeros(station_x.size)
-        unit[k] = 1.0
-        t[:, s] = np.interp(x, station_x[order], unit)
-    return t
+        out[:, s] = np.interp(x, station_x[order], np.eye(station_x.size)[k])
+    return out
+
+
+def interface_interpolation(fe: GrainMesh, station_x: np.ndarray) -> np.ndarray:
+    """T (bonded dofs, stations): the bonded face's rotation ψ(R0, x) = Σ_s N_s(x) θ_s, x from the grain's
+    aft end (:func:`hat_functions`)."""
+    return hat_functions(fe.location[0, fe.bonded], station_x)
+
+
+def tributary_lengths(grain: Grain, station_x: np.ndarray) -> np.ndarray:
+    """∫ N_s dx over the grain [m] for each station: the bond length a station holds (its bond stress is its
+    bond torque over 2π R0² times this)."""
+    x = np.linspace(0.0, grain.length, 2001)
+    return np.trapezoid(hat_functions(x, station_x), x, axis=0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -333,3 +344,33 @@ def craig_bampton(
     return GrainReduction(
         tuple(stations), station_x, 0.5 * (mass + mass.T), 0.5 * (stiffness + stiffness.T), omega, basis, fe
     )
+
+
+def closed_form_modes(grain: Grain, radial: int, axial: int) -> tuple[np.ndarray, list[tuple[int, int]]]:
+    """A uniform grain with the bonded face held and free bore and ends: ψ = p_n(r)/r cos(mπx/L) with
+    ω² = (G/δ)(λ_n² + (mπ/L)²), λ_n the exact free-pinned Bessel roots (n = 1..radial, m = 0..axial-1),
+    sorted by ω, with their (n, m). Not defined for a bore that varies."""
+    if len(set(grain.bore.radius)) != 1:
+        raise InputError("coupling.bore", "the closed form is for a uniform bore")
+    cylinder = HollowCylinder(
+        grain.outer_radius, grain.bore.radius[0], grain.length, grain.density, grain.shear_modulus
+    )
+    c2 = grain.shear_modulus / grain.density
+    lam = shear_modes(cylinder, radial, "free-pinned").omega / np.sqrt(c2)
+    pairs = [(n + 1, m) for n in range(radial) for m in range(axial)]
+    omega = np.array([np.sqrt(c2 * (lam[n - 1] ** 2 + (m * np.pi / grain.length) ** 2)) for n, m in pairs])
+    order = np.argsort(omega)
+    return omega[order], [pairs[k] for k in order]
+
+
+def mode_labels(grain: Grain, omega: np.ndarray, tolerance: float = 1e-3) -> list[tuple[int, int] | None]:
+    """(n, m) of each FE mode of a uniform grain (the closed-form mode within `tolerance`), None where the
+    bore varies or nothing is that close."""
+    if len(set(grain.bore.radius)) != 1:
+        return [None] * len(omega)
+    exact, pairs = closed_form_modes(grain, 12, 4 * len(omega) + 4)
+    labels = []
+    for w in omega:
+        k = int(np.argmin(np.abs(exact / w - 1)))
+        labels.append(pairs[k] if abs(exact[k] / w - 1) < tolerance else None)
+    return labels

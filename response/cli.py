@@ -62,6 +62,9 @@ def _load_case(args: argparse.Namespace):
 
 def _cmd_propellant(args: argparse.Namespace) -> int:
     case = _load_case(args)
+    if case.system is not None and case.system.coupling_model == "continuum" and args.model != "prony":
+        print(_grain_modes(case, args))
+        return 0
     if args.model == "prony":
         report = propellant_report.prony_report(case)
         if args.output:
@@ -85,6 +88,22 @@ def _cmd_propellant(args: argparse.Namespace) -> int:
     result = PropellantModes(case, args.model, modes, omega)
     print(propellant_report.to_json(result) if args.json else propellant_report.to_table(result))
     return 0
+
+
+def _grain_modes(case, args: argparse.Namespace) -> str:
+    from modal_model.assembly import grain_reduction
+    from modal_model.grain import fixed_face_modes, mode_labels
+
+    fe = grain_reduction(case.system, args.modes).fe
+    omega, _ = fixed_face_modes(fe, args.modes)
+    shown = omega
+    if args.model == "viscoelastic":
+        if case.viscoelastic is None:
+            raise InputError("model", f"case {case.name!r} has no [propellant.viscoelastic] section")
+        shown = viscoelastic_frequency(omega, case.propellant.shear_modulus, case.viscoelastic)
+    labels = mode_labels(case.system.grain(), omega)
+    result = propellant_report.GrainModes(case, args.model, omega, shown, labels, fe.n_dofs)
+    return propellant_report.grain_to_json(result) if args.json else propellant_report.grain_to_table(result)
 
 
 def _system_modes(args: argparse.Namespace):
@@ -547,6 +566,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="Bessel solution, or the Appendix C approximation (free-free only) (default exact)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    p.add_argument(
+        "--coupling-model",
+        choices=COUPLING_MODELS,
+        default=None,
+        help="continuum: the grain's modes with its bonded face held, from its axisymmetric FE model, with "
+        "(n, m) labels for a uniform bore (--boundary and --method do not apply)",
+    )
     p.set_defaults(run=_cmd_propellant)
 
     p = sub.add_parser(

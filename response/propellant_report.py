@@ -61,6 +61,76 @@ def to_json(result: PropellantModes) -> str:
     )
 
 
+@dataclass(frozen=True, eq=False)
+class GrainModes:
+    """The continuum grain's modes with its bonded face held (result object).
+
+    Attributes
+    ----------
+    case : Case
+    model : {"elastic", "viscoelastic"}
+    omega_elastic, omega : numpy.ndarray
+        At G0, and of the requested model (eq 2-39 for viscoelastic) [rad/s].
+    labels : list
+        (n, m) of each mode for a uniform bore (radial order n, axial half-waves m), else None.
+    dofs : int
+        Degrees of freedom of the FE mesh.
+    """
+
+    case: Case
+    model: str
+    omega_elastic: np.ndarray
+    omega: np.ndarray
+    labels: list
+    dofs: int
+
+
+def grain_records(result: GrainModes) -> list[dict]:
+    """The same keys as :func:`records` where they apply (mass-normalized shapes: generalized inertia 1),
+    plus the mode's (n, m)."""
+    return [
+        {
+            "index": i,
+            "omega_rad_s": float(result.omega[i]),
+            "omega_elastic_rad_s": float(result.omega_elastic[i]),
+            "frequency_hz": float(result.omega[i] / (2.0 * np.pi)),
+            "generalized_inertia_kg_m2": 1.0,
+            "n": None if label is None else label[0],
+            "m": None if label is None else label[1],
+        }
+        for i, label in enumerate(result.labels)
+    ]
+
+
+def grain_to_json(result: GrainModes) -> str:
+    return json.dumps(
+        {
+            "case": result.case.name,
+            "coupling_model": "continuum",
+            "boundary": "bonded face held, bore and ends free",
+            "model": result.model,
+            "fe_dofs": result.dofs,
+            "modes": grain_records(result),
+        },
+        indent=2,
+    )
+
+
+def grain_to_table(result: GrainModes) -> str:
+    lines = [
+        f"Continuum grain of {result.case.name}: modes with the bonded face held ({result.dofs} FE dofs, "
+        f"{result.model})",
+        f"{'index':>5s} {'omega [rad/s]':>14s} {'f [Hz]':>10s} {'(n, m)':>8s}",
+    ]
+    for row in grain_records(result):
+        label = "" if row["n"] is None else f"({row['n']}, {row['m']})"
+        lines.append(
+            f"{row['index']:>5d} {row['omega_rad_s']:>14.4f} {row['frequency_hz']:>10.4f} {label:>8s}"
+        )
+    lines.append("(n: radial order, m: axial half-waves, for a uniform bore; shapes mass-normalized)")
+    return "\n".join(lines)
+
+
 def to_table(result: PropellantModes) -> str:
     """A readable table with units in the header."""
     c = result.case.propellant
