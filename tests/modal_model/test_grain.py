@@ -237,3 +237,25 @@ def test_the_slices_differ_from_the_continuum(continuum):
     assert continuum.system.grain().polar_inertia() == pytest.approx(
         sum(s.polar_inertia for s in ATLAS.system.slices)
     )
+
+
+@pytest.mark.parametrize(("assumption", "tolerance"), [("elastic", 3e-3), ("prony", 1e-6)])
+def test_one_station_continuum_responds_like_one_slice(assumption, tolerance):
+    """Bonded to station 36 only, damped, the causal material included: the continuum's Maxwell branches
+    act on its full Craig–Bampton stiffness (constraint and fixed-interface modes), the slices' on each
+    shear mode; two independent constructions of the same axially uniform physics. Frequency responses of
+    the vehicle and of the bond torque per unit booster torque, 5 to 70 Hz: prony within 7e-8; elastic within
+    1.7e-3 at 70 Hz (5e-4 with 48 grain modes): the 5 % modal damping ratio falls on different residual
+    vectors in the two bases, the material has no loss of its own to fix it."""
+    import control
+
+    c = case_from_document(*_atlas_document({"stations": ["36"]}))
+    w = 2 * np.pi * np.array([5.0, 30.0, 45.0, 70.0])
+    responses = []
+    for case in (c, c.with_coupling_model("continuum")):
+        model = case.statespace(assumption)
+        h = np.asarray(control.frequency_response(model.ss, w).complex)[:, 0]
+        names = list(model.output_units)
+        responses.append([h[names.index(n)] for n in ("attach_accel", "propellant_interface_torque_36")])
+    for slice_h, continuum_h in zip(*responses, strict=True):
+        assert np.abs(continuum_h / slice_h - 1).max() < tolerance, np.abs(continuum_h / slice_h - 1)
