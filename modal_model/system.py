@@ -88,6 +88,9 @@ class PropellantVehicle:
         The continuum's bore Ri(x) (default: the constant inner radius).
     grain_start : float or None
         The vehicle x [m] of the grain's aft end (default: centred on the attachment stations' span).
+    grain_axial_stiffness : float
+        The factor on G for the continuum's axial shear (1; 0 is the slices' assumption of no shear between
+        neighbouring slices, for the limit study in docs/VALIDATION.md section 9).
     """
 
     propellant: HollowCylinder
@@ -99,6 +102,7 @@ class PropellantVehicle:
     coupling_model: CouplingModel = "slices"
     bore: BoreProfile | None = None
     grain_start: float | None = None
+    grain_axial_stiffness: float = 1.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "attachments", tuple(self.attachments))
@@ -151,7 +155,7 @@ class PropellantVehicle:
         """The propellant as a continuum grain (its bore: `bore`, else the constant inner radius)."""
         c = self.propellant
         bore = self.bore if self.bore is not None else BoreProfile.uniform(c.inner_radius, c.length)
-        return Grain(c.outer_radius, bore, c.density, c.shear_modulus)
+        return Grain(c.outer_radius, bore, c.density, c.shear_modulus, self.grain_axial_stiffness)
 
     def grain_start_x(self) -> float:
         """The vehicle x [m] of the grain's aft end: `grain_start`, else centred on the stations' span."""

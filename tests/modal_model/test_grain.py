@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import itertools
 
 import numpy as np
 import pytest
@@ -13,7 +14,9 @@ from modal_model.assembly import assemble, undamped_modes
 from modal_model.case import case_from_document, read_document
 from modal_model.dynamic_stiffness import bonded_slice
 from modal_model.grain import BoreProfile, Grain, craig_bampton, fixed_face_modes, grain_mesh
-from modal_model.propellant import shear_modes
+from modal_model.propellant import HollowCylinder, shear_modes
+from modal_model.system import Attachment, PropellantVehicle
+from modal_model.vehicle import Spring, Station, TorsionVehicle
 from tests.modal_model.test_statespace import direct_response
 
 ATLAS = load_case("atlas-fire")
@@ -259,3 +262,41 @@ def test_one_station_continuum_responds_like_one_slice(assumption, tolerance):
         responses.append([h[names.index(n)] for n in ("attach_accel", "propellant_interface_torque_36")])
     for slice_h, continuum_h in zip(*responses, strict=True):
         assert np.abs(continuum_h / slice_h - 1).max() < tolerance, np.abs(continuum_h / slice_h - 1)
+
+
+def _long_grain(n: int) -> PropellantVehicle:
+    """A 2 m grain on n equally spaced stations (a shaft of its own, stiff enough to share the load), one
+    slice per station of length 2 m / n: the station at the centre of the bond length its hat holds."""
+    length = 2.0
+    cylinder = HollowCylinder(0.3, 0.1, length, 1750.0, 1e6)
+    stations = [Station("base", -0.5, 5.0)] + [
+        Station(f"s{k}", (k + 0.5) * length / n, 2.0 / n) for k in range(n)
+    ]
+    names = [s.name for s in stations]
+    springs = [Spring("base", "s0", 1e6)] + [Spring(a, b, 1e6 * n) for a, b in itertools.pairwise(names[1:])]
+    vehicle = TorsionVehicle(tuple(stations), tuple(springs), ())
+    return PropellantVehicle(cylinder, vehicle, tuple(Attachment(f"s{k}", 1.0 / n) for k in range(n)))
+
+
+def test_without_axial_stiffness_the_continuum_tends_to_the_slices():
+    """The slice model's assumption is no shear between neighbouring slices: the continuum with its axial
+    stiffness set to zero tends to the slices as the stations crowd (its bond follows the case's rotation
+    interpolated between stations, the slices' is held to one station each): the first five system
+    frequencies differ by 3.7e-3, 9.4e-4, 2.5e-4 for 8, 16, 32 stations, second order in the spacing. With
+    the grain's own axial stiffness they stay 16 % apart: the axial shear is not small."""
+    differences, isotropic = [], []
+    for n in (8, 16, 32):
+        slices = _long_grain(n)
+        w_s = undamped_modes(assemble(slices, "elastic"))[0][1:6]
+        cont = dataclasses.replace(
+            slices, coupling_model="continuum", grain_start=0.0, grain_axial_stiffness=0.0
+        )
+        w_c = undamped_modes(assemble(cont, "elastic"))[0][1:6]
+        differences.append(np.abs(w_c / w_s - 1).max())
+        w_1 = undamped_modes(assemble(dataclasses.replace(cont, grain_axial_stiffness=1.0), "elastic"))[0][
+            1:6
+        ]
+        isotropic.append(np.abs(w_1 / w_s - 1).max())
+    rates = np.log2(np.array(differences[:-1]) / np.array(differences[1:]))
+    assert differences[-1] < 5e-4 and np.all(rates > 1.8), (differences, rates)
+    assert min(isotropic) > 0.1, isotropic
