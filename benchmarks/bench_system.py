@@ -1,4 +1,5 @@
-"""System benchmarks: the full Atlas three-assumption solve at default settings, and the FE reference.
+"""System benchmarks: the full Atlas three-assumption solve at default settings, the FE reference, and the
+continuum grain (mesh, reduction, coupled solve; the state-space sizes it gives).
 
 .venv/bin/python benchmarks/bench_system.py
 """
@@ -34,6 +35,17 @@ def main() -> None:
     for n in (40, 60):
         t = best_of(lambda n=n: couple(system, "elastic", method="fe", fe_elements=n), repeat=3)
         print(f"FE reference, 4 slices x {n} cubic elements: {t * 1e3:8.1f} ms")
+    continuum = case.with_coupling_model("continuum")
+    start = time.perf_counter()
+    couple(continuum.system, "elastic")
+    cold = time.perf_counter() - start
+    warm = best_of(lambda: couple(continuum.system, "elastic"), repeat=5)
+    print(
+        f"continuum grain, elastic: {cold * 1e3:8.1f} ms cold (mesh and reduction), {warm * 1e3:8.1f} ms warm"
+    )
+    for a in ("elastic", "prony"):
+        slices, grain = case.statespace(a).ss.nstates, continuum.statespace(a).ss.nstates
+        print(f"  state-space states, {a:8s}: slices {slices}, continuum {grain}")
 
 
 if __name__ == "__main__":
