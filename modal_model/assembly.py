@@ -463,6 +463,66 @@ def _continuum(
     )  # fmt: skip
 
 
+def _rigid_continuum(
+    system: PropellantVehicle, damping: Damping, count: int | None, radial_elements: int
+) -> CoupledModel:
+    """The continuum grain rigid in shear (G → ∞): bonded along the case, it turns all its attachment
+    stations together (a constraint G z = 0) and adds its inertia through the constraint modes' mass, which
+    a common rotation reduces to the grain's polar inertia. The limit of the elastic continuum (tested)."""
+    red = grain_reduction(system, 0, radial_elements)
+    index = system.vehicle.index
+    bare = system.vehicle
+    t_v = vehicle_coordinates(system.rigid_vehicle(), count)
+    n, n_s = t_v.shape[1], red.n_stations
+    stations = t_v[[index[s] for s in red.stations]]  # θ_s = rows · z
+    m_ss = red.mass[:n_s, :n_s]
+    mass = t_v.T @ bare.mass_matrix() @ t_v + stations.T @ m_ss @ stations
+    constraint = stations[1:] - stations[0]  # every attachment station turns with the first
+    momentum = np.ones(n_s) @ m_ss @ stations
+    m_v, c_v, k_v = (
+        t_v.T @ matrix
+        for matrix in (bare.mass_matrix(), vehicle_damping_matrix(bare, damping), bare.stiffness_matrix())
+    )
+    grain = system.grain()
+    lengths = tributary_lengths(grain, red.station_x)
+    out = []
+    for k, station in enumerate(red.stations):
+        j = index[station]
+        theta = t_v[j]
+        x_s = float(np.clip(red.station_x[k], 0.0, grain.length))
+        equivalent = HollowCylinder(
+            grain.outer_radius, float(grain.bore(x_s)), lengths[k], grain.density, grain.shear_modulus
+        )
+
+        def deflection(r, theta=theta):
+            return np.atleast_1d(np.asarray(r, dtype=float))[:, None] * theta[None, :]  # u_θ = r θ
+
+        out.append(
+            BondedSlice(
+                station,
+                equivalent,
+                "outer",
+                np.zeros(n),
+                np.zeros(n),
+                deflection,
+                red,
+                (m_v[:, j], c_v[:, j], k_v[:, j]),
+            )
+        )
+    c = t_v.T @ vehicle_damping_matrix(bare, damping) @ t_v
+    settings = {
+        "basis": "fixed-interface",
+        "coupling_model": "continuum",
+        "propellant_modes": 0,
+        "vehicle_modes": n,
+    }
+    stiffness = t_v.T @ bare.stiffness_matrix() @ t_v
+    return CoupledModel(
+        "rigid", "fixed-interface", mass, stiffness, c, constraint, t_v, tuple(out), (), settings, momentum,
+        red, red.basis[:, :n_s] @ stations,
+    )  # fmt: skip
+
+
 def _rigid(system: PropellantVehicle, damping: Damping, count: int | None, basis: Basis) -> CoupledModel:
     loaded = system.rigid_vehicle()
     index = system.vehicle.index
@@ -538,6 +598,8 @@ def assemble(
     assumption = system.check_assumption(assumption)
     basis = check_basis(basis)
     damping = UNDAMPED if damping is None else damping
+    if assumption == "rigid" and system.coupling_model == "continuum":
+        return _rigid_continuum(system, damping, vehicle_modes_count, grain_radial_elements)
     if assumption == "rigid":
         return _rigid(system, damping, vehicle_modes_count, basis)
     if system.coupling_model == "continuum":
