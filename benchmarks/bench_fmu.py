@@ -178,6 +178,10 @@ def python_breakdown(model, folder: Path, steps: int = 20_000) -> str:
     )
 
 
+def build(model, path: Path, backend: str, **options) -> Path:
+    return build_fmu(model, path, case_name="atlas-fire", attach_station="29", backend=backend, **options)
+
+
 def main() -> None:
     print(machine())
     case = load_case("atlas-fire")
@@ -193,13 +197,8 @@ def main() -> None:
         for backend in ("pythonfmu", "native"):
             for assumption in case.assumptions():
                 model = case.statespace(assumption)
-                path = build_fmu(
-                    model,
-                    folder / f"{assumption}-{backend}.fmu",
-                    case_name=case.name,
-                    attach_station="29",
-                    backend=backend,
-                )
+
+                path = build(model, folder / f"{assumption}-{backend}.fmu", backend)
                 f, c = fmpy_cost(path, outputs), libcosim_cost(path)
                 print(f"{backend:9s} {assumption:12s} ({model.ss.nstates:3d} states): ", end="")
                 print(f"fmpy {f * 1e6:7.1f} us/step ({f / base_fmpy:.2f}x no-op)   ", end="")
@@ -215,22 +214,9 @@ def main() -> None:
                         f"{'':9s} {'':12s} FMU alone in a C loop: {own * 1e6:7.2f} us/step; native speed-up: "
                         f"{py_own / own:.0f}x alone, {py_c / c:.1f}x inside libcosim"
                     )
-                    v3 = build_fmu(
-                        model,
-                        folder / f"{assumption}-{backend}-fmi3.fmu",
-                        case_name=case.name,
-                        attach_station="29",
-                        backend=backend,
-                        fmi_version=3,
-                    )
+                    v3 = build(model, folder / f"{assumption}-fmi3.fmu", backend, fmi_version=3)
                     cut = case.statespace(assumption, cutoff_hz=CUTOFF_HZ)
-                    short = build_fmu(
-                        cut,
-                        folder / f"{assumption}-cut.fmu",
-                        case_name=case.name,
-                        attach_station="29",
-                        backend=backend,
-                    )
+                    short = build(cut, folder / f"{assumption}-cut.fmu", backend)
                     print(f"{'':9s} {'':12s} FMI 3.0 under fmpy {fmpy_cost(v3, outputs) * 1e6:7.1f} us/step")
                     full, truncated = model_exchange_cost(path, outputs), model_exchange_cost(short, outputs)
                     print(

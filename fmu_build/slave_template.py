@@ -155,8 +155,10 @@ class TorsionSlave(Fmi2Slave):
             return
         for vr, value in zip(vrs, values, strict=True):  # all or nothing: check every value first
             if vr >= m:
-                what = self._outputs[vr - m] if vr < m + self._n_outputs else f"value reference {vr}"
-                self._refuse("fmi2SetReal", f"{what} is not an input; inputs are value references 0..{m - 1}")
+                self._refuse(
+                    "fmi2SetReal",
+                    f"value reference {vr} is not an input; inputs are value references 0..{m - 1}",
+                )
                 return
             if not math.isfinite(value):
                 self._refuse("fmi2SetReal", f"input {self._inputs[vr]} = {value} is not finite")

@@ -388,6 +388,47 @@ def _grain_damping(
     )
 
 
+def _vehicle_rows(system: PropellantVehicle, vehicle: np.ndarray, damping: Damping) -> tuple[np.ndarray, ...]:
+    """Vᵀ M, Vᵀ C, Vᵀ K of the bare vehicle (coordinates × stations): the model's vehicle matrices are these
+    times V, and a station's column is its inertia, damping and spring row in the model's coordinates."""
+    bare = system.vehicle
+    return tuple(
+        vehicle.T @ matrix
+        for matrix in (bare.mass_matrix(), vehicle_damping_matrix(bare, damping), bare.stiffness_matrix())
+    )
+
+
+def _grain_bonds(
+    system: PropellantVehicle, red: GrainReduction, field: np.ndarray, rows: tuple, deformable: bool
+) -> tuple[BondedSlice, ...]:
+    """One bond per attachment station of the continuum grain, ψ = field @ z at the FE dofs: the twist of
+    the bore against the bonded face at the station's x (zero for a grain rigid in shear), u_θ = r ψ there,
+    and the bond torque from the vehicle's equilibrium at the station (`rows`: :func:`_vehicle_rows`)."""
+    fe, grain, index = red.fe, system.grain(), system.vehicle.index
+    lengths = tributary_lengths(grain, red.station_x)
+    out = []
+    for k, station in enumerate(red.stations):
+        j = index[station]
+        x_s = float(np.clip(red.station_x[k], 0.0, grain.length))
+        bore = float(grain.bore(x_s))
+        twist = field[fe.at(x_s, bore)] - field[fe.at(x_s, grain.outer_radius)]
+        if not deformable:
+            twist = np.zeros_like(twist)
+        equivalent = HollowCylinder(grain.outer_radius, bore, lengths[k], grain.density, grain.shear_modulus)
+
+        def deflection(r, x_s=x_s):
+            r = np.atleast_1d(np.asarray(r, dtype=float))
+            return r[:, None] * np.array([field[fe.at(x_s, float(ri))] for ri in r])
+
+        reaction = tuple(m[:, j] for m in rows)
+        out.append(
+            BondedSlice(
+                station, equivalent, "outer", twist, np.zeros(field.shape[1]), deflection, red, reaction
+            )
+        )
+    return tuple(out)
+
+
 def _continuum(
     system: PropellantVehicle,
     assumption: Assumption,
@@ -398,11 +439,10 @@ def _continuum(
 ) -> CoupledModel:
     red = grain_reduction(system, n_modes, radial_elements)
     index = system.vehicle.index
-    bare = system.vehicle
     t_v = vehicle_coordinates(system.rigid_vehicle(), count)
     n_v, n_s = t_v.shape[1], red.n_stations
     n = n_v + red.n_modes
-    vehicle = _place(len(bare.stations), n, 0, t_v)
+    vehicle = _place(len(system.vehicle.stations), n, 0, t_v)
     # q (the reduction's coordinates) = Q z: the stations' rotations from the vehicle coordinates, then η.
     q = np.zeros((n_s + red.n_modes, n))
     q[:n_s] = vehicle[[index[s] for s in red.stations]]
@@ -413,12 +453,12 @@ def _continuum(
         omega = red.omega
     scale = system.prony.long_term_modulus / system.propellant.shear_modulus if assumption == "prony" else 1.0
     grain_k = red.stiffness.copy()
-    grain_k[n_s:, n_s:] = np.diag(omega**2) * scale if assumption == "prony" else np.diag(omega**2)
+    grain_k[n_s:, n_s:] = np.diag(omega**2) * scale
     grain_k[:n_s, :n_s] *= scale
-    mass = vehicle.T @ bare.mass_matrix() @ vehicle + q.T @ red.mass @ q
-    stiffness = vehicle.T @ bare.stiffness_matrix() @ vehicle + q.T @ grain_k @ q
-    c_vehicle = vehicle.T @ vehicle_damping_matrix(bare, damping) @ vehicle
-    c = c_vehicle + q.T @ _grain_damping(system, assumption, damping, red, omega) @ q
+    rows = _vehicle_rows(system, vehicle, damping)
+    mass = rows[0] @ vehicle + q.T @ red.mass @ q
+    stiffness = rows[2] @ vehicle + q.T @ grain_k @ q
+    c = rows[1] @ vehicle + q.T @ _grain_damping(system, assumption, damping, red, omega) @ q
     relaxation = ()
     if assumption == "prony":
         elastic = q.T @ red.stiffness @ q  # at G0: each branch adds its share g_i / G0 of it
@@ -426,40 +466,19 @@ def _continuum(
         relaxation = tuple(
             (tau, elastic * g / g0) for g, tau in zip(series.moduli, series.times, strict=True)
         )
-    fe = red.fe
-    grain = system.grain()
-    momentum = np.asarray(fe.mass.sum(axis=0)).ravel() @ red.basis @ q  # ∫ δ r² ψ̇ dV
-    lengths = tributary_lengths(grain, red.station_x)
-    out = []
-    m_v, k_v = vehicle.T @ bare.mass_matrix(), vehicle.T @ bare.stiffness_matrix()
-    c_v = vehicle.T @ vehicle_damping_matrix(bare, damping)
-    for k, station in enumerate(red.stations):
-        j = index[station]
-        x_s = float(np.clip(red.station_x[k], 0.0, grain.length))
-        bore = fe.at(x_s, float(grain.bore(x_s)))
-        face = fe.at(x_s, grain.outer_radius)
-        twist = (red.basis[bore] - red.basis[face]) @ q  # bore against bonded face, at the station's x
-        equivalent = HollowCylinder(
-            grain.outer_radius, float(grain.bore(x_s)), lengths[k], grain.density, grain.shear_modulus
-        )
-
-        def deflection(r, x_s=x_s):
-            r = np.atleast_1d(np.asarray(r, dtype=float))
-            rows = np.array([red.basis[fe.at(x_s, float(ri))] for ri in r]) @ q
-            return r[:, None] * rows  # u_θ = r ψ
-
-        reaction = (m_v[:, j], c_v[:, j], k_v[:, j])
-        out.append(BondedSlice(station, equivalent, "outer", twist, np.zeros(n), deflection, red, reaction))
+    field = red.basis @ q
+    momentum = np.asarray(red.fe.mass.sum(axis=0)).ravel() @ field  # ∫ δ r² ψ̇ dV
     settings = {
         "basis": "fixed-interface",
         "coupling_model": "continuum",
         "grain_modes": red.n_modes,
-        "grain_dofs": fe.n_dofs,
+        "grain_dofs": red.fe.n_dofs,
         "vehicle_modes": n_v,
     }
+    bonds = _grain_bonds(system, red, field, rows, deformable=True)
     return CoupledModel(
-        assumption, "fixed-interface", mass, stiffness, c, np.zeros((0, n)), vehicle, tuple(out), relaxation,
-        settings, momentum, red, red.basis @ q,
+        assumption, "fixed-interface", mass, stiffness, c, np.zeros((0, n)), vehicle, bonds, relaxation,
+        settings, momentum, red, field,
     )  # fmt: skip
 
 
@@ -470,56 +489,25 @@ def _rigid_continuum(
     stations together (a constraint G z = 0) and adds its inertia through the constraint modes' mass, which
     a common rotation reduces to the grain's polar inertia. The limit of the elastic continuum (tested)."""
     red = grain_reduction(system, 0, radial_elements)
-    index = system.vehicle.index
-    bare = system.vehicle
     t_v = vehicle_coordinates(system.rigid_vehicle(), count)
     n, n_s = t_v.shape[1], red.n_stations
-    stations = t_v[[index[s] for s in red.stations]]  # θ_s = rows · z
+    stations = t_v[[system.vehicle.index[s] for s in red.stations]]  # θ_s = rows · z
     m_ss = red.mass[:n_s, :n_s]
-    mass = t_v.T @ bare.mass_matrix() @ t_v + stations.T @ m_ss @ stations
+    rows = _vehicle_rows(system, t_v, damping)
+    mass = rows[0] @ t_v + stations.T @ m_ss @ stations
     constraint = stations[1:] - stations[0]  # every attachment station turns with the first
     momentum = np.ones(n_s) @ m_ss @ stations
-    m_v, c_v, k_v = (
-        t_v.T @ matrix
-        for matrix in (bare.mass_matrix(), vehicle_damping_matrix(bare, damping), bare.stiffness_matrix())
-    )
-    grain = system.grain()
-    lengths = tributary_lengths(grain, red.station_x)
-    out = []
-    for k, station in enumerate(red.stations):
-        j = index[station]
-        theta = t_v[j]
-        x_s = float(np.clip(red.station_x[k], 0.0, grain.length))
-        equivalent = HollowCylinder(
-            grain.outer_radius, float(grain.bore(x_s)), lengths[k], grain.density, grain.shear_modulus
-        )
-
-        def deflection(r, theta=theta):
-            return np.atleast_1d(np.asarray(r, dtype=float))[:, None] * theta[None, :]  # u_θ = r θ
-
-        out.append(
-            BondedSlice(
-                station,
-                equivalent,
-                "outer",
-                np.zeros(n),
-                np.zeros(n),
-                deflection,
-                red,
-                (m_v[:, j], c_v[:, j], k_v[:, j]),
-            )
-        )
-    c = t_v.T @ vehicle_damping_matrix(bare, damping) @ t_v
+    field = red.basis[:, :n_s] @ stations
     settings = {
         "basis": "fixed-interface",
         "coupling_model": "continuum",
         "propellant_modes": 0,
         "vehicle_modes": n,
     }
-    stiffness = t_v.T @ bare.stiffness_matrix() @ t_v
+    bonds = _grain_bonds(system, red, field, rows, deformable=False)
     return CoupledModel(
-        "rigid", "fixed-interface", mass, stiffness, c, constraint, t_v, tuple(out), (), settings, momentum,
-        red, red.basis[:, :n_s] @ stations,
+        "rigid", "fixed-interface", mass, rows[2] @ t_v, rows[1] @ t_v, constraint, t_v, bonds, (), settings,
+        momentum, red, field,
     )  # fmt: skip
 
 

@@ -91,10 +91,9 @@ def _cmd_propellant(args: argparse.Namespace) -> int:
 
 
 def _grain_modes(case, args: argparse.Namespace) -> str:
-    from modal_model.assembly import grain_reduction
-    from modal_model.grain import fixed_face_modes, mode_labels
+    from modal_model.grain import fixed_face_modes, grain_mesh, mode_labels
 
-    fe = grain_reduction(case.system, args.modes).fe
+    fe = grain_mesh(case.system.grain(), breaks=case.system.grain_station_x())  # the coupled model's mesh
     omega, _ = fixed_face_modes(fe, args.modes)
     shown = omega
     if args.model == "viscoelastic":

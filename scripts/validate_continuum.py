@@ -135,23 +135,39 @@ def main() -> None:
         print(
             f"| {name} | {system.grain().polar_inertia():.2f} | " + " | ".join(f"{v:.2f}" for v in w) + " |"
         )
+    print("\n## The rigid propellant: the continuum's stiff limit against the slices' lumping [rad/s]\n")
+    w_rigid = undamped_modes(assemble(cont_system, "rigid"))[0][1:8]
+    w_lumped = undamped_modes(assemble(case.system, "rigid"))[0][1]
+    print(f"first mode: continuum rigid {w_rigid[0]:.1f}, slices rigid {w_lumped:.1f}")
+    for factor in (1e2, 1e4, 1e6):
+        stiff = dataclasses.replace(
+            cont_system, propellant=dataclasses.replace(c, shear_modulus=c.shear_modulus * factor)
+        )
+        w = undamped_modes(assemble(stiff, "elastic"))[0][1:8]
+        print(
+            f"elastic continuum with G x {factor:g}: first seven within {np.abs(w / w_rigid - 1).max():.2e}"
+        )
+    print("\n## Twist and bond stress along the grain at the chug frequency, per unit booster torque\n")
     fig, (ax_t, ax_s) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+    start = cont_system.grain_start_x()
     for assumption, color in (("elastic", "C0"), ("prony", "C2")):
         x, twist, stress = along_the_grain(case, assumption)
-        start = cont_system.grain_start_x()
         ax_t.plot((x + start) / IN, np.abs(twist), color=color, label=f"continuum, {assumption}")
         ax_s.plot((x + start) / IN, np.abs(stress), color=color)
-        for station, (t_s, s_s) in station_values(case, assumption).items():
-            xs = case.system.vehicle.stations[case.system.vehicle.index[station]].position / IN
-            ax_t.plot(xs, abs(t_s), "o", color=color, mfc="none")
-            ax_s.plot(xs, abs(s_s), "o", color=color, mfc="none")
         print(
             f"{assumption}: peak |twist| {np.abs(twist).max():.3e} rad/(N m), peak |bond stress| "
-            f"{np.abs(stress).max():.3e} Pa/(N m) along the grain; slices at stations: "
-            + ", ".join(
-                f"{s}: {abs(v[0]):.3e}, {abs(v[1]):.3e}" for s, v in station_values(case, assumption).items()
-            )
+            f"{np.abs(stress).max():.3e} Pa/(N m) along the grain"
         )
+        for station, (t_s, s_s) in station_values(case, assumption).items():
+            xs = case.system.vehicle.stations[case.system.vehicle.index[station]].position
+            ax_t.plot(xs / IN, abs(t_s), "o", color=color, mfc="none")
+            ax_s.plot(xs / IN, abs(s_s), "o", color=color, mfc="none")
+            at = np.clip(xs - start, 0.0, x[-1])  # a station beyond the grain's end: read at the end
+            t_c, s_c = np.interp(at, x, np.abs(twist)), np.interp(at, x, np.abs(stress))
+            print(
+                f"  station {station}: slice twist {abs(t_s):.3e}, stress {abs(s_s):.3e}; continuum/slice "
+                f"twist {t_c / abs(t_s):.2f}, stress {s_c / abs(s_s):.2f}"
+            )
     ax_t.set_ylabel("|twist| per booster torque [rad/(N m)]")
     ax_t.set_title(
         f"atlas-fire at {CHUG_HZ:g} Hz: continuum grain (lines) and slices (circles, at their stations)"

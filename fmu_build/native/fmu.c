@@ -167,12 +167,13 @@ int fmu_set_real(Instance *m, const char *call, const unsigned vr[], size_t n, c
             return fmu_fail(m, call, detail);
         }
         if (vr[i] >= MODEL_N_INPUTS && !state) {
-            snprintf(detail, sizeof detail, "value reference %u is not an input; inputs are 0..%u", vr[i],
-                     MODEL_N_INPUTS - 1);
+            snprintf(detail, sizeof detail, "value reference %u is not an input; inputs are value references 0..%u",
+                     vr[i], MODEL_N_INPUTS - 1);
             return fmu_fail(m, call, detail);
         }
-        if (!isfinite(values[i])) {
-            snprintf(detail, sizeof detail, "value reference %u = %g is not finite", vr[i], values[i]);
+        if (!isfinite(values[i])) { /* the pythonfmu runtime's words: same refusal, same message */
+            if (state) snprintf(detail, sizeof detail, "state value reference %u = %g is not finite", vr[i], values[i]);
+            else snprintf(detail, sizeof detail, "input %s = %g is not finite", model_input_name(vr[i]), values[i]);
             return fmu_fail(m, call, detail);
         }
     }

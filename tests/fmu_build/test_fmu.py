@@ -135,6 +135,21 @@ def test_libcosim_equals_fmpy(atlas_fmus, assumption):
             assert np.abs(cosim[name] - fmpy_run.outputs[name][1:]).max() / scale < 1e-12
 
 
+def logging_callbacks(messages: list[str]) -> fmi2CallbackFunctions:
+    """FMI 2.0 callbacks that append each log message to `messages` (keep a reference while the FMU lives)."""
+
+    def log(env, name, status, category, message):
+        messages.append(message.decode())
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(log)
+    libc = ctypes.CDLL(None)
+    libc.calloc.restype = ctypes.c_void_p
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, size: libc.calloc(n, size))
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: libc.free(ctypes.c_void_p(p)))
+    return callbacks
+
+
 class Slave:
     """A low-level fmpy instance with its log messages captured."""
 
@@ -142,16 +157,7 @@ class Slave:
         self.md = read_model_description(str(path))
         self.messages = []
 
-        def log(env, name, status, category, message):
-            self.messages.append(message.decode())
-
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(log)
-        libc = ctypes.CDLL(None)
-        libc.calloc.restype = ctypes.c_void_p
-        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, size: libc.calloc(n, size))
-        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: libc.free(ctypes.c_void_p(p)))
-        self._callbacks = callbacks
+        callbacks = self._callbacks = logging_callbacks(self.messages)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.fmu = FMU2Slave(
             guid=self.md.guid,

@@ -10,19 +10,13 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Model,
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
+from fmpy.fmi2 import FMU2Model, FMU2Slave
 from fmpy.validation import validate_fmu
 
 from modal_model import load_case
 
 from .conftest import PORT_OPTIONS
+from .test_fmu import logging_callbacks
 
 
 def _pointer(array: np.ndarray):
@@ -111,18 +105,8 @@ class Model:
             instanceName="me",
         )
         self.messages = []
-
-        def log(env, name, status, category, message):
-            self.messages.append(message.decode())
-
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(log)
-        libc = ctypes.CDLL(None)
-        libc.calloc.restype = ctypes.c_void_p
-        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, size: libc.calloc(n, size))
-        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: libc.free(ctypes.c_void_p(p)))
-        self._callbacks = callbacks
-        self.fmu.instantiate(callbacks=callbacks, loggingOn=True)
+        self._callbacks = logging_callbacks(self.messages)
+        self.fmu.instantiate(callbacks=self._callbacks, loggingOn=True)
         self.fmu.setupExperiment(startTime=0.0)
         self.fmu.enterInitializationMode()
         self.fmu.exitInitializationMode()
