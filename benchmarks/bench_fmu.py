@@ -8,9 +8,7 @@ Exchange interface under fmpy's CVode.
 
 from __future__ import annotations
 
-import os
 import sys
-import sysconfig
 import tempfile
 import textwrap
 import time
@@ -21,7 +19,7 @@ import numpy as np
 from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from tests.fmu_build.libcosim import compile_c_host
+from tests.fmu_build.libcosim import compile_c_host, unpack_for_c_host
 
 STEPS = 100_000
 H = 1e-4
@@ -118,29 +116,10 @@ def c_host_cost(path: Path, folder: Path, steps: int = STEPS) -> float:
     """Per-step cost of fmi2SetReal + fmi2DoStep + fmi2GetReal(outputs) in a plain C loop (no master)."""
     import subprocess
 
-    import fmpy
-
-    host = compile_c_host(folder)
-    unzipped = Path(fmpy.extract(str(path), unzipdir=str(folder / f"x-{path.stem}")))
-    md = fmpy.read_model_description(str(path))
-    binary = next(unzipped.glob("binaries/linux64/*.so"))
-    resources = (unzipped / "resources").as_uri()
-    env = dict(os.environ)
-    if (unzipped / "resources" / "slavemodule.txt").exists():
-        # A pythonfmu binary does not link libpython: a plain C host must preload it and point the embedded
-        # interpreter at numpy (the "LD_PRELOAD trick" users of native hosts report; native needs none).
-        env["LD_PRELOAD"] = str(
-            Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
-        )
-        env["PYTHONPATH"] = sysconfig.get_paths()["purelib"]
-    n_outputs = sum(v.causality == "output" for v in md.modelVariables)
-    command = [str(host), "time", str(binary), md.guid, resources, str(steps), str(n_outputs)]
-    out = subprocess.run(command, capture_output=True, text=True, env=env)
-    if out.returncode != 0 and out.stdout.strip():
-        # Measured after the loop, before fmi2Terminate: a pythonfmu FMU's process aborts at exit in a plain
-        # C host (heap corruption in pythonfmu's interpreter teardown, with the FMU of a4b6870 as well).
-        print(f"  (C host exit status {out.returncode} after the timed loop: pythonfmu teardown)")
-    elif out.returncode != 0:
+    fmu = unpack_for_c_host(path, folder)
+    command = fmu.command(compile_c_host(folder), "time", str(steps), str(fmu.n_outputs))
+    out = subprocess.run(command, capture_output=True, text=True, env=fmu.environment)
+    if out.returncode != 0:
         raise RuntimeError(f"C host failed ({out.returncode}): {out.stderr.strip()[-300:]}")
     return float(out.stdout.strip())
 

@@ -13,12 +13,24 @@ lets the Python side decide: the wrapper turns any Python exception into fmi2Fat
 instance, and returns fmi2OK for every other call except fmi2DoStep, whose ``False`` it returns as
 fmi2Discard. So a forbidden call never raises here: it is logged with status fmi2Error, has no effect, and
 moves the instance to the error state, where every later step is discarded and every output reads NaN.
+
+Process exit (:func:`guard_wrapper_teardown`): pythonfmu's Linux wrapper (checked in 0.7.0) resets its
+global interpreter handle, a ``std::shared_ptr``, from a library destructor that runs after the C++
+runtime has already destroyed that handle at ``exit()`` (the library cannot be unloaded earlier: it has
+GNU-unique symbols, so ``dlclose`` keeps it). That second release decrements a word of freed heap memory;
+whether the host then aborts (``free(): corrupted unsorted chunks``) depends only on its heap layout, so it
+seemed to need several instances of this FMU, while a no-op pythonfmu FMU has the same invalid access under
+valgrind. The guard registers the wrapper's own exported ``finalizePythonInterpreter`` as an exit handler
+of its own, which runs first (exit handlers run last in, first out): the handle is released once, while it
+is alive, and both later releases find it empty.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
+import sys
 
 import numpy as np
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
@@ -38,6 +50,40 @@ ERROR = "error"
 DIAGNOSIS = (INITIALIZATION, STEP_COMPLETE, TERMINATED, ERROR)
 
 
+#: The wrapper binaries whose teardown is guarded in this process (by path: each FMU copy has its own).
+_GUARDED: set[str] = set()
+
+
+def guard_wrapper_teardown(identifier: str) -> None:
+    """Have every loaded copy of this FMU's wrapper (``<identifier>.so``) release its interpreter handle
+    at exit before the C++ runtime destroys it (the module docstring says why); Linux only, once per copy.
+
+    The binary is found in ``/proc/self/maps`` (hosts unpack FMUs wherever they like) and pinned
+    (``RTLD_NODELETE``), so the handler's code stays mapped until exit.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    suffix = f"/{identifier}.so"
+    try:
+        with open("/proc/self/maps") as maps:
+            loaded = {line.split(None, 5)[-1].strip() for line in maps if line.rstrip().endswith(suffix)}
+    except OSError:
+        return
+    register = ctypes.CDLL(None)["__cxa_atexit"]
+    register.argtypes = (ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p)
+    register.restype = ctypes.c_int
+    for path in sorted(loaded - _GUARDED):
+        try:
+            wrapper = ctypes.CDLL(path, mode=os.RTLD_NOLOAD | os.RTLD_NODELETE | os.RTLD_LOCAL)
+            release = ctypes.cast(wrapper["finalizePythonInterpreter"], ctypes.c_void_p)
+        except (OSError, AttributeError):  # not pythonfmu's wrapper, or not loaded as a library
+            continue
+        if register(release, None, None) == 0:
+            _GUARDED.add(path)
+
+
 class TorsionSlave(Fmi2Slave):
     """Co-simulation slave of an lvtorsion state-space model (named inputs and outputs)."""
 
@@ -45,6 +91,7 @@ class TorsionSlave(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        guard_wrapper_teardown(type(self).__name__)
         with np.load(f"{self.resources}/{MODEL_FILE}", allow_pickle=False) as data:
             matrices = [np.array(data[k], dtype=float) for k in ("A", "B", "C", "D")]
             self._guid = str(data["guid"])

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sysconfig
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -39,15 +43,53 @@ C_HOST_SOURCE = Path(__file__).parent / "fmi_c_host.c"
 
 def compile_c_host(folder: Path) -> Path:
     """Compile tests/fmu_build/fmi_c_host.c (a Python-free FMI 2.0 host) with fmpy's FMI headers."""
-    import subprocess
-
     import fmpy
 
     host = folder / "fmi_c_host"
     if not host.exists():
         include = Path(fmpy.__file__).parent / "c-code"
-        subprocess.run(
-            ["cc", "-O2", "-std=gnu99", f"-I{include}", str(C_HOST_SOURCE), "-o", str(host), "-ldl", "-lm"],
-            check=True,
-        )
+        flags = ["-O2", "-g", "-std=gnu99", f"-I{include}"]
+        subprocess.run(["cc", *flags, str(C_HOST_SOURCE), "-o", str(host), "-ldl", "-lm"], check=True)
     return host
+
+
+@dataclass(frozen=True)
+class UnpackedFmu:
+    """An FMU unpacked for the C host: its binary, GUID, resources URI, output count and environment."""
+
+    binary: Path
+    guid: str
+    resources: str
+    n_outputs: int
+    environment: dict
+
+    def command(self, host: Path, mode: str, *extra: str) -> list[str]:
+        return [str(host), mode, str(self.binary), self.guid, self.resources, *extra]
+
+
+def unpack_for_c_host(fmu: Path, folder: Path) -> UnpackedFmu:
+    """Unpack `fmu` below `folder` and say how a plain C process loads it.
+
+    A pythonfmu binary does not link libpython: a plain C host must preload it and point the embedded
+    interpreter at numpy (the "LD_PRELOAD trick" pythonfmu's README gives for native hosts); one BLAS
+    thread, as a host's own process would set it. The native binary needs none of this.
+    """
+    import fmpy
+
+    unzipped = Path(fmpy.extract(str(fmu), unzipdir=str(folder / f"x-{fmu.stem}")))
+    md = fmpy.read_model_description(str(fmu))
+    environment = dict(os.environ)
+    if (unzipped / "resources" / "slavemodule.txt").exists():
+        libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
+        environment |= {
+            "LD_PRELOAD": str(libpython),
+            "PYTHONPATH": sysconfig.get_paths()["purelib"],
+            "OPENBLAS_NUM_THREADS": "1",
+        }
+    return UnpackedFmu(
+        next(unzipped.glob("binaries/linux64/*.so")),
+        md.guid,
+        (unzipped / "resources").as_uri(),
+        sum(v.causality == "output" for v in md.modelVariables),
+        environment,
+    )
