@@ -808,8 +808,10 @@ def _add_chug_options(p: argparse.ArgumentParser) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``lvtorsion`` console script."""
     from .run import FmuRunError
+    from .threads import limit_native_threads
 
     args = build_parser().parse_args(argv)
+    limit_native_threads()
     try:
         return args.run(args)
     except InputError as exc:

@@ -35,6 +35,7 @@ from modal_model.zoh import ZohStepper
 
 from .compare import CAUSAL_OUTPUTS, Settings, slice_outputs
 from .signals import CHUG_FIELDS, Chug, chug_settings
+from .threads import one_thread
 
 DISTRIBUTIONS = {
     "normal": "normal(MEAN, SD)",
@@ -374,9 +375,11 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
 
 
 def run_batch(study: Study, indices: Sequence[int]) -> list[Sample]:
-    """One task: the samples `indices` (seeds from the study, so any batch gives the same samples)."""
+    """One task: the samples `indices` (seeds from the study, so any batch gives the same samples), with one
+    native thread whichever process runs it (:mod:`response.threads`)."""
     seeds = study.seeds()
-    return [run_sample(study, k, seeds[k]) for k in indices]
+    with one_thread():
+        return [run_sample(study, k, seeds[k]) for k in indices]
 
 
 def batches(samples: int, workers: int) -> list[list[int]]:

@@ -45,6 +45,14 @@ def gauss_legendre(a: float, b: float, n: int = 400) -> tuple[np.ndarray, np.nda
 
 
 @pytest.fixture(scope="session", autouse=True)
+def one_native_thread():
+    """The command line's thread policy for the tests that call the library in this process."""
+    from response.threads import limit_native_threads
+
+    limit_native_threads()
+
+
+@pytest.fixture(scope="session", autouse=True)
 def private_fmu_cache(tmp_path_factory):
     """Keep the tests' FMUs out of the user's cache (and start every session cold)."""
     import os

@@ -27,7 +27,9 @@ def chain_fmus(tmp_path_factory):
     model = load_case(CHAIN).statespace("elastic")
     out = {}
     for backend in ("pythonfmu", "native"):
-        path = build_fmu(model, folder / f"{backend}.fmu", case_name="chain", attach_station="b", backend=backend)
+        path = build_fmu(
+            model, folder / f"{backend}.fmu", case_name="chain", attach_station="b", backend=backend
+        )
         out[backend] = (unpack_for_c_host(path, folder), model)
     return out, compile_c_host(folder)
 

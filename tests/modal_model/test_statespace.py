@@ -259,7 +259,9 @@ def test_excluding_the_rigid_roll_leaves_loads_and_removes_exactly_the_rigid_bod
             assert np.abs(difference).max() <= 1e-9 * scale, name
         elif name in stations:
             rigid = difference * s ** stations[name]
-            np.testing.assert_allclose(rigid, 1.0 / inertia, rtol=1e-9, err_msg=name)
+            # 1e-8: python-control's dense solve per frequency of the 704-state prony model (eigenvalues
+            # to 1.8e5 rad/s) keeps about 8 digits at 5 rad/s (3.4e-9 measured with one BLAS thread).
+            np.testing.assert_allclose(rigid, 1.0 / inertia, rtol=1e-8, err_msg=name)
         else:  # twists: differences of rotations. 1e-8: the full model zeroes the round-off (up to 1e-9)
             # in the rigid roll's couplings to the prony branches, measured 2.9e-9 at 5 rad/s
             assert np.abs(difference).max() <= 1e-8 * scale, name
