@@ -11,6 +11,7 @@ import os
 
 from benchmarks.bench_propellant import machine
 from modal_model import load_case
+from modal_model.models import FULL, statespace
 from response.dispersion import make_study, run_study
 
 SAMPLES = 24
@@ -41,7 +42,7 @@ def sample_breakdown(case) -> str:
     torque = Chug().torque(t)
     for assumption in rebuilt.assumptions():
         t0 = time.perf_counter()
-        model = rebuilt.statespace(assumption)
+        model = statespace(rebuilt, assumption, FULL)
         t1 = time.perf_counter()
         stepper = ZohStepper(
             *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))

@@ -19,6 +19,8 @@ import numpy as np
 from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
+from modal_model.models import FULL, ModelOptions, statespace
+from modal_model.reduction import NONE
 from tests.fmu_build.libcosim import compile_c_host, unpack_for_c_host
 
 STEPS = 100_000
@@ -158,13 +160,13 @@ def python_breakdown(model, folder: Path, steps: int = 20_000) -> str:
 
 
 def build(model, path: Path, backend: str, **options) -> Path:
-    return build_fmu(model, path, case_name="atlas-fire", attach_station="29", backend=backend, **options)
+    return build_fmu(model, path, backend=backend, **options)
 
 
 def main() -> None:
     print(machine())
     case = load_case("atlas-fire")
-    outputs = list(case.statespace("rigid").output_units)
+    outputs = list(statespace(case, "rigid", FULL).output_units)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         noop = noop_fmu(folder, outputs)
@@ -175,7 +177,7 @@ def main() -> None:
         python_cost = {}
         for backend in ("pythonfmu", "native"):
             for assumption in case.assumptions():
-                model = case.statespace(assumption)
+                model = statespace(case, assumption, FULL)
 
                 path = build(model, folder / f"{assumption}-{backend}.fmu", backend)
                 f, c = fmpy_cost(path, outputs), libcosim_cost(path)
@@ -194,7 +196,7 @@ def main() -> None:
                         f"{py_own / own:.0f}x alone, {py_c / c:.1f}x inside libcosim"
                     )
                     v3 = build(model, folder / f"{assumption}-fmi3.fmu", backend, fmi_version=3)
-                    cut = case.statespace(assumption, cutoff_hz=CUTOFF_HZ)
+                    cut = statespace(case, assumption, ModelOptions(reduction=NONE, cutoff_hz=CUTOFF_HZ))
                     short = build(cut, folder / f"{assumption}-cut.fmu", backend)
                     print(f"{'':9s} {'':12s} FMI 3.0 under fmpy {fmpy_cost(v3, outputs) * 1e6:7.1f} us/step")
                     full, truncated = model_exchange_cost(path, outputs), model_exchange_cost(short, outputs)

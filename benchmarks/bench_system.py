@@ -11,6 +11,7 @@ import time
 from benchmarks.bench_propellant import best_of, machine
 from modal_model import load_case
 from modal_model.coupling import couple
+from modal_model.models import FULL, statespace
 
 
 def main() -> None:
@@ -44,7 +45,10 @@ def main() -> None:
         f"continuum grain, elastic: {cold * 1e3:8.1f} ms cold (mesh and reduction), {warm * 1e3:8.1f} ms warm"
     )
     for a in ("elastic", "prony"):
-        slices, grain = case.statespace(a).ss.nstates, continuum.statespace(a).ss.nstates
+        slices, grain = (
+            statespace(case, a, FULL).ss.nstates,
+            statespace(continuum, a, FULL).ss.nstates,
+        )
         print(f"  state-space states, {a:8s}: slices {slices}, continuum {grain}")
 
 

@@ -30,6 +30,7 @@ from roll_autopilot import ACTUATOR_LAG_S, PORTS, autopilot, rigid_inertia
 
 from fmu_build.builder import build_fmu
 from modal_model import load_case
+from modal_model.models import statespace
 
 STEP = 1e-3  # master step [s]
 DURATION = 0.6  # [s]
@@ -133,12 +134,10 @@ def main(argv=None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     case = load_case("atlas-fire").with_ports(*PORTS)
-    model = case.statespace("elastic")
+    model = statespace(case, "elastic")
     controller = autopilot(rigid_inertia(model), 2.0)
     kp, kd = (-float(np.asarray(controller.B)[0, j]) * ACTUATOR_LAG_S for j in (0, 1))
-    plant = build_fmu(
-        model, out / "torsion.fmu", case_name="atlas-fire", attach_station="29", backend="native"
-    )
+    plant = build_fmu(model, out / "torsion.fmu", backend="native")
     with tempfile.TemporaryDirectory() as tmp:
         pilot = build_controller(kp, kd, ACTUATOR_LAG_S, Path(tmp))
         pilot = Path(pilot.replace(out / pilot.name))

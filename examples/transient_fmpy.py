@@ -23,6 +23,7 @@ from fmpy.fmi2 import FMU2Slave
 
 from fmu_build.builder import build_fmu
 from modal_model import load_case
+from modal_model.models import statespace
 from response.signals import Chug
 
 OUTPUT = "propellant_interface_shear_stress_36"  # the bond of the slice at station 36
@@ -62,8 +63,8 @@ def main() -> None:
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     case = load_case("atlas-fire")
-    model = case.statespace("prony")
-    path = build_fmu(model, args.out / "atlas_fire_prony.fmu", case_name=case.name, attach_station="29",
+    model = statespace(case, "prony")
+    path = build_fmu(model, args.out / "atlas_fire_prony.fmu",
                      backend="native")  # fmt: skip
     chug, duration = Chug(frequency=40.0, amplitude=1.0e4), 1.0
     t_ref, reference = run(path, 5e-4, duration, chug, "zero")

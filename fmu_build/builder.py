@@ -15,18 +15,52 @@ from modal_model import InputError
 from modal_model.statespace import TorsionStateSpace
 
 from .model_description import Identity, build_metadata, model_guid, model_identifier, variable_descriptions
-from .native import build_native
+from .native import FMI_VERSIONS, build_native
 from .pythonfmu_backend import build_pythonfmu
 
-BACKENDS = ("pythonfmu", "native")
+#: The backends, each with the FMI versions it writes.
+BACKENDS = {"pythonfmu": (2,), "native": FMI_VERSIONS}
+
+
+def check_request(backend: str, fmi_version: int) -> None:
+    """Refuse an unknown backend or a version the backend does not write (naming the field)."""
+    if backend not in BACKENDS:
+        raise InputError("backend", f"unknown backend {backend!r}; allowed: {', '.join(BACKENDS)}")
+    if fmi_version not in BACKENDS[backend]:
+        versions = ", ".join(str(v) for v in BACKENDS[backend])
+        hint = "; FMI 3.0 FMUs come from the native backend" if fmi_version == 3 else ""
+        message = f"the {backend} backend writes FMI {versions}; got {fmi_version!r}{hint}"
+        raise InputError("fmi_version", message)
+
+
+def fmu_file_name(model: TorsionStateSpace) -> str:
+    """The default file name: the model identifier and a tag for each setting that changes the answer away
+    from the case's defaults (temperature, coupling model, basis, rigid roll, reduction, undamped)."""
+    settings = model.settings
+    tags = []
+    temperature = settings.get("temperature_k")
+    if temperature is not None:
+        tags.append(f"T{temperature - 273.15:+.0f}C")
+    if settings.get("coupling_model", "slices") != "slices":
+        tags.append(settings["coupling_model"])
+    if settings.get("basis") == "free-free":
+        tags.append("free-free")
+    if settings.get("rigid_roll") == "exclude":
+        tags.append("elastic-part")
+    if settings.get("undamped"):
+        tags.append("undamped")
+    reduction = settings.get("reduction", {})
+    if reduction.get("method") == "none":
+        tags.append("full")
+    elif "tolerance" not in reduction and "states" in reduction:
+        tags.append(f"{reduction['states']}states")
+    return "_".join([model_identifier(model.case, model.assumption), *tags]) + ".fmu"
 
 
 def build_fmu(
     model: TorsionStateSpace,
     path: str | Path,
     *,
-    case_name: str,
-    attach_station: str,
     backend: str = "pythonfmu",
     experiment: tuple[float, float] | None = None,
     fmi_version: int = 2,
@@ -36,13 +70,9 @@ def build_fmu(
     Parameters
     ----------
     model : TorsionStateSpace
-        From :meth:`modal_model.Case.statespace`.
+        From :func:`modal_model.models.statespace`; it names its case and attachment station.
     path : str or Path
         Target ``.fmu`` file; its folder must exist.
-    case_name : str
-        Case name, part of the model identifier ``lvtorsion_<case>_<assumption>``.
-    attach_station : str
-        Name of the attachment station (for the variable descriptions).
     backend : {"pythonfmu", "native"}
         A pythonfmu FMU (needs Python with numpy where it runs) or a native one compiled from generated C
         (:mod:`fmu_build.native`).
@@ -57,24 +87,19 @@ def build_fmu(
         The FMU written.
     """
     path = Path(path)
-    if backend not in BACKENDS:
-        raise InputError("--backend", f"unknown backend {backend!r}; allowed: {', '.join(BACKENDS)}")
-    if fmi_version not in (2, 3):
-        raise InputError("--fmi-version", f"must be 2 or 3; got {fmi_version!r}")
-    if fmi_version == 3 and backend != "native":
-        raise InputError("--fmi-version", "FMI 3.0 FMUs come from the native backend (--backend native)")
+    check_request(backend, fmi_version)
     if path.suffix != ".fmu":
-        raise InputError("-o", f"the FMU file name must end in .fmu; got {str(path)!r}")
+        raise InputError("output", f"the FMU file name must end in .fmu; got {str(path)!r}")
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
-        raise InputError("-o", f"folder {str(folder)!r} does not exist")
-    identifier = model_identifier(case_name, model.assumption)
-    description = build_metadata(model, case_name, backend)
+        raise InputError("output", f"folder {str(folder)!r} does not exist")
+    identifier = model_identifier(model.case, model.assumption)
+    description = build_metadata(model, backend)
     identity = Identity(
         identifier,
         model_guid(model, identifier, description, f"{backend}-fmi{fmi_version}"),
         description,
-        variable_descriptions(model, attach_station),
+        variable_descriptions(model),
         experiment,
     )
     with tempfile.TemporaryDirectory(prefix="lvtorsion_fmu_") as tmp:
@@ -88,5 +113,5 @@ def build_fmu(
             partial.replace(path)
         except OSError as exc:
             partial.unlink(missing_ok=True)
-            raise InputError("-o", f"cannot write {str(path)!r}: {exc.strerror}") from None
+            raise InputError("output", f"cannot write {str(path)!r}: {exc.strerror}") from None
     return path

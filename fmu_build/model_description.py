@@ -20,44 +20,9 @@ from xml.etree import ElementTree
 
 import numpy as np
 
-from modal_model.statespace import TorsionStateSpace, slice_output
-
-#: Our unit strings -> (FMI unit name, SI base-unit exponents).
-UNITS = {
-    "N*m": ("N.m", {"kg": 1, "m": 2, "s": -2}),
-    "rad": ("rad", {"rad": 1}),
-    "rad/s": ("rad/s", {"rad": 1, "s": -1}),
-    "rad/s^2": ("rad/s2", {"rad": 1, "s": -2}),
-    "Pa": ("Pa", {"kg": 1, "m": -1, "s": -2}),
-    "s": ("s", {"s": 1}),
-}
-
-DESCRIPTIONS = {
-    "torque": "roll torque applied at station {station}",
-    "attach_angle": "vehicle roll angle at the propellant attachment station {attach}",
-    "attach_rate": "vehicle roll rate at the propellant attachment station {attach}",
-    "attach_accel": "vehicle roll acceleration at the propellant attachment station {attach}",
-    "angle": "vehicle roll angle at the input station {station}",
-    "twist": "attach_angle minus the roll angle at the input station",
-    "propellant_interface_torque": "torque carried by the propellant bonds, all slices",
-}
-
-#: Port outputs (modal_model.ports): quantity -> description at {station} (a twist: {station} minus {other}).
-PORT_DESCRIPTIONS = {
-    "angle": "vehicle roll angle at station {station}",
-    "rate": "vehicle roll rate at station {station}",
-    "accel": "vehicle roll acceleration at station {station}",
-    "twist": "roll angle at station {station} minus the roll angle at station {other}",
-}
-
-#: Per-slice outputs: prefix -> description of the slice bonded at {slice}.
-SLICE_DESCRIPTIONS = {
-    "propellant_twist": "rotation of the free face of the propellant slice at station {slice} relative to "
-    "its bonded face",
-    "propellant_interface_torque": "torque carried by the bond of the propellant slice at station {slice}",
-    "propellant_interface_shear_stress": "bond shear stress of the propellant slice at station {slice}: its "
-    "bond torque / (2 pi a^2 l_s)",
-}
+from modal_model.outputs import UNITS
+from modal_model.ports import Signals
+from modal_model.statespace import TorsionStateSpace
 
 #: The log categories of every backend: each one logs its refusals (status fmi2Error) under this one.
 LOG_CATEGORIES = {"logStatusError": "Errors: calls the FMI state machine forbids, refused inputs and steps"}
@@ -75,44 +40,41 @@ def tool_version() -> str:
         return "unknown"
 
 
-def variable_descriptions(model: TorsionStateSpace, attach: str) -> dict[str, str]:
-    """Signal name -> description, inputs first, then the outputs in value-reference order."""
-    station = model.settings.get("input_station", "?")
+def variable_descriptions(model: TorsionStateSpace) -> dict[str, str]:
+    """Signal name -> description, inputs first, then the outputs in value-reference order (from the
+    output table, :mod:`modal_model.outputs`)."""
+    signals_station = model.settings.get("input_station", "?")
     relative = model.settings.get("rigid_roll") == "exclude"
-    known = {}
-    if model.second_order is not None:
-        for s in model.second_order.coupled.slices:
-            for prefix in SLICE_DESCRIPTIONS:
-                known[slice_output(prefix, s.station)] = SLICE_DESCRIPTIONS[prefix].format(slice=s.station)
-    for name, at in model.settings.get("input_ports", {}).items():
-        known[name] = DESCRIPTIONS["torque"].format(station=at) + " (port)"
-    for name, (quantity, *stations) in model.settings.get("output_ports", {}).items():
-        text = PORT_DESCRIPTIONS[quantity].format(station=stations[0], other=stations[-1]) + " (port)"
-        known[name] = text + (", relative to the rigid-body roll (not in this FMU)" if relative else "")
     out = {}
-    for name in [*model.input_units, *model.output_units]:
-        if name in known:
-            out[name] = known[name]
-            continue
-        key = "torque" if name.endswith("_torque") and name != "propellant_interface_torque" else name
-        key = "angle" if name.endswith("_angle") and name != "attach_angle" else key
-        out[name] = DESCRIPTIONS[key].format(station=station, attach=attach)
-        if relative and key in ("attach_angle", "attach_rate", "attach_accel", "angle"):
-            out[name] += ", relative to the rigid-body roll (not in this FMU)"
+    ports = model.settings.get("input_ports", {})
+    for name in model.input_units:
+        at = ports.get(name, signals_station)
+        out[name] = f"roll torque applied at station {at}" + (" (port)" if name in ports else "")
+    signals = _signals(model)
+    for o in model.outputs:
+        text = o.description(signals, model.attach_station)
+        if relative and o.motion:
+            text += ", relative to the rigid-body roll (not in this FMU)"
+        out[o.name] = text
     return out
 
 
-def build_metadata(model: TorsionStateSpace, case_name: str, backend: str) -> str:
-    """The description attribute: case, assumption, damping, settings, backend, tool version."""
-    meta = {
-        "case": case_name,
-        "assumption": model.assumption,
-        "damping": model.damping.describe(),
-        "settings": model.settings,
-        "backend": backend,
-        "tool": f"lvtorsion {tool_version()}",
-    }
-    return f"lvtorsion torsion model, {json.dumps(meta, sort_keys=True)}"
+def _signals(model: TorsionStateSpace) -> Signals:
+    """The model's default input (its name and station) for the descriptions."""
+    name = next(iter(model.input_units)).removesuffix("_torque")
+    return Signals(model.settings.get("input_station", "?"), name)
+
+
+def build_metadata(model: TorsionStateSpace, backend: str) -> str:
+    """The description attribute: what produced the model (case, law, damping applied, settings, reduction),
+    the backend and the tool version."""
+    meta = model.record() | {"backend": backend, "tool": f"lvtorsion {tool_version()}"}
+    return f"lvtorsion torsion model, {json.dumps(meta, sort_keys=True, default=_plain)}"
+
+
+def _plain(value):
+    """JSON for numpy scalars and arrays in the record."""
+    return value.tolist() if isinstance(value, np.ndarray | np.generic) else str(value)
 
 
 def model_guid(model: TorsionStateSpace, identifier: str, description: str, backend: str) -> str:

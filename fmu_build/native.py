@@ -1,22 +1,26 @@
-"""The native backend: an FMI 2.0 Model Exchange and Co-Simulation FMU compiled from C, no Python at run time.
+"""The native backend: an FMI 2.0 or 3.0 Model Exchange and Co-Simulation FMU compiled from C, no Python at
+run time.
 
-The C sources are fixed files of this package, written for lvtorsion: ``native/fmi2.c``, the FMI 2.0
-skeleton (state machine, argument checks, logging, lazy outputs, FMU states), and ``native/model.c``, the
-equations, with ``native/model.h`` the only thing either knows of the other. The model goes into a
-generated header ``lvtorsion_model.h``, read by model.c only: the modal decomposition that the pythonfmu
-runtime computes at start-up (:class:`modal_model.zoh.ZohStepper`: rigid-body double integrators plus the
-eigenbasis of the rest of A), written as constant arrays. Steps are therefore exact for any step size,
-like the pythonfmu FMU's. Model Exchange hands the same modal states to the host's integrator
-(:func:`continuous_states` names them). The FMU carries its sources (``sources/`` with
-``buildDescription.xml``, and the FMI 2.0 ``SourceFiles`` element) and a binary compiled on the build
-machine with ``fmpy.build.build_platform_binary``, which supplies the FMI headers (``fmpy/c-code``).
+The C sources are fixed files of this package, written for lvtorsion: ``native/fmu.c`` (with ``fmu.h``),
+the FMI skeleton written once for both versions (state machine, argument checks, logging, lazy outputs and
+derivatives, FMU states, directional derivatives), ``native/fmi2.c`` and ``native/fmi3.c``, each version's
+entry points only, and ``native/model.c``, the equations, with ``native/model.h`` the only thing the
+skeleton knows of the model. The model goes into a generated header ``lvtorsion_model.h``, read by
+model.c only: the modal decomposition of the exact stepper (:class:`modal_model.zoh.ZohStepper`: rigid-body
+double integrators plus the eigenbasis of the rest of A), written as constant arrays. Steps are therefore
+exact for any step size, like the pythonfmu FMU's. Model Exchange hands the same modal states to the
+host's integrator (:func:`continuous_states` names them). The FMU carries its sources (``sources/`` with
+``buildDescription.xml``, and the FMI 2.0 ``SourceFiles`` element) and a binary compiled here with the
+machine's C compiler (``$CC``, else cc, gcc or clang) against the standard's headers in
+``native/include`` (their licence is in that folder).
 """
 
 from __future__ import annotations
 
-import contextlib
 import os
+import platform
 import shutil
+import subprocess
 import sys
 import zipfile
 from pathlib import Path
@@ -25,12 +29,14 @@ from xml.etree import ElementTree
 import numpy as np
 
 from modal_model import InputError
+from modal_model.errors import ToolchainError
 from modal_model.statespace import TorsionStateSpace
 from modal_model.zoh import ZohStepper
 
 from .model_description import ContinuousStates, Identity, model_description, tool_version
 
 NATIVE = Path(__file__).parent / "native"
+INCLUDE = NATIVE / "include"
 #: The FMI skeleton (state machine, checks, FMU states) and the equations; model.h is the line between them.
 SOURCES = ("fmi2.c", "fmu.c", "model.c")
 #: The same with the FMI 3.0 entry points (``--fmi-version 3``).
@@ -56,12 +62,10 @@ def _array(name: str, values: np.ndarray) -> str:
 
 def modal_stepper(model: TorsionStateSpace) -> ZohStepper:
     """The model's exact stepper in modal form, or :class:`InputError` if the model has none."""
-    stepper = ZohStepper(
-        *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
-    )
+    stepper = model.stepper()
     if not stepper.modal:
         raise InputError(
-            "--backend",
+            "backend",
             "the native FMU needs a diagonalizable model (ill-conditioned eigenvectors, e.g. critically "
             "damped modes); use the pythonfmu backend, which falls back to the matrix exponential",
         )
@@ -190,22 +194,36 @@ def build_description(identifier: str, sources: tuple[str, ...]) -> bytes:
     return ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True)
 
 
-@contextlib.contextmanager
-def _output_to(log: Path):
-    """Send this process's stdout and stderr (file descriptors: cmake writes there) to `log`."""
-    sys.stdout.flush()
-    sys.stderr.flush()
-    saved = os.dup(1), os.dup(2)
-    with log.open("wb") as handle:
-        os.dup2(handle.fileno(), 1)
-        os.dup2(handle.fileno(), 2)
-        try:
-            yield
-        finally:
-            os.dup2(saved[0], 1)
-            os.dup2(saved[1], 2)
-            os.close(saved[0])
-            os.close(saved[1])
+def compiler() -> str:
+    """The C compiler: ``$CC``, else the first of cc, gcc, clang on the PATH (:class:`ToolchainError` if
+    none)."""
+    for name in (os.environ.get("CC"), "cc", "gcc", "clang"):
+        if name and shutil.which(name.split()[0]):
+            return name
+    raise ToolchainError("the native FMU needs a C compiler (cc, gcc or clang, or $CC); none was found")
+
+
+def platform_folder(fmi_version: int) -> tuple[str, str]:
+    """The FMU's binaries folder for this machine and the shared library's suffix."""
+    system, machine = sys.platform, platform.machine().lower()
+    arch = {"amd64": "x86_64", "arm64": "aarch64"}.get(machine, machine)
+    if system.startswith("linux"):
+        return (f"{arch}-linux" if fmi_version == 3 else "linux64"), ".so"
+    if system == "darwin":
+        return (f"{arch}-darwin" if fmi_version == 3 else "darwin64"), ".dylib"
+    raise ToolchainError(f"the native FMU is compiled here for Linux and macOS; this machine is {system}")
+
+
+def compile_binary(sources: Path, files: tuple[str, ...], target: Path) -> None:
+    """Compile the FMU's C files into the shared library `target` (:class:`ToolchainError` with the
+    compiler's last words if it fails)."""
+    cc = compiler().split()
+    flags = ["-std=c99", "-O2", "-fPIC", "-shared", f"-I{INCLUDE}", f"-I{sources}"]
+    command = [*cc, *flags, *(str(sources / f) for f in files), "-o", str(target), "-lm"]
+    run = subprocess.run(command, capture_output=True, text=True)
+    if run.returncode != 0:
+        tail = " | ".join((run.stderr or run.stdout).strip().splitlines()[-3:])
+        raise ToolchainError(f"compiling the native FMU failed ({' '.join(cc)}): {tail}")
 
 
 def build_native(
@@ -216,10 +234,8 @@ def build_native(
 ) -> Path:
     """Lay out the FMU (FMI 2.0 or 3.0) in `tmp`, compile its binary with the build machine's C compiler,
     zip it."""
-    from fmpy.build import build_platform_binary
-
     if fmi_version not in FMI_VERSIONS:
-        raise InputError("--fmi-version", f"must be 2 or 3; got {fmi_version!r}")
+        raise InputError("fmi_version", f"must be 2 or 3; got {fmi_version!r}")
     three = fmi_version == 3
     files = SOURCES_FMI3 if three else SOURCES
     identifier, guid = identity.identifier, identity.guid
@@ -241,17 +257,10 @@ def build_native(
         fmi_version=fmi_version,
     )
     (root / "modelDescription.xml").write_bytes(xml)
-    build = tmp / "build"
-    build.mkdir()
-    log = tmp / "build.log"
-    try:
-        with _output_to(log):
-            build_platform_binary(root, build, cmake_options={"CMAKE_C_STANDARD_LIBRARIES:STRING": "-lm"})
-    except Exception as exc:  # cmake or the compiler missing or failing: say so, with the build's last words
-        tail = " | ".join(log.read_text(errors="replace").strip().splitlines()[-3:]) if log.exists() else ""
-        raise InputError(
-            "--backend", f"native FMU build failed ({exc}); needs cmake and a C compiler. {tail}"
-        ) from None
+    folder, suffix = platform_folder(fmi_version)
+    binaries = root / "binaries" / folder
+    binaries.mkdir(parents=True)
+    compile_binary(sources, files, binaries / f"{identifier}{suffix}")
     final = tmp / "final.fmu"
     with zipfile.ZipFile(final, "w", zipfile.ZIP_DEFLATED) as fmu:
         for f in sorted(root.rglob("*")):

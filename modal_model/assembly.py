@@ -11,9 +11,11 @@ free-free vehicle modes (``vehicle_modes_count``).
   adds its polar inertia J_p to its station and the mass couplings L_n = 2π l δ ∫ r² p_n dr between θ_s
   and a_n (kinetic energy ½ J_p θ̇_s² + θ̇_s Σ L_n ȧ_n + ½ Σ M_n ȧ_n²); strain energy ½ Σ M_n ω_n² a_n².
   The vehicle modes, where truncated, are those of the vehicle with the propellant's rigid inertia.
-* **free-free** (the report, ch. III): each slice in its free-free shear modes q_n = a_n / R0 (generalized
-  inertia M_Fn R0², eq 3-49), the bond a constraint G z = 0 (eqs 3-24, 3-25, 3-46). Vehicle modes, where
-  truncated, are the bare vehicle's.
+* **free-free** (the report, ch. III): the vehicle coordinates c (its stations, or the bare vehicle's
+  lowest modes where truncated) and each slice in its free-free shear modes q_n = a_n / R0 (generalized
+  inertia M_Fn R0², eq 3-49), the bond a constraint G z = 0 (eqs 3-24, 3-25, 3-46). The one
+  construction of the report's synthesis: its primal and Lagrange solutions (:mod:`modal_model.coupling`)
+  and the state space all take it from here.
 * **rigid**: no propellant coordinates; each slice's J_p lumped at its station.
 * **continuum** (``coupling_model = "continuum"``, :mod:`modal_model.grain`): the grain as one
   axisymmetric body bonded along the case, in Craig–Bampton coordinates: the station rotations of the
@@ -21,9 +23,10 @@ free-free vehicle modes (``vehicle_modes_count``).
   stiffness, which is no longer zero: the case twists along the bond) plus fixed-interface modes with one
   residual vector per station. Per-station bond torques come from the vehicle side of the equilibrium.
 
-The viscoelastic assumption (eq 2-39) gives each propellant mode its own viscoelastic frequency, in
-either basis. Damping (:mod:`modal_model.damping`): the vehicle's as one physical matrix on the stations,
-the propellant's per mode.
+The propellant law (:mod:`modal_model.laws`) enters through each mode's stiffness, the static block's
+modulus and its Maxwell branches (the quasi-elastic law, eq 2-39, gives each mode its own frequency, in
+either basis). Damping (:mod:`modal_model.damping`): the vehicle's as one physical matrix on the stations,
+the propellant's per mode or as a matrix on the grain.
 """
 
 from __future__ import annotations
@@ -35,21 +38,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import linalg
 
-from .damping import UNDAMPED, Damping, propellant_modal_damping, vehicle_damping_matrix
-from .errors import InputError
+from .damping import UNDAMPED, Damping, vehicle_damping_matrix
 from .fixed_interface import FixedInterfaceModes, fixed_interface_modes
 from .grain import RADIAL_ELEMENTS, GrainReduction, craig_bampton, grain_mesh, tributary_lengths
+from .laws import PropellantLaw
 from .propellant import HollowCylinder, ShearModes, bond_radius, check_modes, free_radius, shear_modes
-from .system import (
-    DEFAULT_GRAIN_MODES,
-    DEFAULT_PROPELLANT_MODES,
-    Assumption,
-    Basis,
-    PropellantVehicle,
-    check_basis,
-)
+from .system import DEFAULT_GRAIN_MODES, DEFAULT_PROPELLANT_MODES, Basis, PropellantVehicle, check_basis
 from .vehicle import TorsionVehicle, vehicle_modes
-from .viscoelastic import viscoelastic_frequency
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,13 +92,14 @@ class BondedSlice:
         return 2.0 * np.pi * self.bond_radius**2 * self.cylinder.length
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class CoupledModel:
     """M z̈ + C ż + K z = forces, subject to G z = 0 (result object).
 
     Attributes
     ----------
     assumption, basis : str
+    law : PropellantLaw
     mass, stiffness, damping : numpy.ndarray
         (n, n), SI in the coordinates' own units.
     constraint : numpy.ndarray
@@ -126,7 +122,7 @@ class CoupledModel:
         What produced it (basis, numbers of modes).
     """
 
-    assumption: str
+    law: PropellantLaw
     basis: str
     mass: np.ndarray
     stiffness: np.ndarray
@@ -139,6 +135,10 @@ class CoupledModel:
     momentum: np.ndarray | None = None
     grain: GrainReduction | None = field(default=None, repr=False)
     grain_field: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def assumption(self) -> str:
+        return self.law.name
 
     @property
     def size(self) -> int:
@@ -165,62 +165,35 @@ def _place(rows: int, columns: int, offset: int, block: np.ndarray) -> np.ndarra
     return out
 
 
-def _component_frequencies(
-    system: PropellantVehicle, assumption: Assumption, modes: ShearModes | FixedInterfaceModes
-) -> np.ndarray:
-    """The frequencies whose squares give each mode's stiffness: elastic (G0), eq 2-39, or relaxed (G∞)."""
-    if assumption == "prony":
-        return modes.omega * np.sqrt(system.prony.long_term_modulus / system.propellant.shear_modulus)
-    if assumption == "viscoelastic":
-        return viscoelastic_frequency(modes.omega, system.propellant.shear_modulus, system.viscoelastic)
-    return modes.omega
-
-
-def _propellant_damping(
-    system: PropellantVehicle, assumption: Assumption, damping: Damping, modes, omega, share
-) -> np.ndarray:
-    # prony: damped by the material's own loss, so the [damping] propellant settings do not apply.
-    if assumption == "prony":
-        return np.zeros(modes.n_modes)
-    return propellant_modal_damping(
-        damping,
-        modes,
-        omega,
-        system.propellant.shear_modulus,
-        system.viscoelastic,
-        assumption == "viscoelastic",
-        share,
-    )
-
-
-def _relaxation(
-    system: PropellantVehicle, assumption: Assumption, elastic_stiffness: np.ndarray
+def _branches(
+    system: PropellantVehicle, law: PropellantLaw, elastic_stiffness: np.ndarray
 ) -> tuple[tuple[float, np.ndarray], ...]:
-    """Maxwell branches of the prony assumption: k_j g_i / G0 on each propellant coordinate (correspondence
-    principle: a homogeneous propellant's stiffness in any fixed shapes scales with its modulus)."""
-    if assumption != "prony":
-        return ()
+    """The law's Maxwell branches on the model's propellant stiffness at G0 (a vector per coordinate or a
+    matrix): each adds g_i / G0 of it (correspondence principle: a homogeneous propellant's stiffness in
+    any fixed shapes scales with its modulus)."""
     g0 = system.propellant.shear_modulus
-    series = system.prony
-    return tuple(
-        (tau, elastic_stiffness * g / g0) for g, tau in zip(series.moduli, series.times, strict=True)
-    )
+    return tuple((tau, elastic_stiffness * fraction) for tau, fraction in law.branches(g0))
+
+
+def _slice_blocks(
+    system: PropellantVehicle, law: PropellantLaw, damping: Damping, modes, share: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One slice's modal stiffness under the law, its damping per coordinate and its stiffness at G0,
+    each per unit of the modes' generalized mass (multiply by it)."""
+    g0 = system.propellant.shear_modulus
+    omega = law.mode_frequencies(modes.omega, g0)
+    per_mode = damping.for_law(law).per_mode(system, law, modes, omega, share)
+    return omega**2, per_mode, modes.omega**2
 
 
 def _fixed_interface(
     system: PropellantVehicle,
-    assumption: Assumption,
+    law: PropellantLaw,
     damping: Damping,
     n_modes: int,
     count: int | None,
     residual: bool = True,
 ) -> CoupledModel:
-    if damping.propellant == "coefficients":
-        raise InputError(
-            "damping.propellant",
-            "'coefficients' are the report's k_n of its free-free modes (eq 3-23); use basis = 'free-free' "
-            "or another propellant damping",
-        )
     bond = system.attachment_radius
     index = system.vehicle.index
     loaded = system.rigid_vehicle()
@@ -240,17 +213,15 @@ def _fixed_interface(
     out = []
     for k, (att, s, m) in enumerate(zip(system.attachments, slices, modes, strict=True)):
         block = slice(int(starts[k]), int(starts[k + 1]))
-        omega = _component_frequencies(system, assumption, m)
+        k_mode, c_mode, k_elastic = _slice_blocks(system, law, damping, m, att.share)
         theta = vehicle[index[att.station]]
         mass[block, block] = np.diag(m.generalized_mass)
-        stiffness[block, block] = np.diag(m.generalized_mass * omega**2)
-        elastic[block] = m.generalized_stiffness
+        stiffness[block, block] = np.diag(m.generalized_mass * k_mode)
+        elastic[block] = m.generalized_mass * k_elastic
+        prop_damping[block] = m.generalized_mass * c_mode
         coupling = np.outer(theta[:n_v], m.rigid_coupling)
         mass[:n_v, block] = coupling
         mass[block, :n_v] = coupling.T
-        prop_damping[block] = m.generalized_mass * _propellant_damping(
-            system, assumption, damping, m, omega, att.share
-        )
         r_f = free_radius(s, bond)
         twist = np.zeros(n)
         twist[block] = m.shape(np.array([r_f]))[:, 0] / r_f  # p_n vanishes at the bond
@@ -272,26 +243,28 @@ def _fixed_interface(
         "vehicle_modes": n_v,
     }
     return CoupledModel(
-        assumption,
-        "fixed-interface",
-        mass,
-        stiffness,
-        c,
-        np.zeros((0, n)),
-        vehicle,
-        tuple(out),
-        _relaxation(system, assumption, elastic),
-        settings,
+        law=law,
+        basis="fixed-interface",
+        mass=mass,
+        stiffness=stiffness,
+        damping=c,
+        constraint=np.zeros((0, n)),
+        vehicle=vehicle,
+        slices=tuple(out),
+        relaxation=_branches(system, law, elastic),
+        settings=settings,
     )
 
 
 def _free_free(
     system: PropellantVehicle,
-    assumption: Assumption,
+    law: PropellantLaw,
     damping: Damping,
     n_modes: int,
     count: int | None,
+    stress_constraint: bool = False,
 ) -> CoupledModel:
+    """The report's synthesis, z = [c (vehicle coordinates); q (each slice's free-free modes)]."""
     bond = system.attachment_radius
     index = system.vehicle.index
     t_v = vehicle_coordinates(system.vehicle, count)
@@ -312,13 +285,13 @@ def _free_free(
     out = []
     for k, (att, s, m) in enumerate(zip(system.attachments, slices, modes, strict=True)):
         block = slice(n_v + k * n_modes, n_v + (k + 1) * n_modes)
-        omega = _component_frequencies(system, assumption, m)
+        k_mode, c_mode, k_elastic = _slice_blocks(system, law, damping, m, att.share)
         theta = vehicle[index[att.station]]
         inertia = m.generalized_inertia  # q_n = a_n / R0
         mass[block, block] = np.diag(inertia)
-        stiffness[block, block] = np.diag(inertia * omega**2)
-        elastic[block] = inertia * m.omega**2
-        prop_damping[block] = inertia * _propellant_damping(system, assumption, damping, m, omega, att.share)
+        stiffness[block, block] = np.diag(inertia * k_mode)
+        elastic[block] = inertia * k_elastic
+        prop_damping[block] = inertia * c_mode
         # The bond (eq 3-46): Σ q_n (R0 / a) p_n(a) − θ_s = 0.
         constraint[k, block] = (r_0 / a) * m.shape(np.array([a]))[:, 0]
         constraint[k] -= theta
@@ -337,19 +310,23 @@ def _free_free(
             return rows
 
         out.append(BondedSlice(att.station, s, bond, twist, momentum, deflection, m))
+    if stress_constraint:
+        # The report's λ2 (eqs 3-26..3-32): not independent; what is left of it pins the vehicle at the
+        # attachment (modal_model.coupling says why). Kept only on request, to show its effect.
+        constraint = np.vstack([constraint, *(vehicle[index[a.station]] for a in system.attachments)])
     c = vehicle.T @ vehicle_damping_matrix(system.vehicle, damping) @ vehicle + np.diag(prop_damping)
     settings = {"basis": "free-free", "propellant_modes": n_modes, "vehicle_modes": n_v}
     return CoupledModel(
-        assumption,
-        "free-free",
-        mass,
-        stiffness,
-        c,
-        constraint,
-        vehicle,
-        tuple(out),
-        _relaxation(system, assumption, elastic),
-        settings,
+        law=law,
+        basis="free-free",
+        mass=mass,
+        stiffness=stiffness,
+        damping=c,
+        constraint=constraint,
+        vehicle=vehicle,
+        slices=tuple(out),
+        relaxation=_branches(system, law, elastic),
+        settings=settings,
     )
 
 
@@ -366,26 +343,6 @@ def grain_reduction(
 def _reduction(grain, stations: tuple[str, ...], station_x: tuple[float, ...], n_modes: int, radial: int):
     x = np.array(station_x)
     return craig_bampton(grain_mesh(grain, radial_elements=radial, breaks=x), stations, x, n_modes)
-
-
-def _grain_damping(
-    system: PropellantVehicle, assumption: Assumption, damping: Damping, red, omega
-) -> np.ndarray:
-    """The continuum grain's damping in its Craig–Bampton coordinates (no damping for prony, whose loss is
-    the material's): modal ratio on the fixed-interface modes; Kelvin–Voigt C = (η_v / G0) K everywhere,
-    the constraint modes' deformation included."""
-    n = red.n_stations + red.n_modes
-    if assumption == "prony" or damping.propellant == "none":
-        return np.zeros((n, n))
-    if damping.propellant == "ratio":
-        return np.diag(np.concatenate([np.zeros(red.n_stations), 2.0 * damping.propellant_ratio * omega]))
-    if damping.propellant == "kelvin-voigt":
-        return red.stiffness * damping.propellant_viscosity / system.propellant.shear_modulus
-    raise InputError(
-        "damping.propellant",
-        f"{damping.propellant!r} damping is defined per slice mode; the continuum grain takes 'ratio', "
-        "'kelvin-voigt' or 'none'",
-    )
 
 
 def _vehicle_rows(system: PropellantVehicle, vehicle: np.ndarray, damping: Damping) -> tuple[np.ndarray, ...]:
@@ -431,7 +388,7 @@ def _grain_bonds(
 
 def _continuum(
     system: PropellantVehicle,
-    assumption: Assumption,
+    law: PropellantLaw,
     damping: Damping,
     n_modes: int,
     count: int | None,
@@ -447,25 +404,16 @@ def _continuum(
     q = np.zeros((n_s + red.n_modes, n))
     q[:n_s] = vehicle[[index[s] for s in red.stations]]
     q[n_s:, n_v:] = np.eye(red.n_modes)
-    if assumption == "viscoelastic":  # eq 2-39 per fixed-interface mode; the static block at G0
-        omega = viscoelastic_frequency(red.omega, system.propellant.shear_modulus, system.viscoelastic)
-    else:
-        omega = red.omega
-    scale = system.prony.long_term_modulus / system.propellant.shear_modulus if assumption == "prony" else 1.0
+    g0 = system.propellant.shear_modulus
+    omega = law.mode_frequencies(red.omega, g0)  # eq 2-39 per fixed-interface mode for the quasi-elastic law
     grain_k = red.stiffness.copy()
-    grain_k[n_s:, n_s:] = np.diag(omega**2) * scale
-    grain_k[:n_s, :n_s] *= scale
+    grain_k[n_s:, n_s:] = np.diag(omega**2)
+    grain_k[:n_s, :n_s] *= law.static_modulus(g0) / g0
     rows = _vehicle_rows(system, vehicle, damping)
     mass = rows[0] @ vehicle + q.T @ red.mass @ q
     stiffness = rows[2] @ vehicle + q.T @ grain_k @ q
-    c = rows[1] @ vehicle + q.T @ _grain_damping(system, assumption, damping, red, omega) @ q
-    relaxation = ()
-    if assumption == "prony":
-        elastic = q.T @ red.stiffness @ q  # at G0: each branch adds its share g_i / G0 of it
-        g0, series = system.propellant.shear_modulus, system.prony
-        relaxation = tuple(
-            (tau, elastic * g / g0) for g, tau in zip(series.moduli, series.times, strict=True)
-        )
+    grain_c = damping.for_law(law).grain(system, red.stiffness, n_s, omega)
+    c = rows[1] @ vehicle + q.T @ grain_c @ q
     field = red.basis @ q
     momentum = np.asarray(red.fe.mass.sum(axis=0)).ravel() @ field  # ∫ δ r² ψ̇ dV
     settings = {
@@ -475,15 +423,25 @@ def _continuum(
         "grain_dofs": red.fe.n_dofs,
         "vehicle_modes": n_v,
     }
-    bonds = _grain_bonds(system, red, field, rows, deformable=True)
     return CoupledModel(
-        assumption, "fixed-interface", mass, stiffness, c, np.zeros((0, n)), vehicle, bonds, relaxation,
-        settings, momentum, red, field,
-    )  # fmt: skip
+        law=law,
+        basis="fixed-interface",
+        mass=mass,
+        stiffness=stiffness,
+        damping=c,
+        constraint=np.zeros((0, n)),
+        vehicle=vehicle,
+        slices=_grain_bonds(system, red, field, rows, deformable=True),
+        relaxation=_branches(system, law, q.T @ red.stiffness @ q),
+        settings=settings,
+        momentum=momentum,
+        grain=red,
+        grain_field=field,
+    )
 
 
 def _rigid_continuum(
-    system: PropellantVehicle, damping: Damping, count: int | None, radial_elements: int
+    system: PropellantVehicle, law: PropellantLaw, damping: Damping, count: int | None, radial_elements: int
 ) -> CoupledModel:
     """The continuum grain rigid in shear (G → ∞): bonded along the case, it turns all its attachment
     stations together (a constraint G z = 0) and adds its inertia through the constraint modes' mass, which
@@ -494,9 +452,6 @@ def _rigid_continuum(
     stations = t_v[[system.vehicle.index[s] for s in red.stations]]  # θ_s = rows · z
     m_ss = red.mass[:n_s, :n_s]
     rows = _vehicle_rows(system, t_v, damping)
-    mass = rows[0] @ t_v + stations.T @ m_ss @ stations
-    constraint = stations[1:] - stations[0]  # every attachment station turns with the first
-    momentum = np.ones(n_s) @ m_ss @ stations
     field = red.basis[:, :n_s] @ stations
     settings = {
         "basis": "fixed-interface",
@@ -504,14 +459,25 @@ def _rigid_continuum(
         "propellant_modes": 0,
         "vehicle_modes": n,
     }
-    bonds = _grain_bonds(system, red, field, rows, deformable=False)
     return CoupledModel(
-        "rigid", "fixed-interface", mass, rows[2] @ t_v, rows[1] @ t_v, constraint, t_v, bonds, (), settings,
-        momentum, red, field,
-    )  # fmt: skip
+        law=law,
+        basis="fixed-interface",
+        mass=rows[0] @ t_v + stations.T @ m_ss @ stations,
+        stiffness=rows[2] @ t_v,
+        damping=rows[1] @ t_v,
+        constraint=stations[1:] - stations[0],  # every attachment station turns with the first
+        vehicle=t_v,
+        slices=_grain_bonds(system, red, field, rows, deformable=False),
+        settings=settings,
+        momentum=np.ones(n_s) @ m_ss @ stations,
+        grain=red,
+        grain_field=field,
+    )
 
 
-def _rigid(system: PropellantVehicle, damping: Damping, count: int | None, basis: Basis) -> CoupledModel:
+def _rigid(
+    system: PropellantVehicle, law: PropellantLaw, damping: Damping, count: int | None, basis: Basis
+) -> CoupledModel:
     loaded = system.rigid_vehicle()
     index = system.vehicle.index
     t_v = vehicle_coordinates(loaded, count)
@@ -529,25 +495,22 @@ def _rigid(system: PropellantVehicle, damping: Damping, count: int | None, basis
                 att.station, s, system.attachment_radius, np.zeros(n), s.polar_inertia * theta, deflection
             )
         )
-    c = vehicle.T @ vehicle_damping_matrix(system.vehicle, damping) @ vehicle
-    settings = {"basis": basis, "propellant_modes": 0, "vehicle_modes": n}
     return CoupledModel(
-        "rigid",
-        basis,
-        t_v.T @ loaded.mass_matrix() @ t_v,
-        t_v.T @ loaded.stiffness_matrix() @ t_v,
-        c,
-        np.zeros((0, n)),
-        vehicle,
-        tuple(out),
-        (),
-        settings,
+        law=law,
+        basis=basis,
+        mass=t_v.T @ loaded.mass_matrix() @ t_v,
+        stiffness=t_v.T @ loaded.stiffness_matrix() @ t_v,
+        damping=vehicle.T @ vehicle_damping_matrix(system.vehicle, damping) @ vehicle,
+        constraint=np.zeros((0, n)),
+        vehicle=vehicle,
+        slices=tuple(out),
+        settings={"basis": basis, "propellant_modes": 0, "vehicle_modes": n},
     )
 
 
 def assemble(
     system: PropellantVehicle,
-    assumption: Assumption,
+    assumption: str,
     basis: Basis = "fixed-interface",
     *,
     propellant_modes: int | None = None,
@@ -555,21 +518,23 @@ def assemble(
     damping: Damping | None = None,
     residual: bool = True,
     grain_radial_elements: int = RADIAL_ELEMENTS,
+    stress_constraint: bool = False,
 ) -> CoupledModel:
-    """The coupled model of `system` for one assumption in one basis.
+    """The coupled model of `system` for one propellant law in one basis.
 
     Parameters
     ----------
     system : PropellantVehicle
-    assumption : {"elastic", "viscoelastic", "prony", "rigid"}
-        prony: the modal stiffnesses at G∞ plus one Maxwell branch per term on every propellant coordinate
-        (:attr:`CoupledModel.relaxation`); the [damping] propellant settings do not apply to it.
+    assumption : str
+        The propellant law's name (:func:`modal_model.laws.law_names`): its stiffness per mode, its static
+        modulus and its Maxwell branches (:attr:`CoupledModel.relaxation`); a law with its own loss takes
+        no [damping] propellant setting.
     basis : {"fixed-interface", "free-free"}
-        The propellant's component basis (the rigid assumption has none: the basis is only recorded).
+        The propellant's component basis (the rigid law has none: the basis is only recorded).
     propellant_modes : int, optional
         Shear modes per slice (default :data:`modal_model.system.DEFAULT_PROPELLANT_MODES` of the basis).
     vehicle_modes_count : int, optional
-        Vehicle coordinates: default all stations (the lumped vehicle exactly), else its lowest modes.
+        Vehicle coordinates: default all (the lumped vehicle exactly), else its lowest modes.
     damping : Damping, optional
         Default: undamped.
     residual : bool
@@ -577,34 +542,38 @@ def assemble(
         Craig–Bampton basis, for the convergence study).
     grain_radial_elements : int
         The continuum grain's mesh: elements across the wall (the mesh-convergence study).
+    stress_constraint : bool
+        Free-free basis only: add the report's stress-continuity rows (for comparison; see
+        :mod:`modal_model.coupling`).
 
     Returns
     -------
     CoupledModel
     """
-
-    assumption = system.check_assumption(assumption)
+    law = system.law(assumption)
     basis = check_basis(basis)
     damping = UNDAMPED if damping is None else damping
-    if assumption == "rigid" and system.coupling_model == "continuum":
-        return _rigid_continuum(system, damping, vehicle_modes_count, grain_radial_elements)
-    if assumption == "rigid":
-        return _rigid(system, damping, vehicle_modes_count, basis)
+    damping.check(law, basis, system.coupling_model)
+    if not law.deformable and system.coupling_model == "continuum":
+        return _rigid_continuum(system, law, damping, vehicle_modes_count, grain_radial_elements)
+    if not law.deformable:
+        return _rigid(system, law, damping, vehicle_modes_count, basis)
     if system.coupling_model == "continuum":
         n_modes = check_modes(DEFAULT_GRAIN_MODES if propellant_modes is None else propellant_modes)
-        return _continuum(system, assumption, damping, n_modes, vehicle_modes_count, grain_radial_elements)
+        return _continuum(system, law, damping, n_modes, vehicle_modes_count, grain_radial_elements)
     n_modes = check_modes(DEFAULT_PROPELLANT_MODES[basis] if propellant_modes is None else propellant_modes)
     if basis == "fixed-interface":
-        return _fixed_interface(system, assumption, damping, n_modes, vehicle_modes_count, residual)
-    return _free_free(system, assumption, damping, n_modes, vehicle_modes_count)
+        return _fixed_interface(system, law, damping, n_modes, vehicle_modes_count, residual)
+    return _free_free(system, law, damping, n_modes, vehicle_modes_count, stress_constraint)
 
 
-def undamped_modes(model) -> tuple[np.ndarray, np.ndarray]:
+def undamped_modes(model, *, rigid_roll: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """System frequencies ω [rad/s] (ascending) and mode shapes z (rows), mass-normalized in z.
 
     `model` is anything with ``mass``, ``stiffness`` and ``constraint`` (a :class:`CoupledModel`, a
     state-space model's second-order form). The bond, where it is a constraint, is eliminated with an
-    orthonormal null-space basis (the primal form); then ``eigh(K, M)``.
+    orthonormal null-space basis (the primal form); then ``eigh(K, M)``. With `rigid_roll` the lowest mode
+    is the connected free-free system's one rigid roll, its frequency set to exactly 0.
     """
     if model.constraint.shape[0]:
         basis = linalg.null_space(model.constraint)
@@ -613,5 +582,6 @@ def undamped_modes(model) -> tuple[np.ndarray, np.ndarray]:
     km = basis.T @ model.stiffness @ basis
     mm = basis.T @ model.mass @ basis
     omega2, y = linalg.eigh(0.5 * (km + km.T), 0.5 * (mm + mm.T))
-    omega2[0] = 0.0  # the one rigid roll of the connected free-free system (round-off otherwise)
+    if rigid_roll:
+        omega2[0] = 0.0  # round-off otherwise
     return np.sqrt(np.clip(omega2, 0.0, None)), (basis @ y).T

@@ -1,17 +1,17 @@
-"""Propellant–vehicle system modes by component mode synthesis (report ch. III, eqs 3-24..3-56).
+"""Propellant–vehicle system modes (report ch. III, eqs 3-24..3-56), in either basis, and the FE reference.
 
-Component coordinates: for every propellant slice the modal coordinates q_n = a_n / R0 (so that the
-generalized inertia is I_Fn = M_Fn R0², eq 3-49), and the vehicle's modal coordinates c_i. Kinetic and
-strain energies are diagonal in them (eqs 3-40, 3-41). Each slice is bonded to its vehicle station at the
-attachment radius r_a (R0 for the vehicle, Ri for the disc-shaft rig): the displacement condition
-(eqs 3-24, 3-25, 3-46)
+Every basis is built once, in :mod:`modal_model.assembly`; here the coupled model is solved for its
+undamped modes. In the report's free-free synthesis (z = [c; q], the bare vehicle's modal coordinates and
+each slice's q_n = a_n / R0 with generalized inertia I_Fn = M_Fn R0², eq 3-49; kinetic and strain energies
+diagonal, eqs 3-40, 3-41), each slice is bonded to its vehicle station at the attachment radius r_a (R0 for
+the vehicle, Ri for the disc-shaft rig) by the displacement condition (eqs 3-24, 3-25, 3-46)
 
-    Σ_n q_n (R0 / r_a) p_n(r_a) − Σ_i c_i ζ_i(s) = 0
+    Σ_n q_n (R0 / r_a) p_n(r_a) − Σ_i c_i ζ_i(s) = 0,
 
-is the only independent constraint. Two solutions that must agree:
+the only independent constraint. Two solutions that must agree:
 
-* ``primal``: the constraint eliminated with an orthonormal null-space basis, then ``eigh`` (used by the
-  state-space model);
+* ``primal``: the constraint eliminated with an orthonormal null-space basis, then ``eigh`` (what the
+  state-space model uses);
 * ``lagrange``: the report's multiplier form [M]{x} = (1/ω²)[N]{x} (eqs 3-48..3-51) solved through the
   frequency shift η (eqs 3-52..3-54).
 
@@ -35,35 +35,8 @@ from scipy import linalg
 
 from .assembly import CoupledModel, assemble, undamped_modes
 from .errors import InputError
-from .propellant import ShearModes, check_modes, shear_modes
 from .radial_fe import radial_mesh
-from .system import (
-    ASSUMPTIONS,
-    BASES,
-    DEFAULT_BASIS,
-    DEFAULT_PROPELLANT_MODES,
-    Assumption,
-    Attachment,
-    Basis,
-    PropellantVehicle,
-    check_basis,
-)
-from .vehicle import VehicleModes, vehicle_modes
-from .viscoelastic import viscoelastic_frequency
-
-__all__ = [
-    "ASSUMPTIONS",
-    "BASES",
-    "DEFAULT_BASIS",
-    "DEFAULT_PROPELLANT_MODES",
-    "METHODS",
-    "Attachment",
-    "PropellantVehicle",
-    "StressConstraintWarning",
-    "SystemModes",
-    "couple",
-    "fe_reference",
-]
+from .system import DEFAULT_BASIS, Basis, PropellantVehicle, check_basis
 
 Method = Literal["primal", "lagrange", "fe"]
 METHODS: tuple[str, ...] = get_args(Method)
@@ -73,45 +46,7 @@ class StressConstraintWarning(UserWarning):
     """The report's stress-continuity condition (λ2) is in use: it pins the vehicle at the attachment."""
 
 
-@dataclass(frozen=True, eq=False)
-class ComponentModes:
-    """Component modes fed to the synthesis (result object).
-
-    Attributes
-    ----------
-    propellant : list of ShearModes
-        Free-free shear modes of each slice (shapes and generalized inertias).
-    propellant_omega : list of numpy.ndarray
-        Component frequencies used: elastic, or viscoelastic from eq 2-39 [rad/s].
-    vehicle : VehicleModes
-        Free-free vehicle modes (without the propellant).
-    """
-
-    propellant: list[ShearModes]
-    propellant_omega: list[np.ndarray]
-    vehicle: VehicleModes
-
-
-def component_modes(
-    system: PropellantVehicle,
-    assumption: Assumption,
-    propellant_modes: int = DEFAULT_PROPELLANT_MODES["free-free"],
-    vehicle_modes_count: int | None = None,
-) -> ComponentModes:
-    """Free-free component modes of every slice and of the vehicle for the elastic or viscoelastic case."""
-    check_modes(propellant_modes)
-    props = [shear_modes(s, propellant_modes, "free-free") for s in system.slices]
-    if assumption == "viscoelastic":
-        omegas = [
-            viscoelastic_frequency(m.omega, system.propellant.shear_modulus, system.viscoelastic)
-            for m in props
-        ]
-    else:
-        omegas = [m.omega for m in props]
-    return ComponentModes(props, omegas, vehicle_modes(system.vehicle, vehicle_modes_count))
-
-
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class SystemModes:
     """System frequencies and mode shapes (result object).
 
@@ -129,6 +64,9 @@ class SystemModes:
     system : PropellantVehicle
     settings : dict
         Numbers of component modes, mesh, η: what produced these modes.
+    damping_ratio : numpy.ndarray or None
+        Damped modes (:func:`modal_model.poles.complex_modes`): each one's damping ratio, ω then being the
+        natural frequency |λ|; None for undamped modes.
     """
 
     assumption: str
@@ -138,6 +76,7 @@ class SystemModes:
     propellant_deflection: Callable[[np.ndarray, int], np.ndarray] = field(repr=False)
     system: PropellantVehicle = field(repr=False)
     settings: dict = field(default_factory=dict)
+    damping_ratio: np.ndarray | None = None
 
     @property
     def n_modes(self) -> int:
@@ -160,87 +99,23 @@ def _normalize(vehicle_part: np.ndarray, modal_mass: np.ndarray) -> np.ndarray:
     return scale * np.where(peak < 0.0, -1.0, 1.0)
 
 
-def _constraint_matrix(
-    system: PropellantVehicle, comps: ComponentModes, stress_constraint: bool
-) -> tuple[np.ndarray, list[slice]]:
-    """Rows G of G z = 0 over z = [q_slice0, q_slice1, ..., c]; column blocks per slice."""
-    n_p = [m.n_modes for m in comps.propellant]
-    n_v = comps.vehicle.n_modes
-    blocks, start = [], 0
-    for n in n_p:
-        blocks.append(slice(start, start + n))
-        start += n
-    r_a, r_0 = system.radius, system.propellant.outer_radius
-    rows = []
-    for k, (att, modes) in enumerate(zip(system.attachments, comps.propellant, strict=True)):
-        row = np.zeros(start + n_v)
-        row[blocks[k]] = (r_0 / r_a) * modes.shape(np.array([r_a]))[:, 0]
-        row[start:] = -comps.vehicle.at(att.station)
-        rows.append(row)
-    if stress_constraint:
-        for att in system.attachments:
-            row = np.zeros(start + n_v)
-            row[start:] = comps.vehicle.at(att.station)
-            rows.append(row)
-    return np.array(rows), blocks
+def _modal_vehicle(model: CoupledModel) -> np.ndarray:
+    """T with z = T z′, z′ = [the vehicle's own modes; q]: the report's component coordinates, in which the
+    free-free model's mass and stiffness are diagonal (its vehicle block may be in station coordinates)."""
+    n_v = model.settings["vehicle_modes"]
+    block = model.stiffness[:n_v, :n_v]
+    t = np.eye(model.size)
+    if np.count_nonzero(block - np.diag(np.diag(block))):  # station coordinates: to the vehicle's modes
+        _, phi = linalg.eigh(block, model.mass[:n_v, :n_v])
+        t[:n_v, :n_v] = phi
+    return t
 
 
-def _diagonal_model(comps: ComponentModes) -> tuple[np.ndarray, np.ndarray]:
-    inertia = np.concatenate(
-        [m.generalized_inertia for m in comps.propellant] + [comps.vehicle.generalized_inertia]
-    )
-    omega = np.concatenate([*comps.propellant_omega, comps.vehicle.omega])
-    return inertia, inertia * omega**2
-
-
-def synthesis_matrices(
-    system: PropellantVehicle, comps: ComponentModes, stress_constraint: bool = False
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[slice]]:
-    """Diagonal component inertia and stiffness and the constraint rows: (m, k, G, slice blocks)."""
-    m, k = _diagonal_model(comps)
-    g, blocks = _constraint_matrix(system, comps, stress_constraint)
-    return m, k, g, blocks
-
-
-def _modes_from_coordinates(
-    system: PropellantVehicle,
-    comps: ComponentModes,
-    assumption: str,
-    method: str,
-    omega: np.ndarray,
-    z: np.ndarray,
-    blocks: list[slice],
-    settings: dict,
-    m: np.ndarray,
-) -> SystemModes:
-    """Build SystemModes from component coordinates z (n_modes, n_coords); m: diagonal component inertia."""
-    n_v = comps.vehicle.n_modes
-    c = z[:, -n_v:]
-    vehicle_shapes = c @ comps.vehicle.shapes
-    factor = _normalize(vehicle_shapes, np.einsum("ij,j,ij->i", z, m, z))
-    z = z * factor[:, None]
-    vehicle_shapes = vehicle_shapes * factor[:, None]
-    r_0 = system.propellant.outer_radius
-
-    def deflection(r: np.ndarray, k: int) -> np.ndarray:
-        # ρ(r) = Σ a_n p_n(r) = R0 Σ q_n p_n(r)  (eq 3-55)
-        return r_0 * z[:, blocks[k]] @ comps.propellant[k].shape(np.atleast_1d(r))
-
-    return SystemModes(assumption, method, omega, vehicle_shapes, deflection, system, settings)
-
-
-def _solve_primal(m: np.ndarray, k: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    basis = linalg.null_space(g)
-    km = basis.T @ (k[:, None] * basis)
-    mm = basis.T @ (m[:, None] * basis)
-    omega2, y = linalg.eigh(0.5 * (km + km.T), 0.5 * (mm + mm.T))
-    return np.sqrt(np.clip(omega2, 0.0, None)), (basis @ y).T
-
-
-def _solve_lagrange(
-    m: np.ndarray, k: np.ndarray, g: np.ndarray, r_0: float, eta: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Eqs 3-48..3-54: [M] x = (1/ω²) [N] x with the shift λ' = 1/(η + ω²), H = (N + ηM)^-1 M."""
+def _solve_lagrange(model: CoupledModel, r_0: float, eta: float) -> tuple[np.ndarray, np.ndarray]:
+    """Eqs 3-48..3-54: [M] x = (1/ω²) [N] x with the shift λ' = 1/(η + ω²), H = (N + ηM)^-1 M, on the
+    free-free model's component matrices (diagonal in the vehicle's modes) and its bond rows."""
+    t = _modal_vehicle(model)
+    m, k, g = np.diag(t.T @ model.mass @ t), np.diag(t.T @ model.stiffness @ t), model.constraint @ t
     n, n_c = m.size, g.shape[0]
     big_m = np.zeros((n + n_c, n + n_c))
     big_m[:n, :n] = np.diag(m)
@@ -262,14 +137,18 @@ def _solve_lagrange(
     mu, vectors = mu[order].real, vectors[:n, order].real.T
     omega2 = 1.0 / mu - eta
     ascending = np.argsort(omega2)
-    return np.sqrt(np.clip(omega2[ascending], 0.0, None)), vectors[ascending]
+    return np.sqrt(np.clip(omega2[ascending], 0.0, None)), vectors[ascending] @ t.T
 
 
-def _modes_from_model(
-    model: CoupledModel, system: PropellantVehicle, method: str, settings: dict
+def _modes(
+    model: CoupledModel,
+    system: PropellantVehicle,
+    method: str,
+    omega: np.ndarray,
+    z: np.ndarray,
+    settings: dict,
 ) -> SystemModes:
-    """SystemModes of an assembled (fixed-interface or rigid) model: eigh, then normalized like the others."""
-    omega, z = undamped_modes(model)
+    """SystemModes from modes z (rows) of an assembled model, normalized (unit generalized inertia)."""
     vehicle_shapes = z @ model.vehicle.T
     factor = _normalize(vehicle_shapes, np.einsum("ij,jk,ik->i", z, model.mass, z))
     z = z * factor[:, None]
@@ -278,19 +157,29 @@ def _modes_from_model(
         return z @ model.slices[k].deflection(r).T
 
     return SystemModes(
-        model.assumption,
-        method,
-        omega,
-        vehicle_shapes * factor[:, None],
-        deflection,
-        system,
-        settings | model.settings,
+        assumption=model.assumption,
+        method=method,
+        omega=omega,
+        vehicle_shapes=vehicle_shapes * factor[:, None],
+        propellant_deflection=deflection,
+        system=system,
+        settings=settings | model.settings,
     )
+
+
+def _rigid_roll(model: CoupledModel) -> np.ndarray:
+    """The rigid roll of a free-free model (every slice and the vehicle turn together), in its z."""
+    rigid = np.zeros(model.size)
+    n_v = model.settings["vehicle_modes"]
+    rigid[:n_v] = np.linalg.lstsq(model.vehicle[:, :n_v], np.ones(model.vehicle.shape[0]), rcond=None)[0]
+    for s in model.slices:
+        rigid[s.momentum.argmax()] = 1.0  # q_0 of each slice's rigid rotation
+    return rigid
 
 
 def couple(
     system: PropellantVehicle,
-    assumption: Assumption = "elastic",
+    assumption: str = "elastic",
     *,
     basis: Basis = DEFAULT_BASIS,
     method: Method = "primal",
@@ -301,14 +190,15 @@ def couple(
     fe_elements: int = 60,
     fe_degree: int = 3,
 ) -> SystemModes:
-    """System modes of the propellant–vehicle system for one propellant assumption.
+    """Undamped system modes of the propellant–vehicle system for one propellant law.
 
     Parameters
     ----------
     system : PropellantVehicle
-    assumption : {"elastic", "viscoelastic", "rigid"}
-        Shear modes at G0; at the viscoelastic frequencies of eq 2-39 (same shapes); or the propellant's
-        inertia lumped at its stations (no propellant coordinates).
+    assumption : str
+        A propellant law without loss of its own (``elastic``, ``viscoelastic``: shear modes at the law's
+        frequencies, same shapes; ``rigid``: the propellant's inertia lumped at its stations). A lossy law
+        (prony) has damped poles instead (:mod:`modal_model.poles`).
     basis : {"fixed-interface", "free-free"}
         The propellant's component modes (:mod:`modal_model.assembly`): fixed-interface (Craig–Bampton,
         the default, converges fast) or the report's free-free synthesis (ch. III).
@@ -335,19 +225,30 @@ def couple(
     -------
     SystemModes
     """
-    assumption = system.check_assumption(assumption)
+    law = system.law(assumption)
     basis = check_basis(basis)
     if method not in METHODS:
         raise InputError("method", f"unknown method {method!r}; allowed: {', '.join(METHODS)}")
-    if basis == "fixed-interface" and method == "lagrange":
+    if law.own_loss:
+        raise InputError(
+            "assumption",
+            f"{law.name} damps itself: its system has damped poles, not undamped modes (modal_model.poles)",
+        )
+    if method == "lagrange" and basis == "fixed-interface":
         raise InputError(
             "method",
             "lagrange is the report's multiplier form of the free-free synthesis; use basis free-free",
         )
-    if basis == "fixed-interface" and stress_constraint and method != "fe":
+    if stress_constraint and basis == "fixed-interface" and method != "fe":
         raise InputError(
             "stress-constraint",
             "the report's stress multiplier belongs to the free-free synthesis; use basis free-free",
+        )
+    if method == "fe" and law.name != "elastic":
+        raise InputError(
+            "method",
+            "fe is a reference for the elastic propellant only (another law's modulus is not G0 at every "
+            f"frequency; {law.name} has no radial FE counterpart)",
         )
     if stress_constraint:
         warnings.warn(
@@ -357,57 +258,33 @@ def couple(
             stacklevel=2,
         )
     settings: dict = {"method": method}
-    if method == "fe" and assumption != "rigid":
-        if assumption != "elastic":
-            raise InputError(
-                "method",
-                "fe is a reference for the elastic assumption only "
-                "(the viscoelastic modulus is frequency dependent)",
-            )
+    if method == "fe":
         return fe_reference(
             system, n_elements=fe_elements, degree=fe_degree, stress_constraint=stress_constraint
         )
-    if assumption == "rigid" or basis == "fixed-interface":
-        model = assemble(
-            system,
-            assumption,
-            basis,
-            propellant_modes=propellant_modes,
-            vehicle_modes_count=vehicle_modes_count,
-        )
-        return _modes_from_model(model, system, "rigid" if assumption == "rigid" else method, settings)
-    if propellant_modes is None:
-        propellant_modes = DEFAULT_PROPELLANT_MODES["free-free"]
-    comps = component_modes(system, assumption, propellant_modes, vehicle_modes_count)
-    m, k, g, blocks = synthesis_matrices(system, comps, stress_constraint)
-    settings.update(basis="free-free", propellant_modes=propellant_modes, vehicle_modes=comps.vehicle.n_modes)
-    if method == "primal":
-        omega, z = _solve_primal(m, k, g)
-    else:
+    model = assemble(
+        system,
+        assumption,
+        basis,
+        propellant_modes=propellant_modes,
+        vehicle_modes_count=vehicle_modes_count,
+        stress_constraint=stress_constraint and law.deformable,
+    )
+    if method == "lagrange" and law.deformable:
         if eta is None:
-            component = np.concatenate([*comps.propellant_omega, comps.vehicle.omega])
-            eta = float(np.min(component[component > 0.0]) ** 2)
+            t = _modal_vehicle(model)
+            component = np.sqrt(np.abs(np.diag(t.T @ model.stiffness @ t)) / np.diag(t.T @ model.mass @ t))
+            eta = float(np.min(component[component > 1e-6 * component.max()]) ** 2)  # not the rigid roll
         if not np.isfinite(eta) or eta <= 0.0:
             raise InputError("eta", f"the frequency shift must be > 0 (eq 3-53); got {eta!r}")
         settings["eta"] = eta
-        omega, z = _solve_lagrange(m, k, g, system.propellant.outer_radius, eta)
-    if stress_constraint:
+        omega, z = _solve_lagrange(model, system.propellant.outer_radius, eta)
+    else:
+        omega, z = undamped_modes(model, rigid_roll=not stress_constraint)
+    if stress_constraint and law.deformable:
         # The λ2 row carries ω² (eq 3-49): at ω = 0 it is void, so the rigid roll survives it.
-        omega, z = _prepend_rigid_roll(comps, omega, z)
-    return _modes_from_coordinates(system, comps, assumption, method, omega, z, blocks, settings, m)
-
-
-def _prepend_rigid_roll(
-    comps: ComponentModes, omega: np.ndarray, z: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Add the rigid roll (ω = 0: every slice and the vehicle turn together) in front of the modes."""
-    rigid = np.zeros(z.shape[1])
-    offset = 0
-    for modes in comps.propellant:
-        rigid[offset] = 1.0  # q_0 of the rigid rotation: every slice turns with the vehicle
-        offset += modes.n_modes
-    rigid[offset] = 1.0  # c_0: vehicle rigid roll (ζ_0 = 1)
-    return np.concatenate([[0.0], omega]), np.vstack([rigid, z])
+        omega, z = np.concatenate([[0.0], omega]), np.vstack([_rigid_roll(model), z])
+    return _modes(model, system, "rigid" if not law.deformable else method, omega, z, settings)
 
 
 def fe_reference(
@@ -417,7 +294,7 @@ def fe_reference(
     degree: int = 3,
     stress_constraint: bool = False,
 ) -> SystemModes:
-    """Untruncated reference: radial FE slices assembled into the lumped vehicle (elastic assumption).
+    """Untruncated reference: radial FE slices assembled into the lumped vehicle (elastic propellant).
 
     Degrees of freedom: the vehicle station rotations and each slice's nodal deflections, except the
     attachment node, whose deflection is r_a θ(station) (the bond), so the constraint holds exactly.
@@ -473,5 +350,12 @@ def fe_reference(
         nodal = full[:, starts[k] : starts[k] + sizes[k]]
         return np.array([np.interp(np.atleast_1d(r), meshes[k].nodes, row) for row in nodal])
 
-    settings = {"method": "fe", "elements": n_elements, "degree": degree}
-    return SystemModes("elastic", "fe", omega, full[:, :n_st], deflection, system, settings)
+    return SystemModes(
+        assumption="elastic",
+        method="fe",
+        omega=omega,
+        vehicle_shapes=full[:, :n_st],
+        propellant_deflection=deflection,
+        system=system,
+        settings={"method": "fe", "elements": n_elements, "degree": degree},
+    )

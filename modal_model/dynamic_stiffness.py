@@ -21,11 +21,12 @@ from collections.abc import Callable
 import numpy as np
 from scipy import special
 
-from .coupling import PropellantVehicle
 from .damping import Damping, vehicle_damping_matrix
 from .errors import InputError
+from .outputs import Values, model_outputs
+from .ports import Signals
 from .propellant import Bond, HollowCylinder, bond_radius, free_radius
-from .statespace import Signals, output_units
+from .system import PropellantVehicle
 
 #: G*(ω) [Pa] for ω [rad/s] (complex), or None for a rigid propellant.
 Modulus = Callable[[np.ndarray], np.ndarray] | None
@@ -99,12 +100,13 @@ def exact_response(
     ----------
     system : PropellantVehicle
     signals : Signals
-        Input station and signal names; outputs are those of :func:`modal_model.statespace.output_units`.
+        Input station and signal names; the outputs are :func:`modal_model.outputs.model_outputs`'.
     frequency_hz : numpy.ndarray
         Frequencies > 0 [Hz].
     modulus : callable or None
-        G*(ω) [Pa] for ω [rad/s], e.g. ``lambda w: G0`` for the elastic propellant; None: rigid propellant
-        (Z = −ω² J_p, no twist). Only the material's own loss damps the propellant here.
+        G*(ω) [Pa] for ω [rad/s], e.g. ``lambda w: G0`` for the elastic propellant or a law's
+        :meth:`~modal_model.laws.PropellantLaw.complex_modulus`; None: rigid propellant (Z = −ω² J_p, no
+        twist). Only the material's own loss damps the propellant here.
     damping : Damping, optional
         Its vehicle part only (default: undamped).
     input : str, optional
@@ -126,11 +128,12 @@ def exact_response(
     stations = [index[a.station] for a in system.attachments]
     zs, twists = [], []
     for s in slices:
-        if modulus is None:
+        g = None if modulus is None else np.asarray(modulus(omega), dtype=complex) * np.ones(omega.size)
+        if g is None or np.all(np.isinf(g)):
             zs.append(-(omega**2) * s.polar_inertia + 0j)
             twists.append(np.zeros(omega.size, dtype=complex))
         else:
-            z, t = bonded_slice(s, system.attachment_radius, omega, modulus(omega))
+            z, t = bonded_slice(s, system.attachment_radius, omega, g)
             zs.append(z)
             twists.append(t)
     dynamic = k_v[None] - omega[:, None, None] ** 2 * m_v[None] + 1j * omega[:, None, None] * c_v[None]
@@ -142,29 +145,11 @@ def exact_response(
         raise InputError("--input", f"unknown input {input!r}; allowed: {', '.join(stations_of)}")
     force[index[stations_of[input or signals.input]]] = 1.0
     theta = np.linalg.solve(dynamic, np.broadcast_to(force, (omega.size, force.size))[..., None])[..., 0]
-    attach = theta[:, stations[0]]
-    angle = theta[:, index[signals.input_station]]
-    values = {
-        "attach_angle": attach,
-        "attach_rate": 1j * omega * attach,
-        "attach_accel": -(omega**2) * attach,
-        signals.input_angle: angle,
-        "twist": attach - angle,
-    }
-    torques = [z * theta[:, j] for j, z in zip(stations, zs, strict=True)]
-    values["propellant_interface_torque"] = sum(torques)
     a = system.radius
-    for att, s, j, torque, twist in zip(system.attachments, slices, stations, torques, twists, strict=True):
-        label = signals.slice_label(att.station)
-        values[f"propellant_twist_{label}"] = twist * theta[:, j]
-        values[f"propellant_interface_torque_{label}"] = torque
-        values[f"propellant_interface_shear_stress_{label}"] = torque / (2.0 * np.pi * a**2 * s.length)
-    for port in signals.output_ports:
-        first = theta[:, index[port.stations[0]]]
-        if port.quantity == "twist":
-            values[port.name] = first - theta[:, index[port.stations[1]]]
-        else:
-            values[port.name] = {"angle": 1.0, "rate": 1j * omega, "accel": -(omega**2)}[
-                port.quantity
-            ] * first
-    return {name: values[name] for name in output_units(signals, system)}
+    bonds = {
+        att.station: (z * theta[:, j], twist * theta[:, j], 2.0 * np.pi * a**2 * s.length)
+        for att, s, j, z, twist in zip(system.attachments, slices, stations, zs, twists, strict=True)
+    }
+    values = Values(omega, theta, index, signals, system.attachments[0].station, bonds)
+    outputs = model_outputs(signals, [att.station for att in system.attachments])
+    return {o.name: o.exact(values) for o in outputs}

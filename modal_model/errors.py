@@ -22,3 +22,10 @@ class InputError(ValueError):
         self.field = field
         self.message = message
         super().__init__(f"{field}: {message}")
+
+
+class ToolchainError(RuntimeError):
+    """The machine lacks a tool a command needs (a C compiler), or the tool failed: not bad input.
+
+    The command line reports it in one line with its own exit code (3).
+    """

@@ -3,20 +3,22 @@
 A port input is a roll torque [N·m] at a station (a roll-control actuator); a port output is the roll
 angle, rate or acceleration at a station (a gyro) or the twist between two stations, angle(first) −
 angle(second). They come after the default signals, which stay (:class:`modal_model.statespace.Signals`).
-Written in a case file as ``[[ports.input]]`` (``name``, ``station``) and ``[[ports.output]]`` (``name``,
-``quantity``, ``station`` or, for a twist, ``stations = [a, b]``), or on the command line as
-``--input-port NAME=STATION`` and ``--output-port NAME=QUANTITY:STATION[,STATION]``.
+Written in a case file as ``[[ports.input]]`` and ``[[ports.output]]`` (:mod:`modal_model.case.ports`),
+or on the command line as ``--input-port NAME=STATION`` and ``--output-port NAME=QUANTITY:STATION[,STATION]``
+(read here).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .errors import InputError
 
 #: Port output quantity -> unit.
-QUANTITIES = {"angle": "rad", "rate": "rad/s", "accel": "rad/s^2", "twist": "rad"}
+QUANTITIES = {"angle": "rad", "rate": "rad/s", "accel": "rad/s²", "twist": "rad"}
 
 
 @dataclass(frozen=True)
@@ -40,18 +42,55 @@ class OutputPort:
         return QUANTITIES[self.quantity]
 
 
+@dataclass(frozen=True)
+class Signals:
+    """The model's signals: ``<name>_torque`` in at `input_station`, ``<name>_angle`` out there, and the
+    ports: more torque inputs and more outputs, after the default ones."""
+
+    input_station: str
+    name: str = "booster"
+    input_ports: tuple[InputPort, ...] = ()
+    output_ports: tuple[OutputPort, ...] = ()
+
+    @property
+    def input(self) -> str:
+        return f"{self.name}_torque"
+
+    @property
+    def input_angle(self) -> str:
+        return f"{self.name}_angle"
+
+    @property
+    def inputs(self) -> dict[str, str]:
+        """Input name -> station, the default input first."""
+        return {self.input: self.input_station} | {p.name: p.station for p in self.input_ports}
+
+    def with_ports(self, inputs: tuple[InputPort, ...] = (), outputs: tuple[OutputPort, ...] = ()) -> Signals:
+        """These signals with more ports (after the ones they have)."""
+        return dataclasses.replace(
+            self,
+            input_ports=self.input_ports + tuple(inputs),
+            output_ports=self.output_ports + tuple(outputs),
+        )
+
+    @staticmethod
+    def slice_label(station: str) -> str:
+        """The suffix of a slice's outputs: its station name with non-identifier characters as ``_``."""
+        return re.sub(r"\W", "_", station)
+
+
 def _field(where: str, key: str) -> str:
     """The field an error names: a case-file key below `where`, or the command-line option itself."""
     return where if where.startswith("--") else f"{where}.{key}"
 
 
-def _name(value: object, where: str) -> str:
+def port_name(value: object, where: str) -> str:
     if not (isinstance(value, str) and value.isidentifier() and value.isascii()):
         raise InputError(where, f"must be an identifier such as 'gyro_rate'; got {value!r}")
     return value
 
 
-def _station(value: object, stations: Sequence[str], where: str) -> str:
+def port_station(value: object, stations: Sequence[str], where: str) -> str:
     if not isinstance(value, str) or value not in stations:
         raise InputError(where, f"unknown station {value!r}; the vehicle has {', '.join(stations)}")
     return value
@@ -61,7 +100,7 @@ def output_port(
     name: object, quantity: object, stations: list, stations_known: Sequence[str], where: str
 ) -> OutputPort:
     """One output port, checked: an identifier, a known quantity, one station (two for a twist)."""
-    name = _name(name, _field(where, "name"))
+    name = port_name(name, _field(where, "name"))
     if quantity not in QUANTITIES:
         raise InputError(
             _field(where, "quantity"), f"must be one of {', '.join(QUANTITIES)}; got {quantity!r}"
@@ -70,7 +109,7 @@ def output_port(
     if len(stations) != wanted:
         what = "two stations (angle of the first minus the second)" if wanted == 2 else "one station"
         raise InputError(_field(where, "stations"), f"a {quantity} output needs {what}; got {stations!r}")
-    checked = tuple(_station(s, stations_known, _field(where, "stations")) for s in stations)
+    checked = tuple(port_station(s, stations_known, _field(where, "stations")) for s in stations)
     if wanted == 2 and checked[0] == checked[1]:
         raise InputError(
             _field(where, "stations"), f"a twist needs two different stations; got {list(checked)}"
@@ -78,47 +117,14 @@ def output_port(
     return OutputPort(name, str(quantity), checked)
 
 
-def ports_from_table(
-    table: object, stations: Sequence[str]
-) -> tuple[tuple[InputPort, ...], tuple[OutputPort, ...]]:
-    """The ``[ports]`` table of a case file: ``input`` and ``output`` arrays of tables."""
-    if not isinstance(table, dict) or set(table) - {"input", "output"}:
-        raise InputError("ports", "must hold [[ports.input]] and [[ports.output]] tables only")
-    inputs, outputs = [], []
-    for key in ("input", "output"):
-        if not isinstance(table.get(key, []), list):
-            raise InputError(f"ports.{key}", f"must be an array of tables ([[ports.{key}]])")
-    for k, entry in enumerate(table.get("input", [])):
-        where = f"ports.input[{k}]"
-        if not isinstance(entry, dict) or set(entry) != {"name", "station"}:
-            raise InputError(where, "needs exactly the keys name and station")
-        inputs.append(
-            InputPort(
-                _name(entry["name"], f"{where}.name"),
-                _station(entry["station"], stations, f"{where}.station"),
-            )
-        )
-    for k, entry in enumerate(table.get("output", [])):
-        where = f"ports.output[{k}]"
-        if not isinstance(entry, dict) or "name" not in entry or "quantity" not in entry:
-            raise InputError(where, "needs name, quantity and station (stations for a twist)")
-        if set(entry) - {"name", "quantity", "station", "stations"} or ("station" in entry) == (
-            "stations" in entry
-        ):
-            raise InputError(where, "needs name, quantity and either station or stations")
-        listed = [entry["station"]] if "station" in entry else entry["stations"]
-        if not isinstance(listed, list):
-            raise InputError(f"{where}.stations", f"must be a list of station names; got {listed!r}")
-        outputs.append(output_port(entry["name"], entry["quantity"], listed, stations, where))
-    return tuple(inputs), tuple(outputs)
-
-
 def parse_input_port(text: str, stations: Sequence[str]) -> InputPort:
     """``NAME=STATION`` (``--input-port``)."""
     name, sep, station = text.partition("=")
     if not sep:
         raise InputError("--input-port", f"expected NAME=STATION, e.g. roll_control_torque=19; got {text!r}")
-    return InputPort(_name(name.strip(), "--input-port"), _station(station.strip(), stations, "--input-port"))
+    return InputPort(
+        port_name(name.strip(), "--input-port"), port_station(station.strip(), stations, "--input-port")
+    )
 
 
 def parse_output_port(text: str, stations: Sequence[str]) -> OutputPort:

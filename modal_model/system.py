@@ -1,22 +1,18 @@
 """The coupled system's definition: propellant, vehicle, where the slices are bonded, and the choices a
-model is built with (propellant assumption, component basis)."""
+model is built with (propellant law, component basis)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal, get_args
 
 import numpy as np
 
 from .errors import InputError
 from .grain import BoreProfile, Grain
-from .prony import PronySeries
+from .laws import Materials, PropellantLaw, available_laws, law_class
 from .propellant import Bond, HollowCylinder
 from .vehicle import TorsionVehicle
-from .viscoelastic import ViscoelasticModulus
-
-Assumption = Literal["elastic", "viscoelastic", "prony", "rigid"]
-ASSUMPTIONS: tuple[str, ...] = get_args(Assumption)
 
 #: Component bases of the propellant: the fixed-interface (Craig–Bampton) one and the report's free-free.
 Basis = Literal["fixed-interface", "free-free"]
@@ -63,7 +59,7 @@ class Attachment:
             raise InputError(f"coupling.{self.station}", f"share must lie in (0, 1]; got {self.share!r}")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PropellantVehicle:
     """The coupled system's inputs (SI).
 
@@ -77,10 +73,9 @@ class PropellantVehicle:
         Where the slices sit; shares add up to 1.
     attachment_radius : {"outer", "inner"}
         Bond at R0 (vehicle case) or at Ri (the disc-shaft rig's disc on its shaft).
-    viscoelastic : ViscoelasticModulus or None
-        Needed for the viscoelastic assumption (the report's quasi-elastic law, eq 2-39).
-    prony : PronySeries or None
-        Needed for the prony assumption (the causal material), at the case's temperature.
+    materials : Materials
+        The material data beyond G0 (viscoelastic power laws, Prony series, temperature): which
+        propellant laws the system has (:meth:`law`).
     coupling_model : {"slices", "continuum"}
         The report's slices, or the grain as a continuum (:meth:`grain`) bonded along the case between the
         attachment stations, which then only say where the case is held (their shares are not used).
@@ -97,8 +92,7 @@ class PropellantVehicle:
     vehicle: TorsionVehicle
     attachments: tuple[Attachment, ...]
     attachment_radius: Bond = "outer"
-    viscoelastic: ViscoelasticModulus | None = None
-    prony: PronySeries | None = None
+    materials: Materials = field(default_factory=Materials)
     coupling_model: CouplingModel = "slices"
     bore: BoreProfile | None = None
     grain_start: float | None = None
@@ -177,19 +171,15 @@ class PropellantVehicle:
             {a.station: s.polar_inertia for a, s in zip(self.attachments, self.slices, strict=True)}
         )
 
-    def check_assumption(self, assumption: str) -> Assumption:
-        """Return `assumption` if this system has the data for it, else raise :class:`InputError`."""
-        if assumption not in ASSUMPTIONS:
-            raise InputError(
-                "assumption", f"unknown assumption {assumption!r}; allowed: {', '.join(ASSUMPTIONS)}"
-            )
-        if assumption == "viscoelastic" and self.viscoelastic is None:
-            raise InputError(
-                "assumption",
-                "viscoelastic needs [propellant.viscoelastic] constants, which this case does not have",
-            )
-        if assumption == "prony" and self.prony is None:
-            raise InputError(
-                "assumption", "prony needs a [propellant.prony] section, which this case does not have"
-            )
-        return assumption  # type: ignore[return-value]
+    def laws(self) -> dict[str, PropellantLaw]:
+        """Name -> law, for every propellant law this system has the data for (report order)."""
+        return available_laws(self.materials)
+
+    def law(self, name: str) -> PropellantLaw:
+        """The propellant law `name` with this system's data, or :class:`InputError` (unknown name, or
+        the data it needs missing)."""
+        cls = law_class(name)
+        law = cls.from_materials(self.materials)
+        if law is None:
+            raise InputError("assumption", f"{name} needs {cls.needs}, which this case does not have")
+        return law

@@ -1,10 +1,10 @@
-"""The main job: the booster-chug response of a case compared across propellant assumptions (report ch. V).
+"""The main job: the booster-chug response of a case compared across propellant laws (report ch. V).
 
-:func:`run_comparison` builds (or takes from the cache) one FMU per assumption, runs each with fmpy on the
-input, checks the runs are complete, optionally verifies them against ``control.forced_response``, sweeps
-the chug frequency across the first system modes (exact ZOH of the same state-space models, all
-frequencies at once) and evaluates the frequency response. It returns data; :mod:`response.report` writes
-the files.
+:func:`run_comparison` builds (or takes from the cache) one FMU per law, runs each with fmpy on the input,
+checks the runs are complete, optionally verifies them against ``control.forced_response`` of the model
+they were built from and the reduced model against the full one, sweeps the chug frequency across the
+first system modes (exact ZOH of the same state-space models, all frequencies at once) and evaluates the
+frequency response. It returns data; :mod:`response.report` writes the files.
 """
 
 from __future__ import annotations
@@ -15,57 +15,35 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError
-from modal_model.statespace import SLICE_OUTPUTS, TorsionStateSpace, slice_output
-from modal_model.zoh import ZohStepper
+from modal_model.models import ModelOptions, full_statespace, statespace
+from modal_model.outputs import SUMMARY, worst
+from modal_model.poles import Pole, system_frequencies
+from modal_model.statespace import TorsionStateSpace
 
 from .fmu_cache import cached_fmu
 from .frequency import FrequencyResponse, default_band, frequency_response, output_response
 from .progress import Progress
 from .run import TimeHistory, max_relative_difference, run_fmu, run_statespace
 from .signals import Chug
+from .threads import describe as threads
 
-#: The summary's quantities in report order: key -> (label, unit).
-SUMMARY_QUANTITIES = {
-    "peak_attach_accel_rad_s2": ("peak roll acceleration at the attachment", "rad/s²"),
-    "rms_attach_accel_rad_s2": ("RMS roll acceleration at the attachment", "rad/s²"),
-    "peak_propellant_interface_torque_n_m": ("peak torque through the propellant bonds, all slices", "N·m"),
-    "peak_propellant_interface_shear_stress_pa": ("peak bond shear stress, worst slice", "Pa"),
-    "peak_propellant_twist_rad": ("peak propellant twist (free face vs bond), worst slice", "rad"),
-    "peak_twist_rad": ("peak vehicle twist (attachment vs input station)", "rad"),
-}
-
-#: Outputs whose peaks the summary reports, with their summary key. A per-slice prefix
-#: (:data:`SLICE_PEAKS`) means the peak over the slices, and the summary says which slice it is.
-PEAK_KEYS = {
-    "attach_accel": "peak_attach_accel_rad_s2",
-    "propellant_interface_torque": "peak_propellant_interface_torque_n_m",
-    "propellant_interface_shear_stress": "peak_propellant_interface_shear_stress_pa",
-    "propellant_twist": "peak_propellant_twist_rad",
-    "twist": "peak_twist_rad",
-}
-SLICE_PEAKS = ("propellant_twist", "propellant_interface_shear_stress")
+#: The quantities the causal comparison and the temperature sweep report (per-slice ones: worst slice).
+CAUSAL_OUTPUTS = (
+    "attach_accel",
+    "propellant_interface_torque",
+    "propellant_twist",
+    "propellant_interface_shear_stress",
+)
 
 
-def slice_outputs(model: TorsionStateSpace, prefix: str) -> dict[str, str]:
-    """Station -> output name of one per-slice quantity (e.g. ``propellant_twist``) of `model`."""
-    if prefix not in SLICE_OUTPUTS:
-        raise KeyError(prefix)
-    return {s.station: slice_output(prefix, s.station) for s in model.second_order.coupled.slices}
-
-
-def output_unit(model: TorsionStateSpace, name: str) -> str:
-    """The unit of an output or of a per-slice prefix."""
-    return model.output_units.get(name) or SLICE_OUTPUTS[name]
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Settings:
     """How the comparison runs (SI).
 
     duration [s] and step [s] of the time histories (the FMU is exact for any step; the input is sampled
     and held per step); sweep on/off with `sweep_points` chug frequencies over `sweep_band` [Hz] (default:
     from half the lowest to 1.15 times the highest sixth elastic system frequency); verify against
-    ``control.forced_response``.
+    ``control.forced_response`` and the full model; a temperature sweep of the temperature-dependent law.
     """
 
     duration: float = 2.0
@@ -78,30 +56,31 @@ class Settings:
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.duration) and self.duration > 0):
-            raise InputError("--duration", f"must be > 0 s; got {self.duration!r}")
+            raise InputError("duration", f"must be > 0 s; got {self.duration!r}")
         if not (np.isfinite(self.step) and 0 < self.step <= self.duration / 10):
-            raise InputError(
-                "--step", f"must be > 0 and at most a tenth of the duration; got {self.step!r} s"
-            )
+            raise InputError("step", f"must be > 0 and at most a tenth of the duration; got {self.step!r} s")
         if self.duration / self.step > 2_000_000:
-            raise InputError("--step", "more than 2,000,000 steps: use a larger step or a shorter duration")
+            raise InputError("step", "more than 2,000,000 steps: use a larger step or a shorter duration")
         if self.sweep_points < 3:
-            raise InputError("--sweep-points", f"must be >= 3; got {self.sweep_points}")
+            raise InputError("sweep_points", f"must be >= 3; got {self.sweep_points}")
         if self.sweep_band is not None:
             lo, hi = self.sweep_band
             if not (0 < lo < hi and np.isfinite(hi)):
-                raise InputError("--sweep-band", f"needs 0 < low < high; got {self.sweep_band!r}")
+                raise InputError("sweep_band", f"needs 0 < low < high; got {self.sweep_band!r}")
         if self.temperature_sweep is not None:
             lo, hi, n = self.temperature_sweep
             if not (0 < lo < hi and np.isfinite(hi)):
-                raise InputError("--temperature-sweep", "needs LOW < HIGH (absolute temperatures above 0 K)")
+                raise InputError("temperature_sweep", "needs LOW < HIGH (absolute temperatures above 0 K)")
             if not 2 <= n <= 200:
-                raise InputError("--temperature-sweep", f"N must lie in [2, 200]; got {n}")
+                raise InputError("temperature_sweep", f"N must lie in [2, 200]; got {n}")
+
+    def describe(self) -> dict:
+        return {"duration_s": self.duration, "step_s": self.step, "sweep": self.sweep, "verify": self.verify}
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class AssumptionResult:
-    """One assumption's run (result object): the FMU's time history, its peaks and RMS values."""
+    """One law's run (result object): the FMU's time history, its peaks and RMS values."""
 
     assumption: str
     model: TorsionStateSpace
@@ -110,32 +89,37 @@ class AssumptionResult:
     from_cache: bool
 
     @property
-    def system_frequencies_rad_s(self) -> list[float]:
-        return [float(w) for w in self.model.omega[1:]]
+    def system_frequencies(self) -> list[Pole]:
+        """Undamped modes, or damped poles for a law with its own loss (:mod:`modal_model.poles`)."""
+        return system_frequencies(self.model)
 
-    def worst_slice(self, prefix: str) -> str:
-        """The station of the slice whose `prefix` output peaks highest."""
-        names = slice_outputs(self.model, prefix)
-        return max(names, key=lambda station: np.abs(self.history.outputs[names[station]]).max())
+    def worst_slice(self, key: str) -> str:
+        """The station of the slice whose `key` output peaks highest."""
+        peaks = {n: np.abs(v).max() for n, v in self.history.outputs.items()}
+        return worst(self.model.outputs, key, peaks)[1]
 
-    def series(self, name: str) -> tuple[np.ndarray, str]:
-        """An output's history, or for a per-slice prefix the worst slice's; with a label suffix."""
-        if name in self.history.outputs:
-            return self.history.outputs[name], ""
-        station = self.worst_slice(name)
-        return self.history.outputs[slice_outputs(self.model, name)[station]], f" (slice {station})"
+    def series(self, key: str) -> tuple[np.ndarray, str]:
+        """An output's history, or for a per-slice quantity the worst slice's; with a label suffix."""
+        if key in self.history.outputs:
+            return self.history.outputs[key], ""
+        station = self.worst_slice(key)
+        name = next(
+            o.name for o in self.model.outputs if o.station == station and o.spec and o.spec.key == key
+        )
+        return self.history.outputs[name], f" (slice {station})"
 
-    def peak(self, output: str) -> float:
-        """Peak |output|; for a per-slice prefix the peak over the slices."""
-        return float(np.abs(self.series(output)[0]).max())
+    def peak(self, key: str) -> float:
+        """Peak |output|; for a per-slice quantity the peak over the slices."""
+        return float(np.abs(self.series(key)[0]).max())
 
-    def rms(self, output: str) -> float:
-        return float(np.sqrt(np.mean(self.history.outputs[output] ** 2)))
+    def rms(self, key: str) -> float:
+        return float(np.sqrt(np.mean(self.series(key)[0] ** 2)))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Sweep:
-    """Peak |output| against chug frequency, per assumption (result object)."""
+    """Peak |output| against chug frequency, per law (result object); `worst_station` says, for each
+    per-slice quantity, which slice peaks at each frequency."""
 
     frequency_hz: np.ndarray
     chug: Chug
@@ -143,87 +127,77 @@ class Sweep:
     worst_station: dict[str, dict[str, list[str]]] = field(default_factory=dict)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class TemperatureSweep:
-    """Peaks of the causal (prony) model against the propellant temperature (result object).
+    """Peaks of the temperature-dependent law against the propellant temperature (result object).
 
     Attributes
     ----------
+    assumption : str
     temperature_k : numpy.ndarray
     peaks : dict
-        Output or per-slice prefix -> peak per temperature (the worst slice's for a prefix).
+        Quantity -> peak per temperature (the worst slice's for a per-slice one).
     stations : dict
-        Per-slice prefix -> the worst slice per temperature.
+        Per-slice quantity -> the worst slice per temperature.
     """
 
+    assumption: str
     temperature_k: np.ndarray
     peaks: dict[str, np.ndarray]
     stations: dict[str, list[str]]
 
 
-#: What the causal comparison and the temperature sweep report: output or per-slice prefix.
-CAUSAL_OUTPUTS = (
-    "attach_accel",
-    "propellant_interface_torque",
-    "propellant_twist",
-    "propellant_interface_shear_stress",
-)
-
-
-def _peaks_over_slices(model: TorsionStateSpace, y: np.ndarray) -> tuple[dict[str, float], dict[str, str]]:
-    """Peak |y| of each causal output of one run (y: time x outputs); for a prefix the worst slice's."""
-    names = list(model.output_units)
+def _peaks(model: TorsionStateSpace, y: np.ndarray, keys) -> tuple[dict[str, np.ndarray], dict[str, list]]:
+    """Peak |y| (y: time x outputs [x runs]) of each quantity, the worst slice's for a per-slice one."""
+    by_name = dict(zip(model.output_units, np.abs(y).max(axis=0), strict=True))
     peaks, stations = {}, {}
-    for output in CAUSAL_OUTPUTS:
-        if output in model.output_units:
-            peaks[output] = float(np.abs(y[:, names.index(output)]).max())
-            continue
-        by_station = {
-            s: float(np.abs(y[:, names.index(n)]).max()) for s, n in slice_outputs(model, output).items()
-        }
-        stations[output] = max(by_station, key=by_station.get)
-        peaks[output] = by_station[stations[output]]
+    for key in keys:
+        peaks[key], where = worst(model.outputs, key, by_name)
+        if where is not None:
+            stations[key] = where
     return peaks, stations
 
 
 def _temperature_sweep(
-    case: Case, model_options: dict, settings: Settings, t: np.ndarray, torque: np.ndarray, progress: Progress
+    case: Case, options: ModelOptions, settings: Settings, torque: np.ndarray, progress: Progress
 ) -> TemperatureSweep:
+    law = next((name for name, law in case.laws().items() if law.temperature_dependent), None)
+    if law is None:
+        raise InputError(
+            "temperature_sweep", f"case {case.name!r} has no temperature-dependent propellant law"
+        )
     low, high, n = settings.temperature_sweep
     temperatures = np.linspace(low, high, n)
-    peaks: dict[str, list[float]] = {o: [] for o in CAUSAL_OUTPUTS}
+    peaks: dict[str, list] = {o: [] for o in CAUSAL_OUTPUTS}
     stations: dict[str, list[str]] = {}
     for temperature in temperatures:
-        model = case.with_temperature(float(temperature)).statespace("prony", **model_options)
-        stepper = ZohStepper(
-            *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
-        )
-        values, where = _peaks_over_slices(model, stepper.simulate(torque, settings.step))
-        for output, value in values.items():
-            peaks[output].append(value)
-        for output, station in where.items():
-            stations.setdefault(output, []).append(station)
+        model = statespace(case.with_temperature(float(temperature)), law, options)
+        values, where = _peaks(model, model.stepper().simulate(torque, settings.step), CAUSAL_OUTPUTS)
+        for key, value in values.items():
+            peaks[key].append(float(value))
+        for key, station in where.items():
+            stations.setdefault(key, []).append(station)
     progress.advance(note="temperature sweep")
-    return TemperatureSweep(temperatures, {k: np.array(v) for k, v in peaks.items()}, stations)
+    return TemperatureSweep(
+        assumption=law,
+        temperature_k=temperatures,
+        peaks={k: np.array(v) for k, v in peaks.items()},
+        stations=stations,
+    )
 
 
 def _causal_comparison(
     models: dict[str, TorsionStateSpace], sweep: Sweep | None, frequency_hz: float
 ) -> dict:
     """How far the report's quasi-elastic propellant (eq 2-39) is from the causal one: the ratio
-    viscoelastic / prony of each output's response per unit torque at the chug frequency (worst slice for
+    viscoelastic / prony of each quantity's response per unit torque at the chug frequency (worst slice for
     the per-slice ones), and of the sweep's peaks, min and max over the band."""
     w = np.array([2.0 * np.pi * frequency_hz])
-    responses = {
-        name: np.abs(output_response(models[name], slice(None), w)[:, 0])
-        for name in ("viscoelastic", "prony")
-    }
 
-    def gain(name: str, output: str) -> float:
+    def gain(name: str, key: str) -> float:
         model = models[name]
-        names = [output] if output in model.output_units else list(slice_outputs(model, output).values())
-        index = list(model.output_units)
-        return max(responses[name][index.index(n)] for n in names)
+        h = np.abs(output_response(model, slice(None), w)[:, 0])
+        return float(worst(model.outputs, key, dict(zip(model.output_units, h, strict=True)))[0])
 
     out = {
         "causal_assumption": "prony",
@@ -239,21 +213,27 @@ def _causal_comparison(
     return out
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Comparison:
-    """Everything the report shows (result object)."""
+    """Everything the report shows (result object).
+
+    `verification`: the largest relative difference of the FMUs' runs against ``control.forced_response``
+    of the models they were built from, and of those (reduced) models against the full ones.
+    """
 
     case: Case
     signal: object
     settings: Settings
+    options: ModelOptions
     results: dict[str, AssumptionResult]
     bode: FrequencyResponse
     sweep: Sweep | None = None
-    verification: float | None = None
+    verification: dict[str, float] | None = None
     timings: dict[str, float] = field(default_factory=dict)
     backend: str = "pythonfmu"
     causal: dict | None = None
     temperatures: TemperatureSweep | None = None
+    numerics: dict = field(default_factory=dict)
 
     @property
     def time(self) -> np.ndarray:
@@ -261,7 +241,7 @@ class Comparison:
 
 
 def _sweep(
-    models: dict[str, TorsionStateSpace], chug: Chug, settings: Settings, t: np.ndarray, progress: Progress
+    models: dict[str, TorsionStateSpace], chug: Chug, settings: Settings, t: np.ndarray, progress
 ) -> Sweep:
     if settings.sweep_band is None:
         lowest = min(m.omega[1] for m in models.values()) / (2 * np.pi)
@@ -272,21 +252,18 @@ def _sweep(
     freqs = np.linspace(band[0], band[1], settings.sweep_points)
     inputs = np.stack([chug.with_frequency(f).torque(t) for f in freqs], axis=1)
     peaks: dict[str, dict[str, np.ndarray]] = {}
-    worst: dict[str, dict[str, list[str]]] = {}
+    stations: dict[str, dict[str, list[str]]] = {}
     for name, model in models.items():
-        stepper = ZohStepper(
-            *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
-        )
-        y = stepper.simulate(inputs, settings.step)  # (time, output, frequency)
-        peaks[name] = {out: np.abs(y[:, i, :]).max(axis=0) for i, out in enumerate(model.output_units)}
-        worst[name] = {}
-        for prefix in SLICE_PEAKS:  # the peak over slices at each frequency, and which slice
-            names = slice_outputs(model, prefix)
-            stack = np.array([peaks[name][n] for n in names.values()])
-            peaks[name][prefix] = stack.max(axis=0)
-            worst[name][prefix] = [list(names)[k] for k in stack.argmax(axis=0)]
+        y = model.stepper().simulate(inputs, settings.step)  # (time, output, frequency)
+        by_name = dict(zip(model.output_units, np.abs(y).max(axis=0), strict=True))
+        peaks[name], stations[name] = dict(by_name), {}
+        for o in model.outputs:  # each per-slice quantity once: its worst slice per frequency
+            if o.spec is not None and o.spec.per_slice and o.spec.key not in peaks[name]:
+                peaks[name][o.spec.key], stations[name][o.spec.key] = worst(
+                    model.outputs, o.spec.key, by_name
+                )
         progress.advance(note=f"sweep {name}")
-    return Sweep(freqs, chug, peaks, worst)
+    return Sweep(frequency_hz=freqs, chug=chug, peaks=peaks, worst_station=stations)
 
 
 def run_comparison(
@@ -295,9 +272,9 @@ def run_comparison(
     settings: Settings,
     sweep_chug: Chug | None = None,
     backend: str = "pythonfmu",
-    model_options: dict | None = None,
+    options: ModelOptions | None = None,
 ) -> Comparison:
-    """Run the comparison for every assumption the case has data for.
+    """Run the comparison for every propellant law the case has data for.
 
     Parameters
     ----------
@@ -311,9 +288,10 @@ def run_comparison(
         chug at the signal's amplitude).
     backend : {"pythonfmu", "native"}
         Which FMUs run the time histories.
-    model_options : dict, optional
-        Keyword arguments of :meth:`modal_model.Case.statespace` (basis, numbers of modes).
+    options : ModelOptions, optional
+        How the models are built (:mod:`modal_model.models`).
     """
+    options = ModelOptions() if options is None else options
     timings: dict[str, float] = {}
     start = clock.perf_counter()
     assumptions = case.assumptions()
@@ -328,24 +306,35 @@ def run_comparison(
         + 1
     )
     progress = Progress(steps, f"compare {case.name}")
-    models = {a: case.statespace(a, **(model_options or {})) for a in assumptions}
+    models = {a: statespace(case, a, options) for a in assumptions}
     timings["models_s"] = clock.perf_counter() - start
     results = {}
-    attach = case.system.attachments[0].station
     t0 = clock.perf_counter()
     for a, model in models.items():
-        path, hit = cached_fmu(model, case.name, attach, backend)
+        path, hit = cached_fmu(model, backend)
         history = run_fmu(path, t, torque, next(iter(model.input_units)), list(model.output_units))
-        results[a] = AssumptionResult(a, model, history, str(path), hit)
+        results[a] = AssumptionResult(
+            assumption=a, model=model, history=history, fmu=str(path), from_cache=hit
+        )
         progress.advance(note=f"FMU {a}")
     timings["fmu_build_and_run_s"] = clock.perf_counter() - t0
     verification = None
     if settings.verify:
         t0 = clock.perf_counter()
-        verification = 0.0
+        verification = {"fmu_vs_statespace": 0.0, "reduced_vs_full": 0.0}
         for a, model in models.items():
             reference = run_statespace(model, t, torque)
-            verification = max(verification, max_relative_difference(results[a].history, reference))
+            verification["fmu_vs_statespace"] = max(
+                verification["fmu_vs_statespace"], max_relative_difference(results[a].history, reference)
+            )
+            full = full_statespace(case, a, options)
+            y_full = full.stepper().simulate(torque, settings.step)
+            y = model.stepper().simulate(torque, settings.step)
+            scale = np.abs(y_full).max(axis=0)
+            scale = np.where(scale > 0, scale, 1.0)
+            verification["reduced_vs_full"] = max(
+                verification["reduced_vs_full"], float((np.abs(y - y_full).max(axis=0) / scale).max())
+            )
             progress.advance(note=f"verify {a}")
         timings["verify_s"] = clock.perf_counter() - t0
     sweep = None
@@ -369,13 +358,34 @@ def run_comparison(
         causal = _causal_comparison(models, sweep, float(chug_f))
     temperatures = None
     if settings.temperature_sweep is not None:
-        if "prony" not in models:
-            raise InputError("--temperature-sweep", f"case {case.name!r} has no prony propellant to sweep")
         t0 = clock.perf_counter()
-        temperatures = _temperature_sweep(case, model_options or {}, settings, t, torque, progress)
+        temperatures = _temperature_sweep(case, options, settings, torque, progress)
         timings["temperature_sweep_s"] = clock.perf_counter() - t0
     progress.close()
     timings["total_compute_s"] = clock.perf_counter() - start
     return Comparison(
-        case, signal, settings, results, bode, sweep, verification, timings, backend, causal, temperatures
+        case=case,
+        signal=signal,
+        settings=settings,
+        options=options,
+        results=results,
+        bode=bode,
+        sweep=sweep,
+        verification=verification,
+        timings=timings,
+        backend=backend,
+        causal=causal,
+        temperatures=temperatures,
+        numerics=threads(),
     )
+
+
+__all__ = [
+    "CAUSAL_OUTPUTS",
+    "SUMMARY",
+    "AssumptionResult",
+    "Comparison",
+    "Settings",
+    "Sweep",
+    "run_comparison",
+]

@@ -30,11 +30,15 @@ import pint
 
 from modal_model import Case, InputError
 from modal_model.case import case_from_document
+from modal_model.case.chug import CHUG_UNITS
+from modal_model.models import ModelOptions, statespace
+from modal_model.outputs import names_of
+from modal_model.outputs import output_units as units_of
 from modal_model.units import number_and_unit, registry
 from modal_model.zoh import ZohStepper
 
-from .compare import CAUSAL_OUTPUTS, Settings, slice_outputs
-from .signals import CHUG_FIELDS, Chug, chug_settings
+from .compare import CAUSAL_OUTPUTS, Settings
+from .signals import Chug
 from .threads import one_thread
 
 DISTRIBUTIONS = {
@@ -46,8 +50,6 @@ DISTRIBUTIONS = {
 STIFFNESS_SCALE = "vehicle.stiffness_scale"
 #: Percentiles of the summary: the 99.87th is the one-sided 3-sigma load.
 PERCENTILES = {"p50": 50.0, "p95": 95.0, "p99": 99.0, "p99_87": 99.87}
-#: Outputs of the figures and the report: the worst slice's bond stress and twist, the attachment's motion.
-KEY_OUTPUTS = ("propellant_interface_shear_stress", "propellant_twist", "attach_accel")
 
 
 @dataclass(frozen=True)
@@ -103,9 +105,8 @@ class Variation:
 def _chug_defaults() -> dict[str, object]:
     """What a case without [chug] runs: the built-in chug and run settings, as a case file writes them."""
     defaults = {f.name: getattr(Chug(), f.name) for f in dataclasses.fields(Chug)}
-    defaults |= {"duration": Settings.duration, "step": Settings.step}
-    units = {k: unit for k, (unit, _) in CHUG_FIELDS.items()}
-    return {k: f"{v!r} {units[k]}" if units[k] else v for k, v in defaults.items()}
+    defaults |= {"duration": Settings().duration, "step": Settings().step}
+    return {k: f"{v!r} {CHUG_UNITS[k]}" if CHUG_UNITS[k] else v for k, v in defaults.items()}
 
 
 def _field_value(document: dict, name: str) -> object:
@@ -115,7 +116,7 @@ def _field_value(document: dict, name: str) -> object:
             raise InputError("--vary", f"{name}: the case has no [vehicle]")
         return 1.0
     section, _, key = name.partition(".")
-    if section == "chug" and key in CHUG_FIELDS:  # the built-in value where the case has none
+    if section == "chug" and key in CHUG_UNITS:  # the built-in value where the case has none
         return document.get("chug", {}).get(key, _chug_defaults()[key])
     table: object = document
     for key in name.split("."):
@@ -154,7 +155,7 @@ def variable_fields(document: dict) -> list[str]:
                 found.append(f"{prefix}{key}")
 
     walk({k: v for k, v in document.items() if k != "dispersion"}, "")
-    found += [f"chug.{k}" for k in CHUG_FIELDS if f"chug.{k}" not in found]
+    found += [f"chug.{k}" for k in CHUG_UNITS if f"chug.{k}" not in found]
     return [*found, *([STIFFNESS_SCALE] if "vehicle" in document else [])]
 
 
@@ -240,7 +241,7 @@ def parse_variation(text: str, document: dict) -> Variation:
     return Variation(name, kind, a, b, "" if first.dimensionless else str(unit))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, kw_only=True)
 class Study:
     """What a study runs: picklable, sent once to every worker.
 
@@ -252,8 +253,8 @@ class Study:
         The case's TOML document; each sample changes a copy.
     variations : tuple of Variation
     assumptions : tuple of str
-    model_options : dict
-        Keyword arguments of :meth:`modal_model.Case.statespace`.
+    options : ModelOptions
+        How each sample's models are built.
     samples, seed : int
     overrides : dict
         Chug and run values from the command line (SI), applied to every sample after its document.
@@ -264,7 +265,7 @@ class Study:
     document: dict
     variations: tuple[Variation, ...]
     assumptions: tuple[str, ...]
-    model_options: dict
+    options: ModelOptions
     samples: int
     seed: int
     overrides: dict = field(default_factory=dict)
@@ -288,11 +289,12 @@ def _scaled_vehicle(case: Case, factor: float) -> Case:
     """Every spring of the vehicle times `factor` (the vehicle and the coupled system both)."""
     if factor <= 0:
         raise InputError(STIFFNESS_SCALE, f"must be > 0; got {factor!r}")
-    vehicle = case.vehicle
-    springs = tuple(dataclasses.replace(s, stiffness=s.stiffness * factor) for s in vehicle.springs)
-    scaled = dataclasses.replace(vehicle, springs=springs)
-    system = None if case.system is None else dataclasses.replace(case.system, vehicle=scaled)
-    return dataclasses.replace(case, vehicle=scaled, system=system)
+    section = case.sections["vehicle"]
+    springs = tuple(dataclasses.replace(s, stiffness=s.stiffness * factor) for s in section.springs)
+    shaft = section.shaft
+    if shaft is not None:
+        shaft = dataclasses.replace(shaft, shear_modulus=shaft.shear_modulus * factor)
+    return case.with_section("vehicle", dataclasses.replace(section, springs=springs, shaft=shaft))
 
 
 @dataclass(frozen=True, eq=False)
@@ -313,7 +315,7 @@ _RUNNER_CACHE_SIZE = 4
 
 def _runners(study: Study, document: dict, factor: float) -> dict[str, _Runner]:
     key = json.dumps(
-        [{k: v for k, v in document.items() if k != "chug"}, factor, study.assumptions, study.model_options,
+        [{k: v for k, v in document.items() if k != "chug"}, factor, study.assumptions, repr(study.options),
          study.case_name, study.source],
         sort_keys=True,
         default=str,
@@ -326,12 +328,13 @@ def _runners(study: Study, document: dict, factor: float) -> dict[str, _Runner]:
         case = _scaled_vehicle(case, factor)
     runners = {}
     for assumption in study.assumptions:
-        model = case.statespace(assumption, **study.model_options)
-        matrices = (np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
-        slices = {
-            p: list(slice_outputs(model, p).values()) for p in CAUSAL_OUTPUTS if p not in model.output_units
-        }
-        runners[assumption] = _Runner(tuple(model.output_units), ZohStepper(*matrices), slices)
+        model = statespace(case, assumption, study.options)
+        slices = {}
+        for key in CAUSAL_OUTPUTS:
+            names = names_of(model.outputs, key)
+            if None not in names:
+                slices[key] = list(names.values())
+        runners[assumption] = _Runner(tuple(model.output_units), model.stepper(), slices)
     _RUNNERS[key] = runners
     while len(_RUNNERS) > _RUNNER_CACHE_SIZE:
         _RUNNERS.popitem(last=False)
@@ -365,8 +368,8 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
             if variation.field == STIFFNESS_SCALE:
                 factor = value
         runners = _runners(study, document, factor)
-        values = chug_settings(document) | study.overrides
-        duration, step = values.pop("duration", Settings.duration), values.pop("step", Settings.step)
+        values = case_from_document(study.case_name, study.source, document).chug | study.overrides
+        duration, step = values.pop("duration", Settings().duration), values.pop("step", Settings().step)
         peaks = sample_peaks(runners, Chug(**values), duration, step)
         error = None
     except (InputError, np.linalg.LinAlgError, ValueError, ArithmeticError) as exc:
@@ -517,7 +520,7 @@ def make_study(
     samples: int | None,
     seed: int | None,
     assumptions: Sequence[str] | None = None,
-    model_options: dict | None = None,
+    options: ModelOptions | None = None,
     overrides: dict | None = None,
 ) -> Study:
     """Check a study's request against its case and return it.
@@ -525,51 +528,46 @@ def make_study(
     `vary`, `samples` and `seed` from the command line win over the case file's ``[dispersion]`` table
     (``samples``, ``seed``, ``vary = ["FIELD=DIST(A, B)", ...]``), field by field for `vary`.
     """
-    from modal_model.case import check_keys
-
     case.require_signals()
-    table = check_keys(case.document.get("dispersion", {}), "dispersion", set(), {"samples", "seed", "vary"})
-    specs = table.get("vary", [])
-    if not isinstance(specs, list) or not all(isinstance(v, str) for v in specs):
-        raise InputError("dispersion.vary", "must be a list of strings FIELD=DIST(A, B)")
+    table = case.dispersion
+    document = case.to_document()
     variations: dict[str, Variation] = {}
-    for text in [*specs, *vary]:  # the command line last: it wins
-        variation = parse_variation(text, case.document)
+    for text in [*table.vary, *vary]:  # the command line last: it wins
+        variation = parse_variation(text, document)
         variations.pop(variation.field, None)
         variations[variation.field] = variation
-    samples = table.get("samples", 100) if samples is None else samples
-    seed = table.get("seed", 0) if seed is None else seed
+    samples = (table.samples or 100) if samples is None else samples
+    seed = (table.seed or 0) if seed is None else seed
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
-        raise InputError("--samples", f"must be an integer >= 1; got {samples!r}")
+        raise InputError("samples", f"must be an integer >= 1; got {samples!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise InputError("--seed", f"must be an integer >= 0; got {seed!r}")
+        raise InputError("seed", f"must be an integer >= 0; got {seed!r}")
     available = case.assumptions()
     chosen = tuple(assumptions or available)
     for a in chosen:
         if a not in available:
             raise InputError(
-                "--assumption", f"{a!r} is not available for {case.name}; allowed: {', '.join(available)}"
+                "assumption", f"{a!r} is not available for {case.name}; allowed: {', '.join(available)}"
             )
     if len(set(chosen)) != len(chosen):
-        raise InputError("--assumption", "each assumption once")
+        raise InputError("assumption", "each assumption once")
     return Study(
-        case.name,
-        case.source,
-        case.document,
-        tuple(variations.values()),
-        chosen,
-        dict(model_options or {}),
-        samples,
-        seed,
-        dict(overrides or {}),
+        case_name=case.name,
+        source=case.source,
+        document=document,
+        variations=tuple(variations.values()),
+        assumptions=chosen,
+        options=options or ModelOptions(),
+        samples=samples,
+        seed=seed,
+        overrides=dict(overrides or {}),
     )
 
 
 def output_units(case: Case) -> dict[str, str]:
     """Output name -> unit of every peak a sample records (the per-slice quantities' worst-slice too)."""
-    from modal_model.statespace import output_units as units_of
-
-    units = dict(units_of(case.require_signals(), case.require_system()))
+    system = case.require_system()
+    units = dict(units_of(case.require_signals(), [a.station for a in system.attachments]))
     for prefix in CAUSAL_OUTPUTS:
         if prefix not in units:
             units[prefix] = next(u for name, u in units.items() if name.startswith(f"{prefix}_"))

@@ -10,7 +10,9 @@ import csv
 import json
 from pathlib import Path
 
-from .dispersion import KEY_OUTPUTS, PERCENTILES, DispersionResult, rank_correlations, statistics
+from modal_model.outputs import KEY_OUTPUTS
+
+from .dispersion import PERCENTILES, DispersionResult, rank_correlations, statistics
 from .files import atomic_folder
 from .plots import plot_exceedance, plot_sensitivity
 from .report import MARKER, check_output_dir

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 from pathlib import Path
 
@@ -27,16 +28,13 @@ SOURCES = [
 ]
 
 
-def model_key(
-    model: TorsionStateSpace, case_name: str, attach_station: str, backend: str = "pythonfmu"
-) -> str:
-    """SHA-256 over the matrices, names, units, metadata, every source of :mod:`fmu_build` (builders and
-    runtimes: a fix to the modelDescription writer must not keep serving stale FMUs), backend and tool
-    version."""
+def model_key(model: TorsionStateSpace, backend: str = "pythonfmu") -> str:
+    """SHA-256 over the matrices, names, units, the model's record (what produced it), every source of
+    :mod:`fmu_build` (builders and runtimes: a fix to the modelDescription writer must not keep serving
+    stale FMUs), backend and tool version."""
     digest = hashlib.sha256()
-    digest.update(f"{model_identifier(case_name, model.assumption)}|{backend}".encode())
-    digest.update(f"{tool_version()}|{attach_station}|{sorted(model.damping.describe().items())}".encode())
-    digest.update(repr(sorted(model.settings.items())).encode())
+    digest.update(f"{model_identifier(model.case, model.assumption)}|{backend}|{tool_version()}".encode())
+    digest.update(json.dumps(model.record(), sort_keys=True, default=str).encode())
     for source in SOURCES:
         digest.update(source.name.encode())
         digest.update(source.read_bytes())
@@ -46,15 +44,13 @@ def model_key(
     return digest.hexdigest()[:20]
 
 
-def cached_fmu(
-    model: TorsionStateSpace, case_name: str, attach_station: str, backend: str = "pythonfmu"
-) -> tuple[Path, bool]:
+def cached_fmu(model: TorsionStateSpace, backend: str = "pythonfmu") -> tuple[Path, bool]:
     """The FMU of `model`, built if absent. Returns (path, True if it came from the cache)."""
     folder = cache_dir()
     folder.mkdir(parents=True, exist_ok=True)
-    identifier = model_identifier(case_name, model.assumption)
-    path = folder / f"{identifier}-{backend}-{model_key(model, case_name, attach_station, backend)}.fmu"
+    identifier = model_identifier(model.case, model.assumption)
+    path = folder / f"{identifier}-{backend}-{model_key(model, backend)}.fmu"
     if path.is_file():
         return path, True
-    build_fmu(model, path, case_name=case_name, attach_station=attach_station, backend=backend)
+    build_fmu(model, path, backend=backend)
     return path, False

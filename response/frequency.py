@@ -8,8 +8,8 @@ import control
 import numpy as np
 
 from modal_model import InputError
+from modal_model.poles import Pole, system_frequencies
 from modal_model.statespace import TorsionStateSpace
-from modal_model.zoh import ZohStepper
 
 
 @dataclass(frozen=True, eq=False)
@@ -19,13 +19,14 @@ class FrequencyResponse:
     Attributes
     ----------
     output, output_unit, input : str
-        Signal names; the response unit is ``output_unit / (N*m)``.
+        Signal names; the response unit is ``output_unit / (N·m)``.
     frequency_hz : numpy.ndarray
         Frequencies [Hz].
     response : dict
         Assumption -> complex response, same length as `frequency_hz`.
-    system_omega : dict
-        Assumption -> undamped system frequencies [rad/s] (rigid roll excluded).
+    system : dict
+        Assumption -> its system frequencies (rigid roll excluded): undamped modes, or the damped poles of
+        a law with its own loss (:func:`modal_model.poles.system_frequencies`).
     """
 
     output: str
@@ -33,11 +34,11 @@ class FrequencyResponse:
     input: str
     frequency_hz: np.ndarray
     response: dict[str, np.ndarray]
-    system_omega: dict[str, np.ndarray]
+    system: dict[str, list[Pole]]
 
     @property
     def unit(self) -> str:
-        return f"{self.output_unit}/(N*m)"
+        return f"{self.output_unit}/(N·m)"
 
 
 def frequency_response(
@@ -47,11 +48,11 @@ def frequency_response(
     first = next(iter(models.values()))
     names = list(first.output_units)
     if output not in names:
-        raise InputError("output", f"unknown output {output!r}; allowed: {', '.join(names)}")
+        raise InputError("output_signal", f"unknown output {output!r}; allowed: {', '.join(names)}")
     inputs = list(first.input_units)
     input = inputs[0] if input is None else input
     if input not in inputs:
-        raise InputError("--input", f"unknown input {input!r}; allowed: {', '.join(inputs)}")
+        raise InputError("input_signal", f"unknown input {input!r}; allowed: {', '.join(inputs)}")
     frequency_hz = np.asarray(frequency_hz, dtype=float)
     if frequency_hz.size == 0 or np.any(~np.isfinite(frequency_hz)) or np.any(frequency_hz <= 0.0):
         raise InputError("frequency", "frequencies must be finite and > 0 Hz")
@@ -59,7 +60,7 @@ def frequency_response(
     omega = 2.0 * np.pi * frequency_hz
     j = inputs.index(input)
     response = {name: output_response(m, k, omega, j) for name, m in models.items()}
-    system = {name: m.omega[1:] for name, m in models.items()}
+    system = {name: system_frequencies(m) for name, m in models.items()}
     return FrequencyResponse(output, first.output_units[output], input, frequency_hz, response, system)
 
 
@@ -71,9 +72,7 @@ def output_response(
     (Σ cv g / (iω − λ)), O(n) per frequency after one eigendecomposition (the prony models have 700
     states); python-control's dense solve per frequency where that form does not exist (ill-conditioned
     eigenvectors)."""
-    stepper = ZohStepper(
-        *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
-    )
+    stepper = model.stepper()
     rows = np.atleast_1d(np.arange(len(model.output_units))[k])
     if not stepper.modal:
         h = np.asarray(control.frequency_response(model.ss, omega).complex)[rows, input]
@@ -94,7 +93,15 @@ def output_response(
 
 
 def default_band(models: dict[str, TorsionStateSpace], n_modes: int = 8, points: int = 400) -> np.ndarray:
-    """Log-spaced frequencies [Hz] from half the lowest to 1.5 times the n-th elastic system frequency."""
+    """Log-spaced frequencies [Hz] from half the lowest to 1.5 times the n-th elastic system frequency
+    (undamped, of the full models)."""
     lowest = min(m.omega[1] for m in models.values()) / (2 * np.pi)
     highest = max(m.omega[min(n_modes, m.omega.size - 1)] for m in models.values()) / (2 * np.pi)
     return np.geomspace(0.5 * lowest, 1.5 * highest, points)
+
+
+def frequency_range(low_hz: float, high_hz: float, points: int) -> np.ndarray:
+    """Log-spaced frequencies [Hz] over a band given by a user (0 < low < high)."""
+    if not (0.0 < low_hz < high_hz and np.isfinite(high_hz)):
+        raise InputError("frequency", f"needs 0 Hz < LOW < HIGH; got {low_hz:g} Hz, {high_hz:g} Hz")
+    return np.geomspace(low_hz, high_hz, points)

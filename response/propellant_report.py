@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from modal_model import Case, InputError, ShearModes
+from modal_model import Case, InputError, ShearModes, asymptotic_shear_modes, shear_modes
 from modal_model.prony import PronyMaterial, PronySeries
 
 
@@ -18,17 +18,46 @@ class PropellantModes:
     Attributes
     ----------
     case : Case
-    model : {"elastic", "viscoelastic"}
+    assumption : str
+        The propellant law.
     modes : ShearModes
-        Elastic modes (shapes are shared by both models, eq 2-36).
+        Elastic modes (shapes are shared by every law, eq 2-36).
     omega : numpy.ndarray
-        Frequencies of the requested model [rad/s]: ω_e, or ω_v from eq 2-39.
+        Frequencies of the law [rad/s]: ω_e, or ω_v from eq 2-39.
     """
 
     case: Case
-    model: str
+    assumption: str
     modes: ShearModes
     omega: np.ndarray
+
+
+def propellant_modes(
+    case: Case, assumption: str, n_modes: int, boundary: str, method: str
+) -> PropellantModes:
+    """The shear modes of the case's cylinder, at the frequencies of the law `assumption` (eq 2-39 for the
+    quasi-elastic one); `method` "exact" (Bessel) or "asymptotic" (Appendix C)."""
+    law = _law(case, assumption)
+    solve = asymptotic_shear_modes if method == "asymptotic" else shear_modes
+    modes = solve(case.propellant, n_modes, boundary)
+    return PropellantModes(
+        case, assumption, modes, law.mode_frequencies(modes.omega, case.propellant.shear_modulus)
+    )
+
+
+def _law(case: Case, assumption: str):
+    laws = case.laws()
+    if assumption not in laws:
+        from modal_model.laws import law_class
+
+        cls = law_class(assumption)
+        raise InputError(
+            "assumption", f"{assumption} needs {cls.needs}, which case {case.name!r} does not have"
+        )
+    law = laws[assumption]
+    if not law.deformable:
+        raise InputError("assumption", f"the {assumption} propellant has no shear modes")
+    return law
 
 
 def records(result: PropellantModes) -> list[dict]:
@@ -53,7 +82,7 @@ def to_json(result: PropellantModes) -> str:
         {
             "case": result.case.name,
             "boundary": result.modes.boundary,
-            "model": result.model,
+            "assumption": result.assumption,
             "method": result.modes.method,
             "modes": records(result),
         },
@@ -68,9 +97,9 @@ class GrainModes:
     Attributes
     ----------
     case : Case
-    model : {"elastic", "viscoelastic"}
+    assumption : str
     omega_elastic, omega : numpy.ndarray
-        At G0, and of the requested model (eq 2-39 for viscoelastic) [rad/s].
+        At G0, and of the law (eq 2-39 for the quasi-elastic one) [rad/s].
     labels : list
         (n, m) of each mode for a uniform bore (radial order n, axial half-waves m), else None.
     dofs : int
@@ -78,11 +107,24 @@ class GrainModes:
     """
 
     case: Case
-    model: str
+    assumption: str
     omega_elastic: np.ndarray
     omega: np.ndarray
     labels: list
     dofs: int
+
+
+def grain_modes(case: Case, assumption: str, n_modes: int) -> GrainModes:
+    """The continuum grain's modes with its bonded face held, on the coupled model's mesh, at the law's
+    frequencies."""
+    from modal_model.grain import fixed_face_modes, grain_mesh, mode_labels
+
+    law = _law(case, assumption)
+    system = case.require_system()
+    fe = grain_mesh(system.grain(), breaks=system.grain_station_x())
+    omega, _ = fixed_face_modes(fe, n_modes)
+    shown = law.mode_frequencies(omega, case.propellant.shear_modulus)
+    return GrainModes(case, assumption, omega, shown, mode_labels(system.grain(), omega), fe.n_dofs)
 
 
 def grain_records(result: GrainModes) -> list[dict]:
@@ -108,7 +150,7 @@ def grain_to_json(result: GrainModes) -> str:
             "case": result.case.name,
             "coupling_model": "continuum",
             "boundary": "bonded face held, bore and ends free",
-            "model": result.model,
+            "assumption": result.assumption,
             "fe_dofs": result.dofs,
             "modes": grain_records(result),
         },
@@ -119,7 +161,7 @@ def grain_to_json(result: GrainModes) -> str:
 def grain_to_table(result: GrainModes) -> str:
     lines = [
         f"Continuum grain of {result.case.name}: modes with the bonded face held ({result.dofs} FE dofs, "
-        f"{result.model})",
+        f"{result.assumption})",
         f"{'index':>5s} {'omega [rad/s]':>14s} {'f [Hz]':>10s} {'(n, m)':>8s}",
     ]
     for row in grain_records(result):
@@ -137,15 +179,15 @@ def to_table(result: PropellantModes) -> str:
     m = result.modes
     lines = [
         f"Propellant shear modes: {result.case.name} ({result.case.title})",
-        f"boundary {m.boundary} (inner-outer), model {result.model}, method {m.method}",
+        f"boundary {m.boundary} (inner-outer), model {result.assumption}, method {m.method}",
         f"R0 = {c.outer_radius:.5g} m, Ri = {c.inner_radius:.5g} m, l = {c.length:.5g} m, "
-        f"density = {c.density:.5g} kg/m^3, G0 = {c.shear_modulus:.5g} Pa",
+        f"density = {c.density:.5g} kg/m³, G0 = {c.shear_modulus:.5g} Pa",
         "",
     ]
-    visco = result.model == "viscoelastic"
+    visco = result.assumption == "viscoelastic"
     header = f"{'index':>5} {'lambda [1/m]':>14} {'omega [rad/s]':>14}"
     header += f" {'omega_e [rad/s]':>16}" if visco else ""
-    header += f" {'f [Hz]':>12} {'I_F [kg*m^2]':>14}"
+    header += f" {'f [Hz]':>12} {'I_F [kg·m²]':>14}"
     lines.append(header)
     for row in records(result):
         line = f"{row['index']:>5d} {row['lambda_per_m']:>14.6f} {row['omega_rad_s']:>14.4f}"
@@ -181,7 +223,7 @@ class PronyReport:
 
     @property
     def material(self) -> PronyMaterial:
-        return self.case.prony
+        return self.case.materials.prony
 
     @property
     def modulus(self) -> np.ndarray:
@@ -190,9 +232,9 @@ class PronyReport:
 
 def prony_report(case: Case) -> PronyReport:
     """The Prony series of `case` at its temperature, or :class:`InputError` if it has none."""
-    if case.prony is None:
-        raise InputError("model", f"case {case.name!r} has no [propellant.prony] section")
-    material = case.prony
+    material = case.materials.prony
+    if material is None:
+        raise InputError("assumption", f"case {case.name!r} has no [propellant.prony] section")
     series = material.at()
     shift = series.times[0] / material.reference.times[0]
     band = material.fit.band_hz if material.fit is not None else (1.0, 3000.0)
@@ -206,7 +248,7 @@ def prony_records(report: PronyReport) -> dict:
     g = report.modulus
     return {
         "case": report.case.name,
-        "model": "prony",
+        "assumption": "prony",
         "temperature_k": report.temperature_k,
         "wlf_shift": report.shift,
         "long_term_modulus_pa": report.series.long_term_modulus,
@@ -269,3 +311,7 @@ def prony_table(report: PronyReport) -> str:
             f"{data['loss_factor'][i]:>11.3f}"
         )
     return "\n".join(lines)
+
+
+def prony_json(report: PronyReport) -> str:
+    return json.dumps(prony_records(report), indent=2)

@@ -2,7 +2,9 @@
 
 Everything is written into a temporary folder beside the target and renamed into place at the end, so an
 error or Ctrl-C never leaves a half-written report. A target folder that is not empty is only replaced if
-this tool created it (it holds the marker file) or with ``force``.
+this tool created it (it holds the marker file) or with ``force``. Every file says what produced it: the
+input, each model's settings (law data such as the temperature, basis, modes, coupling model, rigid roll,
+ports, reduction with its order and measured error, the damping actually applied) and the numerics.
 """
 
 from __future__ import annotations
@@ -15,8 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from modal_model import InputError
+from modal_model.outputs import SUMMARY
 
-from .compare import PEAK_KEYS, SLICE_PEAKS, SUMMARY_QUANTITIES, Comparison
+from .compare import Comparison
 from .files import atomic_folder
 from .plots import plot_bode, plot_sweep, plot_temperature_sweep, plot_time_histories
 
@@ -30,45 +33,56 @@ TIME_FIGURES = {
     ),
     "time_twist.png": (["propellant_twist", "twist"], "Twist (propellant: worst slice)"),
 }
+#: The per-slice quantities whose worst slice the summary names.
+SLICE_PEAKS = ("propellant_twist", "propellant_interface_shear_stress")
 
 
 def check_output_dir(path: str | Path, force: bool) -> Path:
     """Refuse a non-empty folder that this tool did not create (unless `force`) before any work is done."""
     path = Path(path)
     if path.exists() and not path.is_dir():
-        raise InputError("--out", f"{str(path)!r} exists and is not a folder")
+        raise InputError("out", f"{str(path)!r} exists and is not a folder")
     if path.is_dir() and any(path.iterdir()) and not (path / MARKER).exists() and not force:
-        raise InputError(
-            "--out", f"{str(path)!r} is not empty and was not created by lvtorsion (use --force)"
-        )
+        raise InputError("out", f"{str(path)!r} is not empty and was not created by lvtorsion (use --force)")
     ancestor = path.absolute().parent
     while not ancestor.exists():  # missing parents are created when the report is written
         ancestor = ancestor.parent
     if not ancestor.is_dir():
-        raise InputError("--out", f"{str(ancestor)!r} is not a folder")
+        raise InputError("out", f"{str(ancestor)!r} is not a folder")
     if not os.access(ancestor, os.W_OK):
-        raise InputError("--out", f"folder {str(ancestor)!r} is not writable")
+        raise InputError("out", f"folder {str(ancestor)!r} is not writable")
     return path
+
+
+def _frequencies(poles) -> list[dict]:
+    return [
+        {"omega_rad_s": p.omega_n, "frequency_hz": p.frequency_hz}
+        | ({"damping_ratio": p.damping_ratio} if p.damping_ratio is not None else {})
+        for p in poles
+    ]
 
 
 def summary(comparison: Comparison) -> dict:
     """The summary.json contract."""
     assumptions = {}
     for name, result in comparison.results.items():
-        entry = {key: result.peak(output) for output, key in PEAK_KEYS.items()}
+        entry = {key: result.peak(output) for output, (key, _, _) in SUMMARY.items()}
         for prefix in SLICE_PEAKS:  # which slice the peak over slices comes from
             entry[f"peak_{prefix}_station"] = result.worst_slice(prefix)
         entry["rms_attach_accel_rad_s2"] = result.rms("attach_accel")
-        entry["system_frequencies_rad_s"] = result.system_frequencies_rad_s[:12]
+        kind = "damped poles" if result.model.law.own_loss else "undamped modes"
+        entry["system_frequencies"] = {"kind": kind, "modes": _frequencies(result.system_frequencies[:12])}
         entry["fmu"] = Path(result.fmu).name
+        entry["model"] = result.model.record()
         assumptions[name] = dict(sorted(entry.items()))
     out = {
         "case": comparison.case.name,
-        "input": comparison.signal.describe()
-        | {"duration_s": comparison.settings.duration, "step_s": comparison.settings.step},
+        "input": comparison.signal.describe() | comparison.settings.describe(),
+        "options": comparison.options.describe(),
         "assumptions": assumptions,
-        "verification": {"max_rel_diff_fmu_vs_statespace": comparison.verification},
+        "verification": comparison.verification,
         "backend": comparison.backend,
+        "numerics": comparison.numerics,
         "timings_s": {k: round(v, 3) for k, v in comparison.timings.items()},
     }
     if comparison.causal is not None:
@@ -76,7 +90,7 @@ def summary(comparison: Comparison) -> dict:
     if comparison.temperatures is not None:
         ts = comparison.temperatures
         out["temperature_sweep"] = {
-            "assumption": "prony",
+            "assumption": ts.assumption,
             "temperature_c": [float(t - 273.15) for t in ts.temperature_k],
             **{f"peak_{k}": [float(v) for v in values] for k, values in ts.peaks.items()},
             **{f"peak_{k}_station": stations for k, stations in ts.stations.items()},
@@ -91,28 +105,48 @@ def summary(comparison: Comparison) -> dict:
 
 
 def _worst_case(sweep, assumption: str) -> dict:
-    """Per summary output: the largest peak over the sweep, its chug frequency (and slice)."""
+    """Per summary quantity: the largest peak over the sweep, its chug frequency (and slice)."""
     out = {}
-    for output in PEAK_KEYS:
+    for output in SUMMARY:
         values = sweep.peaks[assumption][output]
         k = int(np.argmax(values))
         out[output] = {"peak": float(values[k]), "at_hz": float(sweep.frequency_hz[k])}
-        if output in SLICE_PEAKS:
+        if output in sweep.worst_station.get(assumption, {}):
             out[output]["station"] = sweep.worst_station[assumption][output][k]
     return out
 
 
+def _provenance_lines(comparison: Comparison) -> list[str]:
+    """The CSV's leading comment lines: what produced the numbers below them."""
+    lines = [
+        f"# lvtorsion compare {comparison.case.name}: input "
+        + json.dumps(comparison.signal.describe() | comparison.settings.describe(), sort_keys=True),
+        f"# numerics {json.dumps(comparison.numerics, sort_keys=True)}",
+    ]
+    for name, result in comparison.results.items():
+        lines.append(f"# {name}: {json.dumps(_compact(result.model.record()), sort_keys=True, default=str)}")
+    return lines
+
+
+def _compact(record: dict) -> dict:
+    """A model record without the per-output error table (one line of a CSV header)."""
+    reduction = dict(record.get("reduction", {}))
+    reduction.pop("measured_error_relative", None)
+    return record | {"reduction": reduction}
+
+
 def write_csv(comparison: Comparison, path: Path) -> None:
-    """time, input torque, then every output of every assumption, units in the header."""
+    """Comment lines saying what produced it, then time, input torque and every output of every law, each
+    column's unit in its header: ``name [unit]``."""
     first = next(iter(comparison.results.values()))
-    units = first.model.output_units
-    header = ["time [s]", f"{first.history.input_name} [N*m]"]
+    header = ["time [s]", f"{first.history.input_name} [N·m]"]
     columns = [comparison.time, first.history.input]
     for name, result in comparison.results.items():
-        for output, unit in units.items():
+        for output, unit in result.model.output_units.items():
             header.append(f"{name}.{output} [{unit}]")
             columns.append(result.history.outputs[output])
-    with path.open("w", newline="") as handle:
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        handle.write("\n".join(_provenance_lines(comparison)) + "\n")
         writer = csv.writer(handle)
         writer.writerow(header)
         for row in np.column_stack(columns):
@@ -125,20 +159,106 @@ def _table(rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
+def _frequency_table(comparison: Comparison, count: int = 6) -> list[str]:
+    """System frequencies per law, saying what each column is: undamped modes, or damped poles with their
+    damping ratio for a law with its own loss."""
+    names = list(comparison.results)
+    rows = [["mode", *(f"{n} [{_kind(comparison, n)}]" for n in names)]]
+    for k in range(count):
+        row = [str(k + 1)]
+        for n in names:
+            poles = comparison.results[n].system_frequencies
+            if k >= len(poles):
+                row.append("")
+                continue
+            p = poles[k]
+            row.append(
+                f"{p.omega_n:.1f}" + ("" if p.damping_ratio is None else f" (ζ {p.damping_ratio:.3f})")
+            )
+        rows.append(row)
+    return [
+        "## System frequencies ω [rad/s], rigid roll excluded",
+        "",
+        "Each column says what its numbers are: the undamped system's natural frequencies (the damping "
+        "applied is small and listed below), or, for a propellant that damps itself, the natural frequencies "
+        "ω_n = |λ| of the model's damped poles λ with their damping ratio ζ = −Re λ / |λ|.",
+        "",
+        _table(rows),
+        "",
+    ]
+
+
+def _kind(comparison: Comparison, name: str) -> str:
+    return "damped poles" if comparison.results[name].model.law.own_loss else "undamped modes"
+
+
+def _settings_table(comparison: Comparison) -> list[str]:
+    """What produced each model, one row per setting that can differ (report.md's provenance)."""
+    names = list(comparison.results)
+    records = {n: comparison.results[n].model.record() for n in names}
+    rows = [["setting", *names]]
+
+    def row(label: str, value) -> None:
+        rows.append([label, *(value(records[n]) for n in names)])
+
+    def law(record: dict) -> str:
+        data = record["law"]
+        if data.get("temperature_k") is not None:
+            celsius = data["temperature_k"] - 273.15
+            return f"{data['law']} at {celsius:.1f} °C (WLF shift {data['wlf_shift']:.3g})"
+        return data["law"]
+
+    row("propellant law", law)
+    row("coupling model", lambda r: r.get("coupling_model", "slices"))
+    row("basis", lambda r: r.get("basis", ""))
+    row("propellant modes", lambda r: str(r.get("propellant_modes", r.get("grain_modes", ""))))
+    row("vehicle modes", lambda r: str(r.get("vehicle_modes", "")))
+    row("rigid roll", lambda r: r.get("rigid_roll", "keep"))
+    row("damping applied", lambda r: ", ".join(f"{k} {v}" for k, v in r["damping"].items()))
+    row("states (full → model)", lambda r: f"{r.get('full_states', r['states'])} → {r['states']}")
+    row("reduction", _reduction_text)
+    ports = records[names[0]].get("input_ports") or records[names[0]].get("output_ports")
+    if ports:
+        row("ports", lambda r: f"in {r.get('input_ports', {})}, out {r.get('output_ports', {})}")
+    return ["## What produced these numbers", "", _table(rows), ""]
+
+
+def _reduction_text(record: dict) -> str:
+    r = record.get("reduction", {})
+    if r.get("method", "none") == "none":
+        return "none" + (f" ({r['why']})" if "why" in r else "")
+    return (
+        f"{r['method']}; bound {r['bound_relative']:.2g}, measured {r['max_measured_error_relative']:.2g} "
+        "(relative, worst output)"
+    )
+
+
 def report_markdown(comparison: Comparison, data: dict) -> str:
     """One page an engineer can paste into a review."""
     case = comparison.case
     signal = data["input"]
     names = list(comparison.results)
     rows = [["quantity", *names]]
-    for key, (label, u) in SUMMARY_QUANTITIES.items():
-        rows.append([f"{label} [{u}]", *(f"{data['assumptions'][n][key]:.4g}" for n in names)])
+    for key, (summary_key, label, unit) in SUMMARY.items():
+        worst = " (worst slice)" if key in SLICE_PEAKS else ""
+        rows.append(
+            [f"peak {label}{worst} [{unit}]", *(f"{data['assumptions'][n][summary_key]:.4g}" for n in names)]
+        )
+    rows.append(
+        [
+            "RMS roll acceleration at the attachment [rad/s²]",
+            *(f"{data['assumptions'][n]['rms_attach_accel_rad_s2']:.4g}" for n in names),
+        ]
+    )
     amplitude = signal.get("amplitude_n_m") or 1.0
     per_unit = [["peak per unit input torque", *names]]
-    for key in ("peak_attach_accel_rad_s2", "peak_propellant_interface_torque_n_m"):
-        label, u = SUMMARY_QUANTITIES[key]
+    for key in ("attach_accel", "propellant_interface_torque"):
+        summary_key, label, unit = SUMMARY[key]
         per_unit.append(
-            [f"{label} [{u}/(N·m)]", *(f"{data['assumptions'][n][key] / amplitude:.4g}" for n in names)]
+            [
+                f"{label} [{unit}/(N·m)]",
+                *(f"{data['assumptions'][n][summary_key] / amplitude:.4g}" for n in names),
+            ]
         )
     stations = [["slice with the peak", *names]]
     for prefix in SLICE_PEAKS:
@@ -148,16 +268,11 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
                 *(str(data["assumptions"][n][f"peak_{prefix}_station"]) for n in names),
             ]
         )
-    freqs = [["mode", *names]]
-    for k in range(6):
-        freqs.append(
-            [str(k + 1), *(f"{comparison.results[n].system_frequencies_rad_s[k]:.1f}" for n in names)]
-        )
     described = ", ".join(f"{k} {v}" for k, v in signal.items() if v is not None)
     lines = [
         f"# Booster-chug response: {case.name}",
         "",
-        f"{case.title}. Input: {described}. Propellant assumptions: {', '.join(names)}.",
+        f"{case.title}. Input: {described}. Propellant laws: {', '.join(names)}.",
         "Responses are linear in the input amplitude (the model is linear and starts from rest).",
         "",
         "## Peaks and RMS over the run",
@@ -168,10 +283,7 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         "",
         _table(stations),
         "",
-        "## System frequencies [rad/s] (undamped, rigid roll excluded)",
-        "",
-        _table(freqs),
-        "",
+        *_frequency_table(comparison),
     ]
     if comparison.sweep is not None:
         worst = data["sweep"]["worst_case"]
@@ -183,7 +295,7 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
                     f"peak {output}" + (" (worst slice)" if output in SLICE_PEAKS else ""),
                     *(
                         f"{worst[n][output]['peak']:.4g} at {worst[n][output]['at_hz']:.1f} Hz"
-                        + (f", slice {worst[n][output]['station']}" if output in SLICE_PEAKS else "")
+                        + (f", slice {worst[n][output]['station']}" if "station" in worst[n][output] else "")
                         for n in names
                     ),
                 ]
@@ -210,10 +322,11 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         lines += [
             "## Causal propellant",
             "",
-            "`prony` is the causal assumption: a Prony-series (generalized Maxwell) propellant, damped by "
-            "its own loss. `viscoelastic` is the report's quasi-elastic law, which freezes the storage "
-            "modulus at each shear mode's own frequency and has no loss. How far apart they are, per unit "
-            "torque at "
+            "`prony` is the causal law: a Prony-series (generalized Maxwell) propellant, damped by its "
+            "own loss. "
+            "`viscoelastic` is the report's quasi-elastic law, which freezes the storage modulus at each "
+            "shear "
+            "mode's own frequency and has no loss. How far apart they are, per unit torque at "
             f"{causal['at_chug_frequency_hz']:g} Hz and over the sweep's peaks:",
             "",
             _table(rows),
@@ -241,7 +354,7 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
                 ]
             )
         lines += [
-            "## Launch temperature (prony propellant, WLF shift)",
+            f"## Launch temperature ({ts['assumption']} propellant, WLF shift)",
             "",
             _table(rows),
             "",
@@ -261,20 +374,23 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         "",
         "![bode](bode.png)",
         "",
+        *_settings_table(comparison),
     ]
-    verification = data["verification"]["max_rel_diff_fmu_vs_statespace"]
+    verification = data["verification"]
     check = (
         "not run (use --verify)"
         if verification is None
-        else f"max relative difference FMU vs control.forced_response: {verification:.2e}"
+        else f"largest relative difference FMU vs control.forced_response of the model it was built from "
+        f"{verification['fmu_vs_statespace']:.2e}; reduced vs full model "
+        f"{verification['reduced_vs_full']:.2e}"
     )
+    numerics = data["numerics"]
     lines += [
-        "## Provenance",
-        "",
-        f"FMUs (fmpy, exact zero-order hold, step {comparison.settings.step:g} s): "
+        f"FMUs (fmpy, {comparison.backend} backend, exact zero-order hold, step "
+        f"{comparison.settings.step:g} s): "
         + ", ".join(f"`{data['assumptions'][n]['fmu']}`" for n in names)
-        + f". Verification: {check}.",
-        "Damping: " + json.dumps(next(iter(comparison.results.values())).model.damping.describe()) + ".",
+        + f". Verification: {check}. Native threads: {numerics.get('native_threads')} "
+        f"({numerics.get('set_by')}).",
         "",
     ]
     return "\n".join(lines)
@@ -292,12 +408,10 @@ def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = 
         if comparison.temperatures is not None:
             plot_temperature_sweep(comparison, tmp / "temperature.png")
         plot_bode(
-            comparison.bode,
-            tmp / "bode.png",
-            title=f"{comparison.case.name}: {comparison.bode.output} per unit {comparison.bode.input}",
+            comparison.bode, tmp / "bode.png", title=f"{comparison.case.name}: {comparison.bode.output}"
         )
         write_csv(comparison, tmp / "time_histories.csv")
-        (tmp / "summary.json").write_text(json.dumps(data, indent=2) + "\n")
+        (tmp / "summary.json").write_text(json.dumps(data, indent=2, default=str) + "\n")
         (tmp / "report.md").write_text(report_markdown(comparison, data))
         (tmp / MARKER).write_text("created by lvtorsion compare\n")
     return out_dir

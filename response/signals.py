@@ -7,15 +7,13 @@ doubles every response, so results are also reported per unit torque where that 
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
 from modal_model import InputError
-from modal_model.case import check_keys
-from modal_model.units import parse_quantity, read_table, require_finite
+from modal_model.units import read_table, require_finite
 
 
 def _positive(value: float, field: str) -> float:
@@ -24,32 +22,6 @@ def _positive(value: float, field: str) -> float:
 
 def _non_negative(value: float, field: str) -> float:
     return require_finite(value, field, positive=False, minimum=0.0)
-
-
-CHUG_FIELDS = {  # [chug] key -> (SI unit, plain number allowed in the case file)
-    "frequency": ("Hz", False),
-    "amplitude": ("N*m", False),
-    "onset": ("s", False),
-    "ramp_cycles": ("", True),
-    "hold": ("s", False),
-    "decay": ("s", False),
-    "duration": ("s", False),
-    "step": ("s", False),
-}
-
-
-def chug_settings(document: dict) -> dict[str, float]:
-    """The case document's ``[chug]`` values in SI (chug shape, and the run's duration and step)."""
-    values: dict[str, float] = {}
-    table = check_keys(document.get("chug", {}), "chug", set(), set(CHUG_FIELDS))
-    for key, value in table.items():
-        unit, plain = CHUG_FIELDS[key]
-        values[key] = (
-            require_finite(value, f"chug.{key}", positive=False)
-            if plain
-            else parse_quantity(value, unit, f"chug.{key}", positive=False)
-        )
-    return values
 
 
 @dataclass(frozen=True)
@@ -207,9 +179,6 @@ class MeasuredTrace:
         }
 
 
-_HEADER = re.compile(r"^\s*(?P<name>[^\[\]]+?)\s*\[(?P<unit>[^\]]+)\]\s*$")
-
-
 def read_trace(path: str | Path) -> MeasuredTrace:
     """Read a CSV with a header ``time [unit], torque [unit]`` (e.g. ``time [ms], torque [kN*m]``).
 
@@ -220,7 +189,7 @@ def read_trace(path: str | Path) -> MeasuredTrace:
         rows, non-numeric or non-finite values, or times that do not increase strictly.
     """
     path = Path(path)
-    field = "--input-csv"
+    field = "input_csv"
     time, torque = read_table(path, ("s", "N*m"), field, "time [unit], torque [unit]").T
     if np.any(np.diff(time) <= 0.0):
         bad = int(np.flatnonzero(np.diff(time) <= 0.0)[0]) + 3

@@ -19,6 +19,8 @@ from modal_model.assembly import assemble, undamped_modes
 from modal_model.coupling import couple, fe_reference
 from modal_model.damping import UNDAMPED
 from modal_model.dynamic_stiffness import exact_response
+from modal_model.models import FULL, ModelOptions, statespace
+from modal_model.reduction import NONE
 
 CHAIN = str(Path(__file__).parents[1] / "tests" / "cases" / "chain.toml")
 COUNTS = (2, 3, 5, 10, 20, 40, 80)
@@ -81,7 +83,11 @@ def response_table() -> None:
         for basis in ("fixed-interface", "free-free"):
             rows = {"attach_accel": [], "propellant twist": []}
             for n in counts:
-                model = case.statespace("elastic", undamped=True, basis=basis, propellant_modes=n)
+                model = statespace(
+                    case,
+                    "elastic",
+                    ModelOptions(reduction=NONE, undamped=True, basis=basis, propellant_modes=n),
+                )
                 h = np.asarray(control.frequency_response(model.ss, 2 * np.pi * f).complex)
                 values = {k: h[i, 0] for i, k in enumerate(model.output_units)}
                 worst = {}
@@ -105,8 +111,8 @@ def sizes_table() -> None:
     for name in ("atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel"):
         case = load_case(name)
         for a in case.assumptions():
-            fixed = case.statespace(a, basis="fixed-interface").ss.nstates
-            free = case.statespace(a, basis="free-free").ss.nstates
+            fixed = statespace(case, a, ModelOptions(reduction=NONE, basis="fixed-interface")).ss.nstates
+            free = statespace(case, a, ModelOptions(reduction=NONE, basis="free-free")).ss.nstates
             print(f"| {name} | {a} | {fixed} | {free} |")
     print()
 
@@ -131,7 +137,7 @@ def slice_twists() -> None:
     print("|---|" + "---|" * (len(stations) + 1))
     w = np.array([2 * np.pi * 40.0])
     for a in ("elastic", "viscoelastic"):
-        model = case.statespace(a)
+        model = statespace(case, a, FULL)
         names = list(model.output_units)
         values = [
             abs(

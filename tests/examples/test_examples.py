@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from tests.helpers import full_model
+
 EXAMPLES = Path(__file__).parents[2] / "examples"
 
 
@@ -73,7 +75,7 @@ def test_roll_autopilot_gain_margin_is_where_the_loop_goes_unstable():
 
     ex = _load("roll_autopilot.py")
     case = ex.load_case("atlas-fire").with_ports(*ex.PORTS)
-    model = case.statespace("rigid")
+    model = full_model(case, "rigid")
     controller = ex.autopilot(ex.rigid_inertia(model), 2.0)
     w = 2 * np.pi * np.geomspace(0.05, 200.0, 4000)
     gm, _, _, wpc, _, _ = control.stability_margins(control.frd(ex.loop(model, controller, w), w))

@@ -6,19 +6,20 @@ import pytest
 
 from fmu_build.builder import build_fmu
 from modal_model import load_case
+from tests.helpers import full_model
 
 
 @pytest.fixture(scope="session")
 def atlas_models():
     """assumption -> TorsionStateSpace of atlas-fire, default damping."""
     case = load_case("atlas-fire")
-    return {a: case.statespace(a) for a in case.assumptions()}
+    return {a: full_model(case, a) for a in case.assumptions()}
 
 
 def _build(models, folder, backend):
     return {
         a: (
-            build_fmu(m, folder / f"{a}.fmu", case_name="atlas-fire", attach_station="29", backend=backend),
+            build_fmu(m, folder / f"{a}.fmu", backend=backend),
             m,
         )
         for a, m in models.items()
@@ -48,13 +49,11 @@ PORT_OPTIONS = (
 def ported_fmus(tmp_path_factory):
     """backend -> (FMU path, model): atlas-fire elastic with two inputs and the port outputs."""
     case = load_case("atlas-fire").with_ports(*PORT_OPTIONS)
-    model = case.statespace("elastic")
+    model = full_model(case, "elastic")
     folder = tmp_path_factory.mktemp("ported")
     return {
         backend: (
-            build_fmu(
-                model, folder / f"{backend}.fmu", case_name="atlas-fire", attach_station="29", backend=backend
-            ),
+            build_fmu(model, folder / f"{backend}.fmu", backend=backend),
             model,
         )
         for backend in ("pythonfmu", "native")
@@ -68,8 +67,6 @@ def fmi3_fmus(ported_fmus, tmp_path_factory):
     path = build_fmu(
         model,
         tmp_path_factory.mktemp("fmi3") / "v3.fmu",
-        case_name="atlas-fire",
-        attach_station="29",
         backend="native",
         fmi_version=3,
     )

@@ -14,6 +14,7 @@ from fmu_build.builder import build_fmu
 from modal_model import load_case
 from response.run import run_statespace
 from tests.fmu_build.libcosim import compile_c_host, unpack_for_c_host
+from tests.helpers import full_model
 
 CHAIN = "tests/cases/chain.toml"
 STEP = 1e-3
@@ -24,12 +25,10 @@ STEPS = 100
 def chain_fmus(tmp_path_factory):
     """backend -> (unpacked FMU, model) of the chain case (small: a run under valgrind stays short)."""
     folder = tmp_path_factory.mktemp("c-host")
-    model = load_case(CHAIN).statespace("elastic")
+    model = full_model(load_case(CHAIN), "elastic")
     out = {}
     for backend in ("pythonfmu", "native"):
-        path = build_fmu(
-            model, folder / f"{backend}.fmu", case_name="chain", attach_station="b", backend=backend
-        )
+        path = build_fmu(model, folder / f"{backend}.fmu", backend=backend)
         out[backend] = (unpack_for_c_host(path, folder), model)
     return out, compile_c_host(folder)
 

@@ -185,6 +185,4 @@ def test_pythonfmu_cannot_write_fmi3(ported_fmus, tmp_path):
     from modal_model import InputError
 
     with pytest.raises(InputError, match="native backend"):
-        build_fmu(
-            ported_fmus["pythonfmu"][1], tmp_path / "x.fmu", case_name="c", attach_station="29", fmi_version=3
-        )
+        build_fmu(ported_fmus["pythonfmu"][1], tmp_path / "x.fmu", fmi_version=3)

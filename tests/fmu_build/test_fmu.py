@@ -27,10 +27,11 @@ from scipy import linalg
 from fmu_build.builder import build_fmu
 from fmu_build.model_description import model_identifier
 from modal_model import InputError, load_case
+from modal_model.models import ModelOptions, statespace
 from modal_model.zoh import expm, zoh
 from response.run import FmuRunError, max_relative_difference, run_fmu, run_statespace
-from tests.conftest import CONTRACT_OUTPUTS, atlas_with_input_at
 from tests.fmu_build.libcosim import run_libcosim
+from tests.helpers import CONTRACT_OUTPUTS, atlas_with_input_at, full_model
 
 OUTPUTS = CONTRACT_OUTPUTS
 
@@ -260,11 +261,11 @@ def test_bad_build_input(atlas_fmus, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")
     with pytest.raises(InputError, match="does not exist"):
-        build_fmu(model, blocker / "x.fmu", case_name="atlas-fire", attach_station="29")
+        build_fmu(model, blocker / "x.fmu")
     with pytest.raises(InputError, match=r"end in \.fmu"):
-        build_fmu(model, tmp_path / "x.zip", case_name="atlas-fire", attach_station="29")
+        build_fmu(model, tmp_path / "x.zip")
     with pytest.raises(InputError, match="unknown assumption"):
-        load_case("atlas-fire").statespace("plastic")
+        full_model(load_case("atlas-fire"), "plastic")
 
 
 @pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
@@ -317,16 +318,12 @@ def test_the_same_model_builds_the_same_model_description(atlas_models, tmp_path
     model = atlas_models["rigid"]
     xml = []
     for k in range(2):
-        path = build_fmu(
-            model, tmp_path / f"{k}.fmu", case_name="atlas-fire", attach_station="29", backend=backend
-        )
+        path = build_fmu(model, tmp_path / f"{k}.fmu", backend=backend)
         xml.append(zipfile.ZipFile(path).read("modelDescription.xml"))
     assert xml[0] == xml[1] and b"generationDateAndTime" not in xml[0]
     other = build_fmu(
         atlas_models["elastic"],
         tmp_path / "e.fmu",
-        case_name="atlas-fire",
-        attach_station="29",
         backend=backend,
     )
     assert read_model_description(str(other)).guid != ElementTree.fromstring(xml[0]).get("guid")
@@ -336,21 +333,19 @@ def test_a_change_of_the_builder_changes_the_cache_key(atlas_models, tmp_path, m
     from response import fmu_cache
 
     model = atlas_models["rigid"]
-    before = fmu_cache.model_key(model, "atlas-fire", "29")
+    before = fmu_cache.model_key(model)
     edited = tmp_path / "builder.py"
     edited.write_text(fmu_cache.SOURCES[1].read_text() + "\n# a fix\n")
     monkeypatch.setattr(fmu_cache, "SOURCES", [*fmu_cache.SOURCES[:1], edited, *fmu_cache.SOURCES[2:]])
-    assert fmu_cache.model_key(model, "atlas-fire", "29") != before
+    assert fmu_cache.model_key(model) != before
 
 
 @pytest.mark.parametrize("backend", ["pythonfmu", "native"])
 def test_outputs_follow_a_direct_feedthrough_input_at_once(tmp_path, backend):
     """With the input at the attachment station attach_accel feeds through (D != 0): after fmi2SetReal and
     before any step fmi2GetReal returns D u, not the value from before the input changed (both backends)."""
-    model = atlas_with_input_at("29").statespace("rigid")
-    path = build_fmu(
-        model, tmp_path / "fed.fmu", case_name="atlas-fire", attach_station="29", backend=backend
-    )
+    model = full_model(atlas_with_input_at("29"), "rigid")
+    path = build_fmu(model, tmp_path / "fed.fmu", backend=backend)
     d = np.asarray(model.ss.D)[list(model.output_units).index("attach_accel"), 0]
     assert d > 0
     probe = Slave(path)
@@ -385,7 +380,9 @@ def test_an_fmu_without_the_rigid_roll_runs_the_elastic_part_exactly(tmp_path, b
         2.0,
         5e-4,
     )
-    model = load_case("atlas-fire").statespace("rigid", rigid_roll="exclude")
+    # The command's model: reduced to its default tolerance, the rigid roll left out.
+    model = statespace(load_case("atlas-fire"), "rigid", ModelOptions(rigid_roll="exclude"))
+    assert f'"states": {model.nstates}' in md.description  # the description says the order
     t = np.arange(0.0, 0.4 + 1e-12, 1e-3)
     u = np.where(t > 0.01, 1e5, 0.0)  # a step: a net torque that would spin the whole vehicle up
     fmu_run = run_fmu(path, t, u, "booster_torque", OUTPUTS)

@@ -14,9 +14,9 @@ from fmpy.fmi2 import FMU2Model, FMU2Slave
 from fmpy.validation import validate_fmu
 
 from modal_model import load_case
+from tests.helpers import logging_callbacks
 
 from .conftest import PORT_OPTIONS
-from .test_fmu import logging_callbacks
 
 
 def _pointer(array: np.ndarray):

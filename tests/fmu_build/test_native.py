@@ -14,9 +14,8 @@ from fmpy.validation import validate_fmu
 
 from fmu_build.builder import build_fmu
 from response.run import max_relative_difference, run_fmu, run_statespace
-from tests.conftest import atlas_with_input_at
 from tests.fmu_build.libcosim import compile_c_host, run_libcosim
-from tests.fmu_build.test_fmu import OUTPUTS, Slave, chug
+from tests.helpers import CONTRACT_OUTPUTS, Slave, atlas_with_input_at, chug, full_model
 
 # The viscoelastic reference is uncertain at ~3e-11 (three ZOH methods disagree by that much, VALIDATION).
 # Against scipy's c2d: viscoelastic to 1e-10 (its matrix exponential accumulates round-off over 400 lightly
@@ -70,8 +69,8 @@ def test_equals_the_pythonfmu_fmu_and_the_zoh_reference(native_fmus, atlas_fmus,
     path, model = native_fmus[assumption]
     t = np.arange(0.0, 0.3 + 1e-12, h)
     u = chug(t)
-    native = run_fmu(path, t, u, "booster_torque", OUTPUTS)
-    python = run_fmu(atlas_fmus[assumption][0], t, u, "booster_torque", OUTPUTS)
+    native = run_fmu(path, t, u, "booster_torque", CONTRACT_OUTPUTS)
+    python = run_fmu(atlas_fmus[assumption][0], t, u, "booster_torque", CONTRACT_OUTPUTS)
     assert max_relative_difference(native, python) < 1e-12
     assert max_relative_difference(native, run_statespace(model, t, u)) < REFERENCE_TOLERANCE[assumption]
 
@@ -80,9 +79,9 @@ def test_libcosim_runs_it(native_fmus):
     path, _ = native_fmus["elastic"]
     t = np.arange(0.0, 0.2 + 1e-12, 7.3e-4)
     u = chug(t)
-    reference = run_fmu(path, t, u, "booster_torque", OUTPUTS)
-    cosim = run_libcosim(path, t, u, "booster_torque", OUTPUTS)
-    for name in OUTPUTS:
+    reference = run_fmu(path, t, u, "booster_torque", CONTRACT_OUTPUTS)
+    cosim = run_libcosim(path, t, u, "booster_torque", CONTRACT_OUTPUTS)
+    for name in CONTRACT_OUTPUTS:
         np.testing.assert_allclose(
             cosim[name],
             reference.outputs[name][1:],
@@ -138,7 +137,15 @@ def test_runs_in_a_c_host_without_python(native_fmus, tmp_path):
     u = chug(t)
     guid = read_model_description(str(path)).guid
     run = subprocess.run(
-        [str(host), "run", str(binary), guid, (folder / "resources").as_uri(), repr(h), str(len(OUTPUTS))],
+        [
+            str(host),
+            "run",
+            str(binary),
+            guid,
+            (folder / "resources").as_uri(),
+            repr(h),
+            str(len(CONTRACT_OUTPUTS)),
+        ],
         input="\n".join(repr(float(v)) for v in u[:-1]),
         capture_output=True,
         text=True,
@@ -146,15 +153,15 @@ def test_runs_in_a_c_host_without_python(native_fmus, tmp_path):
     )
     assert run.returncode == 0, run.stderr
     values = np.array([[float(x) for x in line.split()] for line in run.stdout.splitlines()])
-    reference = run_fmu(path, t, u, "booster_torque", OUTPUTS)
+    reference = run_fmu(path, t, u, "booster_torque", CONTRACT_OUTPUTS)
     # Same binary, same inputs; fmpy interpolates its input at the sample times, which can move the last bits.
-    for i, name in enumerate(OUTPUTS):
+    for i, name in enumerate(CONTRACT_OUTPUTS):
         scale = np.abs(reference.outputs[name]).max()
         assert np.abs(values[:, i] - reference.outputs[name][1:]).max() <= 1e-13 * scale
 
 
 def test_cli_backend_and_bad_backend(capsys, tmp_path):
-    from tests.response.test_cli import run
+    from tests.helpers import run
 
     target = tmp_path / "n.fmu"
     code, out, _ = run(
@@ -173,10 +180,8 @@ def test_cli_backend_and_bad_backend(capsys, tmp_path):
 
     with pytest.raises(InputError, match="unknown backend"):
         build_fmu(
-            load_case("atlas-fire").statespace("rigid"),
+            full_model(load_case("atlas-fire"), "rigid"),
             tmp_path / "x.fmu",
-            case_name="a",
-            attach_station="29",
             backend="fortran",
         )
 
@@ -220,7 +225,7 @@ def test_first_order_hold_inputs_give_the_exact_response_to_a_ramp(native_fmus):
             if derivative:
                 probe.fmu.setRealInputDerivatives([0], [1], [slope])
             probe.fmu.doStep(t, h)
-            out.append(probe.fmu.getReal(list(range(1, len(OUTPUTS) + 1))))
+            out.append(probe.fmu.getReal(list(range(1, len(CONTRACT_OUTPUTS) + 1))))
     scale = np.abs(exact).max(axis=0)
     moving = scale > 0
     ramp_error = (np.abs(np.array(ramp_out) - exact).max(axis=0)[moving] / scale[moving]).max()
@@ -238,17 +243,15 @@ def test_directional_derivatives_are_the_feedthrough(tmp_path):
     than the input and unknowns other than outputs are refused."""
     from fmpy.fmi1 import FMICallException
 
-    model = atlas_with_input_at("29").statespace("elastic")
-    path = build_fmu(
-        model, tmp_path / "fed.fmu", case_name="atlas-fire", attach_station="29", backend="native"
-    )
+    model = full_model(atlas_with_input_at("29"), "elastic")
+    path = build_fmu(model, tmp_path / "fed.fmu", backend="native")
     assert read_model_description(str(path)).coSimulation.providesDirectionalDerivative
     probe = Slave(path)
-    outputs = list(range(1, len(OUTPUTS) + 1))
+    outputs = list(range(1, len(CONTRACT_OUTPUTS) + 1))
     probe.run(0.0, [3e4, -1e4], 1e-3)  # a state away from rest: the derivative must not depend on it
     derivative = np.array(probe.fmu.getDirectionalDerivative(outputs, [0], [2.0]))
     d = np.asarray(model.ss.D)[:, 0]
-    assert list(derivative) == list(2.0 * d) and d[OUTPUTS.index("attach_accel")] != 0.0
+    assert list(derivative) == list(2.0 * d) and d[CONTRACT_OUTPUTS.index("attach_accel")] != 0.0
     before = np.array(probe.fmu.getReal(outputs))
     probe.fmu.setReal([0], [probe.fmu.getReal([0])[0] + 500.0])
     response = (np.array(probe.fmu.getReal(outputs)) - before) / 500.0

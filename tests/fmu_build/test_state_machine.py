@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from tests.fmu_build.test_fmu import Slave, chug
+from tests.helpers import Slave, chug
 
 OK, DISCARD, ERROR = 0, 2, 3
 #: What a refused call returns: (fmi2DoStep, every other call).

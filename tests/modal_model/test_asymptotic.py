@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from modal_model import HollowCylinder, InputError, asymptotic_shear_modes, shear_modes
-from tests.conftest import gauss_legendre
+from tests.helpers import gauss_legendre
 
 
 def test_c12_equals_quadrature_of_c9(builtin_cylinder):

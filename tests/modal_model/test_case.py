@@ -32,13 +32,13 @@ def test_builtins_load_with_si_values():
     assert atlas.propellant.outer_radius == pytest.approx(14.85 * 0.0254, rel=1e-15)
     assert atlas.propellant.density == pytest.approx(0.0635 * 0.45359237 / 0.0254**3, rel=1e-12)
     assert atlas.propellant.shear_modulus == pytest.approx(200 * 6894.757293168, rel=1e-12)
-    assert atlas.viscoelastic.storage_coefficient == pytest.approx(2.47 * 6894.757293168, rel=1e-12)
-    assert load_case("disc-shaft-neoprene").viscoelastic is None
+    assert atlas.materials.viscoelastic.storage_coefficient == pytest.approx(2.47 * 6894.757293168, rel=1e-12)
+    assert load_case("disc-shaft-neoprene").materials.viscoelastic is None
 
 
 def test_path_case_and_propellant_only(tmp_path):
     case = load_case(write(tmp_path, GOOD.split("[propellant.viscoelastic]")[0]))
-    assert case.name == "case" and case.viscoelastic is None
+    assert case.name == "case" and case.materials.viscoelastic is None
 
 
 def test_metric_units_accepted(tmp_path):

@@ -7,13 +7,10 @@ import pytest
 from scipy import optimize
 
 from modal_model import HollowCylinder, InputError, ViscoelasticModulus, load_case
-from modal_model.coupling import (
-    Attachment,
-    PropellantVehicle,
-    StressConstraintWarning,
-    couple,
-)
+from modal_model.coupling import StressConstraintWarning, couple
+from modal_model.laws import Materials
 from modal_model.propellant import bessel_jy
+from modal_model.system import Attachment, PropellantVehicle
 from modal_model.vehicle import Station, TorsionVehicle
 
 
@@ -47,7 +44,7 @@ def ring_system(inertia: float, n_modes: int = 6):
     """A propellant bonded at R0 to a rigid ring (a one-station vehicle)."""
     cyl = HollowCylinder(0.4, 0.12, 1.0, 1750.0, 1.4e6)
     vehicle = TorsionVehicle((Station("ring", 0.0, inertia),), ())
-    return cyl, PropellantVehicle(cyl, vehicle, (Attachment("ring", 1.0),))
+    return cyl, PropellantVehicle(propellant=cyl, vehicle=vehicle, attachments=(Attachment("ring", 1.0),))
 
 
 def ring_frequencies(cyl: HollowCylinder, inertia: float, n: int) -> np.ndarray:
@@ -108,7 +105,7 @@ def test_stiff_elastic_propellant_tends_to_rigid(atlas):
     """G0 → ∞: the elastic system's frequencies become the rigid assumption's (vehicle + inertia)."""
     c = atlas.propellant
     stiff = HollowCylinder(c.outer_radius, c.inner_radius, c.length, c.density, c.shear_modulus * 1e6)
-    system = PropellantVehicle(stiff, atlas.vehicle, atlas.attachments, "outer")
+    system = PropellantVehicle(propellant=stiff, vehicle=atlas.vehicle, attachments=atlas.attachments)
     np.testing.assert_allclose(
         couple(system, "elastic", propellant_modes=10).omega[1:8],
         couple(atlas, "rigid").omega[1:8],
@@ -129,10 +126,13 @@ def test_constant_storage_modulus_equals_a_stiffer_elastic_propellant(atlas):
     """κ = 0 makes G1 = K1 constant: viscoelastic = elastic with G0 + K1 (FE reference)."""
     c = atlas.propellant
     visco = PropellantVehicle(
-        c, atlas.vehicle, atlas.attachments, "outer", ViscoelasticModulus(0.5 * c.shear_modulus, 0.0)
+        propellant=c,
+        vehicle=atlas.vehicle,
+        attachments=atlas.attachments,
+        materials=Materials(viscoelastic=ViscoelasticModulus(0.5 * c.shear_modulus, 0.0)),
     )
     stiffer = HollowCylinder(c.outer_radius, c.inner_radius, c.length, c.density, 1.5 * c.shear_modulus)
-    elastic = PropellantVehicle(stiffer, atlas.vehicle, atlas.attachments, "outer")
+    elastic = PropellantVehicle(propellant=stiffer, vehicle=atlas.vehicle, attachments=atlas.attachments)
     np.testing.assert_allclose(
         couple(visco, "viscoelastic").omega, couple(elastic, "elastic").omega, rtol=1e-9
     )
@@ -203,7 +203,7 @@ def test_unknown_assumption_and_missing_constants(neoprene):
         couple(neoprene, "plastic")
     with pytest.raises(InputError, match="viscoelastic needs"):
         couple(neoprene, "viscoelastic")
-    with pytest.raises(InputError, match="elastic assumption only"):
+    with pytest.raises(InputError, match="elastic propellant only"):
         couple(load_case("atlas-fire").system, "viscoelastic", method="fe")
 
 

@@ -3,7 +3,6 @@ models' frequency responses against it."""
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import control
@@ -12,9 +11,9 @@ import pytest
 
 from modal_model import HollowCylinder, load_case, shear_modes
 from modal_model.coupling import couple
-from modal_model.damping import UNDAMPED, Damping
+from modal_model.damping import UNDAMPED, Damping, KelvinVoigt
 from modal_model.dynamic_stiffness import bonded_slice, exact_response
-from tests.conftest import atlas_with_input_at
+from tests.helpers import atlas_with_input_at, full_model
 
 CHAIN = Path(__file__).parents[1] / "cases" / "chain.toml"
 CYLINDER = HollowCylinder(0.4, 0.12, 0.8, 1750.0, 1.4e6)
@@ -86,7 +85,7 @@ def test_default_model_equals_the_exact_reference_within_1e_3(case):
     f = np.geomspace(1.0, 300.0, 600)
     g0 = c.propellant.shear_modulus
     exact = exact_response(c.system, c.signals, f, lambda w: np.full(w.shape, g0), UNDAMPED)
-    model = _response(c.statespace("elastic", undamped=True), f)
+    model = _response(full_model(c, "elastic", undamped=True), f)
     resonances = couple(c.system, "elastic", propellant_modes=60).frequency_hz[1:]
     clear = _clear_of(f, resonances)
     checked = [k for k in exact if k == "attach_accel" or k.startswith("propellant_")]
@@ -115,10 +114,10 @@ def test_damped_model_against_the_exact_reference():
     g0 = c.propellant.shear_modulus
     first = shear_modes(c.system.slices[0], 1, "free-pinned").omega[0]
     eta = 0.1 * g0 / first
-    damping = Damping(vehicle_ratio=0.02, propellant="kelvin-voigt", propellant_viscosity=eta)
+    damping = Damping(vehicle_ratio=0.02, propellant=KelvinVoigt(eta))
     f = np.geomspace(1.0, 300.0, 300)
     exact = exact_response(c.system, c.signals, f, lambda w: g0 + 1j * w * eta, damping)
-    model = _response(dataclasses.replace(c, damping=damping).statespace("elastic"), f)
+    model = _response(full_model(c.with_section("damping", damping), "elastic"), f)
     for name, tolerance in (("attach_accel", 1e-5), ("propellant_interface_torque_36", 1e-4)):
         assert np.abs(model[name] / exact[name] - 1).max() < tolerance
     for station in ("29", "36", "37", "38"):
@@ -132,7 +131,7 @@ def test_bore_bond_stress_per_torque():
     f = np.array([20.0, 150.0])
     g0 = c.propellant.shear_modulus
     exact = exact_response(c.system, c.signals, f, lambda w: np.full(w.shape, g0), UNDAMPED)
-    model = _response(c.statespace("elastic", undamped=True), f)
+    model = _response(full_model(c, "elastic", undamped=True), f)
     cyl = c.propellant
     # The model's two outputs come from separate C rows, each with its own round-off: 1e-9 there.
     for h, rtol in ((exact, 1e-12), (model, 1e-9)):
@@ -145,10 +144,10 @@ def test_exact_feedthrough_is_structural():
     """atlas-fire: the input acts at station 24, far from every slice: no output feeds through."""
     for assumption in ("elastic", "viscoelastic", "rigid"):
         for basis in ("fixed-interface", "free-free"):
-            d = np.asarray(load_case("atlas-fire").statespace(assumption, basis=basis).ss.D)
+            d = np.asarray(full_model(load_case("atlas-fire"), assumption, basis=basis).ss.D)
             assert not d.any()
     # An input at the attachment station itself feeds through to its acceleration and bond torque.
-    model = atlas_with_input_at("29").statespace("elastic")
+    model = full_model(atlas_with_input_at("29"), "elastic")
     d = dict(zip(model.output_units, np.asarray(model.ss.D)[:, 0], strict=True))
     assert d["attach_accel"] > 0 and d["propellant_interface_torque_29"] != 0
     assert d["propellant_interface_torque_36"] == 0.0 and d["attach_angle"] == 0.0

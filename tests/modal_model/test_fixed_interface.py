@@ -3,6 +3,8 @@ convergence of both bases to the FE reference, structural feedthrough."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -13,7 +15,7 @@ from modal_model.assembly import assemble, undamped_modes
 from modal_model.coupling import couple, fe_reference
 from modal_model.fixed_interface import fixed_interface_modes
 from modal_model.radial_fe import radial_mesh
-from tests.conftest import gauss_legendre
+from tests.helpers import gauss_legendre
 
 
 @pytest.mark.parametrize("boundary", BOUNDARIES)
@@ -114,7 +116,7 @@ def test_stiff_fixed_interface_propellant_tends_to_rigid():
     atlas = load_case("atlas-fire").system
     c = atlas.propellant
     stiff = HollowCylinder(c.outer_radius, c.inner_radius, c.length, c.density, c.shear_modulus * 1e6)
-    system = type(atlas)(stiff, atlas.vehicle, atlas.attachments, "outer")
+    system = dataclasses.replace(atlas, propellant=stiff)
     np.testing.assert_allclose(
         couple(system, "elastic").omega[1:8], couple(atlas, "rigid").omega[1:8], rtol=1e-5
     )

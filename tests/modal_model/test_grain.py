@@ -17,7 +17,7 @@ from modal_model.grain import BoreProfile, Grain, craig_bampton, fixed_face_mode
 from modal_model.propellant import HollowCylinder, shear_modes
 from modal_model.system import Attachment, PropellantVehicle
 from modal_model.vehicle import Spring, Station, TorsionVehicle
-from tests.modal_model.test_statespace import direct_response
+from tests.helpers import direct_response, full_model
 
 ATLAS = load_case("atlas-fire")
 CYL = ATLAS.propellant
@@ -204,7 +204,7 @@ def test_bond_torques_from_the_vehicle_add_up_to_the_grain_momentum_rate(continu
     """Two formulas for the same load: each station's bond torque from the vehicle's equilibrium there
     (applied − inertia − damping − springs) summed over the stations, against the rate of the whole grain's
     angular momentum ∫ δ r² ψ̈ dV: equal to 1e-9, damped, with the prony relaxation states."""
-    model = continuum.statespace(assumption)
+    model = full_model(continuum, assumption)
     so = model.second_order
     w = 2 * np.pi * np.array([5.0, 36.0, 47.0, 90.0])
     total = direct_response(so, w, "propellant_interface_torque")
@@ -218,7 +218,7 @@ def test_bond_torques_from_the_vehicle_add_up_to_the_grain_momentum_rate(continu
 def test_continuum_state_space_equals_its_second_order_model(continuum, assumption):
     """The reduction of the continuum model (sum outputs, matrix Maxwell branches) against the direct
     solve of its component-coordinate model, every per-station output, 1e-7."""
-    model = continuum.statespace(assumption)
+    model = full_model(continuum, assumption)
     w = 2 * np.pi * np.array([10.0, 40.0, 120.0])
     import control
 
@@ -256,7 +256,7 @@ def test_one_station_continuum_responds_like_one_slice(assumption, tolerance):
     w = 2 * np.pi * np.array([5.0, 30.0, 45.0, 70.0])
     responses = []
     for case in (c, c.with_coupling_model("continuum")):
-        model = case.statespace(assumption)
+        model = full_model(case, assumption)
         h = np.asarray(control.frequency_response(model.ss, w).complex)[:, 0]
         names = list(model.output_units)
         responses.append([h[names.index(n)] for n in ("attach_accel", "propellant_interface_torque_36")])
@@ -275,7 +275,8 @@ def _long_grain(n: int) -> PropellantVehicle:
     names = [s.name for s in stations]
     springs = [Spring("base", "s0", 1e6)] + [Spring(a, b, 1e6 * n) for a, b in itertools.pairwise(names[1:])]
     vehicle = TorsionVehicle(tuple(stations), tuple(springs), ())
-    return PropellantVehicle(cylinder, vehicle, tuple(Attachment(f"s{k}", 1.0 / n) for k in range(n)))
+    attachments = tuple(Attachment(f"s{k}", 1.0 / n) for k in range(n))
+    return PropellantVehicle(propellant=cylinder, vehicle=vehicle, attachments=attachments)
 
 
 def test_without_axial_stiffness_the_continuum_tends_to_the_slices():

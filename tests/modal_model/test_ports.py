@@ -14,6 +14,7 @@ from modal_model import InputError, load_case
 from modal_model.case import case_from_document, read_document
 from modal_model.damping import UNDAMPED
 from modal_model.dynamic_stiffness import exact_response
+from tests.helpers import full_model
 
 #: atlas-fire: the booster input at 24, the attachment 29; 19 is the roll-control station of the examples.
 PORTS = {
@@ -48,7 +49,7 @@ def test_reciprocity_between_two_stations(case, assumption):
     """Torque at 24 -> angle at 19 equals torque at 19 -> angle at 24, damped, to 1e-10 (Maxwell–Betti:
     symmetric mass, stiffness, damping and Maxwell branches). The two stations' own responses differ, so a
     mixed-up row or column would fail."""
-    model = case.statespace(assumption)
+    model = full_model(case, assumption)
     f = np.array([3.0, 20.0, 40.0, 47.0, 90.0])
     h = _h(model, f)
     out, inp = list(model.output_units), list(model.input_units)
@@ -62,7 +63,7 @@ def test_reciprocity_between_two_stations(case, assumption):
 def test_ports_against_the_exact_dynamic_stiffness(case):
     """Every port output for a unit torque at either input, undamped elastic, against the closed-form
     (Bessel) slices on the lumped vehicle, no modes anywhere: within 1e-3 away from resonances."""
-    model = case.statespace("elastic", undamped=True)
+    model = full_model(case, "elastic", undamped=True)
     f = np.array([2.0, 12.0, 25.0, 60.0])
     g0 = case.propellant.shear_modulus
     h = _h(model, f)
@@ -83,7 +84,7 @@ def test_port_outputs_at_the_default_stations_equal_the_default_outputs():
             + [{"name": "p_twist", "quantity": "twist", "stations": ["29", "24"]}],
         }
     )
-    model = c.statespace("elastic")
+    model = full_model(c, "elastic")
     out = list(model.output_units)
     c_matrix, d_matrix, b_matrix = (np.asarray(x) for x in (model.ss.C, model.ss.D, model.ss.B))
     for port, default in (("angle", "attach_angle"), ("rate", "attach_rate"), ("accel", "attach_accel")):
@@ -95,8 +96,8 @@ def test_port_outputs_at_the_default_stations_equal_the_default_outputs():
 
 
 def test_the_default_signals_stay_first_and_unchanged(case):
-    plain = load_case("atlas-fire").statespace("elastic")
-    model = case.statespace("elastic")
+    plain = full_model(load_case("atlas-fire"), "elastic")
+    model = full_model(case, "elastic")
     n = len(plain.output_units)
     assert list(model.output_units)[:n] == list(plain.output_units)
     assert list(model.input_units) == ["booster_torque", "roll_control_torque"]
@@ -110,19 +111,20 @@ def test_command_line_ports_equal_case_file_ports(case):
         ["gyro_angle=angle:19", "gyro_rate=rate:19", "booster_accel=accel:24", "adapter_twist=twist:29,19"],
     )
     assert c.signals == case.signals
-    written = c.document["ports"]
+    document = c.to_document()
+    written = document["ports"]
     assert written["input"] == PORTS["input"]
     assert [(p["name"], p["quantity"], p["stations"]) for p in written["output"]] == [
         (p["name"], p["quantity"], p.get("stations", [p.get("station")])) for p in PORTS["output"]
     ]
     # and the document rebuilds the same signals (what a dispersion sample does)
-    assert case_from_document(c.name, c.source, c.document).signals == case.signals
+    assert case_from_document(c.name, c.source, document).signals == case.signals
 
 
 BAD = [
     ({"input": [{"name": "roll", "station": "99"}]}, "ports.input[0].station", "unknown station"),
     ({"input": [{"name": "2roll", "station": "19"}]}, "ports.input[0].name", "identifier"),
-    ({"input": [{"name": "roll"}]}, "ports.input[0]", "name and station"),
+    ({"input": [{"name": "roll"}]}, "ports.input[0].station", "missing"),
     ({"output": [{"name": "g", "quantity": "jerk", "station": "19"}]}, "ports.output[0].quantity", "angle"),
     ({"output": [{"name": "g", "quantity": "twist", "station": "19"}]}, "ports.output[0].stations", "two"),
     (
@@ -138,7 +140,7 @@ BAD = [
     ({"output": [{"name": "twist", "quantity": "rate", "station": "19"}]}, "ports", "used twice"),
     ({"input": [{"name": "attach_rate", "station": "19"}]}, "ports", "used twice"),
     ({"output": [{"name": "propellant_twist_36", "quantity": "angle", "station": "19"}]}, "ports", "twice"),
-    ({"inputs": []}, "ports", "[[ports.input]]"),
+    ({"inputs": []}, "ports.inputs", "did you mean 'input'"),
     ({"output": {"name": "g"}}, "ports.output", "array of tables"),
 ]
 
@@ -174,7 +176,7 @@ def test_a_port_input_acts_where_it_is_placed(at, watch):
     c = load_case("atlas-fire").with_ports(
         [f"t_in={at}", f"t_back={watch}"], [f"a_at=angle:{at}", f"a_watch=angle:{watch}"]
     )
-    model = c.statespace("rigid", rigid_roll="exclude")
+    model = full_model(c, "rigid", rigid_roll="exclude")
     h = _h(model, np.array([0.5]))[:, :, 0]
     out, inp = list(model.output_units), list(model.input_units)
     forward = h[out.index("a_watch"), inp.index("t_in")]

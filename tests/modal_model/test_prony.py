@@ -14,16 +14,23 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modal_model import InputError, load_case
-from modal_model.coupling import Attachment, PropellantVehicle
-from modal_model.damping import UNDAMPED, Damping
+from modal_model.damping import UNDAMPED, Damping, KelvinVoigt
 from modal_model.dynamic_stiffness import exact_response
-from modal_model.prony import WLF, PronySeries, fit_prony
+from modal_model.laws import Materials
+from modal_model.ports import Signals
+from modal_model.prony import WLF, PronyMaterial, PronySeries, fit_prony
 from modal_model.propellant import HollowCylinder, shear_modes
-from modal_model.statespace import Signals, to_statespace
+from modal_model.statespace import to_statespace
+from modal_model.system import Attachment, PropellantVehicle
 from modal_model.vehicle import Station, TorsionVehicle
 
 CHAIN = Path(__file__).parents[1] / "cases" / "chain.toml"
 SERIES = PronySeries(2e5, (1e6, 3e6, 5e5), (1e-3, 2e-2, 0.3))
+
+
+def with_series(system: PropellantVehicle, series: PronySeries) -> PropellantVehicle:
+    """The system with its propellant's Prony series replaced (no temperature shift)."""
+    return dataclasses.replace(system, materials=Materials(prony=PronyMaterial(series)))
 
 
 def test_material_limits_and_relaxation():
@@ -57,7 +64,7 @@ def test_fit_returns_known_terms():
 def test_the_reports_storage_law_implies_a_large_loss():
     """Fitted to G0 + K1 ω alone (atlas-fire), the causal material's tan δ is 2 to 3.3 in the chug band:
     the report's 'loss is small' and its storage law cannot both hold (Kramers–Kronig)."""
-    material = load_case("atlas-fire").prony
+    material = load_case("atlas-fire").materials.prony
     fit = material.fit
     assert fit.loss is None and fit.storage_error < 1e-3  # the law is matched, the loss follows from it
     g = material.reference.complex_modulus(2 * np.pi * np.array([10.0, 40.0, 160.0]))
@@ -98,7 +105,10 @@ def test_bad_fit_input():
 def _ring(series: PronySeries, inertia: float) -> tuple[PropellantVehicle, HollowCylinder]:
     cyl = HollowCylinder(0.4, 0.12, 1.0, 1750.0, 1.4e6)
     ring = TorsionVehicle((Station("ring", 0.0, inertia),), ())
-    return PropellantVehicle(cyl, ring, (Attachment("ring", 1.0),), prony=series), cyl
+    material = Materials(prony=PronyMaterial(series))
+    return PropellantVehicle(
+        propellant=cyl, vehicle=ring, attachments=(Attachment("ring", 1.0),), materials=material
+    ), cyl
 
 
 def test_one_term_is_a_standard_linear_solid():
@@ -127,7 +137,7 @@ def test_every_non_negative_series_is_passive(long_term, moduli, log_times):
         return  # no material
     series = PronySeries(long_term, tuple(moduli), tuple(10.0**t for t in log_times[: len(moduli)]))
     case = load_case(CHAIN)
-    system = dataclasses.replace(case.system, prony=series)
+    system = with_series(case.system, series)
     model = to_statespace(system, "prony", case.signals, UNDAMPED, propellant_modes=4)
     poles = np.linalg.eigvals(np.asarray(model.ss.A))
     assert poles.real.max() <= 1e-9 * np.abs(poles).max()
@@ -138,10 +148,13 @@ def test_prony_model_equals_the_exact_reference(case):
     """1 to 300 Hz, every point (the material's own loss keeps the resonances finite): within 1e-3 of the
     closed-form Bessel response with the same G*(ω), vehicle damping included."""
     c = load_case(case)
-    system = c.system if c.system.prony is not None else dataclasses.replace(c.system, prony=SERIES)
+    system = c.system if c.system.materials.prony is not None else with_series(c.system, SERIES)
     f = np.geomspace(1.0, 300.0, 200)
     damping = Damping(vehicle_ratio=c.damping.vehicle_ratio)
-    exact = exact_response(system, c.signals, f, system.prony.complex_modulus, damping)
+    law = system.law("prony")
+    exact = exact_response(
+        system, c.signals, f, lambda w: law.complex_modulus(w, c.propellant.shear_modulus), damping
+    )
     model = to_statespace(system, "prony", c.signals, damping)
     h = np.asarray(control.frequency_response(model.ss, 2 * np.pi * f).complex)
     for i, name in enumerate(model.output_units):
@@ -158,7 +171,7 @@ def test_step_response_is_glassy_first_and_relaxed_at_last():
     case = load_case(CHAIN)
     g0 = case.propellant.shear_modulus
     series = PronySeries(g0, (2.0 * g0,), (2.0,))
-    damping = Damping(vehicle_ratio=0.05, propellant="kelvin-voigt", propellant_viscosity=0.0)
+    damping = Damping(vehicle_ratio=0.05, propellant=KelvinVoigt(0.0))
 
     def run(system, assumption, h, n):
         m = to_statespace(system, assumption, case.signals, damping)
@@ -169,7 +182,7 @@ def test_step_response_is_glassy_first_and_relaxed_at_last():
         cyl = dataclasses.replace(case.propellant, shear_modulus=modulus)
         return dataclasses.replace(case.system, propellant=cyl)
 
-    prony = dataclasses.replace(case.system, prony=series)
+    prony = with_series(case.system, series)
     short = run(prony, "prony", 1e-4, 300)  # 30 ms
     glassy = run(elastic(3.0 * g0), "elastic", 1e-4, 300)
     assert np.abs(short - glassy).max() < 0.03 * np.abs(glassy).max()

@@ -10,7 +10,7 @@ from scipy import optimize, special
 
 from modal_model import BOUNDARIES, HollowCylinder, InputError, shear_modes
 from modal_model.propellant import dimensionless_roots, secular_function
-from tests.conftest import gauss_legendre
+from tests.helpers import gauss_legendre
 
 ATLAS = HollowCylinder(0.37719, 0.1143, 1.4224, 1757.67, 1.37895e6)
 

@@ -60,8 +60,10 @@ def test_propellant_inertia_in_the_table_matches_table_iv():
     """With − without column (stations 29, 36, 37, 38) against the Table IV cylinder: 3.8 % apart."""
     case = load_case("atlas-fire")
     index = case.vehicle.index
-    extra = sum(v - case.vehicle.inertias[index[k]] for k, v in case.tabulated_with_propellant.items())
-    assert set(case.tabulated_with_propellant) == {"29", "36", "37", "38"}
+    extra = sum(
+        v - case.vehicle.inertias[index[k]] for k, v in dict(case.sections["vehicle"].with_propellant).items()
+    )
+    assert set(dict(case.sections["vehicle"].with_propellant)) == {"29", "36", "37", "38"}
     assert extra / case.propellant.polar_inertia == pytest.approx(0.962, abs=0.002)
 
 

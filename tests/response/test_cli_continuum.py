@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
 
 from modal_model import load_case
 from modal_model.grain import closed_form_modes
-from tests.response.test_cli import run
+from tests.helpers import run
 
 
 def test_propellant_lists_the_grain_modes_with_their_labels(capsys):
@@ -33,7 +34,7 @@ def test_statespace_with_the_continuum_is_smaller(capsys):
         capsys, "statespace", "atlas-fire", "--assumption", "elastic", "--coupling-model", "continuum"
     )
     assert code == 0, err
-    assert "136 states" in out.splitlines()[0]
+    assert "reduced from 136 states" in out.splitlines()[1]  # 184 for the slices
 
 
 def test_compare_runs_the_continuum_and_verifies_its_fmus(capsys, tmp_path):
@@ -43,7 +44,8 @@ def test_compare_runs_the_continuum_and_verifies_its_fmus(capsys, tmp_path):
     )  # fmt: skip
     assert code == 0, err
     line = next(x for x in out.splitlines() if x.startswith("verification"))
-    assert float(line.split()[-1]) < 1e-9, line
+    fmu, reduced = (float(x) for x in re.findall(r"\d\.\d+e[-+]\d+", line))
+    assert fmu < 1e-9 and reduced < 1e-5, line
 
 
 def test_a_bad_coupling_model_is_refused(capsys):

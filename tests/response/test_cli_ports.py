@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from tests.response.test_cli import run
+from tests.helpers import run
 
 PORTS = ["--input-port", "roll_control_torque=19", "--output-port", "gyro_rate=rate:19"]
 
@@ -29,14 +29,14 @@ def test_bode_from_a_port_input(capsys):
         "--points", "20",
     )  # fmt: skip
     assert code == 0, err
-    assert out.startswith("gyro_rate per unit roll_control_torque [rad/s/(N*m)]"), out
+    assert out.startswith("gyro_rate per unit roll_control_torque [rad/s/(N·m)]"), out
 
 
-def test_fmu_fmi3_with_ports_and_a_cutoff(capsys, tmp_path):
+def test_fmu_fmi3_with_ports_and_a_fixed_order(capsys, tmp_path):
     path = tmp_path / "p.fmu"
     code, out, err = run(
         capsys, "fmu", "atlas-fire", "--assumption", "elastic", "--backend", "native", "--fmi-version", "3",
-        "--cutoff-hz", "200", *PORTS, "-o", str(path),
+        "--states", "50", *PORTS, "-o", str(path),
     )  # fmt: skip
     assert code == 0, err
     assert "FMI 3.0 Model Exchange and Co-Simulation" in out and "50 states" in out

@@ -10,9 +10,9 @@ import pytest
 
 from modal_model import load_case
 from modal_model.prony import PronySeries
-from tests.response.test_cli import run
+from tests.helpers import run
 
-ATLAS_TEXT = (resources.files("modal_model") / "cases" / "atlas-fire.toml").read_text()
+ATLAS_TEXT = (resources.files("modal_model.case") / "builtin" / "atlas-fire.toml").read_text()
 FIT = """fit   = "storage-law"
 band  = ["1 Hz", "3000 Hz"]"""
 
@@ -44,7 +44,7 @@ def test_temperature_shifts_the_terms(capsys):
 def test_system_prints_complex_poles(capsys):
     code, out, _ = run(capsys, "system", "atlas-fire", "--assumption", "prony", "--json", "--count", "6")
     data = json.loads(out)
-    assert code == 0 and data["method"] == "poles" and data["modes"][0]["rigid_body"]
+    assert code == 0 and data["method"] == "damped poles" and data["modes"][0]["rigid_body"]
     zeta = [m["damping_ratio"] for m in data["modes"][1:]]
     assert all(0.0 < z < 1.0 for z in zeta)  # damped by the material alone (vehicle undamped here)
     assert data["relaxation_poles"]["count"] > 0
@@ -65,9 +65,9 @@ def test_master_curve_with_wlf(tmp_path, capsys):
     text = ATLAS_TEXT.replace(FIT, 'master_curve = "curve.csv"')
     (tmp_path / "case.toml").write_text(text)
     case = load_case(tmp_path / "case.toml")
-    fit = case.prony.fit
+    fit = case.materials.prony.fit
     w = 2 * np.pi * f
-    fitted = case.prony.reference.complex_modulus(w)
+    fitted = case.materials.prony.reference.complex_modulus(w)
     assert fit.storage_error == pytest.approx(np.abs(fitted.real / g.real - 1).max(), rel=1e-9)
     assert fit.storage_error < 0.05 and fit.loss_error < 0.08
     code, _, err = run(capsys, "statespace", str(tmp_path / "case.toml"), "--assumption", "prony")

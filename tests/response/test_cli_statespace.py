@@ -10,7 +10,7 @@ import pytest
 from scipy import io
 
 from response.cli import main
-from tests.response.test_cli import run
+from tests.helpers import run
 
 
 def test_npz_and_mat_export(capsys, tmp_path):
@@ -32,7 +32,7 @@ def test_npz_and_mat_export(capsys, tmp_path):
     with np.load(npz, allow_pickle=False) as data:
         assert data["A"].shape == (summary["states"], summary["states"])
         assert data["B"].shape == (summary["states"], 1)
-        assert list(data["input_names"]) == ["booster_torque"] and list(data["input_units"]) == ["N*m"]
+        assert list(data["input_names"]) == ["booster_torque"] and list(data["input_units"]) == ["N·m"]
         assert list(data["output_names"])[:3] == ["attach_angle", "attach_rate", "attach_accel"]
         assert data["state_names"][0] == "mode0_x"
         a = data["A"]
@@ -48,7 +48,7 @@ def test_undamped_summary(capsys):
     assert code == 0
     doc = json.loads(out)
     assert all(abs(p["damping_ratio"]) < 1e-9 for p in doc["poles"][1:])
-    assert doc["inputs"] == {"shaker_torque": "N*m"}
+    assert doc["inputs"] == {"shaker_torque": "N·m"}
 
 
 def test_bode_figure_and_csv(capsys, tmp_path):
@@ -67,10 +67,15 @@ def test_bode_figure_and_csv(capsys, tmp_path):
         "60",
     )
     assert code == 0 and png.read_bytes()[:4] == b"\x89PNG"
-    with table.open() as handle:
-        rows = list(csv.reader(handle))
-    assert rows[0][0] == "frequency_hz" and "rigid_magnitude_rad/(N*m)" in rows[0] and len(rows) == 61
-    rigid = rows[0].index("rigid_magnitude_rad/(N*m)")
+    with table.open(encoding="utf-8") as handle:
+        lines = handle.read().splitlines()
+    provenance = [line for line in lines if line.startswith("#")]
+    assert provenance[0].startswith("# lvtorsion bode atlas-fire") and any(
+        '"reduction"' in p for p in provenance
+    )
+    rows = list(csv.reader(line for line in lines if not line.startswith("#")))
+    assert rows[0][0] == "frequency [Hz]" and "rigid.magnitude [rad/(N·m)]" in rows[0] and len(rows) == 61
+    rigid = rows[0].index("rigid.magnitude [rad/(N·m)]")
     assert all(float(r[rigid]) == 0.0 for r in rows[1:])  # a rigid propellant does not twist
 
 
@@ -99,7 +104,7 @@ def test_bad_input_exit_2(capsys, argv, fragment):
 def test_bad_damping_in_case_exits_2(capsys, tmp_path):
     from importlib import resources
 
-    text = (resources.files("modal_model") / "cases" / "atlas-fire.toml").read_text()
+    text = (resources.files("modal_model.case") / "builtin" / "atlas-fire.toml").read_text()
     path = tmp_path / "bad.toml"
     path.write_text(text.replace("vehicle_ratio    = 0.02", "vehicle_ratio    = -0.02"))
     code, _, err = run(capsys, "statespace", str(path), "--assumption", "elastic")
@@ -109,14 +114,14 @@ def test_bad_damping_in_case_exits_2(capsys, tmp_path):
 @pytest.mark.parametrize(
     "argv",
     [
-        ["statespace", "atlas-fire", "--assumption", "rigid", "--modes", "0"],
-        ["statespace", "atlas-fire", "--assumption", "rigid", "--cutoff-hz", "-3"],
+        ["statespace", "atlas-fire", "--assumption", "rigid", "--states", "0"],
+        ["fmu", "atlas-fire", "--assumption", "plastic"],
         ["statespace", "atlas-fire", "--assumption", "rigid", "--basis", "plastic"],
         ["statespace", "disc-shaft-neoprene", "--assumption", "elastic", "--propellant-modes", "0"],
         ["bode", "atlas-fire", "--vehicle-modes", "-1"],
     ],
 )
-def test_bad_truncation_options_exit_2(argv):
+def test_bad_options_exit_2(argv):
     with pytest.raises(SystemExit) as info:
         main(argv)
     assert info.value.code == 2
@@ -125,7 +130,6 @@ def test_bad_truncation_options_exit_2(argv):
 @pytest.mark.parametrize(
     ("argv", "fragment"),
     [
-        (["fmu", "atlas-fire", "--assumption", "plastic"], "unknown assumption"),
         (["fmu", "disc-shaft-steel", "--assumption", "viscoelastic"], "viscoelastic needs"),
         (["fmu", "atlas-fire", "--assumption", "rigid", "-o", "/nonexistent/dir/x.fmu"], "does not exist"),
         (["fmu", "atlas-fire", "--assumption", "rigid", "-o", "model.zip"], "end in .fmu"),
@@ -153,8 +157,9 @@ def test_every_model_command_takes_the_basis_and_mode_counts(capsys, tmp_path, m
     assert code == 0, err
     if command == "statespace":
         doc = json.loads(out)
-        assert doc["settings"]["basis"] == "free-free" and doc["settings"]["propellant_modes"] == 5
-        assert doc["states"] == 2 * (30 + 4 * 5 - 4)  # four bond constraints
+        assert doc["model"]["basis"] == "free-free" and doc["model"]["propellant_modes"] == 5
+        assert doc["model"]["full_states"] == 2 * (30 + 4 * 5 - 4)  # four bond constraints
+        assert doc["states"] == doc["model"]["reduction"]["states"] < doc["model"]["full_states"]
 
 
 def test_json_into_a_closed_pipe_ends_quietly(tmp_path):

@@ -7,7 +7,7 @@ import json
 import pytest
 
 from response.cli import main
-from tests.response.test_cli import run
+from tests.helpers import run
 
 
 def test_system_json_contract(capsys):

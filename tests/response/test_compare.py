@@ -11,7 +11,7 @@ from modal_model import load_case
 from response.cli import main
 from response.compare import Settings, run_comparison
 from response.signals import Chug
-from tests.response.test_cli import run
+from tests.helpers import full_model, run
 
 CASE = load_case("atlas-fire")
 QUICK = Settings(duration=0.6, step=5e-4, sweep=False)
@@ -23,7 +23,8 @@ def default_run():
 
 
 def test_fmu_runs_equal_the_state_space_forced_response(default_run):
-    assert default_run.verification is not None and default_run.verification < 1e-9
+    v = default_run.verification
+    assert v is not None and v["fmu_vs_statespace"] < 1e-9 and v["reduced_vs_full"] < 1e-5
     assert set(default_run.results) == {"elastic", "viscoelastic", "prony", "rigid"}
 
 
@@ -60,7 +61,7 @@ def test_linear_in_amplitude():
 
 
 def test_chug_at_a_system_mode_beats_one_between_modes():
-    rigid_f = CASE.statespace("rigid").omega[1:3] / (2 * np.pi)  # 40.7 and 59.6 Hz
+    rigid_f = full_model(CASE, "rigid").omega[1:3] / (2 * np.pi)  # 40.7 and 59.6 Hz
     peaks = {}
     for label, f in (("mode", rigid_f[0]), ("between", rigid_f.mean())):
         result = run_comparison(CASE, Chug(frequency=float(f)), QUICK).results["rigid"]
@@ -72,9 +73,9 @@ def test_sweep_finds_the_resonance(default_run):
     sweep = default_run.sweep
     assert sweep.frequency_hz.size == 12
     rigid = sweep.peaks["rigid"]["attach_accel"]
-    f1 = default_run.results["rigid"].system_frequencies_rad_s[0] / (2 * np.pi)
+    f1 = default_run.results["rigid"].system_frequencies[0].frequency_hz
     assert sweep.frequency_hz[0] < f1 < sweep.frequency_hz[-1]
-    highest_six = max(r.system_frequencies_rad_s[5] for r in default_run.results.values()) / (2 * np.pi)
+    highest_six = max(r.model.omega[6] for r in default_run.results.values()) / (2 * np.pi)
     assert sweep.frequency_hz[-1] >= highest_six  # covers the first six system modes
     assert rigid.max() > rigid[0]
 
@@ -84,7 +85,7 @@ def test_cli_writes_the_report(capsys, tmp_path):
     code, stdout, _ = run(
         capsys, "compare", "--out", str(out), "--duration", "0.8 s", "--sweep-points", "6", "--verify"
     )
-    assert code == 0 and "peak_attach_accel_rad_s2" in stdout
+    assert code == 0 and "peak roll acceleration at the attachment [rad/s²]" in stdout
     files = {p.name for p in out.iterdir()}
     assert {
         "report.md",
@@ -107,19 +108,24 @@ def test_cli_writes_the_report(capsys, tmp_path):
         "peak_propellant_interface_shear_stress_pa",
         "peak_propellant_twist_rad",
         "peak_twist_rad",
-        "system_frequencies_rad_s",
+        "system_frequencies",
+        "model",
     }
     assert set(data["assumptions"]) == {"elastic", "viscoelastic", "prony", "rigid"}
     assert data["causal"]["causal_assumption"] == "prony"
     assert all(keys <= set(v) for v in data["assumptions"].values())
-    assert data["verification"]["max_rel_diff_fmu_vs_statespace"] < 1e-9
+    assert data["verification"]["fmu_vs_statespace"] < 1e-9
+    prony = data["assumptions"]["prony"]["system_frequencies"]
+    assert prony["kind"] == "damped poles" and all("damping_ratio" in m for m in prony["modes"])
     report = (out / "report.md").read_text()
     assert (
         "![sweep](sweep.png)" in report and "| peak roll acceleration at the attachment [rad/s²] |" in report
     )
     assert "## Causal propellant" in report
-    header = (out / "time_histories.csv").read_text().splitlines()[0]
-    assert header.startswith("time [s],booster_torque [N*m],elastic.attach_angle [rad]")
+    lines = (out / "time_histories.csv").read_text(encoding="utf-8").splitlines()
+    header = next(line for line in lines if not line.startswith("#"))
+    assert header.startswith("time [s],booster_torque [N·m],elastic.attach_angle [rad]")
+    assert any(line.startswith("# prony:") and '"temperature_k": 298.15' in line for line in lines)
     # the folder is ours now: a second run may replace it without --force
     code, _, _ = run(
         capsys, "compare", "--out", str(out), "--duration", "0.5", "--no-sweep", "--amplitude", "2 kN*m"
@@ -207,7 +213,7 @@ def test_bad_csv_exits_2(capsys, tmp_path, text, fragment):
 def test_case_file_chug_section_is_checked(capsys, tmp_path):
     from importlib import resources
 
-    text = (resources.files("modal_model") / "cases" / "atlas-fire.toml").read_text()
+    text = (resources.files("modal_model.case") / "builtin" / "atlas-fire.toml").read_text()
     path = tmp_path / "case.toml"
     path.write_text(text.replace('frequency   = "40 Hz"', 'frequncy = "40 Hz"'))
     code, _, err = run(capsys, "compare", str(path), "--out", str(tmp_path / "o"), "--no-sweep")

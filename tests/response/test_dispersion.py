@@ -19,7 +19,7 @@ from modal_model import load_case
 from response.cli import main
 from response.compare import Settings, run_comparison
 from response.dispersion import batches, parse_variation
-from response.signals import Chug, chug_settings
+from response.signals import Chug
 
 CHAIN = str(Path(__file__).parents[1] / "cases" / "chain.toml")
 VARY = [
@@ -146,14 +146,14 @@ def test_nothing_varied_gives_zero_spread_and_the_compare_peaks(tmp_path):
     code, out = dispersion(tmp_path, "n", "--samples", "2", "--scheduler", "synchronous", case="atlas-fire")
     assert code == 0
     data = json.loads((out / "summary.json").read_text())
-    values = chug_settings(case.document)
+    values = case.chug
     step = values.pop("step")
     values.pop("duration")
     comparison = run_comparison(
         case, Chug(**values), Settings(duration=0.5, step=step, sweep=False, verify=True)
     )
     # compare's FMUs step with a copy of the same stepper: tie them to control.forced_response as well.
-    assert comparison.verification < 1e-9
+    assert comparison.verification["fmu_vs_statespace"] < 1e-9
     for assumption, result in comparison.results.items():
         for output in ("attach_accel", "twist", "propellant_interface_shear_stress", "propellant_twist"):
             entry = data["assumptions"][assumption][output]
@@ -234,7 +234,7 @@ def test_the_case_file_s_dispersion_table_and_the_command_line_winning(tmp_path)
 
 
 def test_temperature_takes_offset_units_and_a_spread_in_kelvin():
-    document = load_case("atlas-fire").document
+    document = load_case("atlas-fire").to_document()
     v = parse_variation("propellant.temperature=normal(25 degC, 10 K)", document)
     assert (v.a, v.b) == (25.0, 10.0) and v.describe() == "propellant.temperature = normal(25 °C, 10 K)"
     assert parse_variation("propellant.temperature=uniform(-40 degC, 140 degF)", document).b == pytest.approx(

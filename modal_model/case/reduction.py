@@ -1,0 +1,65 @@
+"""``[reduction]``: how every command that builds a state space reduces it (the command line wins)."""
+
+from __future__ import annotations
+
+from ..errors import InputError
+from ..reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
+from .keys import Key, Table
+
+REDUCTION = Table(
+    "reduction",
+    "Balanced reduction of the elastic part, the rigid roll kept exactly (docs/VALIDATION.md section 10).",
+    (
+        Key(
+            "tolerance",
+            "the smallest order whose measured error is at most this, relative to each output's "
+            'peak gain; "none": the full model',
+            kind="number",
+            default=f"{DEFAULT_TOLERANCE:g}",
+            allowed='(0, 1) or "none"',
+        ),
+        Key(
+            "states",
+            "a fixed number of states instead (the rigid roll's two included)",
+            kind="number",
+            allowed="an integer >= 1",
+        ),
+        Key(
+            "method",
+            "balanced truncation (keeps the full model's feedthrough) or singular perturbation (DC gain "
+            "exact, a small feedthrough on every output)",
+            kind="string",
+            default='"truncate"',
+            allowed=", ".join(f'"{m}"' for m in METHODS),
+        ),
+    ),
+)
+TABLES = (REDUCTION,)
+
+
+def read(table: object) -> Reduction:
+    table = REDUCTION.check(table)
+    method = table.get("method", "truncate")
+    if "states" in table and "tolerance" in table:
+        raise InputError("reduction", "give tolerance or states, not both")
+    if table.get("tolerance") == "none":
+        if "method" in table:
+            raise InputError("reduction.method", 'does not apply with tolerance = "none"')
+        return NONE
+    try:
+        if "states" in table:
+            return Reduction(tolerance=None, states=table["states"], method=method)
+        return Reduction(tolerance=table.get("tolerance", DEFAULT_TOLERANCE), method=method)
+    except InputError as exc:
+        raise InputError(
+            exc.field if exc.field.startswith("reduction") else "reduction", exc.message
+        ) from None
+
+
+def write(reduction: Reduction) -> dict:
+    if not reduction.active:
+        return {"tolerance": "none"}
+    out = {"method": reduction.method}
+    return out | (
+        {"states": reduction.states} if reduction.states is not None else {"tolerance": reduction.tolerance}
+    )

@@ -1,0 +1,103 @@
+"""A case's state-space models: the options every model-building command shares, and the one function that
+builds a case's model for one propellant law with them (full, then reduced as the case or the options say).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .case import Case
+from .damping import UNDAMPED
+from .errors import InputError
+from .reduction import NONE, Reduction, reduce_model
+from .statespace import RIGID_ROLL, TorsionStateSpace, to_statespace
+
+
+@dataclass(frozen=True, kw_only=True)
+class ModelOptions:
+    """How a command builds a case's models; None means the case's own setting.
+
+    Attributes
+    ----------
+    basis : {"fixed-interface", "free-free"} or None
+    propellant_modes, vehicle_modes : int or None
+        Shear modes per slice (grain modes for the continuum), vehicle modes (default: all).
+    rigid_roll : {"keep", "exclude"}
+    undamped : bool
+        Every damping zero (the report's undamped system).
+    reduction : Reduction or None
+        None: the case's ``[reduction]`` (default: tolerance 1e-6), which an undamped model, having no
+        finite Gramians, skips (the record says so); given explicitly it must apply.
+    """
+
+    basis: str | None = None
+    propellant_modes: int | None = None
+    vehicle_modes: int | None = None
+    rigid_roll: str = "keep"
+    undamped: bool = False
+    reduction: Reduction | None = None
+
+    def __post_init__(self) -> None:
+        if self.rigid_roll not in RIGID_ROLL:
+            raise InputError("rigid_roll", f"must be one of {', '.join(RIGID_ROLL)}; got {self.rigid_roll!r}")
+
+    def describe(self) -> dict:
+        return {
+            "basis": self.basis,
+            "propellant_modes": self.propellant_modes,
+            "vehicle_modes": self.vehicle_modes,
+            "rigid_roll": self.rigid_roll,
+            "undamped": self.undamped,
+        }
+
+
+FULL = ModelOptions(reduction=NONE)
+
+
+def full_statespace(case: Case, assumption: str, options: ModelOptions = FULL) -> TorsionStateSpace:
+    """The case's full (modal, unreduced) model for one propellant law."""
+    return to_statespace(
+        case.require_system(),
+        assumption,
+        case.require_signals(),
+        UNDAMPED if options.undamped else case.damping,
+        basis=case.basis if options.basis is None else options.basis,
+        propellant_modes=options.propellant_modes,
+        vehicle_modes_count=options.vehicle_modes,
+        rigid_roll=options.rigid_roll,
+        case=case.name,
+    )
+
+
+def statespace(case: Case, assumption: str, options: ModelOptions | None = None) -> TorsionStateSpace:
+    """The case's model for one propellant law: full, then reduced (module docstring).
+
+    Its settings record what produced it, temperature and undamped included.
+    """
+    options = ModelOptions() if options is None else options
+    full = full_statespace(case, assumption, options)
+    extra = {"undamped": options.undamped}
+    if full.law.temperature_dependent and case.temperature is not None:
+        extra["temperature_k"] = case.temperature
+    full = _with_settings(full, extra)
+    explicit = options.reduction is not None or "reduction" in case.sections
+    reduction = options.reduction if options.reduction is not None else case.reduction
+    if not explicit and reduction.active:
+        try:
+            return reduce_model(full, reduction)
+        except InputError as exc:  # the default, where it cannot act: said in the record
+            return _with_settings(full, {"reduction": {"method": "none", "why": exc.message}})
+    if not reduction.active:
+        return _with_settings(full, {"reduction": {"method": "none"}})
+    return reduce_model(full, reduction)
+
+
+def _with_settings(model: TorsionStateSpace, extra: dict) -> TorsionStateSpace:
+    import dataclasses
+
+    return dataclasses.replace(model, settings=model.settings | extra)
+
+
+def case_models(case: Case, options: ModelOptions | None = None) -> dict[str, TorsionStateSpace]:
+    """Assumption -> model, for every propellant law the case has data for."""
+    return {a: statespace(case, a, options) for a in case.assumptions()}

@@ -1,0 +1,41 @@
+"""``lvtorsion modes``: a figure of the system's mode shapes."""
+
+from __future__ import annotations
+
+from .. import system_report
+from ..files import atomic_path
+from . import options
+from .system import add_system_options
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "modes",
+        help="plot system mode shapes (propellant and vehicle)",
+        description="System mode shapes like the report's figures 19-24; for a law that damps itself (prony) "
+        "the damped modes at the phase of their largest vehicle rotation, with natural frequency and "
+        "damping.",
+    )
+    add_system_options(p)
+    p.set_defaults(count=6)
+    options.add_figure(p, required=True, what="the figure")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from ..plots import plot_system_modes  # matplotlib only for the commands that draw
+
+    options.check_figure(args.output)
+    case = options.load(args, [args.assumption])
+    answer = system_report.system_answer(
+        case,
+        args.assumption,
+        options.model_options(args),
+        method=args.method,
+        stress_constraint=args.stress_constraint,
+    )
+    modes = system_report.mode_shapes(answer)
+    with atomic_path(args.output, "-o") as tmp:
+        plot_system_modes(modes, tmp, count=args.count, title=system_report.title(answer))
+    print(f"wrote {args.output}")
+    return 0

@@ -1,0 +1,50 @@
+"""``lvtorsion statespace``: the continuous-time state-space model (A, B, C, D), its size and poles."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from modal_model.models import statespace
+
+from .. import statespace_report
+from ..files import atomic_path
+from . import options
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "statespace",
+        help="continuous-time state-space torsion model (A, B, C, D)",
+        description="State-space model of the coupled system for one propellant law, SI units, with the "
+        "case's damping unless --undamped, reduced by balanced truncation (the rigid roll exact) to the "
+        "case's tolerance unless --reduce none.",
+    )
+    options.add_case(p)
+    options.add_assumption(p, required=True)
+    p.add_argument(
+        "--npz", metavar="FILE", help="write A, B, C, D, names and units (numpy.load(allow_pickle=False))"
+    )
+    p.add_argument("--mat", metavar="FILE", help="write the same arrays as a MATLAB .mat file")
+    p.add_argument(
+        "--json", action="store_true", help="print a JSON summary (sizes, poles, what produced it)"
+    )
+    options.add_model_options(p, statespace=True)
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    case = options.load(args, [args.assumption])
+    model = statespace(case, args.assumption, options.model_options(args))
+    arrays = model.arrays()
+    if args.npz:
+        with atomic_path(args.npz, "--npz") as tmp:
+            with open(tmp, "wb") as handle:
+                np.savez(handle, **arrays)
+    if args.mat:
+        from scipy import io
+
+        with atomic_path(args.mat, "--mat") as tmp:
+            io.savemat(tmp, {k: (v.tolist() if v.dtype.kind == "U" else v) for k, v in arrays.items()})
+    summary = statespace_report.summary(case, model)
+    print(statespace_report.to_json(summary) if args.json else statespace_report.to_text(summary))
+    return 0
