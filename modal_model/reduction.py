@@ -378,7 +378,7 @@ def reduce_model(model, reduction: Reduction):
     )
     description, routine = METHODS[reduction.method]
     record = {
-        "method": f"{description}, SLICOT {routine} via python-control",
+        "method": f"{description}, SLICOT {routine} (slycot)",
         **({"tolerance": reduction.tolerance} if reduction.tolerance is not None else {}),
         "full_states": model.nstates,
         "states": n,
@@ -395,4 +395,5 @@ def reduce_model(model, reduction: Reduction):
         state_units=state_units,
         settings=model.settings | {"reduction": record},
         coordinates=None,
+        modal=None,
     )

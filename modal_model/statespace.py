@@ -179,6 +179,8 @@ class TorsionStateSpace:
         (complex modes, fields); None for a reduced model.
     second_order : SecondOrderModel
         The component-coordinate model it was reduced from (for verification).
+    modal : ModalPieces or None
+        The full modal model's blocks (structured solves); None for a reduced model.
     """
 
     ss: control.StateSpace
@@ -194,6 +196,7 @@ class TorsionStateSpace:
     settings: dict = field(default_factory=dict)
     coordinates: np.ndarray | None = field(default=None, repr=False)
     second_order: SecondOrderModel | None = field(default=None, repr=False)
+    modal: ModalPieces | None = field(default=None, repr=False)
 
     @property
     def assumption(self) -> str:
@@ -313,6 +316,62 @@ def to_statespace(
     )
 
 
+@dataclass(frozen=True, eq=False)
+class ModalPieces:
+    """The blocks a modal state space is made of (result object), for structured solves: with
+    x = [Ω u; u̇; β_i], ü = −Ω² u − C̃ u̇ − Σ E_iᵀ (E_i u − β_i) + f̃ T and τ_i β̇_i = E_i u − β_i.
+
+    Attributes
+    ----------
+    omega, scale : numpy.ndarray
+        The modes' undamped frequencies and state scaling (1 for the rigid roll).
+    damping, force : numpy.ndarray
+        C̃ and f̃ in the modal coordinates u.
+    couplings : tuple of (float, numpy.ndarray)
+        Each Maxwell branch's τ_i and E_i (rows: its internal states; columns: u).
+    rigid : bool
+        Whether u_0 is the rigid roll (state indices 0 and n its pair).
+    """
+
+    omega: np.ndarray
+    scale: np.ndarray
+    damping: np.ndarray
+    force: np.ndarray
+    couplings: tuple[tuple[float, np.ndarray], ...]
+    rigid: bool
+
+    def elastic_resolvent(self, s: complex, input: int = 0) -> np.ndarray:
+        """(s I − A_e)⁻¹ B_e of the elastic states (all but the rigid pair) by one solve in the modal
+        coordinates, n × n instead of the first-order size: (s² + s C̃ + Ω² + Σ E_iᵀ E_i sτ_i/(1 + sτ_i)) u = f̃,
+        then x = [Ω u; s u; E_i u / (1 + sτ_i)]."""
+        first = 1 if self.rigid else 0
+        e = slice(first, None)
+        matrix = s * s * np.eye(self.omega.size - first) + s * self.damping[e, e] + np.diag(self.omega[e] ** 2)
+        for tau, coupling in self.couplings:
+            matrix = matrix + (s * tau / (1.0 + s * tau)) * (coupling[:, e].T @ coupling[:, e])
+        u = np.linalg.solve(matrix, self.force[e, input].astype(complex))
+        parts = [self.scale[e] * u, s * u] + [coupling[:, e] @ u / (1.0 + s * tau) for tau, coupling in self.couplings]
+        return np.concatenate(parts)
+
+
+@dataclass(frozen=True, eq=False)
+class ModalBasis:
+    """The coordinates of a modal state space: z = t u (rigid roll first, where kept), each coordinate's
+    scaling ω (1 for the rigid roll), whether the rigid roll is kept, and the undamped frequencies."""
+
+    t: np.ndarray
+    scale: np.ndarray
+    rigid: bool
+    omega: np.ndarray
+
+
+def modal_basis(model: SecondOrderModel) -> ModalBasis:
+    """The model's own undamped modes, mass-normalized (step 3 of the module docstring), the rigid roll
+    first."""
+    omega, shapes = undamped_modes(model)
+    return ModalBasis(shapes.T, np.where(omega > 0.0, omega, 1.0), True, omega)
+
+
 def modal_statespace(
     model: SecondOrderModel,
     signals: Signals,
@@ -324,16 +383,12 @@ def modal_statespace(
     attach: str = "",
 ) -> TorsionStateSpace:
     """Steps 2-4 of the module docstring: eliminate the bond, undamped system modes, A, B, C, D."""
-    omega, shapes = undamped_modes(model)
-    keep = np.ones(omega.size, dtype=bool)
-    # The rigid roll's acceleration under the input, in component coordinates (shapes are mass-normalized).
-    rigid_accel = np.outer(shapes[0], shapes[0] @ model.force)  # (coordinates, inputs)
+    own = modal_basis(model)
+    rigid_accel = np.outer(own.t[:, 0], own.t[:, 0] @ model.force)  # the rigid roll's, (coordinates, inputs)
     if rigid_roll == "exclude":
-        keep[0] = False
-    rigid = bool(keep[0])
-    t = shapes[keep].T  # component coordinates per modal coordinate
-    omega = omega[keep]
-    n = omega.size
+        own = ModalBasis(own.t[:, 1:], own.scale[1:], False, own.omega)
+    t, scale, rigid = own.t, own.scale, own.rigid
+    n = scale.size
     c_modal = t.T @ model.damping @ t
     # The rigid roll carries no damping (no strain rate, no relative rotation); only round-off in its
     # eigenvector (up to 1e-9) leaves entries here. Zeroing them keeps the double integrator exactly
@@ -343,10 +398,9 @@ def modal_statespace(
         c_modal[:, 0] = 0.0
     f_modal = t.T @ model.force
     # Balanced modal states x = [ω u (u for the rigid roll); u̇]: A = [[0, Ω'], [−Ω, −C̃]] with Ω' = Ω except
-    # 1 for the rigid roll. Entries stay of order ω instead of ω², which keeps the matrix exponential of the
-    # FMU and any importer's integrator well conditioned.
-    scale = np.where(omega > 0.0, omega, 1.0)
-    # ü = −Ω (ω u) − C̃ u̇ − Σ_i Eᵢᵀ (Eᵢ u − βᵢ) + f̃ T  and  τᵢ β̇ᵢ = Eᵢ u − βᵢ  for the Maxwell branches of a
+    # 1 for the rigid roll (in the model's own modes, M̃ = I, K̃ = Ω²). Entries stay of order ω instead of
+    # ω², which keeps the matrix exponential of the FMU and any importer's integrator well conditioned.
+    # M̃ ü = −K̃ u − C̃ u̇ − Σ_i Eᵢᵀ (Eᵢ u − βᵢ) + f̃ T  and  τᵢ β̇ᵢ = Eᵢ u − βᵢ  for the Maxwell branches of a
     # lossy law: Eᵢ = sqrt(kᵢ) (rows of the coordinates the branch acts on) times t, βᵢ = sqrt(kᵢ) bᵢ, so
     # the internal states carry the units of the modal ones and the branch forces stay symmetric.
     couplings = []
@@ -356,12 +410,14 @@ def modal_statespace(
             e[:, 0] = 0.0  # the rigid roll strains nothing (round-off otherwise, as for the damping)
         couplings.append((tau, e))
     n_b = sum(e.shape[0] for _, e in couplings)
-    acc_x = -np.diag(omega) - sum((e.T @ e) / scale[None, :] for _, e in couplings)  # per ω u
-    acc_beta = np.hstack([e.T for _, e in couplings]) if couplings else np.zeros((n, 0))
+    kept = own.omega if rigid else own.omega[1:]
+    relax = sum((e.T @ e) / scale[None, :] for _, e in couplings)
+    beta = np.hstack([e.T for _, e in couplings]) if couplings else np.zeros((n, 0))
+    acc_x, acc_v, acc_beta, acc_u = -np.diag(kept) - relax, -c_modal, beta, f_modal
     a = np.zeros((2 * n + n_b, 2 * n + n_b))
     a[:n, n : 2 * n] = np.diag(scale)
     a[n : 2 * n, :n] = acc_x
-    a[n : 2 * n, n : 2 * n] = -c_modal
+    a[n : 2 * n, n : 2 * n] = acc_v
     a[n : 2 * n, 2 * n :] = acc_beta
     start = 2 * n
     for tau, e in couplings:
@@ -369,7 +425,7 @@ def modal_statespace(
         a[rows, :n] = e / scale[None, :] / tau
         a[rows, rows] = -np.eye(e.shape[0]) / tau
         start += e.shape[0]
-    b = np.vstack([np.zeros((n, f_modal.shape[1])), f_modal, np.zeros((n_b, f_modal.shape[1]))])
+    b = np.vstack([np.zeros((n, f_modal.shape[1])), acc_u, np.zeros((n_b, f_modal.shape[1]))])
     # The elastic modes' feedthrough: the exact one from the structure less the rigid roll's. Motions take
     # the rigid roll's part where it is kept; loads always (a bond torque is physical, whoever integrates
     # the rigid roll).
@@ -381,7 +437,7 @@ def modal_statespace(
             return np.concatenate([r / scale, np.zeros(n + n_b)]), np.zeros(b.shape[1])
         if kind == "rate":
             return np.concatenate([np.zeros(n), r, np.zeros(n_b)]), np.zeros(b.shape[1])
-        return np.concatenate([r @ acc_x, -r @ c_modal, r @ acc_beta]), row @ static_accel
+        return np.concatenate([r @ acc_x, r @ acc_v, r @ acc_beta]), row @ static_accel
 
     c_rows, d_rows = [], []
     for o in model.outputs:
@@ -398,7 +454,7 @@ def modal_statespace(
     units = model.output_units
     first = 0 if rigid else 1  # state names keep the system mode numbers
     state_units = {
-        f"mode{k + first}_x": "kg^0.5·m·rad/s" if omega[k] > 0 else "kg^0.5·m·rad" for k in range(n)
+        f"mode{k + first}_x": "kg^0.5·m·rad/s" if kept[k] > 0 else "kg^0.5·m·rad" for k in range(n)
     } | {f"mode{k + first}_v": "kg^0.5·m·rad/s" for k in range(n)}
     for i, (_, e) in enumerate(couplings):
         state_units |= {f"relax{i}_{j}": "kg^0.5·m·rad/s" for j in range(e.shape[0])}
@@ -413,7 +469,8 @@ def modal_statespace(
         name=f"lvtorsion_{model.coupled.assumption}",
     )
     coordinates = np.hstack([t / scale[None, :], np.zeros((t.shape[0], n + n_b))])  # z = t u = t (x / ω)
-    frequencies = omega if rigid else np.concatenate([[0.0], omega])  # omega[0]: the rigid roll, always
+    pieces = ModalPieces(kept, scale, c_modal, f_modal, tuple(couplings), rigid)
+    frequencies = own.omega  # [0]: the rigid roll, always
     return TorsionStateSpace(
         ss=ss,
         input_units=dict.fromkeys(signals.inputs, "N·m"),
@@ -428,4 +485,5 @@ def modal_statespace(
         settings=settings | {"full_states": int(a.shape[0])},
         coordinates=coordinates,
         second_order=model,
+        modal=pieces,
     )

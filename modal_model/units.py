@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import csv
+import functools
 import math
 import re
-from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +14,7 @@ import pint
 from .errors import InputError
 
 
-@cache
+@functools.cache
 def registry() -> pint.UnitRegistry:
     """The shared pint registry (created once: building it costs a few hundred milliseconds)."""
     return pint.UnitRegistry()
@@ -40,29 +40,38 @@ def parse_quantity(value: object, units: str, field: str, *, positive: bool = Tr
     float
         The magnitude in `units`.
     """
-    ureg = registry()
-    target = ureg.Unit(units)
-    example = f'"1 {target:~}"'
     if isinstance(value, bool) or not isinstance(value, str):
+        example = f'"1 {registry().Unit(units):~}"'
         raise InputError(field, f"must be a string with units, e.g. {example}; got {value!r}")
-    try:
-        quantity = ureg.Quantity(value)
-    except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
-        raise InputError(field, f"cannot read {value!r} as a quantity with units ({exc})") from None
-    if not isinstance(quantity, pint.Quantity):
-        raise InputError(field, f"must be a string with units, e.g. {example}; got {value!r}")
-    if quantity.dimensionality != target.dimensionality:
-        raise InputError(
-            field,
-            f"{value!r} has dimension {quantity.dimensionality}, expected {target.dimensionality} "
-            f"(e.g. {example})",
-        )
-    magnitude = float(quantity.to(target).magnitude)
+    magnitude, problem = _magnitude(value, units)
+    if problem is not None:
+        raise InputError(field, problem)
     if not math.isfinite(magnitude):
         raise InputError(field, f"must be finite; got {value!r}")
     if positive and magnitude <= 0.0:
         raise InputError(field, f"must be > 0; got {value!r}")
     return magnitude
+
+
+@functools.lru_cache(maxsize=8192)
+def _magnitude(value: str, units: str) -> tuple[float, str | None]:
+    """The magnitude of `value` in `units`, or what is wrong with it (cached: a study reads the same strings
+    for every sample, and pint's parser is the cost of reading a case)."""
+    ureg = registry()
+    target = ureg.Unit(units)
+    example = f'"1 {target:~}"'
+    try:
+        quantity = ureg.Quantity(value)
+    except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
+        return math.nan, f"cannot read {value!r} as a quantity with units ({exc})"
+    if not isinstance(quantity, pint.Quantity):
+        return math.nan, f"must be a string with units, e.g. {example}; got {value!r}"
+    if quantity.dimensionality != target.dimensionality:
+        return math.nan, (
+            f"{value!r} has dimension {quantity.dimensionality}, expected {target.dimensionality} "
+            f"(e.g. {example})"
+        )
+    return float(quantity.to(target).magnitude), None
 
 
 def require_finite(value: float, field: str, *, positive: bool = True, minimum: float | None = None) -> float:

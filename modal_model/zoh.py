@@ -86,17 +86,24 @@ class ZohStepper:
     relative tolerance.
     """
 
-    def __init__(self, a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray):
-        self.a, self.b, self.c, self.d = a, b, c, d
-        n = a.shape[0]
+    @staticmethod
+    def rigid_pairs(a: np.ndarray) -> list[tuple[int, int]]:
+        """(position, velocity) state pairs of decoupled double integrators: a state that only integrates
+        another state, which only integrates the input."""
         rigid = []
-        for i in range(n):
+        for i in range(a.shape[0]):
             nonzero = np.flatnonzero(a[i])
             if a[:, i].any() or nonzero.size != 1:
                 continue
             j = int(nonzero[0])
             if j != i and not a[j].any() and np.count_nonzero(a[:, j]) == 1:
                 rigid.append((i, j))
+        return rigid
+
+    def __init__(self, a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray):
+        self.a, self.b, self.c, self.d = a, b, c, d
+        n = a.shape[0]
+        rigid = self.rigid_pairs(a)
         self.rigid = rigid
         pairs = np.array([k for pair in rigid for k in pair], dtype=int)
         rest = np.setdiff1d(np.arange(n), pairs)
@@ -108,7 +115,7 @@ class ZohStepper:
             if np.linalg.cond(v) < 1e8:
                 self.modal = True
                 keep, pair = _one_of_each_pair(lam)
-                g = (np.linalg.inv(v) @ b[rest])[keep]  # (modes, inputs)
+                g = np.linalg.solve(v, b[rest])[keep]  # (modes, inputs); an LU, no explicit inverse
                 # y = Re(cv z) over the kept modes: a conjugate pair's two terms are 2 Re of one.
                 cv = (c[:, rest] @ v)[:, keep] * np.where(pair, 2.0, 1.0)
                 # Complex modes first, then the real ones (the relaxation modes of the prony models), which

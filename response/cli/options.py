@@ -17,7 +17,7 @@ from modal_model import InputError, load_case
 from modal_model.case import Case
 from modal_model.laws import law_names
 from modal_model.models import ModelOptions
-from modal_model.reduction import DEFAULT_TOLERANCE, NONE, Reduction
+from modal_model.reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
 from modal_model.statespace import RIGID_ROLL
 from modal_model.system import BASES, COUPLING_MODELS, DEFAULT_PROPELLANT_MODES
 from modal_model.units import parse_quantity, parse_temperature
@@ -170,6 +170,13 @@ def add_model_options(p: argparse.ArgumentParser, *, statespace: bool) -> None:
         help="balanced reduction to N states (the rigid roll's two included)",
     )
     p.add_argument(
+        "--reduce-method",
+        choices=tuple(METHODS),
+        default=None,
+        help="truncate: balanced truncation, the full model's feedthrough kept (default); matchdc: singular "
+        "perturbation, the DC gain exact but a small feedthrough on every output",
+    )
+    p.add_argument(
         "--input-port",
         action="append",
         metavar="NAME=STATION",
@@ -219,15 +226,18 @@ def add_fmi_version(p: argparse.ArgumentParser) -> None:
 
 
 def reduction(args: argparse.Namespace) -> Reduction | None:
-    """--reduce / --states as a Reduction (None: the case's)."""
+    """--reduce / --states / --reduce-method as a Reduction (None: the case's)."""
     tol, states = getattr(args, "reduce", None), getattr(args, "states", None)
+    method = getattr(args, "reduce_method", None)
     if tol is not None and states is not None:
         refuse("--states", "give --reduce TOL or --states N, not both")
     if states is not None:
-        return Reduction(tolerance=None, states=states)
+        return Reduction(tolerance=None, states=states, method=method or "truncate")
     if tol is None:
-        return None
+        return None if method is None else Reduction(method=method)
     if tol.strip().lower() == "none":
+        if method is not None:
+            refuse("--reduce-method", "does not apply with --reduce none")
         return NONE
     try:
         value = float(tol)
@@ -235,7 +245,7 @@ def reduction(args: argparse.Namespace) -> Reduction | None:
         raise InputError(
             "--reduce", f"must be a tolerance in (0, 1) such as 1e-6, or none; got {tol!r}"
         ) from None
-    return Reduction(tolerance=value)
+    return Reduction(tolerance=value, method=method or "truncate")
 
 
 def model_options(args: argparse.Namespace) -> ModelOptions:
@@ -308,6 +318,7 @@ FLAGS = {
     "reduction": "--reduce",
     "reduction.tolerance": "--reduce",
     "reduction.states": "--states",
+    "reduction.method": "--reduce-method",
     "backend": "--backend",
     "fmi_version": "--fmi-version",
     "output": "-o",

@@ -1,0 +1,123 @@
+"""A study sample's model reduced without its eigendecomposition: rational Krylov by structured solves.
+
+A study builds thousands of models that differ from its nominal model by a few percent. Each sample's
+exact reduction needs its eigendecomposition (704 states for the Atlas prony model: most of a sample's
+cost). A global projection basis from the nominal model and a few training samples was tried first: on
+the Atlas vehicle (40 stations, 70 lightly damped modes below 600 Hz) a ±25 % shear modulus and ±10 %
+stiffness scale move the modes out of any subspace much smaller than the model (peak errors 2e-2 with the
+nominal's balanced subspace, no reduction left once the training samples' were added). Each sample is
+reduced on its own instead, by moment matching:
+
+1. The sample's full modal model is cheap to write down (its undamped modes come from an n × n symmetric
+   eigenproblem, 92 for Atlas; only the first-order eigendecomposition is expensive).
+2. Its elastic part's resolvent (s I − A_e)⁻¹ B_e at chosen points s_j = i ω_j is one n × n solve each in
+   the modal coordinates, the Maxwell branches folded in as the complex stiffness Σ E_iᵀ E_i sτ_i/(1+sτ_i)
+   (:meth:`modal_model.statespace.ModalPieces.elastic_resolvent`): the branch structure solved, not
+   stored.
+3. V = an orthonormal basis of those vectors (real and imaginary parts, and s = 0); the sample's reduced
+   model is the Galerkin projection A_r = Vᵀ A_e V, B_r = Vᵀ B_e, C_r = C_e V, with its exact feedthrough D
+   and its rigid roll's exact double integrator. It interpolates the sample's transfer function at every
+   s_j for every output (input-side moment matching).
+4. The points: the nominal model's lightly damped resonances in the band that drives the response (a
+   sample's move a little; a point near each keeps them), and a log grid over the whole band.
+5. The projection is in the elastic part's energy metric (:func:`energy_metric`), in which the model is
+   passive, so the reduced model is stable whatever V. The error is measured, not assumed: a study runs
+   some samples on both routes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import control
+import numpy as np
+
+from .statespace import TorsionStateSpace
+
+#: The log grid of interpolation points [Hz], and how lightly damped a nominal pole must be to get its own.
+LOG_BAND_HZ = (0.2, 2000.0)
+LOG_POINTS = 24
+RESONANCE_DAMPING = 0.2
+
+
+def interpolation_points(nominal: TorsionStateSpace, band_hz: float) -> np.ndarray:
+    """The frequencies ω_j [rad/s]: the nominal's oscillatory poles with ζ < 0.2 below `band_hz`, and the log
+    grid (module docstring, point 4)."""
+    lam = np.linalg.eigvals(np.asarray(nominal.ss.A))
+    lam = lam[lam.imag > 0]
+    light = lam[(np.abs(lam) < 2 * np.pi * band_hz) & (-lam.real < RESONANCE_DAMPING * np.abs(lam))]
+    grid = 2 * np.pi * np.geomspace(*LOG_BAND_HZ, LOG_POINTS)
+    return np.unique(np.concatenate([grid, np.abs(light)]))
+
+
+def energy_metric(pieces, v: np.ndarray) -> np.ndarray:
+    """Π V, Π the elastic part's energy: ½ |u̇|² + ½ [u; β]ᵀ [[Ω² + Σ E_iᵀE_i, −Eᵀ], [−E, I]] [u; β] in the
+    states x = [Ω u; u̇; β]. Positive definite, and Π A + Aᵀ Π = −2 (damping + the branches' dissipation
+    |E_i u − β_i|²/τ_i) ≤ 0, so the projection A_r = (Vᵀ Π V)⁻¹ Vᵀ Π A V is stable for any V: the Galerkin
+    projection in the Euclidean product was unstable for one prony sample in ten."""
+    first = 1 if pieces.rigid else 0
+    scale, omega = pieces.scale[first:], pieces.omega[first:]
+    n = scale.size
+    v1, v2, rest = v[:n], v[n : 2 * n], v[2 * n :]
+    u1 = v1 / scale[:, None]
+    top = (omega**2)[:, None] * u1
+    out, start = [], 0
+    for _, coupling in pieces.couplings:
+        e = coupling[:, first:]
+        block = rest[start : start + e.shape[0]]
+        strain = e @ u1 - block  # E u − β
+        top = top + e.T @ strain
+        out.append(-strain)
+        start += e.shape[0]
+    return np.vstack([top / scale[:, None], v2, *out])
+
+
+def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSpace | None:
+    """The sample's reduced model (module docstring, points 2, 3 and 5), or None if it would be unstable.
+
+    `full`: the sample's full modal model (:func:`modal_model.statespace.to_statespace`, whose modal
+    blocks give the structured solves); `points`: ω_j [rad/s]."""
+    pieces = full.modal
+    a, b, c, d = (np.asarray(x, dtype=float) for x in (full.ss.A, full.ss.B, full.ss.C, full.ss.D))
+    n = pieces.scale.size
+    rigid = [0, n] if pieces.rigid else []
+    elastic = np.setdiff1d(np.arange(a.shape[0]), rigid)
+    columns = []
+    for j in range(b.shape[1]):
+        columns.append(pieces.elastic_resolvent(0.0, j).real[:, None])
+        for w in points:
+            x = pieces.elastic_resolvent(1j * w, j)
+            columns += [x.real[:, None], x.imag[:, None]]
+    u, s, _ = np.linalg.svd(np.hstack(columns), full_matrices=False)
+    v = u[:, s > 1e-11 * s[0]]
+    w = energy_metric(pieces, v)
+    gram = w.T @ v
+    a_r = np.linalg.solve(gram, w.T @ a[np.ix_(elastic, elastic)] @ v)
+    if np.linalg.eigvals(a_r).real.max() >= 0.0:  # round-off only: the energy projection is passive
+        return None
+    k, r = len(rigid), v.shape[1]
+    a_new = np.zeros((k + r, k + r))
+    a_new[:k, :k] = a[np.ix_(rigid, rigid)]
+    a_new[k:, k:] = a_r
+    names = list(full.state_units)
+    state_units = {names[i]: full.state_units[names[i]] for i in rigid} | {
+        f"krylov{j}": "kg^0.5·m·rad/s" for j in range(r)
+    }
+    ss = control.ss(
+        a_new,
+        np.vstack([b[rigid], np.linalg.solve(gram, w.T @ b[elastic])]),
+        np.hstack([c[:, rigid], c[:, elastic] @ v]),
+        d,
+        inputs=list(full.input_units),
+        outputs=list(full.output_units),
+        states=list(state_units),
+    )
+    record = {"method": "rational Krylov (structured solves)", "points": int(points.size), "states": k + r}
+    return dataclasses.replace(
+        full,
+        ss=ss,
+        state_units=state_units,
+        settings=full.settings | {"reduction": record | {"full_states": a.shape[0]}},
+        coordinates=None,
+        modal=None,
+    )

@@ -1,0 +1,105 @@
+"""Fast exact transients from rest (the study's exact route; equal to :class:`modal_model.zoh.ZohStepper`
+to 1e-12, tested).
+
+The FMU runtime's stepper (:mod:`modal_model.zoh`) stays numpy only and steps one history at a time in
+Python. A study runs thousands of 4000-step transients from rest on models it builds once: here the modal
+decomposition is made with an LU of the eigenvectors and LAPACK's condition estimate (no SVD, no explicit
+inverse), and each mode's exact ZOH recursion z_{k+1} = e^{λh} z_k + (e^{λh} − 1)/λ g u_k runs as a
+first-order recursive filter in C (scipy.signal.lfilter), the rigid roll's double integrator as cumulative
+sums; y_k = Re Σ_m cv_m z_{m,k} + the rigid part + D u_k. (An FFT convolution of the modes' impulse
+responses was tried: 1e-11 from the stepper on the lightly damped prony modes, rounding of the long sums.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+from scipy.linalg import lapack
+
+from modal_model.zoh import ZohStepper
+
+#: Above this condition estimate of the eigenvectors the modal form is not trusted (as the stepper's).
+CONDITION_LIMIT = 1e8
+
+
+@dataclass(frozen=True, eq=False)
+class ModalTransient:
+    """The modal data of a state-space model for responses from rest (result object)."""
+
+    lam: np.ndarray  # one eigenvalue of each conjugate pair, and the real ones
+    weight: np.ndarray  # (outputs, modes, inputs): cv_m g_m, the pairs' already doubled
+    rigid: list[tuple[int, int]]
+    rigid_rate: np.ndarray
+    rigid_gain: np.ndarray  # (pairs, inputs)
+    c_rigid: np.ndarray  # (outputs, 2 per pair): the positions', then the velocities' columns
+    d: np.ndarray
+
+    def simulate(self, u: np.ndarray, h: float, input: int = 0) -> np.ndarray:
+        """Outputs on a uniform grid from rest, u[k] held over step k: (N, outputs), or (N, outputs, k) for
+        several histories u (N, k) at once (as :meth:`ZohStepper.simulate`)."""
+        u = np.asarray(u, dtype=float)
+        single = u.ndim == 1
+        u2 = u[:, None] if single else u
+        lh = self.lam * h
+        small = np.abs(lh) < 1e-8
+        integral = np.where(small, h * (1.0 + 0.5 * lh), np.expm1(lh) / np.where(small, 1.0, self.lam))
+        decay = np.exp(lh)
+        n_t, n_u = u2.shape
+        y = np.zeros((n_t, self.d.shape[0], n_u))
+        weight = self.weight[:, :, input]  # (outputs, modes)
+        chunk = max(1, int(2e7 // max(self.lam.size * n_t, 1)))  # histories per pass: bounded memory
+        for start in range(0, n_u, chunk):
+            part = u2[:, start : start + chunk]
+            z = np.empty((self.lam.size, n_t, part.shape[1]), dtype=complex)
+            for m in range(self.lam.size):  # z_{k+1} = e z_k + (e − 1)/λ u_k, in C
+                z[m] = signal.lfilter([0.0, integral[m]], [1.0, -decay[m]], part, axis=0)
+            y[:, :, start : start + chunk] = np.moveaxis(np.tensordot(weight, z, axes=(1, 0)).real, 0, 1)
+        for k, (rate, gain) in enumerate(zip(self.rigid_rate, self.rigid_gain[:, input], strict=True)):
+            velocity = np.concatenate([np.zeros((1, u2.shape[1])), np.cumsum(gain * h * u2, axis=0)[:-1]])
+            drive = np.concatenate([np.zeros((1, u2.shape[1])), (0.5 * gain * h * u2)[:-1]])
+            position = np.cumsum(
+                rate * h * (np.concatenate([np.zeros((1, u2.shape[1])), velocity[:-1]]) + drive), axis=0
+            )
+            y += self.c_rigid[None, :, 2 * k, None] * position[:, None, :]
+            y += self.c_rigid[None, :, 2 * k + 1, None] * velocity[:, None, :]
+        y += self.d[None, :, input, None] * u2[:, None, :]
+        return y[:, :, 0] if single else y
+
+
+def modal_transient(model) -> ModalTransient:
+    """The modal data of a TorsionStateSpace (its rigid pairs found as the stepper finds them).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        Where the eigenvectors are too ill conditioned for a modal form (use the stepper, which falls back to
+        the matrix exponential).
+    """
+    a, b, c, d = (np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+    rigid = ZohStepper.rigid_pairs(a)
+    pairs = np.array([k for pair in rigid for k in pair], dtype=int)
+    rest = np.setdiff1d(np.arange(a.shape[0]), pairs)
+    # numpy's eigensolver, as the stepper's: the same eigenvectors to the bit (scipy's LAPACK build rounds
+    # differently, 1e-11 on the prony model)
+    lam, v = np.linalg.eig(a[np.ix_(rest, rest)])
+    lu, piv, info = lapack.zgetrf(v)
+    rcond, _ = lapack.zgecon(lu, np.abs(v).sum(axis=0).max(), norm="1")
+    if info != 0 or rcond * CONDITION_LIMIT < 1.0:
+        raise np.linalg.LinAlgError("the eigenvectors are too ill conditioned for a modal transient")
+    g, _ = lapack.zgetrs(lu, piv, b[rest].astype(complex))
+    upper, lower = lam.imag > 0, lam.imag < 0
+    keep = ~lower
+    cv = c[:, rest] @ v
+    pair = upper[keep]
+    weight = (cv[:, keep] * np.where(pair, 2.0, 1.0))[:, :, None] * g[keep][None, :, :]
+    return ModalTransient(
+        lam=lam[keep],
+        weight=weight,
+        rigid=rigid,
+        rigid_rate=np.array([a[i, j] for i, j in rigid]),
+        rigid_gain=b[[j for _, j in rigid]].reshape(len(rigid), b.shape[1]),
+        c_rigid=c[:, pairs],
+        d=d,
+    )
