@@ -26,6 +26,7 @@ bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_propellant
 	$(BIN)/python -m benchmarks.bench_system
 	$(BIN)/python -m benchmarks.bench_fmu
+	$(BIN)/python -m benchmarks.bench_reduction
 	$(BIN)/python -m benchmarks.bench_dispersion
 
 clean:

@@ -1,73 +1,98 @@
-"""Dispersion benchmark: per-sample cost and samples per second of an atlas-fire study (four assumptions),
-in this process (synchronous) and on the embedded Dask LocalCluster (one worker per core), and with only
-the chug varied (the models are reused between samples).
+"""Dispersion benchmark: samples per second of the README study (five varied fields, four assumptions) per
+route and engine, the study's measured reduced-route error, and where one sample's time goes.
 
-    .venv/bin/python -m benchmarks.bench_dispersion
+    .venv/bin/python -m benchmarks.bench_dispersion [SAMPLES]
+
+The local cluster's time includes starting its worker processes (about 3 s); its steady rate is measured
+over the batches after the first one finished.
 """
 
 from __future__ import annotations
 
 import os
+import sys
+import time
+
+import numpy as np
 
 from benchmarks.bench_propellant import machine
 from modal_model import load_case
-from modal_model.models import FULL, statespace
 from response.dispersion import make_study, run_study
+from response.threads import one_thread
 
-SAMPLES = 24
-PROPELLANT = [
+README_STUDY = [
     "propellant.shear_modulus=uniform(150 psi, 250 psi)",
     "propellant.temperature=normal(25 degC, 10 K)",
     "damping.vehicle_ratio=uniform(0.01, 0.03)",
     "chug.frequency=normal(40 Hz, 2 Hz)",
+    "vehicle.stiffness_scale=lognormal(1, 1.05)",
 ]
-CHUG_ONLY = ["chug.frequency=normal(40 Hz, 2 Hz)", "chug.amplitude=uniform(5 kN*m, 15 kN*m)"]
 
 
 def sample_breakdown(case) -> str:
-    """What one atlas-fire sample spends its time on: the case from its document, each assumption's model,
-    its stepper (the eigendecomposition) and its chug transient."""
-    import time
-
-    import numpy as np
-
-    from modal_model.case import case_from_document
-    from modal_model.zoh import ZohStepper
+    """One sample's cost per assumption: the full model, each route's transient set-up, the transient."""
+    from modal_model.models import FULL, statespace
+    from modal_model.projection import interpolation_points, krylov_reduce
     from response.signals import Chug
+    from response.transient import modal_transient
 
-    start = time.perf_counter()
-    rebuilt = case_from_document(case.name, case.source, case.document)
-    parts = [f"case {time.perf_counter() - start:.2f} s"]
-    t = np.arange(0.0, 2.0 + 2.5e-4, 5e-4)
-    torque = Chug().torque(t)
-    for assumption in rebuilt.assumptions():
-        t0 = time.perf_counter()
-        model = statespace(rebuilt, assumption, FULL)
-        t1 = time.perf_counter()
-        stepper = ZohStepper(
-            *(np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
-        )
-        t2 = time.perf_counter()
-        stepper.simulate(torque, 5e-4)
-        t3 = time.perf_counter()
-        parts.append(f"{assumption}: model {t1 - t0:.2f} + stepper {t2 - t1:.2f} + transient {t3 - t2:.2f} s")
-    return "; ".join(parts)
+    torque = Chug().torque(np.arange(0.0, 2.0 + 2.5e-4, 5e-4))
+    parts = []
+    with one_thread():
+        for assumption in case.assumptions():
+            t0 = time.perf_counter()
+            full = statespace(case, assumption, FULL)
+            t1 = time.perf_counter()
+            exact = modal_transient(full)
+            t2 = time.perf_counter()
+            exact.simulate(torque, 5e-4)
+            t3 = time.perf_counter()
+            text = (
+                f"{assumption} ({full.nstates} states): model {1e3 * (t1 - t0):.0f} ms, exact eig "
+                f"{1e3 * (t2 - t1):.0f} ms + transient {1e3 * (t3 - t2):.0f} ms"
+            )
+            if full.modal is not None and full.modal.couplings:
+                points = interpolation_points(full)
+                t4 = time.perf_counter()
+                reduced = krylov_reduce(full, points)
+                fast = modal_transient(reduced)
+                t5 = time.perf_counter()
+                fast.simulate(torque, 5e-4)
+                t6 = time.perf_counter()
+                text += (
+                    f"; Krylov to {reduced.nstates} states + eig {1e3 * (t5 - t4):.0f} ms + transient "
+                    f"{1e3 * (t6 - t5):.0f} ms"
+                )
+            parts.append(text)
+    return "\n  ".join(parts)
 
 
 def main() -> None:
+    samples = int(sys.argv[1]) if len(sys.argv) > 1 else 200
     print(machine())
     case = load_case("atlas-fire")
-    print(f"one sample (4000-step transients): {sample_breakdown(case)}")
-    for label, vary in (("propellant, damping and chug varied", PROPELLANT), ("chug only", CHUG_ONLY)):
-        study = make_study(case, vary, samples=SAMPLES, seed=1)
+    print(f"one sample of each assumption (4000-step chug transient):\n  {sample_breakdown(case)}")
+    print(f"README study, {samples} samples (five fields, four assumptions):")
+    for route in ("reduced", "exact"):
+        n = samples if route == "reduced" else max(8, samples // 5)
+        study = make_study(case, README_STUDY, samples=n, seed=1, route=route)
         for engine in ("synchronous", "local"):
-            result = run_study(study, engine)
-            per_sample = sum(s.seconds for s in result.samples) / len(result.samples)
-            print(
-                f"{label:38s} {engine:12s} ({result.workers} x): {result.seconds:6.1f} s for {SAMPLES} "
-                f"samples, {SAMPLES / result.seconds:5.2f} samples/s, {per_sample:5.2f} s of work per sample"
+            stamps: list[float] = []
+            result = run_study(
+                study, engine, on_done=lambda count, saved, stamps=stamps: stamps.append(time.perf_counter())
             )
-    print(f"(cores: {os.cpu_count()}; the local cluster's time includes starting its worker processes)")
+            start = time.perf_counter() - result.seconds
+            steady = ""
+            if len(stamps) > 2:
+                done_after_first = n - len(result.samples) // len(stamps)
+                steady = f", steady {done_after_first / (stamps[-1] - stamps[0]):5.1f}/s"
+            check = result.check()
+            error = f", measured error {check.worst[0]:.1e}" if check is not None and check.worst else ""
+            print(
+                f"  {route:8s} {engine:12s} ({result.workers} x): {n:5d} samples in {result.seconds:6.1f} s, "
+                f"{n / result.seconds:5.1f}/s{steady}{error} (first batch after {stamps[0] - start:.1f} s)"
+            )
+    print(f"(cores: {os.cpu_count()}; one native thread per sample on every engine)")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 """FMU benchmarks: per-step cost of the atlas-fire FMUs (pythonfmu and native backends) under fmpy (100,000
 steps) against a no-op pythonfmu FMU with the same variables (one input, the 18 outputs), measured in the
-same run, and in libcosimpy's C++ stepping loop; the native FMU as FMI 3.0 under fmpy, and its Model
-Exchange interface under fmpy's CVode.
+same run, and in libcosimpy's C++ stepping loop; the native FMU as FMI 3.0 under fmpy. The full models
+(the per-step cost of the largest); the Model Exchange cost of the full and the default reduced models is
+benchmarks/bench_reduction.py's.
 
     .venv/bin/python -m benchmarks.bench_fmu
 """
@@ -19,13 +20,11 @@ import numpy as np
 from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from modal_model.models import FULL, ModelOptions, statespace
-from modal_model.reduction import NONE
+from modal_model.models import FULL, statespace
 from tests.fmu_build.libcosim import compile_c_host, unpack_for_c_host
 
 STEPS = 100_000
 H = 1e-4
-CUTOFF_HZ = 200.0  # a truncated model for Model Exchange: the full ones' kHz modes make a host's ODE stiff
 
 
 def noop_fmu(folder: Path, outputs: list[str]) -> Path:
@@ -73,31 +72,6 @@ def fmpy_cost(path: Path, outputs: list[str]) -> float:
         return elapsed
 
     return (run(2 * STEPS) - run(STEPS)) / STEPS
-
-
-def model_exchange_cost(path: Path, outputs: list[str], duration: float = 0.2) -> str:
-    """Wall seconds per simulated second of fmpy's CVode (relative tolerance 1e-8) on the Model Exchange
-    interface, a constant torque, outputs every 0.1 ms: the host's integrator sets the pace, not the FMU (its
-    error, if it gives up, is the result)."""
-    import fmpy
-
-    signal = np.array([(0.0, 1e5), (duration, 1e5)], dtype=[("time", "f8"), ("booster_torque", "f8")])
-    start = time.perf_counter()
-    try:
-        fmpy.simulate_fmu(
-            str(path),
-            fmi_type="ModelExchange",
-            solver="CVode",
-            relative_tolerance=1e-8,
-            stop_time=duration,
-            output_interval=1e-4,
-            input=signal,
-            output=outputs,
-            validate=False,
-        )
-    except RuntimeError as exc:  # CVode gives up (mxstep) on the stiffest models
-        return f"CVode gave up ({str(exc).split(': ')[-1][:70]})"
-    return f"{(time.perf_counter() - start) / duration:6.1f} s per simulated s"
 
 
 def libcosim_cost(path: Path, steps: int = STEPS) -> float:
@@ -196,14 +170,7 @@ def main() -> None:
                         f"{py_own / own:.0f}x alone, {py_c / c:.1f}x inside libcosim"
                     )
                     v3 = build(model, folder / f"{assumption}-fmi3.fmu", backend, fmi_version=3)
-                    cut = statespace(case, assumption, ModelOptions(reduction=NONE, cutoff_hz=CUTOFF_HZ))
-                    short = build(cut, folder / f"{assumption}-cut.fmu", backend)
                     print(f"{'':9s} {'':12s} FMI 3.0 under fmpy {fmpy_cost(v3, outputs) * 1e6:7.1f} us/step")
-                    full, truncated = model_exchange_cost(path, outputs), model_exchange_cost(short, outputs)
-                    print(
-                        f"{'':9s} {'':12s} Model Exchange, fmpy's CVode 1e-8: {full}; modes to "
-                        f"{CUTOFF_HZ:g} Hz ({cut.ss.nstates} states): {truncated}"
-                    )
     sys.stdout.flush()
 
 

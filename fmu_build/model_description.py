@@ -15,11 +15,11 @@ import re
 import uuid
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from importlib import metadata
 from xml.etree import ElementTree
 
 import numpy as np
 
+from modal_model import tool_version
 from modal_model.outputs import UNITS
 from modal_model.ports import Signals
 from modal_model.statespace import TorsionStateSpace
@@ -31,13 +31,6 @@ LOG_CATEGORIES = {"logStatusError": "Errors: calls the FMI state machine forbids
 def model_identifier(case_name: str, assumption: str) -> str:
     """``lvtorsion_<case>_<assumption>``, a valid C and Python identifier."""
     return re.sub(r"\W", "_", f"lvtorsion_{case_name}_{assumption}")
-
-
-def tool_version() -> str:
-    try:
-        return metadata.version("lvtorsion")
-    except metadata.PackageNotFoundError:  # running from a source tree without installation
-        return "unknown"
 
 
 def variable_descriptions(model: TorsionStateSpace) -> dict[str, str]:

@@ -28,12 +28,12 @@ from xml.etree import ElementTree
 
 import numpy as np
 
-from modal_model import InputError
+from modal_model import InputError, tool_version
 from modal_model.errors import ToolchainError
 from modal_model.statespace import TorsionStateSpace
 from modal_model.zoh import ZohStepper
 
-from .model_description import ContinuousStates, Identity, model_description, tool_version
+from .model_description import ContinuousStates, Identity, model_description
 
 NATIVE = Path(__file__).parent / "native"
 INCLUDE = NATIVE / "include"

@@ -15,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from modal_model import zoh
+from modal_model import tool_version, zoh
 from modal_model.statespace import TorsionStateSpace
 
-from .model_description import Identity, model_description, tool_version
+from .model_description import Identity, model_description
 from .slave_template import MODEL_FILE
 
 TEMPLATE = Path(__file__).with_name("slave_template.py")

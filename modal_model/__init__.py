@@ -3,6 +3,8 @@
 This layer imports no FMU, fmpy, plotting or command-line code.
 """
 
+from importlib import metadata
+
 from .asymptotic import asymptotic_shear_modes
 from .case import Case, builtin_cases, load_case
 from .errors import InputError
@@ -23,5 +25,14 @@ __all__ = [
     "loss_factor",
     "radial_fe_modes",
     "shear_modes",
+    "tool_version",
     "viscoelastic_frequency",
 ]
+
+
+def tool_version() -> str:
+    """The installed lvtorsion version (every answer and FMU records it)."""
+    try:
+        return metadata.version("lvtorsion")
+    except metadata.PackageNotFoundError:  # a source tree without installation
+        return "unknown (source tree)"

@@ -35,12 +35,15 @@ import numpy as np
 from .statespace import TorsionStateSpace
 
 #: The log grid of interpolation points [Hz], and how lightly damped a nominal pole must be to get its own.
+#: BAND_HZ: the resonances that get their own point lie below it (the chug and its first harmonics; the
+#: study's check measures whether it was enough).
+BAND_HZ = 300.0
 LOG_BAND_HZ = (0.2, 2000.0)
 LOG_POINTS = 24
 RESONANCE_DAMPING = 0.2
 
 
-def interpolation_points(nominal: TorsionStateSpace, band_hz: float) -> np.ndarray:
+def interpolation_points(nominal: TorsionStateSpace, band_hz: float = BAND_HZ) -> np.ndarray:
     """The frequencies ω_j [rad/s]: the nominal's oscillatory poles with ζ < 0.2 below `band_hz`, and the log
     grid (module docstring, point 4)."""
     lam = np.linalg.eigvals(np.asarray(nominal.ss.A))
@@ -82,12 +85,10 @@ def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSp
     n = pieces.scale.size
     rigid = [0, n] if pieces.rigid else []
     elastic = np.setdiff1d(np.arange(a.shape[0]), rigid)
-    columns = []
-    for j in range(b.shape[1]):
-        columns.append(pieces.elastic_resolvent(0.0, j).real[:, None])
-        for w in points:
-            x = pieces.elastic_resolvent(1j * w, j)
-            columns += [x.real[:, None], x.imag[:, None]]
+    points_s = np.concatenate([[0.0], 1j * np.asarray(points, dtype=float)])
+    x = pieces.elastic_resolvent(points_s)  # (points, states, inputs)
+    x = np.moveaxis(x, 1, 0).reshape(x.shape[1], -1)
+    columns = [x[:, : b.shape[1]].real, x[:, b.shape[1] :].real, x[:, b.shape[1] :].imag]
     u, s, _ = np.linalg.svd(np.hstack(columns), full_matrices=False)
     v = u[:, s > 1e-11 * s[0]]
     w = energy_metric(pieces, v)

@@ -340,18 +340,33 @@ class ModalPieces:
     couplings: tuple[tuple[float, np.ndarray], ...]
     rigid: bool
 
-    def elastic_resolvent(self, s: complex, input: int = 0) -> np.ndarray:
-        """(s I − A_e)⁻¹ B_e of the elastic states (all but the rigid pair) by one solve in the modal
-        coordinates, n × n instead of the first-order size: (s² + s C̃ + Ω² + Σ E_iᵀ E_i sτ_i/(1 + sτ_i)) u = f̃,
-        then x = [Ω u; s u; E_i u / (1 + sτ_i)]."""
-        first = 1 if self.rigid else 0
-        e = slice(first, None)
-        matrix = s * s * np.eye(self.omega.size - first) + s * self.damping[e, e] + np.diag(self.omega[e] ** 2)
-        for tau, coupling in self.couplings:
-            matrix = matrix + (s * tau / (1.0 + s * tau)) * (coupling[:, e].T @ coupling[:, e])
-        u = np.linalg.solve(matrix, self.force[e, input].astype(complex))
-        parts = [self.scale[e] * u, s * u] + [coupling[:, e] @ u / (1.0 + s * tau) for tau, coupling in self.couplings]
-        return np.concatenate(parts)
+    @functools.cached_property
+    def _branch_stiffness(self) -> np.ndarray:
+        """Every branch's E_iᵀ E_i over the elastic coordinates, flattened: (branches, n²)."""
+        e = slice(1 if self.rigid else 0, None)
+        if not self.couplings:
+            return np.zeros((0, (self.omega.size - e.start) ** 2))
+        return np.stack([(c[:, e].T @ c[:, e]).ravel() for _, c in self.couplings])
+
+    def elastic_resolvent(self, s: np.ndarray) -> np.ndarray:
+        """(s I − A_e)⁻¹ B_e of the elastic states (all but the rigid pair) at every point of `s`, shape
+        (points, states, inputs), by solves in the modal coordinates, n × n instead of the first-order size:
+        (s² + s C̃ + Ω² + Σ E_iᵀ E_i sτ_i/(1 + sτ_i)) u = f̃, then x = [Ω u; s u; E_i u / (1 + sτ_i)]."""
+        e = slice(1 if self.rigid else 0, None)
+        n = self.omega.size - e.start
+        s = np.asarray(s, dtype=complex)
+        taus = np.array([tau for tau, _ in self.couplings])
+        relax = s[:, None] * taus / (1.0 + s[:, None] * taus)  # (points, branches)
+        branches = self._branch_stiffness
+        matrix = (relax.real @ branches + 1j * (relax.imag @ branches)).reshape(s.size, n, n)
+        matrix += s[:, None, None] * self.damping[e, e] + np.diag(self.omega[e] ** 2)
+        matrix[:, range(n), range(n)] += (s * s)[:, None]
+        force = self.force[e].astype(complex)
+        u = np.linalg.solve(matrix, np.broadcast_to(force, (s.size, *force.shape)))
+        parts = [self.scale[e, None] * u, s[:, None, None] * u] + [
+            (c[:, e] @ u) / (1.0 + s * tau)[:, None, None] for tau, c in self.couplings
+        ]
+        return np.concatenate(parts, axis=1)
 
 
 @dataclass(frozen=True, eq=False)

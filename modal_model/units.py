@@ -43,7 +43,12 @@ def parse_quantity(value: object, units: str, field: str, *, positive: bool = Tr
     if isinstance(value, bool) or not isinstance(value, str):
         example = f'"1 {registry().Unit(units):~}"'
         raise InputError(field, f"must be a string with units, e.g. {example}; got {value!r}")
-    magnitude, problem = _magnitude(value, units)
+    match = _NUMBER_AND_UNIT.fullmatch(value)
+    conversion = _conversion(match.group(2) or "dimensionless", units) if match else None
+    if conversion is not None and conversion[1] == 0.0:  # a number and a plain unit: no parse of the number
+        magnitude, problem = float(match.group(1)) * conversion[0], None
+    else:
+        magnitude, problem = _magnitude(value, units)
     if problem is not None:
         raise InputError(field, problem)
     if not math.isfinite(magnitude):
@@ -76,7 +81,9 @@ def _magnitude(value: str, units: str) -> tuple[float, str | None]:
 
 def require_finite(value: float, field: str, *, positive: bool = True, minimum: float | None = None) -> float:
     """Check a plain number (already SI) and return it as float."""
-    if isinstance(value, bool) or not isinstance(value, int | float):
+    if type(value) is float and 0.0 < value < math.inf and (minimum is None or value >= minimum):
+        return value  # the common case, without the checks' cost (a study builds thousands of stations)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(field, f"must be a number; got {value!r}")
     number = float(value)
     if not math.isfinite(number):
@@ -89,6 +96,21 @@ def require_finite(value: float, field: str, *, positive: bool = True, minimum: 
 
 
 _NUMBER_AND_UNIT = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*")
+
+
+@functools.lru_cache(maxsize=1024)
+def _conversion(unit: str, target: str) -> tuple[float, float] | None:
+    """(scale, offset) that take a number in `unit` to `target` (offset 0 but for degC and degF), or None
+    if `unit` is not a unit of the target's dimension (the full parse then says what is wrong). A study
+    writes each sample's values as new strings: parsing only their units once is what keeps reading
+    thousands of cases cheap."""
+    ureg = registry()
+    try:
+        zero = float(ureg.Quantity(0.0, unit).to(target).magnitude)
+        one = float(ureg.Quantity(1.0, unit).to(target).magnitude)
+    except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError):
+        return None
+    return one - zero, zero
 
 
 def number_and_unit(text: object) -> pint.Quantity:
@@ -105,15 +127,12 @@ def number_and_unit(text: object) -> pint.Quantity:
 
 def parse_temperature(value: object, field: str) -> float:
     """An absolute temperature such as ``"-20 degC"``, ``"250 K"`` or ``"70 degF"``, in kelvin (> 0)."""
-    try:
-        quantity = number_and_unit(value)
-        if quantity.dimensionless:
-            raise ValueError("no unit")
-        kelvin = float(quantity.to("K").magnitude)
-    except (ValueError, pint.PintError, AttributeError, TypeError):
-        raise InputError(
-            field, f'must be a temperature with units, e.g. "-20 degC" or "250 K"; got {value!r}'
-        ) from None
+    match = _NUMBER_AND_UNIT.fullmatch(value) if isinstance(value, str) else None
+    conversion = _conversion(match.group(2), "K") if match and match.group(2) else None
+    if conversion is None:
+        example = '"-20 degC" or "250 K"'
+        raise InputError(field, f"must be a temperature with units, e.g. {example}; got {value!r}")
+    kelvin = float(match.group(1)) * conversion[0] + conversion[1]
     if not (math.isfinite(kelvin) and kelvin > 0.0):
         raise InputError(field, f"must be above absolute zero; got {value!r}")
     return kelvin

@@ -90,14 +90,12 @@ class ZohStepper:
     def rigid_pairs(a: np.ndarray) -> list[tuple[int, int]]:
         """(position, velocity) state pairs of decoupled double integrators: a state that only integrates
         another state, which only integrates the input."""
+        rows, columns = np.count_nonzero(a, axis=1), np.count_nonzero(a, axis=0)
         rigid = []
-        for i in range(a.shape[0]):
-            nonzero = np.flatnonzero(a[i])
-            if a[:, i].any() or nonzero.size != 1:
-                continue
-            j = int(nonzero[0])
-            if j != i and not a[j].any() and np.count_nonzero(a[:, j]) == 1:
-                rigid.append((i, j))
+        for i in np.flatnonzero((columns == 0) & (rows == 1)):
+            j = int(np.flatnonzero(a[i])[0])
+            if j != i and rows[j] == 0 and columns[j] == 1:
+                rigid.append((int(i), j))
         return rigid
 
     def __init__(self, a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray):

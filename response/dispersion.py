@@ -1,15 +1,29 @@
 """Dispersion (Monte Carlo) studies of the chug response, run on Dask.
 
-A study varies case-file fields (``--vary "propellant.shear_modulus=uniform(150 psi, 250 psi)"``), and for
-each sample builds the case from a copy of its TOML document with the sampled values written in (so a
-sampled value passes the same checks as one in a case file), builds every assumption's state-space model,
-runs the chug transient with the exact modal ZOH stepper and records the peak |y| of every output.
+A study varies case-file fields (:mod:`response.variations`), and for each sample builds the case from a
+copy of its TOML document with the sampled values written in (so a sampled value passes the same checks as
+one in a case file), builds every assumption's full state-space model, runs the chug transient and records
+the peak |y| of every output.
+
+Two routes (:data:`ROUTES`):
+
+* ``exact``: the full model's modal transient (:mod:`response.transient`, equal to the FMU runtime's ZOH
+  stepper to 1e-12).
+* ``reduced`` (the default): a law with internal states (the prony law's Maxwell branches: 520 of the
+  Atlas model's 704 states) is reduced per sample by rational Krylov from structured solves
+  (:mod:`modal_model.projection`), its interpolation points taken once from the nominal model; a model
+  that is only its modes (elastic, quasi-elastic, rigid) runs exact, its eigendecomposition being cheaper
+  than any reduction of it. The reduction's error is measured, not assumed: `check` samples, spread over
+  the study, run on both routes, and the largest relative peak difference per output is the study's
+  record against its `tolerance`.
 
 Reproducibility: sample k draws its values from its own generator, ``SeedSequence(seed).spawn(N)[k]``, in
-the order the variations are given, so a sample's inputs and results do not depend on the engine, the batch
-size or the number of workers. Engines: ``synchronous`` (in this process, the reference), ``local`` (an
-embedded ``dask.distributed.LocalCluster``, one single-threaded worker process per core) or the address of
-an existing Dask scheduler. One task per batch of samples; a lost worker's batch is retried by Dask.
+the order the variations are given, and runs with one native thread on every engine, so a sample's inputs
+and results do not depend on the engine, the batch or the number of workers. The batches depend on the
+number of samples only, which lets a study saved batch by batch (:mod:`response.study_parts`) resume on any
+engine. Engines: ``synchronous`` (in this process, the reference), ``local`` (an embedded
+``dask.distributed.LocalCluster``, one single-threaded worker process per core) or the address of an
+existing Dask scheduler. One task per batch; a lost worker's batch is run again by Dask.
 """
 
 from __future__ import annotations
@@ -17,6 +31,7 @@ from __future__ import annotations
 import collections
 import copy
 import dataclasses
+import functools
 import json
 import math
 import os
@@ -26,219 +41,43 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-import pint
 
-from modal_model import Case, InputError
+from modal_model import Case, InputError, tool_version
 from modal_model.case import case_from_document
-from modal_model.case.chug import CHUG_UNITS
 from modal_model.models import ModelOptions, statespace
 from modal_model.outputs import names_of
 from modal_model.outputs import output_units as units_of
-from modal_model.units import number_and_unit, registry
-from modal_model.zoh import ZohStepper
+from modal_model.projection import BAND_HZ, interpolation_points, krylov_reduce
+from modal_model.reduction import NONE
+from modal_model.statespace import TorsionStateSpace
 
 from .compare import CAUSAL_OUTPUTS, Settings
 from .signals import Chug
+from .study_parts import PartStore
 from .threads import one_thread
+from .transient import modal_transient
+from .variations import STIFFNESS_SCALE, Variation, parse_variation
 
-DISTRIBUTIONS = {
-    "normal": "normal(MEAN, SD)",
-    "uniform": "uniform(LOW, HIGH)",
-    "lognormal": "lognormal(MEDIAN, FACTOR)",
+#: The routes a study's samples run on.
+ROUTES = {
+    "reduced": "rational Krylov per sample for a law with internal states, exact for the others",
+    "exact": "every sample's full model",
 }
-#: Not a case-file field: one factor on every spring of [vehicle].
-STIFFNESS_SCALE = "vehicle.stiffness_scale"
+#: Samples run on both routes by default, and the largest relative peak difference allowed.
+DEFAULT_CHECK = 5
+DEFAULT_TOLERANCE = 1e-4
 #: Percentiles of the summary: the 99.87th is the one-sided 3-sigma load.
 PERCENTILES = {"p50": 50.0, "p95": 95.0, "p99": 99.0, "p99_87": 99.87}
+#: A study's batches: about 32 of them (load balance on a few workers against task overhead), at most 50
+#: samples each; their size depends on the number of samples only, so a saved study resumes on any engine.
+BATCHES = 32
+BATCH_LIMIT = 50
 
 
-@dataclass(frozen=True)
-class Variation:
-    """One varied field: ``field = distribution(a, b)``, with `a`, `b` in `unit`.
-
-    `unit` is the unit the sampled values are written in (and reported in); "" for a plain number. A
-    temperature in an offset unit (degC, degF) takes normal or uniform only.
-    """
-
-    field: str
-    distribution: str
-    a: float
-    b: float
-    unit: str
-
-    @property
-    def short_unit(self) -> str:
-        return f"{registry().Unit(self.unit):~}".replace(" ", "") if self.unit else "-"
-
-    @property
-    def label(self) -> str:
-        """The samples.csv column: field and unit."""
-        return f"{self.field} [{self.short_unit}]"
-
-    def describe(self) -> str:
-        unit = f" {self.short_unit}" if self.unit else ""
-        second = unit
-        if self.distribution == "lognormal":
-            second = ""  # the factor is a plain number
-        elif self.distribution == "normal" and self.unit and _offset(registry().Unit(self.unit)):
-            second = " K" if self.unit == "degree_Celsius" else " delta_degF"  # a spread, not a temperature
-        return f"{self.field} = {self.distribution}({self.a:g}{unit}, {self.b:g}{second})"
-
-    def sample(self, rng: np.random.Generator) -> float:
-        if self.distribution == "normal":
-            return self.a + self.b * rng.standard_normal()
-        if self.distribution == "uniform":
-            return self.a + (self.b - self.a) * rng.random()
-        return self.a * math.exp(math.log(self.b) * rng.standard_normal())  # lognormal: median, factor
-
-    def write(self, document: dict, value: float) -> None:
-        """Put `value` into the (copied) case document, with its unit, as a case file would have it."""
-        if self.field == STIFFNESS_SCALE:
-            return
-        *parents, leaf = self.field.split(".")
-        table = document
-        for key in parents:
-            table = table.setdefault(key, {})  # [chug] may be absent: the built-in values apply
-        table[leaf] = f"{value!r} {self.unit}" if self.unit else value
-
-
-def _chug_defaults() -> dict[str, object]:
-    """What a case without [chug] runs: the built-in chug and run settings, as a case file writes them."""
-    defaults = {f.name: getattr(Chug(), f.name) for f in dataclasses.fields(Chug)}
-    defaults |= {"duration": Settings().duration, "step": Settings().step}
-    return {k: f"{v!r} {CHUG_UNITS[k]}" if CHUG_UNITS[k] else v for k, v in defaults.items()}
-
-
-def _field_value(document: dict, name: str) -> object:
-    """The current value of a dotted field of the document, or InputError naming the fields one can vary."""
-    if name == STIFFNESS_SCALE:
-        if "vehicle" not in document:
-            raise InputError("--vary", f"{name}: the case has no [vehicle]")
-        return 1.0
-    section, _, key = name.partition(".")
-    if section == "chug" and key in CHUG_UNITS:  # the built-in value where the case has none
-        return document.get("chug", {}).get(key, _chug_defaults()[key])
-    table: object = document
-    for key in name.split("."):
-        if not isinstance(table, dict) or key not in table:
-            raise InputError(
-                "--vary",
-                f"unknown field {name!r}; fields with a value: {', '.join(variable_fields(document))}",
-            )
-        table = table[key]
-    if not _is_value(table):
-        raise InputError("--vary", f"{name} is not a single number or quantity (it is {table!r})")
-    return table
-
-
-def _is_value(value: object) -> bool:
-    """A plain number, or a string that is a number with units ("200 psi"); not a name such as "24"."""
-    if isinstance(value, bool):
-        return False
-    if isinstance(value, int | float):
-        return True
-    return (
-        isinstance(value, str)
-        and re.match(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*[^\d\s]", value) is not None
-    )
-
-
-def variable_fields(document: dict) -> list[str]:
-    """Every dotted field of the document that holds one number or quantity, and the stiffness scale."""
-    found = []
-
-    def walk(table: dict, prefix: str) -> None:
-        for key, value in table.items():
-            if isinstance(value, dict):
-                walk(value, f"{prefix}{key}.")
-            elif _is_value(value):
-                found.append(f"{prefix}{key}")
-
-    walk({k: v for k, v in document.items() if k != "dispersion"}, "")
-    found += [f"chug.{k}" for k in CHUG_UNITS if f"chug.{k}" not in found]
-    return [*found, *([STIFFNESS_SCALE] if "vehicle" in document else [])]
-
-
-def _quantity(text: str, where: str) -> pint.Quantity:
-    try:
-        value = number_and_unit(str(text))
-    except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
-        raise InputError(where, f"cannot read {str(text).strip()!r} as a quantity ({exc})") from None
-    if not math.isfinite(float(value.magnitude)):
-        raise InputError(where, f"{str(text).strip()!r} is not finite")
-    return value
-
-
-def _offset(unit: pint.Unit) -> bool:
-    return str(unit) in ("degree_Celsius", "degree_Fahrenheit")
-
-
-def _difference_unit(unit: pint.Unit) -> pint.Unit:
-    """The unit of a difference of `unit` (5 K of spread is 5 delta_degC around a mean in degC)."""
-    ureg = registry()
-    return {"degree_Celsius": ureg.delta_degC, "degree_Fahrenheit": ureg.delta_degF}.get(str(unit), unit)
-
-
-def parse_variation(text: str, document: dict) -> Variation:
-    """``NAME=DIST(A, B)`` -> :class:`Variation`, checked against the case document.
-
-    The values take the units the user writes (converted into the first value's unit), which must have the
-    dimension of the field's value in the case file; a plain-number field takes plain numbers.
-    """
-    match = re.fullmatch(r"\s*([\w.]+)\s*=\s*(\w+)\s*\((.*)\)\s*", text)
-    if not match:
-        raise InputError(
-            "--vary", f"expected NAME=DIST(A, B), e.g. 'chug.frequency=normal(40 Hz, 2 Hz)'; got {text!r}"
-        )
-    name, kind, arguments = match.groups()
-    where = f"--vary {name}"
-    if kind not in DISTRIBUTIONS:
-        raise InputError(
-            where, f"unknown distribution {kind!r}; allowed: {', '.join(DISTRIBUTIONS.values())}"
-        )
-    parts = [p.strip() for p in arguments.split(",")]
-    if len(parts) != 2 or not all(parts):
-        raise InputError(where, f"{kind} takes two values: {DISTRIBUTIONS[kind]}")
-    current = _field_value(document, name)
-    reference = _quantity(current, where) if isinstance(current, str) else registry().Quantity(float(current))
-    first, second = (_quantity(p, where) for p in parts)
-    if first.dimensionality != reference.dimensionality:
-        raise InputError(
-            where,
-            f"{parts[0]!r} has dimension {first.dimensionality}, but {name} is {reference.dimensionality} "
-            f"(the case file has {current!r})",
-        )
-    unit = first.units
-    a = float(first.magnitude)
-    if kind == "lognormal":
-        if _offset(unit):
-            raise InputError(where, "lognormal needs an absolute scale: give the temperature in K")
-        if not second.dimensionless:
-            raise InputError(where, f"the FACTOR of lognormal is a plain number >= 1; got {parts[1]!r}")
-        b = float(second.magnitude)
-        if not (a > 0 and b >= 1):
-            raise InputError(
-                where, f"lognormal needs MEDIAN > 0 and FACTOR >= 1; got {parts[0]!r}, {parts[1]!r}"
-            )
-    elif kind == "normal":
-        if second.dimensionality != reference.dimensionality:
-            raise InputError(
-                where,
-                f"SD {parts[1]!r} has dimension {second.dimensionality}, not {reference.dimensionality}",
-            )
-        spread = registry().Quantity(float(second.magnitude), _difference_unit(second.units))
-        b = float(spread.to(_difference_unit(unit)).magnitude)
-        if b < 0:
-            raise InputError(where, f"SD must be >= 0; got {parts[1]!r}")
-    else:
-        if second.dimensionality != reference.dimensionality:
-            raise InputError(
-                where, f"{parts[1]!r} has dimension {second.dimensionality}, not {reference.dimensionality}"
-            )
-        b = float(second.to(unit).magnitude)
-        if b < a:
-            raise InputError(where, f"uniform needs LOW <= HIGH; got {parts[0]!r}, {parts[1]!r}")
-    return Variation(name, kind, a, b, "" if first.dimensionless else str(unit))
+def batches(samples: int) -> list[list[int]]:
+    """The study's batches of sample indices (:data:`BATCHES`)."""
+    size = max(1, min(BATCH_LIMIT, math.ceil(samples / BATCHES)))
+    return [list(range(k, min(k + size, samples))) for k in range(0, samples, size)]
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -254,10 +93,20 @@ class Study:
     variations : tuple of Variation
     assumptions : tuple of str
     options : ModelOptions
-        How each sample's models are built.
+        How each sample's full models are built (never reduced: the route decides).
     samples, seed : int
     overrides : dict
         Chug and run values from the command line (SI), applied to every sample after its document.
+    route : str
+        A key of :data:`ROUTES`.
+    check : int
+        Samples also run on the exact route (reduced route only; default :data:`DEFAULT_CHECK`, at most
+        the samples).
+    tolerance : float
+        The largest relative peak difference the check allows.
+    points : dict
+        Assumption -> the Krylov interpolation points [rad/s] of the reduced route (laws with internal
+        states only), from the nominal model.
     """
 
     case_name: str
@@ -269,20 +118,53 @@ class Study:
     samples: int
     seed: int
     overrides: dict = field(default_factory=dict)
+    route: str = "reduced"
+    check: int = DEFAULT_CHECK
+    tolerance: float = DEFAULT_TOLERANCE
+    points: dict[str, tuple[float, ...]] = field(default_factory=dict)
 
     def seeds(self) -> list[np.random.SeedSequence]:
         return np.random.SeedSequence(self.seed).spawn(self.samples)
 
+    @functools.cached_property
+    def checked(self) -> frozenset[int]:
+        """The samples run on both routes: `check` of them, evenly spread over the study."""
+        if self.route != "reduced" or self.check == 0:
+            return frozenset()
+        spread = np.linspace(0, self.samples - 1, min(self.check, self.samples)).round()
+        return frozenset(int(k) for k in spread)
+
+    def fingerprint(self) -> dict:
+        """Everything that decides the study's samples (what ``--resume`` checks), as JSON values."""
+        return {
+            "lvtorsion": tool_version(),
+            "case": self.case_name,
+            "document": json.loads(json.dumps(self.document, default=str)),
+            "variations": [v.describe() for v in self.variations],
+            "assumptions": list(self.assumptions),
+            "options": repr(self.options),
+            "samples": self.samples,
+            "seed": self.seed,
+            "overrides": dict(sorted(self.overrides.items())),
+            "route": self.route,
+            "check": sorted(self.checked),
+            "tolerance": self.tolerance,
+            "batches": len(batches(self.samples)),
+        }
+
 
 @dataclass(frozen=True)
 class Sample:
-    """One sample's inputs (in the variations' units) and peaks: assumption -> output -> peak |y| (SI)."""
+    """One sample's inputs (in the variations' units) and peaks: assumption -> output -> peak |y| (SI);
+    `states`: the order each assumption's model ran with; `exact`: a checked sample's exact-route peaks."""
 
     index: int
     inputs: tuple[float, ...]
     peaks: dict[str, dict[str, float]]
     error: str | None
     seconds: float
+    states: dict[str, int] = field(default_factory=dict)
+    exact: dict[str, dict[str, float]] | None = None
 
 
 def _scaled_vehicle(case: Case, factor: float) -> Case:
@@ -299,60 +181,83 @@ def _scaled_vehicle(case: Case, factor: float) -> Case:
 
 @dataclass(frozen=True, eq=False)
 class _Runner:
-    """One assumption's model, ready to run: output names, the exact stepper, the slices of each quantity."""
+    """A model ready to run: output names, its transient from rest, the slices of each per-slice quantity
+    and its number of states."""
 
     outputs: tuple[str, ...]
-    stepper: ZohStepper
+    transient: object  # simulate(u, h) -> (N, outputs)
     slices: dict[str, list[str]]
+    states: int
+
+
+def _runner(model: TorsionStateSpace) -> _Runner:
+    try:
+        transient = modal_transient(model)
+    except np.linalg.LinAlgError:  # eigenvectors too ill conditioned: the stepper's matrix exponential
+        transient = model.stepper()
+    slices = {}
+    for key in CAUSAL_OUTPUTS:
+        names = names_of(model.outputs, key)
+        if None not in names:
+            slices[key] = list(names.values())
+    return _Runner(tuple(model.output_units), transient, slices, model.nstates)
+
+
+class _Models:
+    """One assumption's models of one system: the full one, and its runners on each route (built when
+    first asked for)."""
+
+    def __init__(self, full: TorsionStateSpace, points: tuple[float, ...]):
+        self.full = full
+        self.points = points
+
+    @functools.cached_property
+    def exact(self) -> _Runner:
+        return _runner(self.full)
+
+    @functools.cached_property
+    def reduced(self) -> _Runner:
+        if not self.points or self.full.modal is None or not self.full.modal.couplings:
+            return self.exact
+        model = krylov_reduce(self.full, np.array(self.points))
+        return self.exact if model is None else _runner(model)  # None: unstable by round-off
 
 
 #: The models of the last few distinct systems, per worker process. A sample that changes only [chug]
-#: (frequency, amplitude, ...) reuses its system's models: building them (the prony model's eigen-
-#: decomposition above all) is most of a sample's cost.
-_RUNNERS: collections.OrderedDict[str, dict[str, _Runner]] = collections.OrderedDict()
-_RUNNER_CACHE_SIZE = 4
+#: (frequency, amplitude, ...) reuses its system's models.
+_MODELS: collections.OrderedDict[str, dict[str, _Models]] = collections.OrderedDict()
+_CACHE_SIZE = 4
 
 
-def _runners(study: Study, document: dict, factor: float) -> dict[str, _Runner]:
+def _models(study: Study, document: dict, factor: float) -> dict[str, _Models]:
     key = json.dumps(
         [{k: v for k, v in document.items() if k != "chug"}, factor, study.assumptions, repr(study.options),
-         study.case_name, study.source],
+         study.case_name, study.source, study.points],
         sort_keys=True,
         default=str,
     )  # fmt: skip
-    if key in _RUNNERS:
-        _RUNNERS.move_to_end(key)
-        return _RUNNERS[key]
+    if key in _MODELS:
+        _MODELS.move_to_end(key)
+        return _MODELS[key]
     case = case_from_document(study.case_name, study.source, document)
     if factor != 1.0:
         case = _scaled_vehicle(case, factor)
-    runners = {}
-    for assumption in study.assumptions:
-        model = statespace(case, assumption, study.options)
-        slices = {}
-        for key in CAUSAL_OUTPUTS:
-            names = names_of(model.outputs, key)
-            if None not in names:
-                slices[key] = list(names.values())
-        runners[assumption] = _Runner(tuple(model.output_units), model.stepper(), slices)
-    _RUNNERS[key] = runners
-    while len(_RUNNERS) > _RUNNER_CACHE_SIZE:
-        _RUNNERS.popitem(last=False)
-    return runners
+    models = {
+        a: _Models(statespace(case, a, study.options), study.points.get(a, ())) for a in study.assumptions
+    }
+    _MODELS[key] = models
+    while len(_MODELS) > _CACHE_SIZE:
+        _MODELS.popitem(last=False)
+    return models
 
 
-def sample_peaks(runners: dict[str, _Runner], chug: Chug, duration: float, step: float) -> dict:
-    """Peak |y| of every output of every assumption, and for each per-slice quantity the worst slice's."""
-    t = np.arange(0.0, duration + 0.5 * step, step)
-    torque = chug.torque(t)
-    peaks = {}
-    for assumption, runner in runners.items():
-        y = runner.stepper.simulate(torque, step)  # from rest, local state: the stepper is reusable
-        values = {name: float(v) for name, v in zip(runner.outputs, np.abs(y).max(axis=0), strict=True)}
-        for prefix, names in runner.slices.items():
-            values[prefix] = max(values[n] for n in names)
-        peaks[assumption] = values
-    return peaks
+def peaks_of(runner: _Runner, torque: np.ndarray, step: float) -> dict[str, float]:
+    """Peak |y| of every output, and for each per-slice quantity the worst slice's."""
+    y = runner.transient.simulate(torque, step)  # from rest: the transient is reusable
+    values = {name: float(v) for name, v in zip(runner.outputs, np.abs(y).max(axis=0), strict=True)}
+    for prefix, names in runner.slices.items():
+        values[prefix] = max(values[n] for n in names)
+    return values
 
 
 def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample:
@@ -360,6 +265,7 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
     start = clock.perf_counter()
     rng = np.random.default_rng(seed)
     inputs = tuple(v.sample(rng) for v in study.variations)
+    peaks, states, exact, error = {}, {}, None, None
     try:
         document = copy.deepcopy(study.document)
         factor = 1.0
@@ -367,14 +273,19 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
             variation.write(document, value)
             if variation.field == STIFFNESS_SCALE:
                 factor = value
-        runners = _runners(study, document, factor)
+        models = _models(study, document, factor)
         values = case_from_document(study.case_name, study.source, document).chug | study.overrides
         duration, step = values.pop("duration", Settings().duration), values.pop("step", Settings().step)
-        peaks = sample_peaks(runners, Chug(**values), duration, step)
-        error = None
+        torque = Chug(**values).torque(np.arange(0.0, duration + 0.5 * step, step))
+        for assumption, model in models.items():
+            runner = model.exact if study.route == "exact" else model.reduced
+            peaks[assumption] = peaks_of(runner, torque, step)
+            states[assumption] = runner.states
+        if index in study.checked:
+            exact = {a: peaks_of(m.exact, torque, step) for a, m in models.items()}
     except (InputError, np.linalg.LinAlgError, ValueError, ArithmeticError) as exc:
-        peaks, error = {}, str(exc)
-    return Sample(index, inputs, peaks, error, clock.perf_counter() - start)
+        peaks, states, exact, error = {}, {}, None, str(exc)
+    return Sample(index, inputs, peaks, error, clock.perf_counter() - start, states, exact)
 
 
 def run_batch(study: Study, indices: Sequence[int]) -> list[Sample]:
@@ -385,25 +296,54 @@ def run_batch(study: Study, indices: Sequence[int]) -> list[Sample]:
         return [run_sample(study, k, seeds[k]) for k in indices]
 
 
-def batches(samples: int, workers: int) -> list[list[int]]:
-    """About four batches per worker (load balance against task overhead), at most 50 samples each."""
-    size = max(1, min(50, math.ceil(samples / (4 * max(workers, 1)))))
-    return [list(range(k, min(k + size, samples))) for k in range(0, samples, size)]
+def sample_record(sample: Sample) -> dict:
+    """A sample as JSON values (a saved batch, :mod:`response.study_parts`); exact for every float."""
+    return dataclasses.asdict(sample) | {"inputs": list(sample.inputs)}
+
+
+def sample_from_record(record: dict) -> Sample:
+    return Sample(**(record | {"inputs": tuple(record["inputs"])}))
+
+
+@dataclass(frozen=True)
+class RouteCheck:
+    """The reduced route's measured error (result object): the largest relative peak difference from the
+    exact route over the checked samples, per assumption and output, and where the largest one is."""
+
+    samples: tuple[int, ...]
+    tolerance: float
+    difference: dict[str, dict[str, float]]
+    worst: tuple[float, int, str, str] | None  # (difference, sample, assumption, output)
+
+    @property
+    def within(self) -> bool:
+        return self.worst is None or self.worst[0] <= self.tolerance
+
+
+def _relative(reduced: float, exact: float) -> float:
+    return abs(reduced - exact) / exact if exact > 0 else abs(reduced - exact)
 
 
 @dataclass(frozen=True, eq=False)
 class DispersionResult:
-    """A finished study (result object): its samples in index order and how it ran."""
+    """A finished study (result object): its samples in index order and how it ran (`resumed`: the samples
+    read back from an earlier run)."""
 
     study: Study
     samples: list[Sample]
     engine: str
     workers: int
     seconds: float
+    resumed: int = 0
 
     @property
     def failed(self) -> list[Sample]:
         return [s for s in self.samples if s.error is not None]
+
+    @property
+    def ran(self) -> int:
+        """The samples run in this run (not read back)."""
+        return self.study.samples - self.resumed
 
     def outputs(self, assumption: str) -> list[str]:
         good = next((s for s in self.samples if s.error is None), None)
@@ -418,12 +358,53 @@ class DispersionResult:
         rows = [s.inputs for s in self.samples if s.error is None]
         return np.array(rows, dtype=float).reshape(len(rows), len(self.study.variations))
 
+    def states(self, assumption: str) -> tuple[int, int] | None:
+        """The fewest and most states the assumption's models ran with."""
+        counts = [s.states[assumption] for s in self.samples if s.error is None]
+        return (min(counts), max(counts)) if counts else None
+
+    def check(self) -> RouteCheck | None:
+        """The reduced route's measured error; None on the exact route."""
+        if self.study.route != "reduced":
+            return None
+        checked = [s for s in self.samples if s.exact is not None]
+        difference: dict[str, dict[str, float]] = {}
+        worst = None
+        for s in checked:
+            for assumption, exact in s.exact.items():
+                entry = difference.setdefault(assumption, {})
+                for output, value in exact.items():
+                    d = _relative(s.peaks[assumption][output], value)
+                    entry[output] = max(entry.get(output, 0.0), d)
+                    if worst is None or d > worst[0]:
+                        worst = (d, s.index, assumption, output)
+        return RouteCheck(tuple(s.index for s in checked), self.study.tolerance, difference, worst)
+
+
+def _engine(scheduler: str, workers: int | None):
+    """(client, cluster, workers, description) of a Dask engine."""
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler == "local":
+        count = workers or os.cpu_count() or 1
+        cluster = LocalCluster(
+            n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=40
+        )
+        return Client(cluster), cluster, count, f"dask LocalCluster ({count} worker processes)"
+    try:
+        client = Client(scheduler, timeout="5s")
+    except (OSError, TimeoutError) as exc:
+        raise InputError("--scheduler", f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    count = len(client.scheduler_info()["workers"])
+    return client, None, count, f"dask scheduler {scheduler} ({count} workers)"
+
 
 def run_study(
     study: Study,
     scheduler: str = "local",
     workers: int | None = None,
-    on_done: Callable[[int], None] | None = None,
+    on_done: Callable[[int, bool], None] | None = None,
+    store: PartStore | None = None,
 ) -> DispersionResult:
     """Run every sample of `study` on the engine asked for.
 
@@ -436,55 +417,52 @@ def run_study(
         Worker processes of the local cluster (default: one per core); for a remote scheduler, what it
         has.
     on_done : callable, optional
-        Called with the number of samples of each finished batch (progress).
+        Called with the number of samples of each finished batch and False (progress), and first with
+        those of the batches read back from `store` and True.
+    store : PartStore, optional
+        Where each finished batch is saved as it completes, and the batches already saved are read from
+        (they are not run again).
     """
     if scheduler not in ("synchronous", "local") and not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler):
         raise InputError("--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {scheduler!r}")
     start = clock.perf_counter()
-    if scheduler == "synchronous":
-        samples = []
-        for batch in batches(study.samples, 1):
-            samples += run_batch(study, batch)
-            if on_done:
-                on_done(len(batch))
-        return DispersionResult(study, samples, "synchronous", 1, clock.perf_counter() - start)
-    from dask.distributed import Client, LocalCluster, as_completed
+    saved = store.saved() if store is not None else {}
+    samples = [sample_from_record(r) for records in saved.values() for r in records]
+    resumed = len(samples)
+    todo = [(k, batch) for k, batch in enumerate(batches(study.samples)) if k not in saved]
+    if on_done and samples:
+        on_done(len(samples), True)
 
-    cluster = None
-    if scheduler == "local":
-        count = workers or os.cpu_count() or 1
-        cluster = LocalCluster(
-            n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=40
-        )
-        client = Client(cluster)
-        engine = f"dask LocalCluster ({count} worker processes)"
+    def finished(k: int, done: list[Sample]) -> None:
+        if store is not None:
+            store.save(k, [sample_record(s) for s in done])
+        samples.extend(done)
+        if on_done:
+            on_done(len(done), False)
+
+    if scheduler == "synchronous":
+        if store is not None:
+            store.begin()
+        for k, batch in todo:
+            finished(k, run_batch(study, batch))
+        engine, count = "synchronous", 1
     else:
+        from dask.distributed import as_completed
+
+        client, cluster, count, engine = _engine(scheduler, workers)
         try:
-            client = Client(scheduler, timeout="5s")
-        except (OSError, TimeoutError) as exc:
-            raise InputError(
-                "--scheduler", f"cannot reach the Dask scheduler at {scheduler}: {exc}"
-            ) from None
-        count = len(client.scheduler_info()["workers"])
-        engine = f"dask scheduler {scheduler} ({count} workers)"
-    try:
-        shared = client.scatter(study, broadcast=True)
-        futures = [
-            client.submit(run_batch, shared, batch, retries=2, pure=False)
-            for batch in batches(study.samples, count)
-        ]
-        samples = []
-        for future in as_completed(futures):
-            done = future.result()
-            samples += done
-            if on_done:
-                on_done(len(done))
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+            if store is not None:
+                store.begin()
+            shared = client.scatter(study, broadcast=True)
+            futures = {client.submit(run_batch, shared, batch, retries=2, pure=False): k for k, batch in todo}
+            for future in as_completed(futures):
+                finished(futures[future], future.result())
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
     samples.sort(key=lambda s: s.index)
-    return DispersionResult(study, samples, engine, count, clock.perf_counter() - start)
+    return DispersionResult(study, samples, engine, count, clock.perf_counter() - start, resumed)
 
 
 def statistics(values: np.ndarray) -> dict[str, float]:
@@ -522,12 +500,23 @@ def make_study(
     assumptions: Sequence[str] | None = None,
     options: ModelOptions | None = None,
     overrides: dict | None = None,
+    route: str = "reduced",
+    check: int | None = None,
+    tolerance: float = DEFAULT_TOLERANCE,
 ) -> Study:
     """Check a study's request against its case and return it.
 
     `vary`, `samples` and `seed` from the command line win over the case file's ``[dispersion]`` table
-    (``samples``, ``seed``, ``vary = ["FIELD=DIST(A, B)", ...]``), field by field for `vary`.
+    (``samples``, ``seed``, ``vary = ["FIELD=DIST(A, B)", ...]``), field by field for `vary`. `options`
+    must not reduce (the route does): their reduction is set to none. The reduced route's interpolation
+    points come from the nominal model of each law with internal states.
     """
+    if route not in ROUTES:
+        raise InputError("route", f"must be one of {', '.join(ROUTES)}; got {route!r}")
+    if check is not None and (isinstance(check, bool) or not isinstance(check, int) or check < 0):
+        raise InputError("--check", f"must be an integer >= 0; got {check!r}")
+    if not (isinstance(tolerance, float | int) and 0.0 < tolerance < 1.0):
+        raise InputError("--tolerance", f"must be a relative difference in (0, 1); got {tolerance!r}")
     case.require_signals()
     table = case.dispersion
     document = case.to_document()
@@ -551,16 +540,33 @@ def make_study(
             )
     if len(set(chosen)) != len(chosen):
         raise InputError("assumption", "each assumption once")
+    if route == "exact":
+        check = 0  # nothing to compare: every sample is exact
+    elif check is None:
+        check = min(DEFAULT_CHECK, samples)
+    elif check > samples:
+        raise InputError("--check", f"at most the number of samples ({samples}); got {check}")
+    options = dataclasses.replace(options or ModelOptions(), reduction=NONE)
+    points = {}
+    if route == "reduced":
+        for assumption in chosen:
+            nominal = statespace(case, assumption, options)
+            if nominal.modal is not None and nominal.modal.couplings:
+                points[assumption] = tuple(float(w) for w in interpolation_points(nominal, BAND_HZ))
     return Study(
         case_name=case.name,
         source=case.source,
         document=document,
         variations=tuple(variations.values()),
         assumptions=chosen,
-        options=options or ModelOptions(),
+        options=options,
         samples=samples,
         seed=seed,
         overrides=dict(overrides or {}),
+        route=route,
+        check=check,
+        tolerance=float(tolerance),
+        points=points,
     )
 
 

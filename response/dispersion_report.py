@@ -12,10 +12,11 @@ from pathlib import Path
 
 from modal_model.outputs import KEY_OUTPUTS
 
-from .dispersion import PERCENTILES, DispersionResult, rank_correlations, statistics
+from .dispersion import PERCENTILES, ROUTES, DispersionResult, rank_correlations, statistics
 from .files import atomic_folder
 from .plots import plot_exceedance, plot_sensitivity
-from .report import MARKER, check_output_dir
+from .report import MARKER
+from .study_parts import KEPT
 
 
 def summary(result: DispersionResult, units: dict[str, str]) -> dict:
@@ -44,10 +45,13 @@ def summary(result: DispersionResult, units: dict[str, str]) -> dict:
         "samples": study.samples,
         "seed": study.seed,
         "variations": [v.describe() for v in study.variations],
+        "route": route_record(result),
+        "options": study.options.describe(),
         "engine": result.engine,
         "workers": result.workers,
+        "resumed_samples": result.resumed,
         "seconds": round(result.seconds, 3),
-        "samples_per_second": round(study.samples / result.seconds, 3) if result.seconds > 0 else None,
+        "samples_per_second": round(result.ran / result.seconds, 3) if result.seconds > 0 else None,
         "percentiles": PERCENTILES,
         "failed": [
             {"index": s.index, "error": s.error, "inputs": dict(zip(labels, s.inputs, strict=True))}
@@ -56,6 +60,33 @@ def summary(result: DispersionResult, units: dict[str, str]) -> dict:
         "assumptions": assumptions,
         "sensitivity_spearman": sensitivity,
     }
+
+
+def route_record(result: DispersionResult) -> dict:
+    """How the samples ran: the route, each assumption's model order, and the reduced route's check."""
+    study = result.study
+    record: dict = {"name": study.route, "description": ROUTES[study.route], "models": {}}
+    for assumption in study.assumptions:
+        states = result.states(assumption)
+        reduced = assumption in study.points and study.route == "reduced"
+        record["models"][assumption] = {
+            "method": "rational Krylov (structured solves)" if reduced else "exact (full modal model)",
+            "states_min": states[0] if states else None,
+            "states_max": states[1] if states else None,
+        } | ({"interpolation_points": len(study.points[assumption])} if reduced else {})
+    check = result.check()
+    if check is not None:
+        record["check"] = {
+            "samples": list(check.samples),
+            "tolerance": check.tolerance,
+            "within_tolerance": check.within,
+            "largest_relative_peak_difference": None
+            if check.worst is None
+            else {"value": check.worst[0], "sample": check.worst[1], "assumption": check.worst[2],
+                  "output": check.worst[3]},
+            "per_output": check.difference,
+        }  # fmt: skip
+    return record
 
 
 def write_samples_csv(result: DispersionResult, units: dict[str, str], path: Path) -> None:
@@ -74,19 +105,68 @@ def write_samples_csv(result: DispersionResult, units: dict[str, str], path: Pat
             writer.writerow([s.index, *(repr(x) for x in s.inputs), *peaks, s.error or ""])
 
 
+def _listing(indices: list[int], most: int = 8) -> str:
+    shown = ", ".join(map(str, indices[:most]))
+    return shown if len(indices) <= most else f"{shown}, ... {indices[-1]}"
+
+
+def _route_lines(route: dict) -> list[str]:
+    lines = [
+        f"## Route: {route['name']}",
+        "",
+        f"{route['description']}.",
+        "",
+        "| assumption | model | states |",
+        "|---|---|---|",
+    ]
+    for assumption, m in route["models"].items():
+        states = (
+            m["states_min"] if m["states_min"] == m["states_max"] else f"{m['states_min']}-{m['states_max']}"
+        )
+        lines.append(f"| {assumption} | {m['method']} | {states} |")
+    lines.append("")
+    check = route.get("check")
+    if check is None:
+        return lines
+    worst = check["largest_relative_peak_difference"]
+    if worst is None:
+        return [
+            *lines,
+            "Not checked against the exact route (`--check 0`): the reduced route's error is unknown.",
+            "",
+        ]
+    verdict = "within" if check["within_tolerance"] else "**above**"
+    lines += [
+        f"Checked against the exact route on {len(check['samples'])} samples "
+        f"({_listing(check['samples'])}): "
+        f"the largest relative peak difference is {worst['value']:.2g} ({worst['assumption']} "
+        f"`{worst['output']}`, sample {worst['sample']}), {verdict} the tolerance {check['tolerance']:g}. "
+        "Per assumption, over its outputs:",
+        "",
+        "| assumption | largest relative peak difference |",
+        "|---|---|",
+        *(f"| {a} | {max(v.values()):.2g} |" for a, v in check["per_output"].items() if v),
+        "",
+    ]
+    return lines
+
+
 def report_markdown(result: DispersionResult, data: dict) -> str:
     study = result.study
     lines = [
         f"# Dispersion study: {study.case_name}",
         "",
         f"{study.samples} samples, seed {study.seed}, {result.engine}: {result.seconds:.1f} s "
-        f"({data['samples_per_second']} samples/s). Each sample builds the case with the sampled values, "
-        "every assumption's state-space model, and runs the chug transient with the exact ZOH stepper.",
+        f"({data['samples_per_second']} samples/s"
+        + (f"; {result.resumed} samples read back from an earlier run" if result.resumed else "")
+        + "). Each sample builds the case with the sampled values and every assumption's full state-space "
+        "model, and runs the chug transient from rest.",
         "",
         "Varied:",
         "",
         *(f"* `{text}`" for text in data["variations"]),
         "",
+        *_route_lines(data["route"]),
     ]
     if not study.variations:
         lines += ["Nothing is varied: every sample is the nominal case (zero spread).", ""]
@@ -132,12 +212,11 @@ def report_markdown(result: DispersionResult, data: dict) -> str:
     return "\n".join(lines)
 
 
-def write_dispersion(
-    result: DispersionResult, units: dict[str, str], out_dir: str | Path, *, force: bool
-) -> Path:
-    """Write every file of the study into `out_dir` atomically."""
-    out_dir = check_output_dir(out_dir, force)
-    with atomic_folder(out_dir) as tmp:
+def write_dispersion(result: DispersionResult, units: dict[str, str], out_dir: str | Path) -> Path:
+    """Write every file of the study into its folder `out_dir` (:func:`response.study_parts.open_store`
+    made it), atomically, its saved batches kept."""
+    out_dir = Path(out_dir)
+    with atomic_folder(out_dir, keep=KEPT) as tmp:
         data = summary(result, units)
         write_samples_csv(result, units, tmp / "samples.csv")
         (tmp / "summary.json").write_text(json.dumps(data, indent=2) + "\n")

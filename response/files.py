@@ -25,6 +25,18 @@ def check_writable(path: str | Path, field: str) -> Path:
     return path
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def readable(path: Path, folder: bool = False) -> None:
+    """Give a temporary file or folder (mkstemp and mkdtemp make them private) the modes the user's umask
+    gives any new one."""
+    os.chmod(path, (0o777 if folder else 0o666) & ~_umask())
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path, field: str = "output") -> Iterator[Path]:
     """Yield a temporary path beside `path`; on success it is renamed to `path`, on error removed."""
@@ -34,29 +46,40 @@ def atomic_path(path: str | Path, field: str = "output") -> Iterator[Path]:
     tmp_path = Path(tmp)
     try:
         yield tmp_path
+        readable(tmp_path)
         os.replace(tmp_path, target)
     finally:
         tmp_path.unlink(missing_ok=True)
 
 
 @contextlib.contextmanager
-def atomic_folder(out_dir: Path) -> Iterator[Path]:
+def atomic_folder(out_dir: Path, keep: tuple[str, ...] = ()) -> Iterator[Path]:
     """Yield an empty temporary folder beside `out_dir`; on success it replaces `out_dir` (the old one is
-    removed only then), on any error or Ctrl-C it is removed and `out_dir` stays as it was."""
+    removed only then), on any error or Ctrl-C it is removed and `out_dir` stays as it was. The entries
+    `keep` of the old folder move into the new one (a study's saved batches)."""
     parent = out_dir.parent if str(out_dir.parent) else Path(".")
     parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.partial-", dir=parent))
+    readable(tmp, folder=True)
     old = None
+    moved: list[str] = []
     try:
         yield tmp
+        for name in keep:
+            if (out_dir / name).exists() and not (tmp / name).exists():
+                (out_dir / name).rename(tmp / name)
+                moved.append(name)
         if out_dir.exists():
             old = parent / f".{out_dir.name}.old-{os.getpid()}"
             out_dir.rename(old)
         tmp.rename(out_dir)
     except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
         if old is not None and old.exists() and not out_dir.exists():
             old.rename(out_dir)
+        for name in moved:  # back where they were, before the temporary folder goes
+            if (tmp / name).exists() and out_dir.is_dir():
+                (tmp / name).rename(out_dir / name)
+        shutil.rmtree(tmp, ignore_errors=True)
         raise
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import fmu_build
 from fmu_build.builder import build_fmu
-from fmu_build.model_description import model_identifier, tool_version
-from modal_model import zoh
+from fmu_build.model_description import model_identifier
+from modal_model import tool_version, zoh
 from modal_model.statespace import TorsionStateSpace
 
 

@@ -75,7 +75,7 @@ SHAFT = Table(
         Key("density", "mass density", "kg/m**3", required=True),
         Key("shear_modulus", "shear modulus", "Pa", required=True),
         Key("element_length", "longest element", "m", required=True),
-        Key("stations", "named stations: { name = x, ... }", kind="table", default="none"),
+        Key("stations", "named stations: { name = x, ... }", kind="table of names", default="none"),
     ),
 )
 LUMPED = Table(

@@ -10,7 +10,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from modal_model import InputError
+from modal_model import InputError, tool_version
 from modal_model.errors import ToolchainError
 
 from . import bode, case, compare, dispersion, fmu, modes, options, propellant, statespace, system
@@ -19,21 +19,12 @@ from . import bode, case, compare, dispersion, fmu, modes, options, propellant, 
 COMMANDS = (case, propellant, system, modes, statespace, bode, fmu, compare, dispersion)
 
 
-def version() -> str:
-    from importlib import metadata
-
-    try:
-        return metadata.version("lvtorsion")
-    except metadata.PackageNotFoundError:
-        return "unknown (source tree)"
-
-
 def build_parser() -> options.Parser:
     parser = options.Parser(
         prog="lvtorsion",
         description="Launch-vehicle torsion with a solid-propellant upper stage flexible in shear.",
     )
-    parser.add_argument("--version", action="version", version=f"lvtorsion {version()}")
+    parser.add_argument("--version", action="version", version=f"lvtorsion {tool_version()}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=options.Parser)
     for command in COMMANDS:
         command.register(sub)

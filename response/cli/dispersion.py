@@ -2,12 +2,22 @@
 
 from __future__ import annotations
 
+import sys
+
 from modal_model import InputError
 
-from ..dispersion import make_study, output_units, run_study, statistics
+from ..dispersion import (
+    DEFAULT_CHECK,
+    DEFAULT_TOLERANCE,
+    batches,
+    make_study,
+    output_units,
+    run_study,
+    statistics,
+)
 from ..dispersion_report import write_dispersion
 from ..progress import Progress
-from ..report import check_output_dir
+from ..study_parts import open_store
 from . import options
 
 
@@ -55,9 +65,41 @@ def register(sub) -> None:
         default=None,
         help="worker processes of the local cluster (default: cores)",
     )
+    p.add_argument(
+        "--exact",
+        action="store_true",
+        help="every sample on the exact route (its full model); default: the reduced route, a law with "
+        "internal states (prony) reduced per sample by rational Krylov, its error measured by --check",
+    )
+    p.add_argument(
+        "--check",
+        type=int,
+        default=None,
+        metavar="K",
+        help=f"samples also run on the exact route, spread over the study (default {DEFAULT_CHECK}); their "
+        "largest relative peak difference per output goes into summary.json and report.md",
+    )
+    p.add_argument(
+        "--tolerance",
+        type=float,
+        default=DEFAULT_TOLERANCE,
+        metavar="TOL",
+        help=f"the largest relative peak difference --check allows (default {DEFAULT_TOLERANCE:g}); above "
+        "it the study says so and exits with status 1",
+    )
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue the study saved in --out (killed or interrupted): the same case, seed, fields, "
+        "samples and options, checked; its saved batches are not run again",
+    )
     options.add_chug(p)
     options.add_model_options(p, statespace=True)
     p.set_defaults(run=run)
+
+
+#: Options of the state-space commands a study does not take: its route decides the reduction.
+_ROUTED = ("reduce", "states", "reduce_method")
 
 
 def run(args) -> int:
@@ -66,7 +108,18 @@ def run(args) -> int:
         options.refuse(
             "--workers", "sets the embedded local cluster's size; the scheduler given has its own workers"
         )
-    out = check_output_dir(args.out or f"out/{case.name}-dispersion", args.force)
+    for name in _ROUTED:
+        if getattr(args, name) is not None:
+            options.refuse(
+                "--" + name.replace("_", "-"),
+                "a study reduces each sample by its own route (the default, measured by --check) or not at "
+                "all (--exact)",
+            )
+    if args.exact and args.check:
+        options.refuse(
+            "--check", "compares the reduced route with the exact one; --exact runs only the latter"
+        )
+    out = args.out or f"out/{case.name}-dispersion"
     study = make_study(
         case,
         args.vary,
@@ -75,25 +128,58 @@ def run(args) -> int:
         assumptions=args.assumption,
         options=options.model_options(args),
         overrides=options.chug_options(args),
+        route="exact" if args.exact else "reduced",
+        check=args.check,
+        tolerance=args.tolerance,
     )
-    progress = Progress(study.samples, f"dispersion {case.name}")
+    count = len(batches(study.samples))
+    store = open_store(out, study.fingerprint(), count, resume=args.resume, force=args.force)
+    progress = Progress(study.samples, f"dispersion {case.name}", unit="samples")
     try:
-        result = run_study(study, args.scheduler, args.workers, on_done=progress.advance)
-    finally:
+        result = run_study(
+            study,
+            args.scheduler,
+            args.workers,
+            on_done=lambda n, saved: progress.skip(n) if saved else progress.advance(n),
+            store=store,
+        )
+    except KeyboardInterrupt:
         progress.close()
+        saved = len(store.saved())
+        print(
+            f"lvtorsion: interrupted: {saved} of {count} batches saved in {out}; continue with --resume",
+            file=sys.stderr,
+        )
+        return 130
+    progress.close()
     if len(result.failed) == study.samples:
         raise InputError("--vary", f"every sample failed; the first: {result.failed[0].error}")
-    write_dispersion(result, output_units(case), out, force=args.force)
-    rate = study.samples / result.seconds if result.seconds > 0 else float("nan")
+    write_dispersion(result, output_units(case), out)
+    rate = result.ran / result.seconds if result.seconds > 0 else float("nan")
+    resumed = f" ({result.resumed} samples read back)" if result.resumed else ""
     lines = [
-        f"{study.samples} samples of {case.name} on {result.engine}: {result.seconds:.1f} s ({rate:.2f}/s)"
-        + (f", {len(result.failed)} failed (see report.md)" if result.failed else ""),
+        f"{study.samples} samples of {case.name} on {result.engine}{resumed}: {result.seconds:.1f} s "
+        f"({rate:.2f}/s)" + (f", {len(result.failed)} failed (see report.md)" if result.failed else ""),
         "P99.87 / max of the worst slice's bond shear stress [Pa]:",
     ]
     for assumption in study.assumptions:
         stats = statistics(result.values(assumption, "propellant_interface_shear_stress"))
         if stats:
             lines.append(f"  {assumption:12s} {stats['p99_87']:10.4g} / {stats['max']:.4g}")
+    check = result.check()
+    if check is not None and check.worst is not None:
+        lines.append(
+            f"reduced route vs exact on {len(check.samples)} samples: largest relative peak difference "
+            f"{check.worst[0]:.2g} ({check.worst[2]} {check.worst[3]}, sample {check.worst[1]}; tolerance "
+            f"{check.tolerance:g})"
+        )
     lines.append(f"wrote {out}/ (report.md, summary.json, samples.csv, exceedance.png, sensitivity.png)")
     print("\n".join(lines))
+    if check is not None and not check.within:
+        print(
+            f"lvtorsion: the reduced route's error {check.worst[0]:.2g} is above --tolerance "
+            f"{check.tolerance:g}: rerun with --exact, or a larger --tolerance if that is good enough",
+            file=sys.stderr,
+        )
+        return 1
     return 0

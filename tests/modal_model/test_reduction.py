@@ -56,7 +56,7 @@ def chain_elastic():
 def test_slicot_equals_an_independent_square_root_implementation(chain_elastic):
     """The chain's elastic part (58 states) reduced to 12 by SLICOT (through the library) and by the square
     root method on scipy's Lyapunov solver: the same Hankel singular values and transfer function."""
-    full, realization = chain_elastic
+    _full, realization = chain_elastic
     reduced = reduce_elastic(realization, Reduction(tolerance=None, states=12))
     omega = frequency_grid(realization.poles)
     peak = np.abs(realization.response(omega)).max(axis=(0, 2))

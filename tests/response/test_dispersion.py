@@ -4,10 +4,6 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -16,10 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modal_model import load_case
+from modal_model.models import FULL
 from response.cli import main
 from response.compare import Settings, run_comparison
-from response.dispersion import batches, parse_variation
+from response.dispersion import batches
 from response.signals import Chug
+from response.variations import parse_variation
 
 CHAIN = str(Path(__file__).parents[1] / "cases" / "chain.toml")
 VARY = [
@@ -42,46 +40,6 @@ def read_samples(out: Path) -> tuple[list[str], np.ndarray]:
     with (out / "samples.csv").open() as handle:
         rows = list(csv.reader(handle))
     return rows[0], np.array([[float(x) for x in row[:-1]] for row in rows[1:]])
-
-
-@pytest.fixture(scope="module")
-def cluster(tmp_path_factory):
-    """A real Dask cluster of separate processes on localhost: one scheduler, two single-threaded workers."""
-    folder = tmp_path_factory.mktemp("dask")
-    scheduler_file = folder / "scheduler.json"
-    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
-    worker = [sys.executable, "-m", "distributed.cli.dask_worker"]
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-    processes = [
-        subprocess.Popen(
-            [*dask, "--port", "0", "--no-dashboard", "--scheduler-file", str(scheduler_file)],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-            env=env,
-        )
-    ]
-    deadline = time.monotonic() + 60
-    while not scheduler_file.exists() and time.monotonic() < deadline:
-        time.sleep(0.2)
-    for _ in range(2):
-        processes.append(
-            subprocess.Popen(
-                [*worker, "--scheduler-file", str(scheduler_file), "--nthreads", "1", "--no-dashboard"],
-                stdout=subprocess.DEVNULL,
-                stderr=subprocess.DEVNULL,
-                env=env,
-            )
-        )
-    from dask.distributed import Client
-
-    address = json.loads(scheduler_file.read_text())["address"]
-    with Client(address, timeout="30s") as client:
-        client.wait_for_workers(2, timeout=60)
-    yield address
-    for p in processes:
-        p.terminate()
-    for p in processes:
-        p.wait(timeout=30)
 
 
 def test_every_engine_gives_the_same_samples_bit_for_bit(tmp_path, cluster, capsys):
@@ -114,11 +72,12 @@ def test_every_engine_gives_the_same_samples_bit_for_bit(tmp_path, cluster, caps
     }
 
 
-@given(samples=st.integers(1, 400), workers=st.integers(1, 64))
+@given(samples=st.integers(1, 20000))
 @settings(max_examples=60, deadline=None)
-def test_batches_cover_every_sample_once(samples, workers):
-    flat = [k for batch in batches(samples, workers) for k in batch]
-    assert flat == list(range(samples))
+def test_batches_cover_every_sample_once(samples):
+    parts = batches(samples)
+    assert [k for batch in parts for k in batch] == list(range(samples))
+    assert max(map(len, parts)) <= 50
 
 
 def test_summary_statistics_are_numpy_s_on_the_samples(tmp_path):
@@ -142,23 +101,37 @@ def test_summary_statistics_are_numpy_s_on_the_samples(tmp_path):
 
 
 def test_nothing_varied_gives_zero_spread_and_the_compare_peaks(tmp_path):
+    """The exact route's peaks are compare's on the full models (its FMUs, tied to control.forced_response);
+    the reduced route's are within the study's measured error of them."""
     case = load_case("atlas-fire")
-    code, out = dispersion(tmp_path, "n", "--samples", "2", "--scheduler", "synchronous", case="atlas-fire")
-    assert code == 0
-    data = json.loads((out / "summary.json").read_text())
+    runs = {}
+    for route in ("exact", "reduced"):
+        argv = ["--samples", "2", "--scheduler", "synchronous", *(["--exact"] if route == "exact" else [])]
+        code, out = dispersion(tmp_path, route, *argv, case="atlas-fire")
+        assert code == 0
+        runs[route] = json.loads((out / "summary.json").read_text())
     values = case.chug
     step = values.pop("step")
     values.pop("duration")
     comparison = run_comparison(
-        case, Chug(**values), Settings(duration=0.5, step=step, sweep=False, verify=True)
+        case, Chug(**values), Settings(duration=0.5, step=step, sweep=False, verify=True), options=FULL
     )
-    # compare's FMUs step with a copy of the same stepper: tie them to control.forced_response as well.
     assert comparison.verification["fmu_vs_statespace"] < 1e-9
+    check = runs["reduced"]["route"]["check"]
+    assert check["samples"] == [0, 1] and check["within_tolerance"]
     for assumption, result in comparison.results.items():
         for output in ("attach_accel", "twist", "propellant_interface_shear_stress", "propellant_twist"):
-            entry = data["assumptions"][assumption][output]
-            assert entry["sd"] == 0.0 and entry["p50"] == entry["max"]
-            assert entry["max"] == pytest.approx(result.peak(output), rel=1e-9, abs=1e-300)
+            exact = runs["exact"]["assumptions"][assumption][output]
+            assert exact["sd"] == 0.0 and exact["p50"] == exact["max"]
+            assert exact["max"] == pytest.approx(result.peak(output), rel=1e-9, abs=1e-300)
+            reduced = runs["reduced"]["assumptions"][assumption][output]["max"]
+            measured = check["per_output"][assumption][output]
+            assert abs(reduced - exact["max"]) <= measured * exact["max"] * (1 + 1e-9) + 1e-300
+    models = runs["reduced"]["route"]["models"]
+    assert models["prony"]["method"].startswith("rational Krylov") and models["elastic"]["method"].startswith(
+        "exact"
+    )
+    assert models["prony"]["states_max"] < 704 / 5
     assert "Nothing is varied" in (out / "report.md").read_text()
 
 

@@ -1,0 +1,98 @@
+"""The study's routes: the reduced route against the exact one on every sample of a 200-sample study, the
+built-in check and its tolerance, and the options a study refuses."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from response.cli import main
+
+README_VARY = [
+    "--vary", "propellant.shear_modulus=uniform(150 psi, 250 psi)",
+    "--vary", "propellant.temperature=normal(25 degC, 10 K)",
+    "--vary", "damping.vehicle_ratio=uniform(0.01, 0.03)",
+    "--vary", "chug.frequency=normal(40 Hz, 2 Hz)",
+    "--vary", "vehicle.stiffness_scale=lognormal(1, 1.05)",
+]  # fmt: skip
+#: The Atlas prony model with two shear modes per slice (224 states, its exact route 25 ms a sample):
+#: a 200-sample study on both routes in seconds.
+SMALL_PRONY = ["--assumption", "prony", "--propellant-modes", "2", "--duration", "0.5 s"]
+
+
+def _samples(out):
+    return [s for part in sorted((out / "parts").glob("batch-*.json")) for s in json.loads(part.read_text())]
+
+
+def test_reduced_equals_exact_on_every_sample_of_a_200_sample_study(tmp_path, capsys):
+    """Every sample run on both routes (`--check 200`); each sample's every peak compared here, from the
+    saved parts, not through the study's own summary."""
+    out = tmp_path / "d"
+    argv = ["dispersion", "atlas-fire", "--out", str(out), "--samples", "200", "--check", "200"]
+    code = main([*argv, *SMALL_PRONY, "--scheduler", "synchronous", "--seed", "4", *README_VARY])
+    assert code == 0, capsys.readouterr().err
+    samples = _samples(out)
+    assert [s["index"] for s in samples] == list(range(200))
+    worst = 0.0
+    for s in samples:
+        reduced, exact = s["peaks"]["prony"], s["exact"]["prony"]
+        assert reduced.keys() == exact.keys()
+        for output, value in exact.items():
+            assert value > 0
+            worst = max(worst, abs(reduced[output] - value) / value)
+        assert s["states"]["prony"] < 224 / 3
+    assert 0 < worst <= 1e-4
+    check = json.loads((out / "summary.json").read_text())["route"]["check"]
+    assert check["largest_relative_peak_difference"]["value"] == worst and check["within_tolerance"]
+    assert "within the tolerance 0.0001" in (out / "report.md").read_text()
+
+
+def test_above_the_tolerance_the_study_says_so_and_exits_1(tmp_path, capsys):
+    out = tmp_path / "t"
+    argv = ["dispersion", "atlas-fire", "--out", str(out), "--samples", "3", "--tolerance", "1e-12"]
+    code = main([*argv, *SMALL_PRONY, "--scheduler", "synchronous", *README_VARY])
+    err = capsys.readouterr().err
+    assert code == 1 and "above --tolerance 1e-12" in err and "--exact" in err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["route"]["check"]["within_tolerance"] is False
+    assert "**above** the tolerance" in (out / "report.md").read_text()
+
+
+def test_the_exact_route_checks_nothing_and_runs_the_full_model(tmp_path):
+    out = tmp_path / "e"
+    code = main(["dispersion", "atlas-fire", "--out", str(out), "--samples", "2", "--exact", *SMALL_PRONY,
+                 "--scheduler", "synchronous"])  # fmt: skip
+    assert code == 0
+    route = json.loads((out / "summary.json").read_text())["route"]
+    assert route["name"] == "exact" and "check" not in route
+    assert route["models"]["prony"] == {
+        "method": "exact (full modal model)",
+        "states_min": 224,
+        "states_max": 224,
+    }
+    assert all(s["exact"] is None for s in _samples(out))
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--check", "-1"], "--check: must be an integer >= 0"),
+        (["--check", "9"], "--check: at most the number of samples (3)"),
+        (["--tolerance", "0"], "--tolerance: must be a relative difference in (0, 1)"),
+        (["--tolerance", "2"], "--tolerance: must be a relative difference in (0, 1)"),
+        (["--exact", "--check", "2"], "--check: compares the reduced route"),
+        (["--reduce", "1e-3"], "--reduce: a study reduces each sample by its own route"),
+        (["--states", "20"], "--states: a study reduces each sample by its own route"),
+        (["--reduce-method", "matchdc"], "--reduce-method: a study reduces"),
+        (["--resume"], "holds no saved study"),
+    ],
+)
+def test_bad_route_options_exit_2_in_one_line_and_write_nothing(tmp_path, capsys, argv, fragment):
+    out = tmp_path / "bad"
+    code = main(["dispersion", "tests/cases/chain.toml", "--out", str(out), "--samples", "3",
+                 "--scheduler", "synchronous", *argv])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and fragment in err, err
+    assert len(err.strip().splitlines()) == 1
+    assert not out.exists()
