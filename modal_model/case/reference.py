@@ -18,7 +18,8 @@ number is refused where a unit is expected, and any unit of the right dimension 
 `lvtorsion case FILE` prints the parsed case with units and what follows from it (the propellant's mass
 and polar inertia, the vehicle's roll inertia J with and without the propellant, the stations).
 A minimal case of your own, three stations and one slice:
-[`examples/minimal_vehicle.toml`](../examples/minimal_vehicle.toml) (tested: `lvtorsion compare examples/minimal_vehicle.toml` runs). The built-in cases, {builtin}, are in
+[`examples/minimal_vehicle.toml`](../examples/minimal_vehicle.toml) (tested:
+`lvtorsion compare examples/minimal_vehicle.toml` runs). The built-in cases, {builtin}, are in
 `modal_model/case/builtin/` (`lvtorsion case atlas-fire`).
 
 This file is generated from the parser's key tables by `scripts/case_file_reference.py`; a test fails
