@@ -43,6 +43,7 @@ from .fixed_interface import FixedInterfaceModes, fixed_interface_modes
 from .grain import RADIAL_ELEMENTS, GrainReduction, craig_bampton, grain_mesh, tributary_lengths
 from .laws import PropellantLaw
 from .propellant import HollowCylinder, ShearModes, bond_radius, check_modes, free_radius, shear_modes
+from .solid import SolidGrain, solid_mesh
 from .system import DEFAULT_GRAIN_MODES, DEFAULT_PROPELLANT_MODES, Basis, PropellantVehicle, check_basis
 from .vehicle import TorsionVehicle, vehicle_modes
 
@@ -336,13 +337,22 @@ def grain_reduction(
     """The system's grain meshed and reduced to its attachment stations (cached: the FE is the cost)."""
     stations = tuple(a.station for a in system.attachments)
     x = tuple(system.grain_station_x().tolist())
+    if system.coupling_model == "solid":
+        settings = system.solid_settings()
+        mesh = (settings.radial_elements, settings.angular_elements)
+        return _reduction(system.grain(), stations, x, n_modes, mesh)
     return _reduction(system.grain(), stations, x, n_modes, radial_elements)
 
 
 @functools.lru_cache(maxsize=8)
-def _reduction(grain, stations: tuple[str, ...], station_x: tuple[float, ...], n_modes: int, radial: int):
+def _reduction(grain, stations: tuple[str, ...], station_x: tuple[float, ...], n_modes: int, mesh):
     x = np.array(station_x)
-    return craig_bampton(grain_mesh(grain, radial_elements=radial, breaks=x), stations, x, n_modes)
+    if isinstance(grain, SolidGrain):
+        radial, angular = mesh
+        fe = solid_mesh(grain, radial_elements=radial, angular_elements=angular, breaks=x)
+    else:
+        fe = grain_mesh(grain, radial_elements=mesh, breaks=x)
+    return craig_bampton(fe, stations, x, n_modes)
 
 
 def _vehicle_rows(system: PropellantVehicle, vehicle: np.ndarray, damping: Damping) -> tuple[np.ndarray, ...]:
@@ -368,14 +378,14 @@ def _grain_bonds(
         j = index[station]
         x_s = float(np.clip(red.station_x[k], 0.0, grain.length))
         bore = float(grain.bore(x_s))
-        twist = field[fe.at(x_s, bore)] - field[fe.at(x_s, grain.outer_radius)]
+        twist = (fe.rotation_rows(x_s, "bore") - fe.rotation_rows(x_s, "bonded")) @ field
         if not deformable:
             twist = np.zeros_like(twist)
         equivalent = HollowCylinder(grain.outer_radius, bore, lengths[k], grain.density, grain.shear_modulus)
 
         def deflection(r, x_s=x_s):
             r = np.atleast_1d(np.asarray(r, dtype=float))
-            return r[:, None] * np.array([field[fe.at(x_s, float(ri))] for ri in r])
+            return r[:, None] * np.array([fe.rotation_rows(x_s, float(ri)) @ field for ri in r])
 
         reaction = tuple(m[:, j] for m in rows)
         out.append(
@@ -406,23 +416,30 @@ def _continuum(
     q[n_s:, n_v:] = np.eye(red.n_modes)
     g0 = system.propellant.shear_modulus
     omega = law.mode_frequencies(red.omega, g0)  # eq 2-39 per fixed-interface mode for the quasi-elastic law
-    grain_k = red.stiffness.copy()
-    grain_k[n_s:, n_s:] = np.diag(omega**2)
-    grain_k[:n_s, :n_s] *= law.static_modulus(g0) / g0
+    if system.coupling_model == "solid":  # the law scales the shear part; the bulk part stays
+        grain_k = red.stiffness + (law.static_modulus(g0) / g0 - 1.0) * red.shear
+    else:
+        grain_k = red.stiffness.copy()
+        grain_k[n_s:, n_s:] = np.diag(omega**2)
+        grain_k[:n_s, :n_s] *= law.static_modulus(g0) / g0
     rows = _vehicle_rows(system, vehicle, damping)
     mass = rows[0] @ vehicle + q.T @ red.mass @ q
     stiffness = rows[2] @ vehicle + q.T @ grain_k @ q
     grain_c = damping.for_law(law).grain(system, red.stiffness, n_s, omega)
     c = rows[1] @ vehicle + q.T @ grain_c @ q
     field = red.basis @ q
-    momentum = np.asarray(red.fe.mass.sum(axis=0)).ravel() @ field  # ∫ δ r² ψ̇ dV
+    momentum = (red.fe.rigid_rotation() @ red.fe.mass) @ field  # the grain's angular momentum per ż
     settings = {
         "basis": "fixed-interface",
-        "coupling_model": "continuum",
+        "coupling_model": system.coupling_model,
         "grain_modes": red.n_modes,
         "grain_dofs": red.fe.n_dofs,
         "vehicle_modes": n_v,
-    }
+    } | (
+        {"solid": system.solid_settings().describe() | red.fe.settings}
+        if system.coupling_model == "solid"
+        else {}
+    )
     return CoupledModel(
         law=law,
         basis="fixed-interface",
@@ -432,7 +449,7 @@ def _continuum(
         constraint=np.zeros((0, n)),
         vehicle=vehicle,
         slices=_grain_bonds(system, red, field, rows, deformable=True),
-        relaxation=_branches(system, law, q.T @ red.stiffness @ q),
+        relaxation=_branches(system, law, q.T @ red.shear @ q),
         settings=settings,
         momentum=momentum,
         grain=red,
@@ -455,7 +472,7 @@ def _rigid_continuum(
     field = red.basis[:, :n_s] @ stations
     settings = {
         "basis": "fixed-interface",
-        "coupling_model": "continuum",
+        "coupling_model": system.coupling_model,
         "propellant_modes": 0,
         "vehicle_modes": n,
     }
@@ -554,11 +571,11 @@ def assemble(
     basis = check_basis(basis)
     damping = UNDAMPED if damping is None else damping
     damping.check(law, basis, system.coupling_model)
-    if not law.deformable and system.coupling_model == "continuum":
+    if not law.deformable and system.coupling_model in ("continuum", "solid"):
         return _rigid_continuum(system, law, damping, vehicle_modes_count, grain_radial_elements)
     if not law.deformable:
         return _rigid(system, law, damping, vehicle_modes_count, basis)
-    if system.coupling_model == "continuum":
+    if system.coupling_model in ("continuum", "solid"):
         n_modes = check_modes(DEFAULT_GRAIN_MODES if propellant_modes is None else propellant_modes)
         return _continuum(system, law, damping, n_modes, vehicle_modes_count, grain_radial_elements)
     n_modes = check_modes(DEFAULT_PROPELLANT_MODES[basis] if propellant_modes is None else propellant_modes)

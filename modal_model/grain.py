@@ -147,6 +147,28 @@ class GrainMesh:
         """The degree of freedom at (x, r) [m] (nearest)."""
         return int(np.argmin((self.location[0] - x) ** 2 + (self.location[1] - r) ** 2))
 
+    @property
+    def shear(self) -> sparse.csr_matrix:
+        """The part of the stiffness proportional to G: all of it (torsion is pure shear)."""
+        return self.stiffness
+
+    def interface(self, station_x: np.ndarray) -> np.ndarray:
+        """T (bonded dofs, stations): the bonded face's rotation ψ(R0, x) = Σ_s N_s(x) θ_s, x from the
+        grain's aft end (:func:`hat_functions`)."""
+        return hat_functions(self.location[0, self.bonded], station_x)
+
+    def rotation_rows(self, x: float, radius: str | float) -> np.ndarray:
+        """A row over the dofs: the rotation at x on the bore (`radius` "bore"), the bonded face ("bonded")
+        or at a radius [m]."""
+        row = np.zeros(self.n_dofs)
+        named = {"bonded": self.grain.outer_radius, "bore": float(self.grain.bore(x))}
+        row[self.at(x, named.get(radius, radius))] = 1.0
+        return row
+
+    def rigid_rotation(self) -> np.ndarray:
+        """The dofs of a unit rotation: ψ = 1 everywhere."""
+        return np.ones(self.n_dofs)
+
 
 def _axial_grid(length: float, breaks: np.ndarray, n_elements: int) -> np.ndarray:
     """Axial node positions: about `n_elements` elements, with nodes at every break point in (0, L)."""
@@ -250,12 +272,6 @@ def hat_functions(x: np.ndarray, station_x: np.ndarray) -> np.ndarray:
     return out
 
 
-def interface_interpolation(fe: GrainMesh, station_x: np.ndarray) -> np.ndarray:
-    """T (bonded dofs, stations): the bonded face's rotation ψ(R0, x) = Σ_s N_s(x) θ_s, x from the grain's
-    aft end (:func:`hat_functions`)."""
-    return hat_functions(fe.location[0, fe.bonded], station_x)
-
-
 def tributary_lengths(grain: Grain, station_x: np.ndarray) -> np.ndarray:
     """∫ N_s dx over the grain [m] for each station: the bond length a station holds (its bond stress is its
     bond torque over 2π R0² times this)."""
@@ -276,6 +292,9 @@ class GrainReduction:
         Reduced (n_s + n_m) square matrices; the stiffness is block diagonal (constraint modes are
         stiffness-orthogonal to fixed-interface modes), its station block Ψᵀ K Ψ the grain's static
         station-to-station stiffness [N·m/rad].
+    shear : numpy.ndarray
+        The part of `stiffness` proportional to the shear modulus (all of it for the continuum; the solid's
+        bulk part is the rest): what a Prony law relaxes.
     omega : numpy.ndarray
         The fixed-interface modes' frequencies [rad/s].
     basis : numpy.ndarray
@@ -287,6 +306,7 @@ class GrainReduction:
     station_x: np.ndarray
     mass: np.ndarray
     stiffness: np.ndarray
+    shear: np.ndarray
     omega: np.ndarray
     basis: np.ndarray = field(repr=False)
     fe: GrainMesh = field(repr=False)
@@ -301,11 +321,13 @@ class GrainReduction:
 
 
 def craig_bampton(
-    fe: GrainMesh, stations: tuple[str, ...], station_x: np.ndarray, n_modes: int, *, residual: bool = True
+    fe, stations: tuple[str, ...], station_x: np.ndarray, n_modes: int, *, residual: bool = True
 ) -> GrainReduction:
     """Reduce the grain to one rotation per station plus `n_modes` fixed-interface modes.
 
-    Constraint modes: ψ_b = T θ on the face, ψ_i = −K_ii⁻¹ K_ib T θ inside (statics, the other stations
+    `fe`: the grain's FE model, a :class:`GrainMesh` or a :class:`modal_model.solid.SolidMesh` (its
+    interface(), mass, stiffness, shear and bonded unknowns). Constraint modes: ψ_b = T θ on the face,
+    ψ_i = −K_ii⁻¹ K_ib T θ inside (statics, the other stations
     held); with every θ equal they are the rigid rotation (no strain). Fixed-interface modes: the face held.
     With `residual`, one residual inertia vector per station is added to the fixed-interface subspace (the
     static response of the held grain to the inertia load of each constraint mode, as the slices'
@@ -319,7 +341,7 @@ def craig_bampton(
         raise InputError("propellant_modes", f"must be >= 0; got {n_modes}")
     b = fe.bonded
     i = np.setdiff1d(np.arange(fe.n_dofs), b)
-    t = interface_interpolation(fe, station_x)
+    t = fe.interface(station_x)
     k, m = fe.stiffness, fe.mass
     k_ii, m_ii = k[i][:, i].tocsc(), m[i][:, i].tocsc()
     solve = sparse_linalg.splu(k_ii).solve
@@ -341,8 +363,16 @@ def craig_bampton(
     basis = np.hstack([constraint, phi])
     mass = basis.T @ (m @ basis)
     stiffness = basis.T @ (k @ basis)
+    shear = basis.T @ (fe.shear @ basis)
     return GrainReduction(
-        tuple(stations), station_x, 0.5 * (mass + mass.T), 0.5 * (stiffness + stiffness.T), omega, basis, fe
+        tuple(stations),
+        station_x,
+        0.5 * (mass + mass.T),
+        0.5 * (stiffness + stiffness.T),
+        0.5 * (shear + shear.T),
+        omega,
+        basis,
+        fe,
     )
 
 

@@ -8,10 +8,12 @@ from typing import Literal, get_args
 
 import numpy as np
 
+from .bore import Bore, CircularBore
 from .errors import InputError
 from .grain import BoreProfile, Grain
 from .laws import Materials, PropellantLaw, available_laws, law_class
 from .propellant import Bond, HollowCylinder
+from .solid import SolidGrain, SolidSettings
 from .vehicle import TorsionVehicle
 
 #: Component bases of the propellant: the fixed-interface (Craig–Bampton) one and the report's free-free.
@@ -27,7 +29,7 @@ DEFAULT_PROPELLANT_MODES: dict[str, int] = {"fixed-interface": 12, "free-free": 
 
 #: How the grain meets the vehicle: the report's independent pure-shear slices, one per station, or the
 #: grain as a continuum along its length bonded to the case between the stations (:mod:`modal_model.grain`).
-CouplingModel = Literal["slices", "continuum"]
+CouplingModel = Literal["slices", "continuum", "solid"]
 COUPLING_MODELS: tuple[str, ...] = get_args(CouplingModel)
 #: Fixed-interface modes of the continuum grain (plus one residual vector per station); docs/VALIDATION.md
 #: section 9 has the convergence of the Atlas frequencies with it.
@@ -97,6 +99,7 @@ class PropellantVehicle:
     bore: BoreProfile | None = None
     grain_start: float | None = None
     grain_axial_stiffness: float = 1.0
+    solid: SolidSettings | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "attachments", tuple(self.attachments))
@@ -117,10 +120,11 @@ class PropellantVehicle:
                 "coupling.attachment_radius", f"must be 'outer' or 'inner'; got {self.attachment_radius!r}"
             )
         check_coupling_model(self.coupling_model)
-        if self.coupling_model == "continuum":
+        if self.coupling_model in ("continuum", "solid"):
             if self.attachment_radius != "outer":
                 raise InputError(
-                    "coupling.model", "the continuum grain is bonded at its outer radius (a case bond)"
+                    "coupling.model",
+                    f"the {self.coupling_model} grain is bonded at its outer radius (a case bond)",
                 )
             x = self.grain_station_x()
             if not np.any((x >= -1e-12) & (x <= self.grain().length + 1e-12)):
@@ -145,11 +149,21 @@ class PropellantVehicle:
             for a in self.attachments
         ]
 
-    def grain(self) -> Grain:
-        """The propellant as a continuum grain (its bore: `bore`, else the constant inner radius)."""
+    def grain(self) -> Grain | SolidGrain:
+        """The propellant as a continuum grain (its bore: `bore`, else the constant inner radius), or for the
+        solid coupling model as a solid (its bore: `solid`, else the circle of the inner radius)."""
         c = self.propellant
+        if self.coupling_model == "solid":
+            settings = self.solid_settings()
+            return SolidGrain(
+                c.outer_radius, c.length, settings.bore, c.density, c.shear_modulus, settings.poisson_ratio
+            )
         bore = self.bore if self.bore is not None else BoreProfile.uniform(c.inner_radius, c.length)
         return Grain(c.outer_radius, bore, c.density, c.shear_modulus, self.grain_axial_stiffness)
+
+    def solid_settings(self) -> SolidSettings:
+        """`solid`, else a circular bore of the inner radius with the defaults."""
+        return self.solid or SolidSettings(Bore(CircularBore(self.propellant.inner_radius)))
 
     def grain_start_x(self) -> float:
         """The vehicle x [m] of the grain's aft end: `grain_start`, else centred on the stations' span."""
@@ -172,13 +186,24 @@ class PropellantVehicle:
         )
 
     def laws(self) -> dict[str, PropellantLaw]:
-        """Name -> law, for every propellant law this system has the data for (report order)."""
-        return available_laws(self.materials)
+        """Name -> law, for every propellant law this system has the data for (report order); the solid grain
+        takes no law that scales each mode by its own modulus (the report's quasi-elastic one): its modes
+        have a bulk part that no shear modulus scales."""
+        laws = available_laws(self.materials)
+        if self.coupling_model == "solid":
+            laws = {n: law for n, law in laws.items() if not law.per_mode}
+        return laws
 
     def law(self, name: str) -> PropellantLaw:
         """The propellant law `name` with this system's data, or :class:`InputError` (unknown name, or
         the data it needs missing)."""
         cls = law_class(name)
+        if self.coupling_model == "solid" and cls.per_mode:
+            raise InputError(
+                "assumption",
+                f"{name} scales each mode by the modulus at its own frequency, which the solid grain's modes "
+                "(shear and bulk) do not allow: use prony, the causal law, with --coupling-model solid",
+            )
         law = cls.from_materials(self.materials)
         if law is None:
             raise InputError("assumption", f"{name} needs {cls.needs}, which this case does not have")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -104,6 +104,10 @@ class GrainModes:
         (n, m) of each mode for a uniform bore (radial order n, axial half-waves m), else None.
     dofs : int
         Degrees of freedom of the FE mesh.
+    coupling_model : str
+        "continuum" (axisymmetric) or "solid" (3-D).
+    characters : list
+        Each mode's character: "torsional" (all of the continuum's), "radial/breathing", "axial", "other".
     """
 
     case: Case
@@ -112,19 +116,49 @@ class GrainModes:
     omega: np.ndarray
     labels: list
     dofs: int
+    coupling_model: str = "continuum"
+    characters: list = field(default_factory=list)
 
 
 def grain_modes(case: Case, assumption: str, n_modes: int) -> GrainModes:
-    """The continuum grain's modes with its bonded face held, on the coupled model's mesh, at the law's
-    frequencies."""
+    """The grain's modes with its bonded face held, on the coupled model's mesh, at the law's frequencies
+    (the continuum's or the solid's, as the case's coupling model says)."""
+    from modal_model.bore import CircularBore
     from modal_model.grain import fixed_face_modes, grain_mesh, mode_labels
+    from modal_model.solid import mode_characters, solid_mesh
 
     law = _law(case, assumption)
     system = case.require_system()
-    fe = grain_mesh(system.grain(), breaks=system.grain_station_x())
-    omega, _ = fixed_face_modes(fe, n_modes)
+    grain = system.grain()
+    if system.coupling_model == "solid":
+        settings = system.solid_settings()
+        fe = solid_mesh(
+            grain,
+            radial_elements=settings.radial_elements,
+            angular_elements=settings.angular_elements,
+            breaks=system.grain_station_x(),
+        )
+        omega, shapes = fixed_face_modes(fe, n_modes)
+        characters = mode_characters(fe, shapes)
+        circle = isinstance(settings.bore.section, CircularBore) and settings.bore.outside_radius is None
+        labels = _circle_labels(system, omega, characters) if circle else [None] * len(omega)
+    else:
+        fe = grain_mesh(grain, breaks=system.grain_station_x())
+        omega, _ = fixed_face_modes(fe, n_modes)
+        labels, characters = mode_labels(grain, omega), ["torsional"] * len(omega)
     shown = law.mode_frequencies(omega, case.propellant.shear_modulus)
-    return GrainModes(case, assumption, omega, shown, mode_labels(system.grain(), omega), fe.n_dofs)
+    return GrainModes(case, assumption, omega, shown, labels, fe.n_dofs, system.coupling_model, characters)
+
+
+def _circle_labels(system, omega: np.ndarray, characters: list[str]) -> list:
+    """(n, m) of the torsional modes of a solid grain with a circular bore (its closed form)."""
+    from modal_model.grain import BoreProfile, Grain, mode_labels
+
+    c = system.propellant
+    grain = Grain(c.outer_radius, BoreProfile.uniform(system.solid_settings().bore.section.radius, c.length),
+                  c.density, c.shear_modulus)  # fmt: skip
+    labels = mode_labels(grain, omega, tolerance=2e-3)
+    return [label if kind == "torsional" else None for label, kind in zip(labels, characters, strict=True)]
 
 
 def grain_records(result: GrainModes) -> list[dict]:
@@ -139,6 +173,7 @@ def grain_records(result: GrainModes) -> list[dict]:
             "generalized_inertia_kg_m2": 1.0,
             "n": None if label is None else label[0],
             "m": None if label is None else label[1],
+            "character": result.characters[i],
         }
         for i, label in enumerate(result.labels)
     ]
@@ -148,7 +183,7 @@ def grain_to_json(result: GrainModes) -> str:
     return json.dumps(
         {
             "case": result.case.name,
-            "coupling_model": "continuum",
+            "coupling_model": result.coupling_model,
             "boundary": "bonded face held, bore and ends free",
             "assumption": result.assumption,
             "fe_dofs": result.dofs,
@@ -160,14 +195,15 @@ def grain_to_json(result: GrainModes) -> str:
 
 def grain_to_table(result: GrainModes) -> str:
     lines = [
-        f"Continuum grain of {result.case.name}: modes with the bonded face held ({result.dofs} FE dofs, "
-        f"{result.assumption})",
-        f"{'index':>5s} {'omega [rad/s]':>14s} {'f [Hz]':>10s} {'(n, m)':>8s}",
+        f"{result.coupling_model.capitalize()} grain of {result.case.name}: modes with the bonded face held "
+        f"({result.dofs} FE dofs, {result.assumption})",
+        f"{'index':>5s} {'omega [rad/s]':>14s} {'f [Hz]':>10s} {'(n, m)':>8s}  character",
     ]
     for row in grain_records(result):
         label = "" if row["n"] is None else f"({row['n']}, {row['m']})"
         lines.append(
-            f"{row['index']:>5d} {row['omega_rad_s']:>14.4f} {row['frequency_hz']:>10.4f} {label:>8s}"
+            f"{row['index']:>5d} {row['omega_rad_s']:>14.4f} {row['frequency_hz']:>10.4f} {label:>8s}  "
+            f"{row['character']}"
         )
     lines.append("(n: radial order, m: axial half-waves, for a uniform bore; shapes mass-normalized)")
     return "\n".join(lines)

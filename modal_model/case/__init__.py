@@ -121,6 +121,7 @@ class Case:
             coupling_model=c.model,
             bore=c.bore,
             grain_start=c.grain_start,
+            solid=c.solid,
         )
 
     @functools.cached_property
@@ -175,10 +176,12 @@ class Case:
         return self.signals
 
     def laws(self) -> dict[str, PropellantLaw]:
-        """The propellant laws this case has data for, in report order."""
+        """The propellant laws this case has data for, in report order (those its system takes, where it
+        has one: :meth:`PropellantVehicle.laws`)."""
         from ..laws import available_laws
 
-        return available_laws(self.materials)
+        system = self.system
+        return system.laws() if system is not None else available_laws(self.materials)
 
     def assumptions(self) -> list[str]:
         """The names of :meth:`laws`."""

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+from ..bore import Bore, CircularBore, PolygonBore, StarBore
 from ..errors import InputError
 from ..grain import BoreProfile
 from ..propellant import HollowCylinder
+from ..solid import ANGULAR_ELEMENTS, POISSON_RATIO, RADIAL_ELEMENTS, SolidSettings
 from ..system import BASES, COUPLING_MODELS, DEFAULT_BASIS, Attachment, check_basis, check_coupling_model
 from ..vehicle import TorsionVehicle
 from .keys import Key, Table, quantity, si
@@ -53,12 +56,38 @@ COUPLING = Table(
         ),
         Key(
             "grain_start",
-            "continuum: the vehicle x of the grain's aft end",
+            "continuum and solid: the vehicle x of the grain's aft end",
             "m",
             default="centred on the stations",
         ),
+        Key("solid", "the solid grain's bore and mesh", kind="table"),
     ),
 )
+SOLID = Table(
+    "coupling.solid",
+    "The solid grain (model = \"solid\"): its bore's cross-section, constant along the grain or a star over "
+    "part of it (a finocyl), Poisson's ratio and mesh (docs/VALIDATION.md section 11).",
+    (
+        Key("bore", "the cross-section's bore", kind="string", default='"circle"',
+            allowed='"circle", "star", "polygon"'),
+        Key("radius", "the circle's radius; for a finocyl, the circle outside the star's part", "m",
+            default="the propellant's inner_radius"),
+        Key("points", "star: the number of points", kind="number", allowed="integer >= 3"),
+        Key("point_radius", "star: the bore's largest radius, at a point's tip (the web: R0 minus it)", "m"),
+        Key("valley_radius", "star: the bore's smallest radius, between points", "m"),
+        Key("fillet_radius", "star: the rounding of each point's tip", "m", default='"0 m" (sharp)'),
+        Key("vertices", "polygon: [[y, z], ...] in order, star-shaped about the axis", kind="array"),
+        Key("star_from", "finocyl: where the star begins, from the grain's aft end", "m", default="0 m"),
+        Key("star_to", "finocyl: where the star ends", "m", default="the grain's length"),
+        Key("blend", "finocyl: the length of the linear change from star to circle", "m", default="0 m"),
+        Key("poisson_ratio", "ν of the propellant (nearly incompressible)", kind="number",
+            default=f"{POISSON_RATIO}", allowed="(0, 0.5)"),
+        Key("radial_elements", "mesh: elements across the wall", kind="number",
+            default=f"{RADIAL_ELEMENTS}"),
+        Key("angular_elements", "mesh: elements around one half-sector (a polygon: per sixteenth)",
+            kind="number", default=f"{ANGULAR_ELEMENTS}"),
+    ),
+)  # fmt: skip
 BORE_POINT = Table(
     "coupling.bore[]",
     "A point of the bore profile.",
@@ -67,7 +96,7 @@ BORE_POINT = Table(
         Key("radius", "bore radius", "m", required=True),
     ),
 )
-TABLES = (COUPLING, BORE_POINT)
+TABLES = (COUPLING, BORE_POINT, SOLID)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -80,6 +109,7 @@ class CouplingSection:
     model: str = "slices"
     bore: BoreProfile | None = None
     grain_start: float | None = None
+    solid: SolidSettings | None = None
 
     def attachments(self, vehicle: TorsionVehicle, section: VehicleSection) -> tuple[Attachment, ...]:
         """One slice per station; several: lengths proportional to the propellant inertia the table puts at
@@ -129,6 +159,102 @@ def _bore(points: object, cylinder: HollowCylinder) -> BoreProfile:
     return bore
 
 
+def _number(table: dict, key: str, default, kind=float):
+    value = table.get(key, default)
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int | float)
+        or (kind is int and not isinstance(value, int))
+    ):
+        raise InputError(
+            f"coupling.solid.{key}", f"must be {'an integer' if kind is int else 'a number'}; got {value!r}"
+        )
+    return kind(value)
+
+
+def _solid(table: object, cylinder: HollowCylinder) -> SolidSettings:
+    where = "coupling.solid"
+    table = SOLID.check(table)
+    shape = table.get("bore", "circle")
+    radius = quantity(table, "radius", "m", where) if "radius" in table else cylinder.inner_radius
+    if shape == "circle":
+        section = CircularBore(radius)
+    elif shape == "star":
+        for key in ("points", "point_radius", "valley_radius"):
+            if key not in table:
+                raise InputError(
+                    f"{where}.{key}", "missing: a star needs points, point_radius and valley_radius"
+                )
+        section = StarBore(
+            _number(table, "points", 0, int),
+            quantity(table, "point_radius", "m", where),
+            quantity(table, "valley_radius", "m", where),
+            quantity(table, "fillet_radius", "m", where, positive=False) if "fillet_radius" in table else 0.0,
+        )
+    elif shape == "polygon":
+        vertices = table.get("vertices")
+        if not isinstance(vertices, list) or not all(isinstance(v, list) and len(v) == 2 for v in vertices):
+            raise InputError(
+                f"{where}.vertices", 'must be an array of [y, z] pairs, e.g. [["0.1 m", "0 m"], ...]'
+            )
+        section = PolygonBore(
+            tuple(
+                tuple(quantity({"v": c}, "v", "m", f"{where}.vertices[{k}]", positive=False) for c in v)
+                for k, v in enumerate(vertices)
+            )
+        )
+    else:
+        raise InputError(f"{where}.bore", f'must be "circle", "star" or "polygon"; got {shape!r}')
+    finocyl = "star_from" in table or "star_to" in table
+    if finocyl and shape == "circle":
+        raise InputError(
+            f"{where}.star_from", "a finocyl needs a star or polygon bore over part of the grain"
+        )
+    bore = Bore(
+        section,
+        start=quantity(table, "star_from", "m", where, positive=False) if "star_from" in table else 0.0,
+        end=quantity(table, "star_to", "m", where) if "star_to" in table else math.inf,
+        outside_radius=radius if finocyl else None,
+        blend=quantity(table, "blend", "m", where, positive=False) if "blend" in table else 0.0,
+    )
+    return SolidSettings(
+        bore,
+        poisson_ratio=_number(table, "poisson_ratio", POISSON_RATIO),
+        radial_elements=_number(table, "radial_elements", RADIAL_ELEMENTS, int),
+        angular_elements=_number(table, "angular_elements", ANGULAR_ELEMENTS, int),
+    )
+
+
+def _write_solid(settings: SolidSettings) -> dict:
+    bore, section = settings.bore, settings.bore.section
+    out: dict = {}
+    if isinstance(section, CircularBore):
+        out |= {"bore": "circle", "radius": si(section.radius, "m")}
+    elif isinstance(section, StarBore):
+        out |= {
+            "bore": "star",
+            "points": section.points,
+            "point_radius": si(section.point_radius, "m"),
+            "valley_radius": si(section.valley_radius, "m"),
+            "fillet_radius": si(section.fillet_radius, "m"),
+        }
+    else:
+        out |= {"bore": "polygon", "vertices": [[si(y, "m"), si(z, "m")] for y, z in section.vertices]}
+    if bore.outside_radius is not None:
+        out |= {
+            "radius": si(bore.outside_radius, "m"),
+            "star_from": si(bore.start, "m"),
+            "blend": si(bore.blend, "m"),
+        }
+        if math.isfinite(bore.end):
+            out["star_to"] = si(bore.end, "m")
+    return out | {
+        "poisson_ratio": settings.poisson_ratio,
+        "radial_elements": settings.radial_elements,
+        "angular_elements": settings.angular_elements,
+    }
+
+
 def read(table: object, cylinder: HollowCylinder) -> CouplingSection:
     table = COUPLING.check(table)
     names = table["stations"]
@@ -150,6 +276,7 @@ def read(table: object, cylinder: HollowCylinder) -> CouplingSection:
         grain_start=quantity(table, "grain_start", "m", "coupling", positive=False)
         if "grain_start" in table
         else None,
+        solid=_solid(table["solid"], cylinder) if "solid" in table else None,
     )
 
 
@@ -167,4 +294,6 @@ def write(section: CouplingSection) -> dict:
         ]
     if section.grain_start is not None:
         out["grain_start"] = si(section.grain_start, "m")
+    if section.solid is not None:
+        out["solid"] = _write_solid(section.solid)
     return out

@@ -65,6 +65,7 @@ class PropellantLaw:
     needs: ClassVar[str] = ""
     deformable: ClassVar[bool] = True
     own_loss: ClassVar[bool] = False
+    per_mode: ClassVar[bool] = False  # a modulus per mode (at its own frequency), not a material law
     temperature_dependent: ClassVar[bool] = False
 
     @classmethod

@@ -21,6 +21,7 @@ class QuasiElastic(PropellantLaw):
     label = "viscoelastic (quasi-elastic, eq 2-39)"
     color = "tab:blue"
     needs = "[propellant.viscoelastic] constants"
+    per_mode = True
 
     modulus: ViscoelasticModulus | None = None
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from modal_model import BOUNDARIES
+from modal_model.system import COUPLING_MODELS
 
 from .. import propellant_report
 from ..files import atomic_path
@@ -48,9 +49,10 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     p.add_argument(
         "--coupling-model",
-        choices=("slices", "continuum"),
+        choices=COUPLING_MODELS,
         default=None,
-        help="continuum: the grain's modes with its bonded face held (axisymmetric FE)",
+        help="continuum: the grain's modes with its bonded face held (axisymmetric FE); solid: the same "
+        "for the 3-D solid grain ([coupling.solid]), each mode's character labelled",
     )
     options.add_figure(p, what="prony: a figure of G', G'' and tan(delta)")
     options.add_temperature(p)
@@ -96,7 +98,8 @@ def run(args) -> int:
     if grain:
         for flag, value in (("--boundary", args.boundary), ("--method", args.method)):
             if value is not None:
-                options.refuse(flag, "does not apply to the grain's modes (--coupling-model continuum)")
+                model = case.system.coupling_model
+                options.refuse(flag, f"does not apply to the grain's modes (--coupling-model {model})")
         result = propellant_report.grain_modes(case, assumption, args.propellant_modes or 24)
         print(
             propellant_report.grain_to_json(result) if args.json else propellant_report.grain_to_table(result)

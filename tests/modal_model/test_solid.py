@@ -1,0 +1,179 @@
+"""The solid grain (3-D, nearly incompressible, Taylor-Hood): a circular bore against the exact free-pinned
+Bessel modes at the elements' rate, the half-sector against the whole cross-section, no locking as ν → ½
+where displacement elements lock, the statics of its reduction, the continuum in the coupled system, and
+bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from modal_model import InputError, load_case
+from modal_model.bore import Bore, CircularBore, PolygonBore, StarBore
+from modal_model.grain import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
+from modal_model.solid import SolidGrain, SolidSettings, mode_characters, solid_mesh
+from tests.helpers import CHAIN, full_model
+
+MINIMAL = Path(__file__).parents[2] / "examples" / "minimal_vehicle.toml"
+
+R0, RI, LENGTH, DENSITY, G = 0.377, 0.114, 1.42, 1757.0, 1.379e6
+STAR = Bore(StarBore(6, 0.1564, 0.08, 0.01))
+
+
+def _grain(bore: Bore, nu: float = 0.4995, length: float = LENGTH) -> SolidGrain:
+    return SolidGrain(R0, length, bore, DENSITY, G, nu)
+
+
+def test_a_circular_bore_converges_to_the_bessel_modes_at_the_elements_rate():
+    """ω² = (G/δ)(λ_n² + (mπ/L)²), λ_n the exact free-pinned roots: the first three torsional modes on three
+    meshes, errors falling as h³ or faster (P2 on a curved isoparametric mesh)."""
+    grain = _grain(Bore(CircularBore(RI)))
+    exact, _pairs = closed_form_modes(Grain(R0, BoreProfile.uniform(RI, LENGTH), DENSITY, G), 3, 3)
+    errors = []
+    for n in (2, 3, 4):
+        fe = solid_mesh(grain, radial_elements=n, angular_elements=2)
+        omega, shapes = fixed_face_modes(fe, 3)
+        assert mode_characters(fe, shapes) == ["torsional"] * 3
+        errors.append(np.abs(omega / exact[:3] - 1).max())
+    assert errors[-1] < 3e-4
+    rates = np.log(np.array(errors[:-1]) / np.array(errors[1:])) / np.log(np.array([3 / 2, 4 / 3]))
+    assert (rates > 3.0).all(), (errors, rates)
+
+
+def test_the_half_sector_is_the_whole_cross_section_s_torsion():
+    """A three-point star: every half-sector mode is a mode of the whole cross-section (same nodes), and the
+    station-to-station static stiffness is the same."""
+    grain = _grain(Bore(StarBore(3, 0.17, 0.09, 0.02)), length=0.6)
+    stations = np.array([0.0, grain.length])
+    half = solid_mesh(grain, radial_elements=2, angular_elements=3)
+    whole = solid_mesh(grain, radial_elements=2, angular_elements=3, whole=True)
+    assert half.sectors == 6 and whole.sectors == 1 and whole.n_dofs > 5 * half.n_dofs
+    w_half, _ = fixed_face_modes(half, 4)
+    w_whole, _ = fixed_face_modes(whole, 30)
+    for w in w_half:
+        assert np.abs(w_whole / w - 1).min() < 1e-9
+    k_half = craig_bampton(half, ("a", "b"), stations, 0).stiffness
+    k_whole = craig_bampton(whole, ("a", "b"), stations, 0).stiffness
+    np.testing.assert_allclose(k_half, k_whole, rtol=1e-9, atol=1e-9 * np.abs(k_whole).max())
+
+
+def test_no_locking_with_taylor_hood_where_displacement_elements_lock():
+    """The star grain's first fixed-interface frequency and static torsional stiffness for ν = 0.49,
+    0.499, 0.4999 on one mesh: Taylor-Hood moves by less than 1e-4; P1 displacement elements stiffen
+    several times over (locking), P2 by several per cent."""
+    results = {}
+    for elements in ("taylor-hood", "p1", "p2"):
+        for nu in (0.49, 0.499, 0.4999):
+            fe = solid_mesh(_grain(STAR, nu), radial_elements=2, angular_elements=3, elements=elements)
+            omega, _ = fixed_face_modes(fe, 1)
+            k = craig_bampton(fe, ("a", "b"), np.array([0.0, LENGTH]), 0).stiffness[1, 1]
+            results[elements, nu] = (omega[0], k)
+    for elements, bound in (("taylor-hood", 1e-4),):
+        w = np.array([results[elements, nu][0] for nu in (0.49, 0.499, 0.4999)])
+        k = np.array([results[elements, nu][1] for nu in (0.49, 0.499, 0.4999)])
+        assert np.ptp(w) / w[0] < bound and np.ptp(k) / k[0] < bound
+    assert results["p1", 0.4999][1] > 5 * results["p1", 0.49][1]
+    assert results["p2", 0.4999][1] > 1.05 * results["p2", 0.49][1]
+    # and the locked P1 is far above the mixed answer
+    assert results["p1", 0.4999][0] > 1.2 * results["taylor-hood", 0.4999][0]
+
+
+@pytest.fixture(scope="module")
+def star_reduction():
+    grain = _grain(STAR)
+    stations = np.array([0.1, 0.7, 1.3])
+    fe = solid_mesh(grain, radial_elements=2, angular_elements=3, breaks=stations)
+    return fe, craig_bampton(fe, ("a", "b", "c"), stations, 8)
+
+
+def test_the_station_stiffness_is_reciprocal_and_a_common_rotation_strains_nothing(star_reduction):
+    _, red = star_reduction
+    k = red.stiffness[:3, :3]
+    assert np.abs(k - k.T).max() < 1e-10 * np.abs(k).max()
+    assert np.abs(k.sum(axis=1)).max() < 1e-8 * np.abs(k).max()
+    assert np.linalg.eigvalsh(k)[1:].min() > 0  # two stiff directions: the two relative rotations
+    # the constraint modes' mass of a common rotation is the grain's polar inertia
+    inertia = np.ones(3) @ red.mass[:3, :3] @ np.ones(3)
+    assert inertia == pytest.approx(red.fe.grain.polar_inertia(), rel=2e-3)
+
+
+def test_the_reduced_grain_equals_the_direct_solve_and_its_torques_the_momentum_rate(star_reduction):
+    """At half the first fixed-interface frequency, the bond torques for a station rotation pattern: the
+    reduced matrices against (K − ω²M) solved on every FE unknown, and their sum against −ω² times the
+    grain's angular momentum."""
+    fe, red = star_reduction
+    omega = 0.5 * red.omega[0]
+    theta = np.array([0.2, -0.5, 1.0])
+    n_s = 3
+    k_red = red.stiffness - omega**2 * red.mass
+    eta = np.linalg.solve(k_red[n_s:, n_s:], -k_red[n_s:, :n_s] @ theta)
+    torques_reduced = k_red[:n_s, :n_s] @ theta + k_red[:n_s, n_s:] @ eta
+    dynamic = (fe.stiffness - omega**2 * fe.mass).tocsc()
+    b = fe.bonded
+    i = np.setdiff1d(np.arange(fe.n_dofs), b)
+    t = fe.interface(red.station_x)
+    w = np.zeros(fe.n_dofs)
+    w[b] = t @ theta
+    from scipy.sparse.linalg import spsolve
+
+    w[i] = spsolve(dynamic[i][:, i], -(dynamic[i][:, b] @ w[b]))
+    reaction = dynamic @ w
+    torques = t.T @ reaction[b]
+    assert np.abs(torques_reduced - torques).max() < 1e-3 * np.abs(torques).max()
+    momentum = fe.rigid_rotation() @ (fe.mass @ w)
+    assert torques.sum() == pytest.approx(-(omega**2) * momentum, rel=1e-8)
+
+
+def test_a_circular_solid_grain_is_the_continuum_in_the_coupled_system():
+    """The minimal vehicle's grain as the axisymmetric continuum and as the 3-D solid with a circular bore:
+    the solid's system frequencies approach the continuum's as its mesh is refined (4e-4 to 7e-5 for the
+    first, measured)."""
+    case = load_case(str(MINIMAL))
+    continuum = full_model(case.with_coupling_model("continuum"), "elastic")
+    differences = []
+    for radial in (3, 5):
+        solid_case = case.with_coupling_model("solid")
+        coupling = solid_case.sections["coupling"]
+        settings = SolidSettings(Bore(CircularBore(0.15)), radial_elements=radial, angular_elements=2)
+        solid_case = solid_case.with_section("coupling", dataclasses.replace(coupling, solid=settings))
+        solid = full_model(solid_case, "elastic")
+        assert solid.settings["coupling_model"] == "solid"
+        low = [np.sort(np.abs(np.linalg.eigvals(np.asarray(m.ss.A)))) for m in (continuum, solid)]
+        low = [w[w > 1][:8:2] for w in low]
+        differences.append(np.abs(low[1] / low[0] - 1))
+    assert (differences[1] < differences[0]).all() and differences[1].max() < 3e-4
+
+
+@pytest.mark.parametrize(
+    ("make", "field"),
+    [
+        (lambda: _grain(Bore(CircularBore(0.4))), "coupling.solid"),  # crosses R0
+        (lambda: _grain(Bore(StarBore(6, 0.39, 0.1))), "coupling.solid"),  # the points cross R0
+        (lambda: StarBore(2, 0.15, 0.08), "coupling.solid.points"),
+        (lambda: StarBore(6, 0.15, 0.08, 0.2), "coupling.solid.fillet_radius"),
+        (lambda: StarBore(6, 0.08, 0.15), "coupling.solid.valley_radius"),
+        (lambda: PolygonBore(((0.1, 0.0), (0.0, 0.1), (0.1, 0.1), (0.0, -0.1))), "coupling.solid.vertices"),
+        (lambda: _grain(STAR, 0.5), "coupling.solid.poisson_ratio"),
+        (lambda: _grain(STAR, 0.0), "coupling.solid.poisson_ratio"),
+    ],
+)
+def test_bad_geometry_is_refused_naming_the_field(make, field):
+    with pytest.raises(InputError) as info:
+        make()
+    assert info.value.field == field
+
+
+def test_a_bad_solid_table_exits_2_in_one_line(tmp_path, capsys):
+    from tests.helpers import run
+
+    text = Path(CHAIN).read_text().replace("[coupling]\n", '[coupling]\nmodel = "solid"\n')
+    text += (
+        '\n[coupling.solid]\nbore = "star"\npoints = 2\npoint_radius = "0.2 m"\nvalley_radius = "0.15 m"\n'
+    )
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    code, _out, err = run(capsys, "system", str(path), "--assumption", "elastic")
+    assert code == 2 and "coupling.solid.points" in err and len(err.strip().splitlines()) == 1
