@@ -19,6 +19,7 @@ demo: $(STAMP)
 	$(BIN)/lvtorsion compare atlas-fire --out out/atlas-fire --verify
 
 test: $(STAMP)
+	scripts/install_tools.sh
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest
 

@@ -346,11 +346,10 @@ def solid_mesh(
         ni, nj = s.size, thetas.size
         if symmetry:  # the half-sector's cells reflected into each half-sector: a mirror-symmetric mesh
             tets = _kuhn((ni, angular_elements + 1, xs.size))
-            i, j, k = tets % ni, (tets // ni) % (angular_elements + 1), tets // (ni * (angular_elements + 1))
-            tets = np.hstack([
-                i + ni * (((c * angular_elements + (j if c % 2 == 0 else angular_elements - j)) % nj) + nj * k)
-                for c in range(2 * symmetry)
-            ])  # fmt: skip
+            a = angular_elements
+            i, j, k = tets % ni, (tets // ni) % (a + 1), tets // (ni * (a + 1))
+            mirrored = [(c * a + (j if c % 2 == 0 else a - j)) % nj for c in range(2 * symmetry)]
+            tets = np.hstack([i + ni * (jc + nj * k) for jc in mirrored])
         else:
             tets = _kuhn((ni, nj + 1, xs.size))
             i, j, k = tets % ni, (tets // ni) % (nj + 1), tets // (ni * (nj + 1))
@@ -519,3 +518,68 @@ def mode_characters(fe: SolidMesh, shapes: np.ndarray) -> list[str]:
         name = max(energy, key=energy.get)
         out.append(name if total > 0 and energy[name] >= CHARACTER_SHARE * total else "other")
     return out
+
+
+@dataclass(frozen=True, eq=False)
+class BondStress:
+    """The bond shear stress τ_rθ over the bonded face (result object): at the face's nodes, x [m] from the
+    grain's aft end, θ [rad], and the amplitude [Pa] (complex for a harmonic response)."""
+
+    x: np.ndarray
+    theta: np.ndarray
+    stress: np.ndarray
+
+    def peak(self, away_from_ends: float = 0.0) -> tuple[float, float, float]:
+        """(|τ| [Pa], x [m], θ [rad]) where the amplitude is largest, leaving out `away_from_ends` [m] at
+        each end of the grain (where the bonded face meets a free end the stress is singular: its peak
+        there grows with every refinement)."""
+        keep = (self.x >= self.x.min() + away_from_ends) & (self.x <= self.x.max() - away_from_ends)
+        k = np.flatnonzero(keep)[int(np.argmax(np.abs(self.stress[keep])))]
+        return float(np.abs(self.stress[k])), float(self.x[k]), float(self.theta[k])
+
+
+def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0) -> BondStress:
+    """τ_rθ on the bonded face for the unknowns `w` (real or complex) of a harmonic response at ω [rad/s]
+    (0: static), recovered from the bonded nodes' reactions (K − ω²M) w, not from derivatives: the
+    traction t_θ whose work on every linear face field equals the reactions' (M₁ t = Iᵀ f_θ, M₁ the face's
+    P1 mass matrix, I the P1-in-P2 interpolation), so its integral over the face is exactly the bond
+    torque. (Derivatives of P2 at the face converge as h and miss the torque by per cent; the P2 traction
+    M₂⁻¹ f_θ oscillates between corner and edge nodes.) The half-sector's values are mirrored around the
+    circumference (τ_rθ of the antisymmetric field is even under the reflections). Values at the face's
+    corner nodes."""
+    from scipy.sparse.linalg import splu
+    from skfem import BilinearForm, ElementTetP1, FacetBasis
+
+    mesh = fe.mesh
+    n_vertices = int(mesh.t.max()) + 1
+    corners = mesh.doflocs[:, :n_vertices]
+    on = np.isclose(np.hypot(corners[1], corners[2]), fe.grain.outer_radius, rtol=1e-9)
+    facets = np.flatnonzero(on[mesh.facets].all(axis=0))
+    face = FacetBasis(mesh, ElementTetP1(), facets=facets, intorder=4)
+
+    @BilinearForm
+    def face_mass(u, v, _):
+        return u * v
+
+    vertices = np.unique(mesh.facets[:, facets])
+    m_face = face_mass.assemble(face).tocsc()[vertices][:, vertices]
+    reaction = ((fe.stiffness - omega**2 * fe.mass) @ np.asarray(w)) / fe.sectors  # the mesh's own share
+    forces = fe.expand @ reaction  # on the full displacement dofs (e_θ for a cut-plane node)
+    index = fe.displacement.split_indices()
+    points = fe._nodes
+    theta_all = np.arctan2(points[2], points[1])
+    f_theta = -np.sin(theta_all) * forces[index[1]] + np.cos(theta_all) * forces[index[2]]  # per node
+    # onto the corners: an edge's middle node gives half its force to each end (Iᵀ)
+    f_corner = f_theta[:n_vertices].copy()
+    bonded_edges = np.flatnonzero(on[mesh.edges].all(axis=0))
+    for end in mesh.edges[:, bonded_edges]:
+        np.add.at(f_corner, end, 0.5 * f_theta[n_vertices + bonded_edges])
+    solve = splu(m_face).solve
+    rhs = f_corner[vertices]
+    stress = solve(rhs.real) + 1j * solve(rhs.imag) if np.iscomplexobj(rhs) else solve(rhs)
+    x, theta = corners[0, vertices], np.arctan2(corners[2, vertices], corners[1, vertices])
+    if fe.sectors > 1:  # mirror the half-sector around the circumference
+        copies = [(x, (k * fe.half_angle + (theta if k % 2 == 0 else fe.half_angle - theta)), stress)
+                  for k in range(fe.sectors)]  # fmt: skip
+        x, theta, stress = (np.concatenate(c) for c in zip(*copies, strict=True))
+    return BondStress(x, np.mod(theta, 2 * np.pi), stress)

@@ -20,6 +20,7 @@ from modal_model.outputs import SUMMARY, worst
 from modal_model.poles import Pole, system_frequencies
 from modal_model.statespace import TorsionStateSpace
 
+from .bond_stress import bond_stress_at
 from .fmu_cache import cached_fmu
 from .frequency import FrequencyResponse, default_band, frequency_response, output_response
 from .progress import Progress
@@ -234,6 +235,7 @@ class Comparison:
     causal: dict | None = None
     temperatures: TemperatureSweep | None = None
     numerics: dict = field(default_factory=dict)
+    bond_stress: list = field(default_factory=list)
 
     @property
     def time(self) -> np.ndarray:
@@ -361,6 +363,17 @@ def run_comparison(
         t0 = clock.perf_counter()
         temperatures = _temperature_sweep(case, options, settings, torque, progress)
         timings["temperature_sweep_s"] = clock.perf_counter() - t0
+    bond = []
+    if case.require_system().coupling_model == "solid":  # the stress over the whole face, at the chug's f
+        t0 = clock.perf_counter()
+        chug_f = getattr(signal, "frequency", None) or Chug().frequency
+        amplitude = getattr(signal, "amplitude", None) or float(np.abs(torque).max())
+        bond = [
+            bond_stress_at(case, a, float(chug_f), float(amplitude), options)
+            for a, m in models.items()
+            if m.law.deformable
+        ]
+        timings["bond_stress_s"] = clock.perf_counter() - t0
     progress.close()
     timings["total_compute_s"] = clock.perf_counter() - start
     return Comparison(
@@ -377,6 +390,7 @@ def run_comparison(
         causal=causal,
         temperatures=temperatures,
         numerics=threads(),
+        bond_stress=bond,
     )
 
 

@@ -339,3 +339,28 @@ def plot_sensitivity(correlations: dict, labels: list[str], path: str | Path) ->
         ax.set_title("\n".join(textwrap.wrap(f"peak {label_of(output)}", 35)), fontsize=9)
         ax.legend(fontsize=7)
     return _save(fig, path, dpi=110)
+
+
+def plot_bond_stress(answers: list, path: str | Path) -> Path:
+    """The solid grain's |τ_rθ| over the unrolled bonded face (θ around the case, x along the grain), one
+    panel per law, its peak away from the ends marked (`answers`: BondStressAnswer)."""
+    fig, axes = plt.subplots(1, len(answers), figsize=(5.5 * len(answers), 4.2), squeeze=False, sharey=True)
+    for ax, answer in zip(axes[0], answers, strict=True):
+        s = answer.stress
+        art = ax.tricontourf(np.degrees(s.theta), s.x, np.abs(s.stress) / 1e3, levels=20, cmap="viridis")
+        peak, x, theta = answer.peak
+        ax.plot(np.degrees(theta), x, "w+", ms=12, mew=2)
+        ax.set_xlabel("θ around the case [°]")
+        ax.set_title(
+            f"{answer.assumption}: peak {peak / 1e3:.3g} kPa (+)", fontsize=10, color=color(answer.assumption)
+        )
+        fig.colorbar(art, ax=ax, label="|τ_rθ| at the bond [kPa]")
+    axes[0, 0].set_ylabel("x from the grain's aft end [m]")
+    first = answers[0]
+    fig.suptitle(
+        _title(f"{first.case}: bond shear stress over the bonded face, steady state at "
+               f"{first.frequency_hz:g} Hz, {first.amplitude:g} N·m input", 110),
+        fontsize=10,
+    )  # fmt: skip
+    fig.tight_layout()
+    return _save(fig, path, 110)

@@ -21,7 +21,7 @@ from modal_model.outputs import SUMMARY
 
 from .compare import Comparison
 from .files import atomic_folder
-from .plots import plot_bode, plot_sweep, plot_temperature_sweep, plot_time_histories
+from .plots import plot_bode, plot_bond_stress, plot_sweep, plot_temperature_sweep, plot_time_histories
 
 MARKER = ".lvtorsion-output"
 
@@ -95,6 +95,8 @@ def summary(comparison: Comparison) -> dict:
             **{f"peak_{k}": [float(v) for v in values] for k, values in ts.peaks.items()},
             **{f"peak_{k}_station": stations for k, stations in ts.stations.items()},
         }
+    if comparison.bond_stress:
+        out["bond_stress"] = {b.assumption: b.record() for b in comparison.bond_stress}
     if comparison.sweep is not None:
         sweep = comparison.sweep
         out["sweep"] = {
@@ -374,6 +376,7 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         "",
         "![bode](bode.png)",
         "",
+        *_bond_stress_lines(data.get("bond_stress")),
         *_settings_table(comparison),
     ]
     verification = data["verification"]
@@ -396,6 +399,30 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
     return "\n".join(lines)
 
 
+def _bond_stress_lines(records: dict | None) -> list[str]:
+    """The solid grain's bond stress over the whole face (compare's bond_stress.png)."""
+    if not records:
+        return []
+    first = next(iter(records.values()))
+    lines = [
+        "## Bond shear stress over the bonded face (solid grain)",
+        "",
+        f"Steady state at {first['frequency_hz']:g} Hz for a {first['input_amplitude_n_m']:g} N·m input: the "
+        "amplitude of τ_rθ at the bond, recovered from the bonded nodes' reactions. The peak leaves out "
+        f"{first['ends_left_out_m']:.3g} m at each end of the grain, where the bond meets a free end and the "
+        "stress is singular. The time histories above give each station's mean bond stress.",
+        "",
+        "| law | peak [Pa] | at x [m], θ [°] | mean over the face [Pa] | peak / mean |",
+        "|---|---|---|---|---|",
+    ]
+    for law, r in records.items():
+        lines.append(
+            f"| {law} | {r['peak_pa']:.4g} | {r['peak_x_m']:.3f}, {r['peak_theta_deg']:.0f} | "
+            f"{r['mean_abs_pa']:.4g} | {r['peak_over_mean']:.3f} |"
+        )
+    return [*lines, "", "![bond stress](bond_stress.png)", ""]
+
+
 def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = False) -> Path:
     """Write all files of `comparison` into `out_dir` atomically (see the module docstring)."""
     out_dir = check_output_dir(out_dir, force)
@@ -407,6 +434,8 @@ def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = 
             plot_sweep(comparison, tmp / "sweep.png")
         if comparison.temperatures is not None:
             plot_temperature_sweep(comparison, tmp / "temperature.png")
+        if comparison.bond_stress:
+            plot_bond_stress(comparison.bond_stress, tmp / "bond_stress.png")
         plot_bode(
             comparison.bode, tmp / "bode.png", title=f"{comparison.case.name}: {comparison.bode.output}"
         )

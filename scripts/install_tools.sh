@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The test suite's system tools: CalculiX (ccx, the independent FE check of the solid grain) and valgrind
+# (the C host's memory check of both FMU backends). Installed with apt-get where missing; nothing to do
+# where they are. Run by `make test` and .ci/run.
+set -euo pipefail
+missing=()
+command -v ccx >/dev/null 2>&1 || missing+=(calculix-ccx)
+command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "installing ${missing[*]} (apt-get)" >&2
+if [ "$(id -u)" -eq 0 ]; then
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+elif command -v sudo >/dev/null 2>&1; then
+    sudo apt-get update -qq && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+else
+    echo "error: the tests need ${missing[*]}: install them (e.g. apt-get install ${missing[*]})" >&2
+    exit 1
+fi

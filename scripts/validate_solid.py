@@ -1,0 +1,231 @@
+"""Tables and figures of docs/VALIDATION.md section 11: the grain as a 3-D nearly incompressible solid.
+
+    .venv/bin/python scripts/validate_solid.py
+
+A circular bore against the exact free-pinned Bessel modes (mesh convergence and its order); locking:
+Taylor-Hood against displacement elements as ν → ½; CalculiX against ours on the Atlas star at ν = 0.49 on
+three meshes with Richardson extrapolation; the Atlas star against the cylinder (solid, continuum,
+slices): system frequencies, propellant twist and bond stress at the chug frequency; the number of points
+and the fillet against the bond stress; the bond stress over the unrolled face (docs/figures/
+solid_bond_stress.png); timings.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import control
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).parents[1]))
+
+from modal_model import load_case
+from modal_model.assembly import assemble
+from modal_model.bore import Bore, CircularBore, StarBore
+from modal_model.grain import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
+from modal_model.models import FULL, statespace
+from modal_model.solid import SolidGrain, SolidSettings, bond_stress, solid_mesh
+from response.bond_stress import bond_stress_at
+from response.threads import limit_native_threads
+from tests.modal_model.calculix import fixed_interface_frequencies, station_stiffness
+
+FIGURE = Path(__file__).parents[1] / "docs" / "figures" / "solid_bond_stress.png"
+CHUG_HZ = 40.0
+ATLAS = load_case("atlas-fire")
+C = ATLAS.propellant
+STAR = Bore(StarBore(6, 0.1564, 0.08, 0.01))
+
+
+def grain(bore: Bore, nu: float = 0.4995) -> SolidGrain:
+    return SolidGrain(C.outer_radius, C.length, bore, C.density, C.shear_modulus, nu)
+
+
+def circle_convergence() -> None:
+    exact, _ = closed_form_modes(Grain(C.outer_radius, BoreProfile.uniform(C.inner_radius, C.length),
+                                           C.density, C.shear_modulus), 4, 8)  # fmt: skip
+    print("\n### Circular bore against the Bessel closed form (first 6 torsional modes)\n")
+    print("| radial elements | dofs | max rel. error | observed order |")
+    print("|---|---|---|---|")
+    last = None
+    for radial in (2, 3, 4, 6):
+        fe = solid_mesh(grain(Bore(CircularBore(C.inner_radius))), radial_elements=radial, angular_elements=2)
+        omega, _ = fixed_face_modes(fe, 6)
+        error = np.abs(omega / exact[:6] - 1).max()
+        order = "" if last is None else f"{np.log(last[1] / error) / np.log(radial / last[0]):.2f}"
+        print(f"| {radial} | {fe.n_dofs} | {error:.2e} | {order} |")
+        last = (radial, error)
+
+
+def locking() -> None:
+    print("\n### Locking: the Atlas star, radial 2 × angular 3 elements\n")
+    print("| elements | ν | first fixed-interface ω [rad/s] | static stiffness aft-fore [N·m/rad] |")
+    print("|---|---|---|---|")
+    ends = np.array([0.0, C.length])
+    for elements in ("taylor-hood", "p2", "p1"):
+        for nu in (0.49, 0.499, 0.4999):
+            fe = solid_mesh(grain(STAR, nu), radial_elements=2, angular_elements=3, elements=elements)
+            omega, _ = fixed_face_modes(fe, 1)
+            k = craig_bampton(fe, ("aft", "fore"), ends, 0).stiffness[1, 1]
+            print(f"| {elements} | {nu} | {omega[0]:.3f} | {k:.5g} |")
+
+
+def calculix() -> None:
+    print("\n### CalculiX (C3D10) against ours (Taylor-Hood) on the Atlas star, ν = 0.49\n")
+    ends = np.array([0.0, C.length])
+    meshes = ((2, 3), (4, 6), (6, 9))
+    ours, theirs = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for radial, angular in meshes:
+            fe = solid_mesh(grain(STAR, 0.49), radial_elements=radial, angular_elements=angular, breaks=ends)
+            t0 = time.perf_counter()
+            w, _ = fixed_face_modes(fe, 10)
+            k = craig_bampton(fe, ("aft", "fore"), ends, 0).stiffness[1, 1]
+            t1 = time.perf_counter()
+            folder = Path(tmp) / f"m{radial}"
+            folder.mkdir()
+            wc, kc = fixed_interface_frequencies(fe, folder, 10, 0.49), station_stiffness(fe, folder, 0.49)
+            t2 = time.perf_counter()
+            ours.append(np.append(w, k))
+            theirs.append(np.append(wc, kc))
+            print(f"mesh {radial}×{angular}: {fe.n_dofs} dofs, ours {t1 - t0:.1f} s, ccx {t2 - t1:.1f} s")
+    ours, theirs = np.array(ours), np.array(theirs)
+
+    def extrapolated(values):  # Richardson from three meshes refined by 2 and 3/2 (h = 1/2, 1/4, 1/6)
+        h = 1.0 / np.array([m[0] for m in meshes])
+        out = []
+        for column in values.T:
+            # v = v0 + a h^p through the three meshes: p from the ratio of the two differences
+            ps = np.linspace(0.5, 8, 600)
+            ratio = (column[1] - column[2]) / (column[0] - column[1])
+            p = ps[np.argmin([abs(ratio - (h[1] ** q - h[2] ** q) / (h[0] ** q - h[1] ** q)) for q in ps])]
+            a = (column[0] - column[1]) / (h[0] ** p - h[1] ** p)
+            out.append((column[2] - a * h[2] ** p, p))
+        return out
+
+    e_ours, e_theirs = extrapolated(ours), extrapolated(theirs)
+    print("\n| quantity | ours, finest | ccx, finest | ours extrapolated (order) | ccx extrapolated "
+          "(order) | extrapolated rel. difference |")  # fmt: skip
+    print("|---|---|---|---|---|---|")
+    for j in range(11):
+        name = f"ω{j + 1} [rad/s]" if j < 10 else "stiffness [N·m/rad]"
+        (v1, p1), (v2, p2) = e_ours[j], e_theirs[j]
+        print(f"| {name} | {ours[-1, j]:.6g} | {theirs[-1, j]:.6g} | {v1:.6g} ({p1:.1f}) | "
+              f"{v2:.6g} ({p2:.1f}) | {abs(v2 / v1 - 1):.1e} |")  # fmt: skip
+
+
+def _with_solid(case, settings):
+    case = case.with_coupling_model("solid")
+    coupling = case.sections["coupling"]
+    return case.with_section("coupling", dataclasses.replace(coupling, solid=settings))
+
+
+def star_against_cylinder() -> None:
+    print("\n### Atlas: the star against the cylinder (elastic and prony, chug at 40 Hz, 10 kN·m)\n")
+    amplitude = ATLAS.chug["amplitude"]
+    variants = {
+        "slices (cylinder)": ATLAS,
+        "continuum (cylinder)": ATLAS.with_coupling_model("continuum"),
+        "solid, cylinder": _with_solid(ATLAS, SolidSettings(Bore(CircularBore(C.inner_radius)))),
+        "solid, 6-point star": _with_solid(ATLAS, SolidSettings(STAR)),
+    }
+    print("| grain | law | first 4 system frequencies [Hz] | peak propellant twist at 40 Hz [rad] | "
+          "mean bond stress [Pa] | peak bond stress (away from the ends) [Pa] |")  # fmt: skip
+    print("|---|---|---|---|---|---|")
+    fields = {}
+    for name, case in variants.items():
+        for law in ("elastic", "prony"):
+            model = statespace(case, law, FULL)
+            poles = np.linalg.eigvals(np.asarray(model.ss.A))
+            hz = np.sort(np.abs(poles[poles.imag > 1]))[:4] / (2 * np.pi)
+            w = 2 * np.pi * CHUG_HZ
+            h = np.asarray(control.frequency_response(model.ss, [w]).complex)[:, 0, 0] * amplitude
+            outputs = list(model.output_units)
+            twist = max(abs(h[k]) for k, o in enumerate(outputs) if o.startswith("propellant_twist_"))
+            mean = max(
+                abs(h[k]) for k, o in enumerate(outputs) if o.startswith("propellant_interface_shear_stress_")
+            )
+            peak = ""
+            if name.startswith("solid"):
+                answer = bond_stress_at(case, law, CHUG_HZ, amplitude)
+                r = answer.record()
+                peak = (f"{r['peak_pa']:.4g} at x = {r['peak_x_m']:.2f} m, θ = {r['peak_theta_deg']:.0f}°; "
+                        f"mid-length ring peak/mean {r['mid_ring_peak_over_mean']:.3f}")  # fmt: skip
+                fields[name, law] = answer.stress
+            print(
+                f"| {name} | {law} | {', '.join(f'{f:.2f}' for f in hz)} | {twist:.3g} | {mean:.4g} | "
+                f"{peak} |"
+            )
+    _figure(fields)
+
+
+def _figure(fields) -> None:
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True, constrained_layout=True)
+    for ax, key in zip(axes, [("solid, cylinder", "prony"), ("solid, 6-point star", "prony")], strict=True):
+        s = fields[key]
+        art = ax.tricontourf(np.degrees(s.theta), s.x, np.abs(s.stress) / 1e3, levels=20, cmap="viridis")
+        ax.set_xlabel("θ around the case [°] (star points at 0°, 60°, ...)")
+        ax.set_title(f"{key[0]}, {key[1]}: |τ_rθ| at the bond, 40 Hz", fontsize=10)
+        fig.colorbar(art, ax=ax, label="|τ_rθ| [kPa]")
+    axes[0].set_ylabel("x from the grain's aft end [m]")
+    FIGURE.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(FIGURE, dpi=110)
+    print(f"\nwrote {FIGURE}")
+
+
+def points_and_fillets() -> None:
+    print(
+        "\n### Star points and fillet against the bond stress (the grain alone, its bond turned 1 mrad at "
+        "40 Hz)\n"
+    )
+    print("| points | fillet [m] | valley / point radius [m] | peak / mean bond stress (mid-length ring) |")
+    print("|---|---|---|---|")
+    w = 2 * np.pi * CHUG_HZ
+    shapes = ((4, 0.01, 0.07, 0.170), (6, 0.01, 0.08, 0.1564), (6, 0.02, 0.08, 0.1564),
+              (6, 0.005, 0.08, 0.1564), (8, 0.008, 0.085, 0.1467))  # fmt: skip
+    for points, fillet, valley, tip in shapes:
+        g = grain(Bore(StarBore(points, tip, valley, fillet)))
+        ends = np.array([0.0, C.length])
+        fe = solid_mesh(g, radial_elements=3, angular_elements=6, breaks=ends)
+        from scipy.sparse.linalg import spsolve
+
+        dynamic = (fe.stiffness - w**2 * fe.mass).tocsc()
+        b = fe.bonded
+        i = np.setdiff1d(np.arange(fe.n_dofs), b)
+        field = np.zeros(fe.n_dofs)
+        field[b] = fe.interface(ends) @ np.array([1e-3, 1e-3])
+        field[i] = spsolve(dynamic[i][:, i], -(dynamic[i][:, b] @ field[b]))
+        s = bond_stress(fe, field, w)
+        ring = np.abs(s.x - 0.5 * C.length) < 0.06
+        values = np.abs(s.stress[ring])
+        print(f"| {points} | {fillet} | {valley} / {tip} | {values.max() / values.mean():.4f} |")
+
+
+def timings() -> None:
+    case = load_case("atlas-fire-star")
+    start = time.perf_counter()
+    model = statespace(case, "prony", FULL)
+    built = time.perf_counter() - start
+    red = assemble(case.require_system(), case.system.law("prony"), case.damping).grain
+    print(
+        f"\natlas-fire-star prony: mesh, assembly, reduction and coupled model {built:.1f} s; "
+        f"{red.fe.n_dofs} FE unknowns ({red.fe.settings['tetrahedra']} tetrahedra, half-sector); "
+        f"{red.n_modes} grain modes; full state space {model.nstates} states"
+    )
+
+
+if __name__ == "__main__":
+    limit_native_threads()
+    circle_convergence()
+    locking()
+    calculix()
+    star_against_cylinder()
+    points_and_fillets()
+    timings()

@@ -1,0 +1,107 @@
+"""CalculiX (ccx) on the solid grain's own mesh, an FE solver independent of ours: its quadratic tetrahedra
+(C3D10, displacement elements) on the nodes of our isoparametric mesh, the same boundary conditions (the
+bonded face clamped or turned; u·e_r = u_x = 0 on the cut planes through a cylindrical *TRANSFORM), its
+own eigensolver and its own reactions."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from modal_model.grain import hat_functions
+from modal_model.solid import SolidMesh
+
+#: C3D10's node order after the corners: the middles of edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4.
+C3D10_EDGES = ((0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3))
+
+
+def _deck(fe: SolidMesh) -> tuple[list[str], np.ndarray, dict[str, np.ndarray]]:
+    """The nodes and elements of `fe`'s mesh, node coordinates and the node sets (1-based numbers)."""
+    mesh = fe.mesh
+    points = mesh.doflocs  # the corners, then every edge's middle node
+    n_vertices = mesh.t.max() + 1
+    edge = {tuple(sorted(e)): k for k, e in enumerate(mesh.edges.T.tolist())}
+    lines = ["*NODE"] + [f"{k + 1}, {x:.17g}, {y:.17g}, {z:.17g}" for k, (x, y, z) in enumerate(points.T)]
+    lines.append("*ELEMENT, TYPE=C3D10, ELSET=GRAIN")
+    for k, tet in enumerate(mesh.t.T):
+        middles = [n_vertices + edge[tuple(sorted((tet[a], tet[b])))] for a, b in C3D10_EDGES]
+        lines.append(f"{k + 1}, " + ", ".join(str(n + 1) for n in [*tet, *middles]))
+    r = np.hypot(points[1], points[2])
+    theta = np.arctan2(points[2], points[1])
+    sets = {"BOND": np.flatnonzero(np.isclose(r, fe.grain.outer_radius, rtol=1e-9)) + 1}
+    if fe.sectors > 1:
+        cut = np.isclose(theta, 0.0, atol=1e-9) | np.isclose(theta, fe.half_angle, atol=1e-9)
+        sets["CUT"] = np.flatnonzero(cut & ~np.isin(np.arange(points.shape[1]) + 1, sets["BOND"])) + 1
+    return lines, points, sets
+
+
+def _nset(name: str, nodes: np.ndarray) -> list[str]:
+    out = [f"*NSET, NSET={name}"]
+    out += [", ".join(map(str, nodes[k : k + 12])) for k in range(0, nodes.size, 12)]
+    return out
+
+
+def _material(fe: SolidMesh, poisson_ratio: float) -> list[str]:
+    g = fe.grain.shear_modulus
+    return [
+        "*MATERIAL, NAME=PROPELLANT",
+        "*ELASTIC",
+        f"{2 * g * (1 + poisson_ratio):.17g}, {poisson_ratio:.17g}",
+        "*DENSITY",
+        f"{fe.grain.density:.17g}",
+        "*SOLID SECTION, ELSET=GRAIN, MATERIAL=PROPELLANT",
+    ]
+
+
+def _run(folder: Path, name: str, lines: list[str]) -> str:
+    (folder / f"{name}.inp").write_text("\n".join(lines) + "\n")
+    done = subprocess.run(["ccx", "-i", name], cwd=folder, capture_output=True, text=True, timeout=600)
+    if done.returncode != 0 or "ERROR" in done.stdout:
+        raise RuntimeError(f"ccx failed: {done.stdout[-2000:]}{done.stderr[-500:]}")
+    return (folder / f"{name}.dat").read_text()
+
+
+def _transformed(sets: dict[str, np.ndarray]) -> list[str]:
+    """One cylindrical system about the x axis for every constrained node: 1 radial, 2 tangential, 3 axial."""
+    nodes = np.concatenate([sets["BOND"], sets.get("CUT", np.zeros(0, dtype=int))])
+    return [*_nset("TRANSFORMED", nodes), "*TRANSFORM, NSET=TRANSFORMED, TYPE=C", "0, 0, 0, 1, 0, 0"]
+
+
+def _cut_conditions(sets: dict[str, np.ndarray]) -> list[str]:
+    return ["*BOUNDARY", "CUT, 1, 1, 0", "CUT, 3, 3, 0"] if "CUT" in sets else []
+
+
+def fixed_interface_frequencies(fe: SolidMesh, folder: Path, count: int, poisson_ratio: float) -> np.ndarray:
+    """The grain's first `count` frequencies [rad/s] with the bonded face clamped (ccx *FREQUENCY)."""
+    nodes, _, sets = _deck(fe)
+    lines = [*nodes, *(line for name, s in sets.items() for line in _nset(name, s)), *_transformed(sets)]
+    lines += _material(fe, poisson_ratio)
+    lines += ["*BOUNDARY", "BOND, 1, 3, 0", *_cut_conditions(sets)]
+    lines += ["*STEP", "*FREQUENCY", f"{count}", "*END STEP"]
+    text = _run(folder, "frequency", lines)
+    block = text.split("E I G E N V A L U E   O U T P U T")[1]
+    rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", block, flags=re.M)
+    return np.array([float(r[2]) for r in rows[:count]])
+
+
+def station_stiffness(fe: SolidMesh, folder: Path, poisson_ratio: float) -> float:
+    """The grain's static torsional stiffness [N·m/rad] between its two bonded ends: the bonded face turned
+    by θ(x) = x / L (stations at 0 and L), the generalized torque at the far station, Σ N_L(x) (y f_z − z
+    f_y) over ccx's bonded-node reactions, times the copies of the mesh."""
+    nodes, points, sets = _deck(fe)
+    length, r0 = fe.grain.length, fe.grain.outer_radius
+    lines = [*nodes, *(line for name, s in sets.items() for line in _nset(name, s)), *_transformed(sets)]
+    lines += _material(fe, poisson_ratio)
+    lines += ["*STEP", "*STATIC", "*BOUNDARY", "BOND, 1, 1, 0", "BOND, 3, 3, 0", *_cut_conditions(sets)]
+    lines += [f"{n}, 2, 2, {r0 * points[0, n - 1] / length:.17g}" for n in sets["BOND"]]
+    lines += ["*NODE PRINT, NSET=BOND, GLOBAL=YES", "RF", "*END STEP"]
+    text = _run(folder, "static", lines)
+    block = text.split("forces (fx,fy,fz)")[1]
+    rows = np.array(re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", block, flags=re.M), dtype=float)
+    n = rows[:, 0].astype(int) - 1
+    weight = hat_functions(points[0, n], np.array([0.0, length]))[:, 1]
+    moment = points[1, n] * rows[:, 3] - points[2, n] * rows[:, 2]
+    return float(fe.sectors * np.sum(weight * moment))
