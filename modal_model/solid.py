@@ -528,6 +528,13 @@ class BondStress:
     x: np.ndarray
     theta: np.ndarray
     stress: np.ndarray
+    area: np.ndarray
+    radius: float
+
+    @property
+    def torque(self) -> complex:
+        """∫ τ_rθ R0 dA over the face [N·m] (each node's share of the area: the P1 face mass's row sums)."""
+        return complex(np.sum(self.area * self.stress) * self.radius)
 
     def peak(self, away_from_ends: float = 0.0) -> tuple[float, float, float]:
         """(|τ| [Pa], x [m], θ [rad]) where the amplitude is largest, leaving out `away_from_ends` [m] at
@@ -538,9 +545,10 @@ class BondStress:
         return float(np.abs(self.stress[k])), float(self.x[k]), float(self.theta[k])
 
 
-def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0) -> BondStress:
+def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0, modulus_ratio: complex = 1.0) -> BondStress:
     """τ_rθ on the bonded face for the unknowns `w` (real or complex) of a harmonic response at ω [rad/s]
-    (0: static), recovered from the bonded nodes' reactions (K − ω²M) w, not from derivatives: the
+    (0: static) of a propellant whose shear modulus is `modulus_ratio` times G (a Prony law's G*(iω)/G0;
+    the bulk part stays), recovered from the bonded nodes' reactions (K − ω²M) w, not from derivatives: the
     traction t_θ whose work on every linear face field equals the reactions' (M₁ t = Iᵀ f_θ, M₁ the face's
     P1 mass matrix, I the P1-in-P2 interpolation), so its integral over the face is exactly the bond
     torque. (Derivatives of P2 at the face converge as h and miss the torque by per cent; the P2 traction
@@ -563,7 +571,8 @@ def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0) -> BondStress:
 
     vertices = np.unique(mesh.facets[:, facets])
     m_face = face_mass.assemble(face).tocsc()[vertices][:, vertices]
-    reaction = ((fe.stiffness - omega**2 * fe.mass) @ np.asarray(w)) / fe.sectors  # the mesh's own share
+    stiffness = fe.stiffness + (modulus_ratio - 1.0) * fe.shear if modulus_ratio != 1.0 else fe.stiffness
+    reaction = ((stiffness - omega**2 * fe.mass) @ np.asarray(w)) / fe.sectors  # the mesh's own share
     forces = fe.expand @ reaction  # on the full displacement dofs (e_θ for a cut-plane node)
     index = fe.displacement.split_indices()
     points = fe._nodes
@@ -578,8 +587,9 @@ def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0) -> BondStress:
     rhs = f_corner[vertices]
     stress = solve(rhs.real) + 1j * solve(rhs.imag) if np.iscomplexobj(rhs) else solve(rhs)
     x, theta = corners[0, vertices], np.arctan2(corners[2, vertices], corners[1, vertices])
+    area = np.asarray(m_face.sum(axis=1)).ravel()
     if fe.sectors > 1:  # mirror the half-sector around the circumference
-        copies = [(x, (k * fe.half_angle + (theta if k % 2 == 0 else fe.half_angle - theta)), stress)
+        copies = [(x, (k * fe.half_angle + (theta if k % 2 == 0 else fe.half_angle - theta)), stress, area)
                   for k in range(fe.sectors)]  # fmt: skip
-        x, theta, stress = (np.concatenate(c) for c in zip(*copies, strict=True))
-    return BondStress(x, np.mod(theta, 2 * np.pi), stress)
+        x, theta, stress, area = (np.concatenate(c) for c in zip(*copies, strict=True))
+    return BondStress(x, np.mod(theta, 2 * np.pi), stress, area, fe.grain.outer_radius)

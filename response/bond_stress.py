@@ -87,5 +87,8 @@ def bond_stress_at(
         matrix = matrix + (np.diag(k) if k.ndim == 1 else k) * (1j * w * tau / (1.0 + 1j * w * tau))
     station = system.vehicle.index[signals.input_station]
     z = np.linalg.solve(matrix, coupled.vehicle[station] * amplitude)
-    stress = bond_stress(coupled.grain.fe, coupled.grain_field @ z, w)
+    g0 = system.propellant.shear_modulus
+    modulus = coupled.law.complex_modulus(w, g0)
+    ratio = 1.0 if modulus is None else complex(np.asarray(modulus).ravel()[0]) / g0
+    stress = bond_stress(coupled.grain.fe, coupled.grain_field @ z, w, ratio)
     return BondStressAnswer(case.name, assumption, frequency_hz, amplitude, stress, system.grain().length)

@@ -177,3 +177,25 @@ def test_a_bad_solid_table_exits_2_in_one_line(tmp_path, capsys):
     path.write_text(text)
     code, _out, err = run(capsys, "system", str(path), "--assumption", "elastic")
     assert code == 2 and "coupling.solid.points" in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_bond_stress_over_the_face_carries_the_bond_torque():
+    """atlas-fire-star at 40 Hz: the traction recovered over the whole face, integrated, is the total bond
+    torque the state space gives (the vehicle's equilibrium at the stations): two routes, one torque, to
+    the reduction's residual (the field is the Craig-Bampton one, which leaves the interior equations a
+    residual: 4.9e-3 measured for the elastic law); and the Prony law's stress is its complex modulus's, not
+    G0's (with G0 its traction would carry a fifth of the torque)."""
+    import control
+
+    from modal_model.models import FULL, statespace
+    from response.bond_stress import bond_stress_at
+
+    case = load_case("atlas-fire-star")
+    w = 2 * np.pi * 40.0
+    for law in ("elastic", "prony"):
+        model = statespace(case, law, FULL)
+        k = list(model.output_units).index("propellant_interface_torque")
+        expected = abs(np.asarray(control.frequency_response(model.ss, [w]).complex)[k, 0, 0]) * 1e4
+        answer = bond_stress_at(case, law, 40.0, 1e4)
+        assert abs(answer.stress.torque) == pytest.approx(expected, rel=1e-2), law
+        assert answer.peak[0] > np.abs(answer.stress.stress).mean()
