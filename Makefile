@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_fmu
 	$(BIN)/python -m benchmarks.bench_reduction
 	$(BIN)/python -m benchmarks.bench_dispersion
+	$(BIN)/python -m benchmarks.bench_demo
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -18,6 +18,7 @@ from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
 from modal_model.models import FULL, ModelOptions, statespace
+from modal_model.reduction import Reduction
 from response.signals import Chug
 from response.threads import one_thread
 
@@ -55,9 +56,10 @@ def main() -> None:
     torque = Chug().torque(np.arange(0.0, 2.0 + 2.5e-4, 5e-4))
     print(
         "| assumption | states full → reduced | reduction [s] | bound | measured FRF error | chug error | "
-        "fastest |λ| full → reduced [rad/s] | ME CVode s per simulated s: full → reduced |"
+        "fastest |λ| full → reduced [rad/s] | ME CVode s per simulated s: full → reduced | "
+        "`--reduce 1e-4`: states, ME s/s |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for assumption in case.assumptions():
             with one_thread():
@@ -74,17 +76,19 @@ def main() -> None:
             record = reduced.settings["reduction"]
             fastest = [np.abs(np.linalg.eigvals(np.asarray(m.ss.A))).max() for m in (full, reduced)]
             outputs = list(full.output_units)
+            coarse = statespace(case, assumption, ModelOptions(reduction=Reduction(tolerance=1e-4)))
             costs = [
                 model_exchange_cost(
                     build_fmu(m, Path(tmp) / f"{assumption}-{k}.fmu", backend="native"), outputs
                 )
-                for k, m in (("full", full), ("reduced", reduced))
+                for k, m in (("full", full), ("reduced", reduced), ("coarse", coarse))
             ]
             print(
                 f"| {assumption} | {full.nstates} → {reduced.nstates} | {seconds:.2f} | "
                 f"{record['bound_relative']:.1e} | {record['max_measured_error_relative']:.1e} | "
                 f"{chug:.1e} | "
-                f"{fastest[0]:.2e} → {fastest[1]:.2e} | {costs[0]} → {costs[1]} |"
+                f"{fastest[0]:.2e} → {fastest[1]:.2e} | {costs[0]} → {costs[1]} | "
+                f"{coarse.nstates}, {costs[2]} |"
             )
 
 

@@ -10,6 +10,7 @@ import time
 
 from benchmarks.bench_propellant import best_of, machine
 from modal_model import load_case
+from modal_model.assembly import assemble
 from modal_model.coupling import couple
 from modal_model.models import FULL, statespace
 
@@ -50,6 +51,19 @@ def main() -> None:
             statespace(continuum, a, FULL).ss.nstates,
         )
         print(f"  state-space states, {a:8s}: slices {slices}, continuum {grain}")
+    star = load_case("atlas-fire-star")
+    start = time.perf_counter()
+    coupled = assemble(star.system, "prony", damping=star.damping)
+    cold = time.perf_counter() - start
+    fe = coupled.grain.fe
+    print(
+        f"solid grain, atlas-fire-star (6-point star), prony: {cold:6.2f} s cold (mesh, assembly, reduction, "
+        f"coupled model); {fe.n_dofs} FE unknowns ({fe.settings['tetrahedra']} tetrahedra, one of "
+        f"{fe.sectors} half-sectors), {coupled.grain.n_modes} grain modes"
+    )
+    for a in ("elastic", "prony"):
+        full, reduced = statespace(star, a, FULL).nstates, statespace(star, a).nstates
+        print(f"  state-space states, {a:8s}: full {full}, reduced {reduced}")
 
 
 if __name__ == "__main__":

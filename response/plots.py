@@ -341,19 +341,23 @@ def plot_sensitivity(correlations: dict, labels: list[str], path: str | Path) ->
     return _save(fig, path, dpi=110)
 
 
-def plot_bond_stress(answers: list, path: str | Path) -> Path:
+def plot_bond_stress(answers: list, path: str | Path, titles: list[str] | None = None) -> Path:
     """The solid grain's |τ_rθ| over the unrolled bonded face (θ around the case, x along the grain), one
-    panel per law, its peak away from the ends marked (`answers`: BondStressAnswer)."""
+    panel per law or case, its peak away from the ends marked (`answers`: BondStressAnswer; `titles`: one
+    per panel, default the law)."""
     fig, axes = plt.subplots(1, len(answers), figsize=(5.5 * len(answers), 4.2), squeeze=False, sharey=True)
-    for ax, answer in zip(axes[0], answers, strict=True):
+    titles = titles or [a.assumption for a in answers]
+    for ax, answer, name in zip(axes[0], answers, titles, strict=True):
         s = answer.stress
-        art = ax.tricontourf(np.degrees(s.theta), s.x, np.abs(s.stress) / 1e3, levels=20, cmap="viridis")
         peak, x, theta = answer.peak
+        # the colours span the face away from its ends: the singular end corners would take the whole scale
+        levels = np.linspace(np.abs(s.stress).min() / 1e3, peak / 1e3, 21)
+        art = ax.tricontourf(
+            np.degrees(s.theta), s.x, np.abs(s.stress) / 1e3, levels=levels, cmap="viridis", extend="max"
+        )
         ax.plot(np.degrees(theta), x, "w+", ms=12, mew=2)
         ax.set_xlabel("θ around the case [°]")
-        ax.set_title(
-            f"{answer.assumption}: peak {peak / 1e3:.3g} kPa (+)", fontsize=10, color=color(answer.assumption)
-        )
+        ax.set_title(f"{name}: peak {peak / 1e3:.3g} kPa (+)", fontsize=10, color=color(answer.assumption))
         fig.colorbar(art, ax=ax, label="|τ_rθ| at the bond [kPa]")
     axes[0, 0].set_ylabel("x from the grain's aft end [m]")
     first = answers[0]

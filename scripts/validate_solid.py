@@ -1,6 +1,6 @@
 """Tables and figures of docs/VALIDATION.md section 11: the grain as a 3-D nearly incompressible solid.
 
-    .venv/bin/python scripts/validate_solid.py
+    .venv/bin/python scripts/validate_solid.py [circle locking calculix star points timings]
 
 A circular bore against the exact free-pinned Bessel modes (mesh convergence and its order); locking:
 Taylor-Hood against displacement elements as ν → ½; CalculiX against ours on the Atlas star at ν = 0.49 on
@@ -22,7 +22,6 @@ import control
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parents[1]))
@@ -34,6 +33,7 @@ from modal_model.grain import BoreProfile, Grain, closed_form_modes, craig_bampt
 from modal_model.models import FULL, statespace
 from modal_model.solid import SolidGrain, SolidSettings, bond_stress, solid_mesh
 from response.bond_stress import bond_stress_at
+from response.plots import plot_bond_stress
 from response.threads import limit_native_threads
 from tests.modal_model.calculix import fixed_interface_frequencies, station_stiffness
 
@@ -158,7 +158,7 @@ def star_against_cylinder() -> None:
                 r = answer.record()
                 peak = (f"{r['peak_pa']:.4g} at x = {r['peak_x_m']:.2f} m, θ = {r['peak_theta_deg']:.0f}°; "
                         f"mid-length ring peak/mean {r['mid_ring_peak_over_mean']:.3f}")  # fmt: skip
-                fields[name, law] = answer.stress
+                fields[name, law] = answer
             print(
                 f"| {name} | {law} | {', '.join(f'{f:.2f}' for f in hz)} | {twist:.3g} | {mean:.4g} | "
                 f"{peak} |"
@@ -166,17 +166,9 @@ def star_against_cylinder() -> None:
     _figure(fields)
 
 
-def _figure(fields) -> None:
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True, constrained_layout=True)
-    for ax, key in zip(axes, [("solid, cylinder", "prony"), ("solid, 6-point star", "prony")], strict=True):
-        s = fields[key]
-        art = ax.tricontourf(np.degrees(s.theta), s.x, np.abs(s.stress) / 1e3, levels=20, cmap="viridis")
-        ax.set_xlabel("θ around the case [°] (star points at 0°, 60°, ...)")
-        ax.set_title(f"{key[0]}, {key[1]}: |τ_rθ| at the bond, 40 Hz", fontsize=10)
-        fig.colorbar(art, ax=ax, label="|τ_rθ| [kPa]")
-    axes[0].set_ylabel("x from the grain's aft end [m]")
-    FIGURE.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(FIGURE, dpi=110)
+def _figure(answers) -> None:
+    keys = [("solid, cylinder", "prony"), ("solid, 6-point star", "prony")]
+    plot_bond_stress([answers[k] for k in keys], FIGURE, titles=[f"{k[0]}, {k[1]}" for k in keys])
     print(f"\nwrote {FIGURE}")
 
 
@@ -213,7 +205,7 @@ def timings() -> None:
     start = time.perf_counter()
     model = statespace(case, "prony", FULL)
     built = time.perf_counter() - start
-    red = assemble(case.require_system(), case.system.law("prony"), case.damping).grain
+    red = assemble(case.require_system(), "prony", damping=case.damping).grain
     print(
         f"\natlas-fire-star prony: mesh, assembly, reduction and coupled model {built:.1f} s; "
         f"{red.fe.n_dofs} FE unknowns ({red.fe.settings['tetrahedra']} tetrahedra, half-sector); "
@@ -221,11 +213,16 @@ def timings() -> None:
     )
 
 
+PARTS = {
+    "circle": circle_convergence,
+    "locking": locking,
+    "calculix": calculix,
+    "star": star_against_cylinder,
+    "points": points_and_fillets,
+    "timings": timings,
+}
+
 if __name__ == "__main__":
     limit_native_threads()
-    circle_convergence()
-    locking()
-    calculix()
-    star_against_cylinder()
-    points_and_fillets()
-    timings()
+    for part in sys.argv[1:] or PARTS:
+        PARTS[part]()
