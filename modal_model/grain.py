@@ -200,7 +200,9 @@ def grain_mesh(
         :data:`AXIAL_PER_THICKNESS`, times `radial_elements`); nodes are added at the bore profile's points
         and at `breaks` (the stations' x from the aft end).
     """
-    from skfem import Basis, BilinearForm, ElementTriP2, MeshTri
+    from skfem import Basis, ElementTriP2, MeshTri
+
+    from . import fe_forms
 
     if radial_elements < 1 or (axial_elements is not None and axial_elements < 1):
         raise InputError("mesh", "needs at least one element in each direction")
@@ -216,23 +218,11 @@ def grain_mesh(
     p[1] = bore + (r0 - bore) * p[1]
     mesh = MeshTri(p, mesh.t)
     basis = Basis(mesh, ElementTriP2(), intorder=6)
-    g, rho, axial = grain.shear_modulus, grain.density, grain.axial_stiffness
-
-    @BilinearForm
-    def stiffness(u, v, w):
-        r = w.x[1]
-        return 2.0 * np.pi * g * r**3 * (axial * u.grad[0] * v.grad[0] + u.grad[1] * v.grad[1])
-
-    @BilinearForm
-    def mass(u, v, w):
-        r = w.x[1]
-        return 2.0 * np.pi * rho * r**3 * u * v
-
+    stiffness = fe_forms.torsion_stiffness.assemble(basis, g=grain.shear_modulus, axial=grain.axial_stiffness)
+    mass = fe_forms.torsion_mass.assemble(basis, rho=grain.density)
     location = basis.doflocs
     bonded = np.flatnonzero(np.isclose(location[1], r0, rtol=0.0, atol=1e-12 * r0))
-    return GrainMesh(
-        grain, mesh, basis, mass.assemble(basis).tocsr(), stiffness.assemble(basis).tocsr(), location, bonded
-    )
+    return GrainMesh(grain, mesh, basis, mass.tocsr(), stiffness.tocsr(), location, bonded)
 
 
 def _eigen(k: sparse.spmatrix, m: sparse.spmatrix, n_modes: int) -> tuple[np.ndarray, np.ndarray]:

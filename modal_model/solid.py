@@ -308,8 +308,9 @@ def solid_mesh(
         Taylor–Hood P2/P1 (default); "p1" or "p2": displacement elements only, the bulk modulus in the
         stiffness (the locking demonstration).
     """
-    from skfem import Basis, BilinearForm, ElementTetP1, ElementTetP2, ElementVector, MeshTet, MeshTet2
-    from skfem.helpers import ddot, div, dot, sym_grad, trace
+    from skfem import Basis, ElementTetP1, ElementTetP2, ElementVector, MeshTet, MeshTet2
+
+    from . import fe_forms
 
     if elements not in ELEMENTS:
         raise InputError("elements", f"must be one of {', '.join(ELEMENTS)}; got {elements!r}")
@@ -372,40 +373,18 @@ def solid_mesh(
         mesh = linear
     ub = Basis(mesh, ElementVector(ElementTetP1() if elements == "p1" else ElementTetP2()), intorder=4)
     pb = Basis(mesh, ElementTetP1(), intorder=4)
-    g, bulk, rho = grain.shear_modulus, grain.bulk_modulus, grain.density
-
-    @BilinearForm
-    def deviatoric(u, v, w):
-        eu, ev = sym_grad(u), sym_grad(v)
-        return 2.0 * g * (ddot(eu, ev) - trace(eu) * trace(ev) / 3.0)
-
-    @BilinearForm
-    def volumetric(u, v, w):
-        return bulk * div(u) * div(v)
-
-    @BilinearForm
-    def divergence(u, q, w):
-        return g * div(u) * q  # p = G p̂: B scaled by G
-
-    @BilinearForm
-    def compliance(p, q, w):
-        return g * g / bulk * p * q  # C scaled by G²
-
-    @BilinearForm
-    def inertia(u, v, w):
-        return rho * dot(u, v)
-
-    a = deviatoric.assemble(ub)
-    m_u = inertia.assemble(ub)
+    material = {"g": grain.shear_modulus, "bulk": grain.bulk_modulus, "rho": grain.density}
+    a = fe_forms.deviatoric.assemble(ub, **material)
+    m_u = fe_forms.inertia.assemble(ub, **material)
     nu, npr = ub.N, pb.N
     if mixed:
-        b = divergence.assemble(ub, pb)
-        c = compliance.assemble(pb)
+        b = fe_forms.divergence.assemble(ub, pb, **material)
+        c = fe_forms.compliance.assemble(pb, **material)
         stiffness = sparse.bmat([[a, b.T], [b, -c]]).tocsr()
         shear = sparse.bmat([[a, None], [None, sparse.csr_matrix((npr, npr))]]).tocsr()
         mass = sparse.bmat([[m_u, None], [None, sparse.csr_matrix((npr, npr))]]).tocsr()
     else:
-        stiffness = (a + volumetric.assemble(ub)).tocsr()
+        stiffness = (a + fe_forms.volumetric.assemble(ub, **material)).tocsr()
         shear, mass = a.tocsr(), m_u.tocsr()
         npr = 0
     # the cut planes' conditions as a map from the kept unknowns w to [u; p̂]
@@ -489,15 +468,9 @@ def mode_characters(fe: SolidMesh, shapes: np.ndarray) -> list[str]:
     index = fe.displacement.split_indices()
     nodes = fe._nodes
     theta = np.arctan2(nodes[2], nodes[1])
-    mass = fe.displacement  # the consistent mass of each direction's part alone
-    from skfem import BilinearForm
-    from skfem.helpers import dot
+    from . import fe_forms
 
-    @BilinearForm
-    def inertia(u, v, w):
-        return fe.grain.density * dot(u, v)
-
-    m = inertia.assemble(mass)
+    m = fe_forms.inertia.assemble(fe.displacement, rho=fe.grain.density)  # each direction's part alone
     out = []
     for k in range(shapes.shape[1]):
         u = fe.expand @ shapes[:, k]
@@ -556,7 +529,9 @@ def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0, modulus_ratio:
     circumference (τ_rθ of the antisymmetric field is even under the reflections). Values at the face's
     corner nodes."""
     from scipy.sparse.linalg import splu
-    from skfem import BilinearForm, ElementTetP1, FacetBasis
+    from skfem import ElementTetP1, FacetBasis
+
+    from . import fe_forms
 
     mesh = fe.mesh
     n_vertices = int(mesh.t.max()) + 1
@@ -565,12 +540,8 @@ def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0, modulus_ratio:
     facets = np.flatnonzero(on[mesh.facets].all(axis=0))
     face = FacetBasis(mesh, ElementTetP1(), facets=facets, intorder=4)
 
-    @BilinearForm
-    def face_mass(u, v, _):
-        return u * v
-
     vertices = np.unique(mesh.facets[:, facets])
-    m_face = face_mass.assemble(face).tocsc()[vertices][:, vertices]
+    m_face = fe_forms.face_mass.assemble(face).tocsc()[vertices][:, vertices]
     stiffness = fe.stiffness + (modulus_ratio - 1.0) * fe.shear if modulus_ratio != 1.0 else fe.stiffness
     reaction = ((stiffness - omega**2 * fe.mass) @ np.asarray(w)) / fe.sectors  # the mesh's own share
     forces = fe.expand @ reaction  # on the full displacement dofs (e_θ for a cut-plane node)

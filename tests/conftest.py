@@ -14,6 +14,15 @@ def builtin_cylinder(request):
     return load_case(request.param).propellant
 
 
+@pytest.fixture(scope="session")
+def atlas_models():
+    """assumption -> the full TorsionStateSpace of atlas-fire, default damping (built once per session)."""
+    from tests.helpers import full_model
+
+    case = load_case("atlas-fire")
+    return {a: full_model(case, a) for a in case.assumptions()}
+
+
 @pytest.fixture(scope="session", autouse=True)
 def one_native_thread():
     """The command line's thread policy for the tests that call the library in this process."""

@@ -9,13 +9,6 @@ from modal_model import load_case
 from tests.helpers import full_model
 
 
-@pytest.fixture(scope="session")
-def atlas_models():
-    """assumption -> TorsionStateSpace of atlas-fire, default damping."""
-    case = load_case("atlas-fire")
-    return {a: full_model(case, a) for a in case.assumptions()}
-
-
 def _build(models, folder, backend):
     return {
         a: (

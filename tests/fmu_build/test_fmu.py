@@ -22,60 +22,16 @@ from fmpy.fmi2 import (
     fmi2CallbackLoggerTYPE,
 )
 from fmpy.validation import validate_fmu
-from scipy import linalg
 
 from fmu_build.builder import build_fmu
 from fmu_build.model_description import model_identifier
 from modal_model import InputError, load_case
 from modal_model.models import ModelOptions, statespace
-from modal_model.zoh import expm, zoh
 from response.run import FmuRunError, max_relative_difference, run_fmu, run_statespace
 from tests.fmu_build.libcosim import run_libcosim
-from tests.helpers import CONTRACT_OUTPUTS, atlas_with_input_at, full_model
+from tests.helpers import CONTRACT_OUTPUTS, atlas_with_input_at, chug, full_model
 
 OUTPUTS = CONTRACT_OUTPUTS
-
-
-def chug(t, f=42.0, amplitude=2e5, onset=0.02):
-    """A ramped, decaying quasi-sinusoid (the shape of a booster chug)."""
-    tau = np.clip(t - onset, 0.0, None)
-    envelope = np.clip(tau / 0.05, 0.0, 1.0) * np.exp(-np.clip(tau - 0.15, 0.0, None) / 0.1)
-    return amplitude * envelope * np.sin(2 * np.pi * f * tau)
-
-
-@pytest.mark.parametrize("size", [5, 40, 120])
-def test_numpy_expm_equals_scipy(size):
-    """Random matrices of moderate norm, and a stable, lightly damped oscillator-like one of large norm
-    (what the FMU sees). Random large-norm non-normal matrices are left out: their exponential is so
-    ill-conditioned that no two implementations agree to 1e-13."""
-    rng = np.random.default_rng(size)
-    for a in (1e-3 * rng.standard_normal((size, size)), rng.standard_normal((size, size)) / np.sqrt(size)):
-        ref = linalg.expm(a)
-        assert np.abs(expm(a) - ref).max() / np.abs(ref).max() < 1e-13
-    w = np.diag(rng.uniform(1.0, 300.0, size))
-    q, _ = np.linalg.qr(rng.standard_normal((size, size)))
-    a = np.block([[np.zeros((size, size)), w], [-w, -0.02 * q @ w @ q.T]])
-    ref = linalg.expm(a)
-    # ~1e-13: six squarings at norm 300 leave both implementations a few 1e-14 apart (measured 1.3e-13).
-    assert np.abs(expm(a) - ref).max() / np.abs(ref).max() < 5e-13
-
-
-@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
-@pytest.mark.parametrize("h", [1e-3, 7.3e-4, 0.0021])
-def test_zoh_of_the_models_equals_scipy(atlas_fmus, assumption, h):
-    model = atlas_fmus[assumption][1]
-    a, b = np.asarray(model.ss.A), np.asarray(model.ss.B)
-    phi, gamma = zoh(a, b, h)
-    n = a.shape[0]
-    block = np.zeros((n + 1, n + 1))
-    block[:n, :n], block[:n, n:] = a * h, b * h
-    ref = linalg.expm(block)
-    # Measured 2e-16 .. 7e-13, growing with the number of squarings (the viscoelastic model's ‖A h‖ reaches
-    # 5e3 at 2.1 ms: 10 squarings); neither implementation is the reference at that level (VALIDATION). The
-    # prony model (704 states, relaxation poles to 5.8e4 rad/s) measured 3e-12 .. 1.5e-11.
-    tolerance = 5e-11 if assumption == "prony" else 1e-12
-    assert np.abs(phi - ref[:n, :n]).max() / np.abs(ref[:n, :n]).max() < tolerance
-    assert np.abs(gamma - ref[:n, n:]).max() / np.abs(ref[:n, n:]).max() < tolerance
 
 
 def test_fmus_validate_and_declare_units(atlas_fmus):
@@ -268,49 +224,6 @@ def test_bad_build_input(atlas_fmus, tmp_path):
         full_model(load_case("atlas-fire"), "plastic")
 
 
-@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
-def test_modal_and_dense_stepping_agree_and_match_c2d(atlas_fmus, assumption):
-    """The modal form (rigid roll in closed form, the rest diagonalized) and the dense expm form are the
-    same exact ZOH; both match control's c2d reference."""
-    from modal_model.zoh import ZohStepper
-
-    model = atlas_fmus[assumption][1]
-    a, b, c, d = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
-    modal = ZohStepper(a, b, c, d)
-    dense = ZohStepper(a, b, c, d)
-    dense.modal = False
-    dense.reset()
-    assert modal.modal and modal.rigid == [(0, model.omega.size)]  # (ω u_0, u̇_0) of the rigid roll
-    h = 7.3e-4
-    t = np.arange(0.0, 0.2 + 1e-12, h)
-    u = chug(t)
-    ys = {"modal": [], "dense": []}
-    for stepper, key in ((modal, "modal"), (dense, "dense")):
-        ys[key].append(stepper.outputs(u[0]))
-        for k in range(t.size - 1):
-            stepper.step(u[k], h)
-            ys[key].append(stepper.outputs(u[k]))
-    ref = run_statespace(model, t, u)
-    for key, values in ys.items():
-        values = np.array(values)
-        for i, name in enumerate(OUTPUTS):
-            scale = np.abs(ref.outputs[name]).max()
-            err = np.abs(values[:, i] - ref.outputs[name]).max()
-            assert (err == 0.0) if scale == 0.0 else err / scale < 1e-9, (key, name)
-
-
-def test_stepper_falls_back_to_dense_for_a_defective_matrix():
-    """A critically damped oscillator (a Jordan block) is not diagonalizable: the dense form is used."""
-    from modal_model.zoh import ZohStepper
-
-    a = np.array([[0.0, 1.0], [-1.0, -2.0]])
-    stepper = ZohStepper(a, np.array([[0.0], [1.0]]), np.eye(2), np.zeros((2, 1)))
-    assert not stepper.modal
-    stepper.step(1.0, 0.1)
-    exact = linalg.expm(np.block([[a * 0.1, np.array([[0.0], [0.1]])], [np.zeros((1, 3))]]))[:2, 2]
-    np.testing.assert_allclose(stepper.outputs(1.0), exact, rtol=1e-13)
-
-
 @pytest.mark.parametrize("backend", ["pythonfmu", "native"])
 def test_the_same_model_builds_the_same_model_description(atlas_models, tmp_path, backend):
     """Deterministic GUID (a hash of the model and the tool version) and no build time: byte-identical XML;
@@ -327,17 +240,6 @@ def test_the_same_model_builds_the_same_model_description(atlas_models, tmp_path
         backend=backend,
     )
     assert read_model_description(str(other)).guid != ElementTree.fromstring(xml[0]).get("guid")
-
-
-def test_a_change_of_the_builder_changes_the_cache_key(atlas_models, tmp_path, monkeypatch):
-    from response import fmu_cache
-
-    model = atlas_models["rigid"]
-    before = fmu_cache.model_key(model)
-    edited = tmp_path / "builder.py"
-    edited.write_text(fmu_cache.SOURCES[1].read_text() + "\n# a fix\n")
-    monkeypatch.setattr(fmu_cache, "SOURCES", [*fmu_cache.SOURCES[:1], edited, *fmu_cache.SOURCES[2:]])
-    assert fmu_cache.model_key(model) != before
 
 
 @pytest.mark.parametrize("backend", ["pythonfmu", "native"])

@@ -8,6 +8,8 @@ import itertools
 
 import numpy as np
 import pytest
+from scipy import sparse
+from scipy.sparse.linalg import splu
 
 from modal_model import InputError, load_case
 from modal_model.assembly import assemble, undamped_modes
@@ -54,11 +56,17 @@ def test_fixed_face_modes_converge_to_the_closed_form_at_the_p2_rate():
 
 
 def _condensed(mass, stiffness, omega):
-    """The dynamic stiffness at coordinate 0 with the others free: Z = D00 − D0r Drr⁻¹ Dr0, D = K − ω²M."""
+    """The dynamic stiffness at coordinate 0 with the others free: Z = D00 − D0r Drr⁻¹ Dr0, D = K − ω²M
+    (dense or sparse matrices)."""
     out = []
     for w in omega:
         d = stiffness - w**2 * mass
-        out.append(d[0, 0] - d[0, 1:] @ np.linalg.solve(d[1:, 1:], d[1:, 0]))
+        if sparse.issparse(d):
+            d = d.tocsc()
+            column, row = d[1:, 0].toarray().ravel(), d[0, 1:].toarray().ravel()
+            out.append(d[0, 0] - row @ splu(d[1:, 1:]).solve(column))
+        else:
+            out.append(d[0, 0] - d[0, 1:] @ np.linalg.solve(d[1:, 1:], d[1:, 0]))
     return np.array(out)
 
 
@@ -72,10 +80,10 @@ def test_one_rigid_ring_is_the_exact_slice():
     for radial in (4, 8, 16):
         fe = grain_mesh(uniform(), radial_elements=radial)
         inner = np.setdiff1d(np.arange(fe.n_dofs), fe.bonded)
-        tie = np.zeros((fe.n_dofs, 1 + inner.size))
-        tie[fe.bonded, 0] = 1.0
-        tie[inner, 1 + np.arange(inner.size)] = 1.0
-        k, m = tie.T @ fe.stiffness.toarray() @ tie, tie.T @ fe.mass.toarray() @ tie
+        rows = np.concatenate([fe.bonded, inner])
+        columns = np.concatenate([np.zeros(fe.bonded.size, dtype=int), 1 + np.arange(inner.size)])
+        tie = sparse.csr_matrix((np.ones(rows.size), (rows, columns)), shape=(fe.n_dofs, 1 + inner.size))
+        k, m = (tie.T @ fe.stiffness @ tie).tocsc(), (tie.T @ fe.mass @ tie).tocsc()
         errors.append(np.abs(_condensed(m, k, w) / exact - 1))
     errors = np.array(errors)
     assert errors[-1].max() < 1e-4 and np.all(errors[1] / errors[2] > 10.0), errors

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from response.cli import main
@@ -143,3 +144,24 @@ def test_bad_options_exit_2(capsys, tmp_path):
         capsys, "modes", "atlas-fire", "--assumption", "rigid", "-o", str(tmp_path / "no" / "x.png")
     )
     assert code == 2 and "does not exist" in err
+
+
+def test_system_and_statespace_give_the_same_free_free_frequencies(capsys):
+    """One free-free construction: `system --basis free-free` (the coupled eigenproblem) and `statespace
+    --basis free-free --undamped` (the state space's poles) list the same frequencies (the 12 `system`
+    prints)."""
+    import json
+
+    from tests.helpers import run
+
+    code, out, err = run(
+        capsys, "system", "atlas-fire", "--assumption", "elastic", "--basis", "free-free", "--json"
+    )
+    assert code == 0, err
+    system = [m["omega_rad_s"] for m in json.loads(out)["modes"][:20]]
+    argv = ["statespace", "atlas-fire", "--assumption", "elastic", "--basis", "free-free", "--undamped"]
+    code, out, err = run(capsys, *argv, "--json")
+    assert code == 0, err
+    poles = [p["omega_n_rad_s"] for p in json.loads(out)["poles"][: len(system)]]
+    np.testing.assert_allclose(poles, system, rtol=1e-9, atol=1e-9)
+    assert len(set(np.round(system, 6))) == len(system) == 12  # distinct: a mix-up would show
