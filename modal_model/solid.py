@@ -270,10 +270,20 @@ class SolidMesh:
         elif radius == "bore":
             bore = self.grain.bore_shape.radius_at(theta, nodes[0])
             on &= np.isclose(r, bore, rtol=1e-7)
-        else:
-            ray = on & np.isclose(np.mod(theta, 2 * np.pi), np.mod(theta[on], 2 * np.pi).max(), atol=1e-9)
-            on = np.zeros_like(on)
-            on[np.flatnonzero(ray)[np.argmin(np.abs(r[ray] - float(radius)))]] = True
+        else:  # linear between the two nodes of the ray that bracket the radius
+            ray = np.flatnonzero(
+                on & np.isclose(np.mod(theta, 2 * np.pi), np.mod(theta[on], 2 * np.pi).max(), atol=1e-9)
+            )
+            ray = ray[np.argsort(r[ray])]
+            k = int(np.clip(np.searchsorted(r[ray], float(radius)), 1, ray.size - 1))
+            near, far = ray[k - 1], ray[k]
+            t = float(np.clip((float(radius) - r[near]) / (r[far] - r[near]), 0.0, 1.0))
+            index = self.displacement.split_indices()
+            row = np.zeros(self.displacement.N)
+            for node, weight in ((near, 1.0 - t), (far, t)):
+                row[index[1][node]] += -np.sin(theta[node]) / r[node] * weight
+                row[index[2][node]] += np.cos(theta[node]) / r[node] * weight
+            return np.asarray(self.expand.T @ row).ravel()
         picked = np.flatnonzero(on)
         index = self.displacement.split_indices()
         row = np.zeros(self.displacement.N)

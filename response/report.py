@@ -437,7 +437,7 @@ def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = 
         if comparison.bond_stress:
             plot_bond_stress(comparison.bond_stress, tmp / "bond_stress.png")
         plot_bode(
-            comparison.bode, tmp / "bode.png", title=f"{comparison.case.name}: {comparison.bode.output}"
+            comparison.bode, tmp / "bode.png", title=comparison.case.name
         )
         write_csv(comparison, tmp / "time_histories.csv")
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, default=str) + "\n")

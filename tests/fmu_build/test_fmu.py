@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import ctypes
 import os
 import subprocess
 import sys
@@ -13,14 +12,7 @@ from xml.etree import ElementTree
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
+from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 from fmu_build.builder import build_fmu
@@ -29,7 +21,7 @@ from modal_model import InputError, load_case
 from modal_model.models import ModelOptions, statespace
 from response.run import FmuRunError, max_relative_difference, run_fmu, run_statespace
 from tests.fmu_build.libcosim import run_libcosim
-from tests.helpers import CONTRACT_OUTPUTS, atlas_with_input_at, chug, full_model
+from tests.helpers import CONTRACT_OUTPUTS, Slave, atlas_with_input_at, chug, full_model
 
 OUTPUTS = CONTRACT_OUTPUTS
 
@@ -90,58 +82,6 @@ def test_libcosim_equals_fmpy(atlas_fmus, assumption):
             assert np.abs(cosim[name]).max() == 0.0
         else:
             assert np.abs(cosim[name] - fmpy_run.outputs[name][1:]).max() / scale < 1e-12
-
-
-def logging_callbacks(messages: list[str]) -> fmi2CallbackFunctions:
-    """FMI 2.0 callbacks that append each log message to `messages` (keep a reference while the FMU lives)."""
-
-    def log(env, name, status, category, message):
-        messages.append(message.decode())
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(log)
-    libc = ctypes.CDLL(None)
-    libc.calloc.restype = ctypes.c_void_p
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, size: libc.calloc(n, size))
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: libc.free(ctypes.c_void_p(p)))
-    return callbacks
-
-
-class Slave:
-    """A low-level fmpy instance with its log messages captured."""
-
-    def __init__(self, path, *, start=True, logging=True):
-        self.md = read_model_description(str(path))
-        self.messages = []
-
-        callbacks = self._callbacks = logging_callbacks(self.messages)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(
-            guid=self.md.guid,
-            unzipDirectory=extract(str(path)),
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName="probe",
-        )
-        self.fmu.instantiate(callbacks=callbacks, loggingOn=logging)
-        if start:
-            self.start()
-
-    def start(self):
-        self.fmu.setupExperiment(startTime=0.0)
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
-
-    def run(self, t0, torques, h):
-        out = []
-        for k, u in enumerate(torques):
-            self.fmu.setReal([self.vr["booster_torque"]], [u])
-            self.fmu.doStep(t0 + k * h, h)
-            out.append(self.fmu.getReal([self.vr[n] for n in OUTPUTS]))
-        return np.array(out)
-
-    def close(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
 
 
 def test_state_save_restore_serialize_and_reset(atlas_fmus):

@@ -27,7 +27,7 @@ def write(tmp_path, text):
 
 
 def test_builtins_load_with_si_values():
-    assert builtin_cases() == ["atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel"]
+    assert builtin_cases() == ["atlas-fire", "atlas-fire-star", "disc-shaft-neoprene", "disc-shaft-steel"]
     atlas = load_case("atlas-fire")
     assert atlas.propellant.outer_radius == pytest.approx(14.85 * 0.0254, rel=1e-15)
     assert atlas.propellant.density == pytest.approx(0.0635 * 0.45359237 / 0.0254**3, rel=1e-12)

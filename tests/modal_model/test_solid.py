@@ -199,3 +199,30 @@ def test_the_bond_stress_over_the_face_carries_the_bond_torque():
         answer = bond_stress_at(case, law, 40.0, 1e4)
         assert abs(answer.stress.torque) == pytest.approx(expected, rel=1e-2), law
         assert answer.peak[0] > np.abs(answer.stress.stress).mean()
+
+
+def test_a_polygon_bore_close_to_a_circle_gives_the_circle_s_torsion_modes():
+    """A regular 48-gon inscribed in the circle (no symmetry assumed: the whole section meshed, 48 nodes
+    around), a short grain: its torsional modes (the whole section also has the others) within 3e-3 of the
+    circle's half-sector ones (the polygon's bore area is 0.3 % smaller)."""
+    corners = 2 * np.pi * np.arange(48) / 48
+    polygon = PolygonBore(tuple((RI * np.cos(a), RI * np.sin(a)) for a in corners))
+    fe = solid_mesh(_grain(Bore(polygon), length=0.5), radial_elements=2, angular_elements=6)
+    assert fe.sectors == 1
+    omega, shapes = fixed_face_modes(fe, 16)
+    torsional = omega[np.array(mode_characters(fe, shapes)) == "torsional"][:2]
+    circle = solid_mesh(_grain(Bore(CircularBore(RI)), length=0.5), radial_elements=2, angular_elements=2)
+    reference, _ = fixed_face_modes(circle, 2)
+    assert torsional.size == 2 and np.abs(torsional / reference - 1).max() < 3e-3
+
+
+def test_a_finocyl_is_the_star_over_its_part_and_the_circle_elsewhere():
+    bore = Bore(StarBore(6, 0.1564, 0.08, 0.01), start=0.4, end=1.0, outside_radius=RI, blend=0.1)
+    theta = np.linspace(0, 2 * np.pi, 7)
+    np.testing.assert_allclose(bore.radius_at(theta, 0.1), RI)
+    np.testing.assert_allclose(bore.radius_at(theta, 0.7), STAR.radius_at(theta, 0.7))
+    inertias = [_grain(b).polar_inertia() for b in (Bore(CircularBore(RI)), bore, STAR)]
+    assert min(inertias[0], inertias[2]) < inertias[1] < max(inertias[0], inertias[2])
+    fe = solid_mesh(_grain(bore), radial_elements=2, angular_elements=3)
+    omega, _ = fixed_face_modes(fe, 2)
+    assert np.all(np.isfinite(omega)) and omega[0] > 0
