@@ -21,7 +21,7 @@ demo: $(STAMP)
 test: $(STAMP)
 	scripts/install_tools.sh
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto   # one worker per core (pytest-xdist)
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_propellant

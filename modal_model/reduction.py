@@ -32,7 +32,10 @@ by the outputs, with an H∞ error bound.
 
 from __future__ import annotations
 
+import collections
 import dataclasses
+import hashlib
+import json
 from dataclasses import dataclass
 
 import control
@@ -343,12 +346,41 @@ def reduce_elastic(realization: ModalRealization, reduction: Reduction, *, state
     return Reduced(system, r, hankel, float(2.0 * hankel[r:].sum()), errors)
 
 
+#: The last reductions, per process, by the content of the full model (its matrices, names and settings)
+#: and the request: a command that builds the same model again (compare's verification, a test suite, a
+#: script) reduces it once. The models are immutable, so sharing them is safe.
+_REDUCED: collections.OrderedDict[str, object] = collections.OrderedDict()
+_REDUCED_SIZE = 16
+
+
+def _model_digest(model, reduction: Reduction) -> str:
+    digest = hashlib.blake2b(digest_size=20)
+    for matrix in (model.ss.A, model.ss.B, model.ss.C, model.ss.D):
+        digest.update(np.ascontiguousarray(matrix, dtype=float).tobytes())
+    identity = [model.case, model.attach_station, list(model.state_units), list(model.output_units),
+                list(model.input_units), model.settings, repr(reduction)]  # fmt: skip
+    digest.update(json.dumps(identity, sort_keys=True, default=str).encode())
+    return digest.hexdigest()
+
+
 def reduce_model(model, reduction: Reduction):
     """The reduced TorsionStateSpace of `model` (full, modal) as `reduction` asks; `model` itself when
     `reduction` is :data:`NONE`. The rigid roll is kept exactly; settings["reduction"] records the method,
-    the order, the bound and the measured error per output."""
+    the order, the bound and the measured error per output. Cached by content (:data:`_REDUCED`)."""
     if not reduction.active:
         return model
+    key = _model_digest(model, reduction)
+    if key in _REDUCED:
+        _REDUCED.move_to_end(key)
+        return _REDUCED[key]
+    reduced = _reduce(model, reduction)
+    _REDUCED[key] = reduced
+    while len(_REDUCED) > _REDUCED_SIZE:
+        _REDUCED.popitem(last=False)
+    return reduced
+
+
+def _reduce(model, reduction: Reduction):
     realization = modal_realization(model)
     rigid = realization.rigid_states
     result = reduce_elastic(realization, reduction, states_offset=rigid.size)

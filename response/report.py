@@ -436,9 +436,7 @@ def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = 
             plot_temperature_sweep(comparison, tmp / "temperature.png")
         if comparison.bond_stress:
             plot_bond_stress(comparison.bond_stress, tmp / "bond_stress.png")
-        plot_bode(
-            comparison.bode, tmp / "bode.png", title=comparison.case.name
-        )
+        plot_bode(comparison.bode, tmp / "bode.png", title=comparison.case.name)
         write_csv(comparison, tmp / "time_histories.csv")
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, default=str) + "\n")
         (tmp / "report.md").write_text(report_markdown(comparison, data))

@@ -79,8 +79,11 @@ def test_frequency_response_equals_direct_solve(assumption, output, basis):
 def test_free_free_prony_frequency_response_equals_direct_solve():
     m = full_model(ATLAS, "prony", basis="free-free")
     omega = 2 * np.pi * np.geomspace(5.0, 300.0, 8)
-    for output in ("attach_accel", "propellant_twist_36"):
-        h = np.asarray(control.frequency_response(m.ss[OUTPUTS.index(output), 0], omega).complex).reshape(-1)
+    outputs = ("attach_accel", "propellant_twist_36")
+    rows = [OUTPUTS.index(o) for o in outputs]
+    both = np.asarray(control.frequency_response(m.ss[rows, 0], omega).complex)  # one solve per frequency
+    for k, output in enumerate(outputs):
+        h = both[k].reshape(-1)
         ref = direct_response(m.second_order, omega, output)
         assert np.abs(h - ref).max() / np.abs(ref).max() < 1e-8
 

@@ -71,12 +71,12 @@ def test_interrupted_at_a_random_batch_and_resumed_equals_the_uninterrupted(
 
 
 def test_killed_by_sigkill_and_resumed_equals_the_uninterrupted(tmp_path):
-    """The command in a process of its own, killed once two batches are saved (a 10 µs step: 50,000 steps
+    """The command in a process of its own, killed once two batches are saved (a 20 µs step: 25,000 steps
     a sample, time to kill it); refused as a new study and as another one, resumed as itself."""
     out = tmp_path / "d"
     base = ["dispersion", CHAIN, "--samples", str(SAMPLES), "--seed", "5", "--duration", "0.5 s",
             "--scheduler", "synchronous", *VARY]  # fmt: skip
-    slow = [*base, "--step", "1e-5 s"]
+    slow = [*base, "--step", "2e-5 s"]
     process = subprocess.Popen([sys.executable, "-m", "response.cli", *slow, "--out", str(out)])
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and len(list((out / "parts").glob("batch-*.json"))) < 2:
