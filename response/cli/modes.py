@@ -5,7 +5,7 @@ from __future__ import annotations
 from .. import system_report
 from ..files import atomic_path
 from . import options
-from .system import add_system_options
+from .system import add_system_options, answer_of
 
 
 def register(sub) -> None:
@@ -26,14 +26,7 @@ def run(args) -> int:
     from ..plots import plot_system_modes  # matplotlib only for the commands that draw
 
     options.check_figure(args.output)
-    case = options.load(args, [args.assumption])
-    answer = system_report.system_answer(
-        case,
-        args.assumption,
-        options.model_options(args),
-        method=args.method,
-        stress_constraint=args.stress_constraint,
-    )
+    answer = answer_of(args)
     modes = system_report.mode_shapes(answer)
     with atomic_path(args.output, "-o") as tmp:
         plot_system_modes(modes, tmp, count=args.count, title=system_report.title(answer))

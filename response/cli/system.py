@@ -46,15 +46,20 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-def run(args) -> int:
+def answer_of(args):
+    """The system answer a `system` or `modes` command's arguments ask for."""
     case = options.load(args, [args.assumption])
-    answer = system_report.system_answer(
+    return system_report.system_answer(
         case,
         args.assumption,
         options.model_options(args),
         method=args.method,
         stress_constraint=args.stress_constraint,
     )
+
+
+def run(args) -> int:
+    answer = answer_of(args)
     for warning in answer.warnings:
         print(f"lvtorsion: warning: {warning}", file=sys.stderr)
     print(system_report.render(answer, args.count, json_output=args.json))
