@@ -279,3 +279,18 @@ def test_bad_temperatures_exit_2_and_write_nothing(capsys, tmp_path, argv, fragm
     out = tmp_path / "x"
     code, _, err = run(capsys, "compare", "--out", str(out), "--duration", "0.2", "--no-sweep", *argv)
     assert code == 2 and fragment in err and not out.exists()
+
+
+def test_the_report_s_prony_frequencies_are_the_system_command_s_poles(default_run):
+    """The causal law's system frequencies in the report are its damped poles, those `lvtorsion system
+    --assumption prony` lists (its vehicle undamped: 2e-4 apart with the report's 2 % vehicle damping), not
+    the relaxed modulus's elastic-like 225, 281, 288 rad/s."""
+    from modal_model.models import ModelOptions
+    from modal_model.poles import system_frequencies
+    from response.system_report import system_answer
+
+    report = [p.omega_n for p in default_run.results["prony"].system_frequencies[:5]]
+    answer = system_answer(CASE, "prony", ModelOptions(), method=None, stress_constraint=False)
+    command = [p.omega_n for p in system_frequencies(answer.model)][:5]
+    np.testing.assert_allclose(report, command, rtol=5e-4)
+    assert report[0] > 250.0
