@@ -155,11 +155,12 @@ def run(args) -> int:
     if len(result.failed) == study.samples:
         raise InputError("--vary", f"every sample failed; the first: {result.failed[0].error}")
     write_dispersion(result, output_units(case), out)
-    rate = result.ran / result.seconds if result.seconds > 0 else float("nan")
+    ran = result.ran and result.seconds > 0
+    rate = f"{result.ran / result.seconds:.2f}/s" if ran else "nothing left to run"
     resumed = f" ({result.resumed} samples read back)" if result.resumed else ""
     lines = [
         f"{study.samples} samples of {case.name} on {result.engine}{resumed}: {result.seconds:.1f} s "
-        f"({rate:.2f}/s)" + (f", {len(result.failed)} failed (see report.md)" if result.failed else ""),
+        f"({rate})" + (f", {len(result.failed)} failed (see report.md)" if result.failed else ""),
         "P99.87 / max of the worst slice's bond shear stress [Pa]:",
     ]
     for assumption in study.assumptions:
