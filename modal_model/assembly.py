@@ -39,6 +39,7 @@ import numpy as np
 from scipy import linalg
 
 from .damping import UNDAMPED, Damping, vehicle_damping_matrix
+from .errors import InputError
 from .fixed_interface import FixedInterfaceModes, fixed_interface_modes
 from .grain import RADIAL_ELEMENTS, GrainReduction, craig_bampton, grain_mesh, tributary_lengths
 from .laws import PropellantLaw
@@ -569,6 +570,12 @@ def assemble(
     """
     law = system.law(assumption)
     basis = check_basis(basis)
+    if system.coupling_model in ("continuum", "solid") and basis != "fixed-interface":
+        raise InputError(
+            "basis",
+            f"the {system.coupling_model} grain is reduced in its fixed-interface basis only (free-free is "
+            "the report's synthesis of the slices)",
+        )
     damping = UNDAMPED if damping is None else damping
     damping.check(law, basis, system.coupling_model)
     if not law.deformable and system.coupling_model in ("continuum", "solid"):

@@ -49,10 +49,6 @@ class CircularBore:
     def radius_at(self, theta: np.ndarray) -> np.ndarray:
         return np.full(np.shape(theta), self.radius)
 
-    @property
-    def largest(self) -> float:
-        return self.radius
-
     def describe(self) -> dict:
         return {"shape": "circle", "radius_m": self.radius}
 
@@ -141,10 +137,6 @@ class StarBore:
         arc = centre * np.cos(t) + np.sqrt(np.clip(r_f**2 - (centre * np.sin(t)) ** 2, 0.0, None))
         return np.where(t < meet, arc, flank)
 
-    @property
-    def largest(self) -> float:
-        return self.point_radius
-
     def describe(self) -> dict:
         return {
             "shape": "star",
@@ -199,10 +191,6 @@ class PolygonBore:
         cross = direction[..., 0] * edge[..., 1] - direction[..., 1] * edge[..., 0]
         return (p[..., 0] * edge[..., 1] - p[..., 1] * edge[..., 0]) / cross
 
-    @property
-    def largest(self) -> float:
-        return float(np.max(np.hypot(*np.asarray(self.vertices, dtype=float).T)))
-
     def describe(self) -> dict:
         return {"shape": "polygon", "vertices_m": [list(map(float, p)) for p in self.vertices]}
 
@@ -234,9 +222,6 @@ class Bore:
     @property
     def symmetry(self) -> int:
         return self.section.symmetry
-
-    def largest(self) -> float:
-        return max(self.section.largest, self.outside_radius or 0.0)
 
     def radius_at(self, theta: np.ndarray, x: np.ndarray) -> np.ndarray:
         """r_b(θ, x) [m], θ and x broadcast."""

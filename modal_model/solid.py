@@ -201,7 +201,8 @@ class SolidMesh:
     bonded : numpy.ndarray
         Indices of w on the bonded face.
     expand : scipy.sparse.csr_matrix
-        (3 · displacement nodes... as the skfem basis orders them, len(w)).
+        (displacement dofs in the skfem basis's order, len(w)): u = expand @ w; its columns are orthonormal
+        (a unit component, or a cut-plane node's unit e_θ), zero for the pressures.
     sectors : int
         How many copies of the mesh make the grain (2N for a half-sector, 1 for the whole section).
     half_angle : float

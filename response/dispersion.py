@@ -229,7 +229,9 @@ _MODELS: collections.OrderedDict[str, dict[str, _Models]] = collections.OrderedD
 _CACHE_SIZE = 4
 
 
-def _models(study: Study, document: dict, factor: float) -> dict[str, _Models]:
+def _models(study: Study, document: dict, case: Case, factor: float) -> dict[str, _Models]:
+    """The assumptions' models of the sample's system (`case`, read from `document`), from the cache when
+    a sample before had the same system."""
     key = json.dumps(
         [{k: v for k, v in document.items() if k != "chug"}, factor, study.assumptions, repr(study.options),
          study.case_name, study.source, study.points],
@@ -239,7 +241,6 @@ def _models(study: Study, document: dict, factor: float) -> dict[str, _Models]:
     if key in _MODELS:
         _MODELS.move_to_end(key)
         return _MODELS[key]
-    case = case_from_document(study.case_name, study.source, document)
     if factor != 1.0:
         case = _scaled_vehicle(case, factor)
     models = {
@@ -273,8 +274,9 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
             variation.write(document, value)
             if variation.field == STIFFNESS_SCALE:
                 factor = value
-        models = _models(study, document, factor)
-        values = case_from_document(study.case_name, study.source, document).chug | study.overrides
+        case = case_from_document(study.case_name, study.source, document)  # once: its checks, its chug
+        models = _models(study, document, case, factor)
+        values = case.chug | study.overrides
         duration, step = values.pop("duration", Settings().duration), values.pop("step", Settings().step)
         torque = Chug(**values).torque(np.arange(0.0, duration + 0.5 * step, step))
         for assumption, model in models.items():

@@ -49,6 +49,10 @@ def summary(result: DispersionResult, units: dict[str, str]) -> dict:
         "options": study.options.describe(),
         "engine": result.engine,
         "workers": result.workers,
+        "numerics": {
+            "native_threads": 1,
+            "set_by": "one thread per sample on every engine (response.threads)",
+        },
         "resumed_samples": result.resumed,
         "seconds": round(result.seconds, 3),
         "samples_per_second": round(result.ran / result.seconds, 3) if result.seconds > 0 else None,

@@ -82,7 +82,7 @@ def register(sub) -> None:
     p.add_argument(
         "--tolerance",
         type=float,
-        default=DEFAULT_TOLERANCE,
+        default=None,
         metavar="TOL",
         help=f"the largest relative peak difference --check allows (default {DEFAULT_TOLERANCE:g}); above "
         "it the study says so and exits with status 1",
@@ -119,6 +119,10 @@ def run(args) -> int:
         options.refuse(
             "--check", "compares the reduced route with the exact one; --exact runs only the latter"
         )
+    if args.tolerance is not None and (args.exact or args.check == 0):
+        options.refuse(
+            "--tolerance", "bounds the --check samples' difference; with none checked it does nothing"
+        )
     out = args.out or f"out/{case.name}-dispersion"
     study = make_study(
         case,
@@ -130,7 +134,7 @@ def run(args) -> int:
         overrides=options.chug_options(args),
         route="exact" if args.exact else "reduced",
         check=args.check,
-        tolerance=args.tolerance,
+        tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance,
     )
     count = len(batches(study.samples))
     store = open_store(out, study.fingerprint(), count, resume=args.resume, force=args.force)

@@ -82,6 +82,8 @@ def test_the_exact_route_checks_nothing_and_runs_the_full_model(tmp_path):
         (["--tolerance", "0"], "--tolerance: must be a relative difference in (0, 1)"),
         (["--tolerance", "2"], "--tolerance: must be a relative difference in (0, 1)"),
         (["--exact", "--check", "2"], "--check: compares the reduced route"),
+        (["--exact", "--tolerance", "1e-3"], "--tolerance: bounds the --check samples' difference"),
+        (["--check", "0", "--tolerance", "1e-3"], "--tolerance: bounds the --check samples' difference"),
         (["--reduce", "1e-3"], "--reduce: a study reduces each sample by its own route"),
         (["--states", "20"], "--states: a study reduces each sample by its own route"),
         (["--reduce-method", "matchdc"], "--reduce-method: a study reduces"),

@@ -29,6 +29,20 @@ from tests.helpers import run
             "not both",
         ),
         (["statespace", "atlas-fire", "--assumption", "elastic", "--states", "100000"], "--states"),
+        (
+            [
+                "system",
+                "atlas-fire",
+                "--coupling-model",
+                "continuum",
+                "--assumption",
+                "elastic",
+                "--basis",
+                "free-free",
+            ],
+            "--basis: the continuum grain is reduced in its fixed-interface basis only",
+        ),
+        (["system", "atlas-fire-star", "--assumption", "elastic", "--basis", "free-free"], "solid grain"),
     ],
 )
 def test_an_option_that_would_not_act_is_refused_in_one_line(capsys, tmp_path, argv, fragment):
