@@ -15,9 +15,10 @@ reduced on its own instead, by moment matching:
    (:meth:`modal_model.statespace.ModalPieces.elastic_resolvent`): the branch structure solved, not
    stored.
 3. V = an orthonormal basis of those vectors (real and imaginary parts, and s = 0); the sample's reduced
-   model is the Galerkin projection A_r = Vᵀ A_e V, B_r = Vᵀ B_e, C_r = C_e V, with its exact feedthrough D
-   and its rigid roll's exact double integrator. It interpolates the sample's transfer function at every
-   s_j for every output (input-side moment matching).
+   model is the projection A_r = (WᵀV)⁻¹ Wᵀ A_e V, B_r = (WᵀV)⁻¹ Wᵀ B_e, C_r = C_e V with W of point 5,
+   with its exact feedthrough D and its rigid roll's exact double integrator. Since the columns of V span
+   the resolvent at every s_j, it interpolates the sample's transfer function there for every output
+   (input-side moment matching, whatever W).
 4. The points: the nominal model's lightly damped resonances in the band that drives the response (a
    sample's move a little; a point near each keeps them), and a log grid over the whole band.
 5. The projection is in the elastic part's energy metric (:func:`energy_metric`), in which the model is
@@ -93,7 +94,9 @@ def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSp
     v = u[:, s > 1e-11 * s[0]]
     w = energy_metric(pieces, v)
     gram = w.T @ v
-    a_r = np.linalg.solve(gram, w.T @ a[np.ix_(elastic, elastic)] @ v)
+    v_full = np.zeros((a.shape[0], v.shape[1]))
+    v_full[elastic] = v  # A_e V as (A V) on the elastic rows: no copy of the elastic block of A
+    a_r = np.linalg.solve(gram, w.T @ (a @ v_full)[elastic])
     if np.linalg.eigvals(a_r).real.max() >= 0.0:  # round-off only: the energy projection is passive
         return None
     k, r = len(rigid), v.shape[1]

@@ -123,8 +123,9 @@ class Study:
     tolerance: float = DEFAULT_TOLERANCE
     points: dict[str, tuple[float, ...]] = field(default_factory=dict)
 
-    def seeds(self) -> list[np.random.SeedSequence]:
-        return np.random.SeedSequence(self.seed).spawn(self.samples)
+    def seed_of(self, index: int) -> np.random.SeedSequence:
+        """Sample `index`'s seed: ``SeedSequence(seed).spawn(N)[index]``, made directly (spawn key)."""
+        return np.random.SeedSequence(self.seed, spawn_key=(index,))
 
     @functools.cached_property
     def checked(self) -> frozenset[int]:
@@ -293,9 +294,8 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
 def run_batch(study: Study, indices: Sequence[int]) -> list[Sample]:
     """One task: the samples `indices` (seeds from the study, so any batch gives the same samples), with one
     native thread whichever process runs it (:mod:`response.threads`)."""
-    seeds = study.seeds()
     with one_thread():
-        return [run_sample(study, k, seeds[k]) for k in indices]
+        return [run_sample(study, k, study.seed_of(k)) for k in indices]
 
 
 def sample_record(sample: Sample) -> dict:
