@@ -112,7 +112,7 @@ def test_a_worker_killed_mid_study_costs_nothing(cluster):
     again elsewhere; the samples are the synchronous run's, none lost or counted twice."""
     from dask.distributed import Client
 
-    chosen = make_study(load_case(CHAIN), VARY[1::2], samples=SAMPLES, seed=9, overrides={"duration": 0.5})
+    chosen = make_study(load_case(CHAIN), VARY[1::2], samples=20, seed=9, overrides={"duration": 0.5})
     reference = run_study(chosen, "synchronous").samples
     with Client(cluster) as client:
         pids = list(client.run(os.getpid).values())
@@ -124,7 +124,7 @@ def test_a_worker_killed_mid_study_costs_nothing(cluster):
             killed.append(pids[0])
 
     result = run_study(chosen, cluster, on_done=kill_one)
-    assert killed and [s.index for s in result.samples] == list(range(SAMPLES))
+    assert killed and [s.index for s in result.samples] == list(range(20))
     assert [(s.inputs, s.peaks, s.states) for s in result.samples] == [
         (s.inputs, s.peaks, s.states) for s in reference
     ]
