@@ -27,6 +27,7 @@ carried through the constraint and through the system's undamped modal basis, so
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import ClassVar
 
@@ -233,14 +234,21 @@ def vehicle_damping_matrix(vehicle: TorsionVehicle, damping: Damping) -> np.ndar
 
     Modal damping ζ on every elastic mode of the *bare* vehicle (without propellant),
     C = M Φᵀ diag(2ζ ω_i / I_Vi) Φ M over all its modes, plus the discrete dampers. Defined once on the
-    structure, so every propellant law and basis, and the exact reference, see the same damping.
+    structure, so every propellant law and basis, and the exact reference, see the same damping. Kept for
+    the last few vehicles (read only): every law of a study's sample damps the same vehicle.
     """
+    return _vehicle_damping(vehicle, damping.vehicle_ratio, damping.discrete_dampers)
+
+
+@functools.lru_cache(maxsize=16)
+def _vehicle_damping(vehicle: TorsionVehicle, ratio: float, discrete_dampers: bool) -> np.ndarray:
     c = np.zeros((len(vehicle.stations),) * 2)
-    if damping.vehicle_ratio > 0.0:
+    if ratio > 0.0:
         modes = vehicle_modes(vehicle)
         weighted = modes.shapes * vehicle.inertias[None, :]  # rows ζ_iᵀ M
-        per_mode = 2.0 * damping.vehicle_ratio * modes.omega / modes.generalized_inertia
+        per_mode = 2.0 * ratio * modes.omega / modes.generalized_inertia
         c += weighted.T @ (per_mode[:, None] * weighted)
-    if damping.discrete_dampers and vehicle.dampers:
+    if discrete_dampers and vehicle.dampers:
         c += vehicle.damping_matrix()
+    c.flags.writeable = False
     return c

@@ -1,8 +1,8 @@
 """A study sample's model reduced without its eigendecomposition: rational Krylov by structured solves.
 
 A study builds thousands of models that differ from its nominal model by a few percent. Each sample's
-exact reduction needs its eigendecomposition (704 states for the Atlas prony model: most of a sample's
-cost). A global projection basis from the nominal model and a few training samples was tried first: on
+exact reduction needs its eigendecomposition (704 states for the Atlas prony model, 184 for the elastic
+one: most of a sample's cost). A global projection basis from the nominal model and a few training samples was tried first: on
 the Atlas vehicle (40 stations, 70 lightly damped modes below 600 Hz) a ±25 % shear modulus and ±10 %
 stiffness scale move the modes out of any subspace much smaller than the model (peak errors 2e-2 with the
 nominal's balanced subspace, no reduction left once the training samples' were added). Each sample is
@@ -37,10 +37,12 @@ from .statespace import TorsionStateSpace
 
 #: The log grid of interpolation points [Hz], and how lightly damped a nominal pole must be to get its own.
 #: BAND_HZ: the resonances that get their own point lie below it (the chug and its first harmonics; the
-#: study's check measures whether it was enough).
+#: study's check measures whether it was enough). LOG_POINTS: 10 keeps every Atlas law's transfer function
+#: within 1.2e-5 of its largest gain up to 200 Hz (24: 2e-8, but bigger models and 16 ms more a
+#: README-study sample; 6: 1.2e-4; docs/VALIDATION.md section 8).
 BAND_HZ = 300.0
 LOG_BAND_HZ = (0.2, 2000.0)
-LOG_POINTS = 24
+LOG_POINTS = 10
 RESONANCE_DAMPING = 0.2
 
 
@@ -76,11 +78,13 @@ def energy_metric(pieces, v: np.ndarray) -> np.ndarray:
     return np.vstack([top / scale[:, None], v2, *out])
 
 
-def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSpace | None:
-    """The sample's reduced model (module docstring, points 2, 3 and 5), or None if it would be unstable.
+def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSpace:
+    """The sample's reduced model (module docstring, points 2, 3 and 5).
 
     `full`: the sample's full modal model (:func:`modal_model.statespace.to_statespace`, whose modal
-    blocks give the structured solves); `points`: ω_j [rad/s]."""
+    blocks give the structured solves); `points`: ω_j [rad/s]. Stable by construction (the energy metric)
+    up to round-off: whoever decomposes it checks its poles (a study's runner falls back to the full model),
+    so it is not decomposed twice here."""
     pieces = full.modal
     a, b, c, d = (np.asarray(x, dtype=float) for x in (full.ss.A, full.ss.B, full.ss.C, full.ss.D))
     n = pieces.scale.size
@@ -97,8 +101,6 @@ def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSp
     v_full = np.zeros((a.shape[0], v.shape[1]))
     v_full[elastic] = v  # A_e V as (A V) on the elastic rows: no copy of the elastic block of A
     a_r = np.linalg.solve(gram, w.T @ (a @ v_full)[elastic])
-    if np.linalg.eigvals(a_r).real.max() >= 0.0:  # round-off only: the energy projection is passive
-        return None
     k, r = len(rigid), v.shape[1]
     a_new = np.zeros((k + r, k + r))
     a_new[:k, :k] = a[np.ix_(rigid, rigid)]

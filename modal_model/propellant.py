@@ -16,6 +16,7 @@ which puts a spurious root at λ = 0; the rigid rotation p = r is added explicit
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal, get_args
@@ -235,6 +236,15 @@ def find_roots(
     return roots.reshape((*rho.shape, n_roots))
 
 
+@functools.lru_cache(maxsize=64)
+def _roots_of_one_ratio(radius_ratio: float, boundary: Boundary, n_roots: int) -> np.ndarray:
+    """:func:`dimensionless_roots` of one ratio, kept: they depend on the geometry only, and a dispersion
+    study builds thousands of models of one bore whose modulus and vehicle vary (read only)."""
+    roots = dimensionless_roots(radius_ratio, boundary, n_roots)
+    roots.flags.writeable = False
+    return roots
+
+
 def dimensionless_roots(radius_ratio: np.ndarray | float, boundary: Boundary, n_roots: int) -> np.ndarray:
     """The first positive roots t_k = λ_k (R0 − Ri) of the secular equation A-13.
 
@@ -449,7 +459,7 @@ def shear_modes(cylinder: HollowCylinder, n_modes: int = 9, boundary: Boundary =
     n_rigid = 1 if boundary == "free-free" else 0
     lam = np.zeros(n_modes)
     if n_modes > n_rigid:
-        roots = dimensionless_roots(cylinder.radius_ratio, boundary, n_modes - n_rigid)
+        roots = _roots_of_one_ratio(float(cylinder.radius_ratio), boundary, n_modes - n_rigid)
         lam[n_rigid:] = roots / cylinder.thickness
     r_norm = normalization_radius(cylinder, boundary)
     shapes = _BesselShapes(cylinder, boundary, lam, r_norm)

@@ -355,12 +355,15 @@ class ModalPieces:
         e = slice(1 if self.rigid else 0, None)
         n = self.omega.size - e.start
         s = np.asarray(s, dtype=complex)
-        taus = np.array([tau for tau, _ in self.couplings])
-        relax = s[:, None] * taus / (1.0 + s[:, None] * taus)  # (points, branches)
-        branches = self._branch_stiffness
-        matrix = (relax.real @ branches + 1j * (relax.imag @ branches)).reshape(s.size, n, n)
-        matrix += s[:, None, None] * self.damping[e, e] + np.diag(self.omega[e] ** 2)
-        matrix[:, range(n), range(n)] += (s * s)[:, None]
+        matrix = s[:, None, None] * self.damping[e, e]
+        diagonal = matrix.reshape(s.size, n * n)[:, :: n + 1]  # a view: the diagonal of every point's matrix
+        diagonal += self.omega[e] ** 2 + (s * s)[:, None]
+        if self.couplings:
+            taus = np.array([tau for tau, _ in self.couplings])
+            relax = s[:, None] * taus / (1.0 + s[:, None] * taus)  # (points, branches)
+            flat = matrix.reshape(s.size, n * n)
+            flat.real += relax.real @ self._branch_stiffness
+            flat.imag += relax.imag @ self._branch_stiffness
         force = self.force[e].astype(complex)
         u = np.linalg.solve(matrix, np.broadcast_to(force, (s.size, *force.shape)))
         parts = [self.scale[e, None] * u, s[:, None, None] * u] + [

@@ -9,13 +9,14 @@ Two routes (:data:`ROUTES`):
 
 * ``exact``: the full model's modal transient (:mod:`response.transient`, equal to the FMU runtime's ZOH
   stepper to 1e-12).
-* ``reduced`` (the default): a law with internal states (the prony law's Maxwell branches: 520 of the
-  Atlas model's 704 states) is reduced per sample by rational Krylov from structured solves
-  (:mod:`modal_model.projection`), its interpolation points taken once from the nominal model; a model
-  that is only its modes (elastic, quasi-elastic, rigid) runs exact, its eigendecomposition being cheaper
-  than any reduction of it. The reduction's error is measured, not assumed: `check` samples, spread over
-  the study, run on both routes, and the largest relative peak difference per output is the study's
-  record against its `tolerance`.
+* ``reduced`` (the default): every law's model is reduced per sample by rational Krylov from structured
+  solves (:mod:`modal_model.projection`), its interpolation points taken once from the law's nominal
+  model: a few dozen n × n solves in the modal coordinates instead of the first-order eigendecomposition
+  (the prony law's 704 states, of which 520 are Maxwell branch states; 184 for the elastic law), and a
+  smaller model to decompose and step. A reduced model that is unstable by round-off (never seen; the
+  projection is passive) runs exact. The reduction's error is measured, not assumed: `check` samples,
+  spread over the study, run on both routes, and the largest relative peak difference per output is the
+  study's record against its `tolerance`.
 
 Reproducibility: sample k draws its values from its own generator, ``SeedSequence(seed).spawn(N)[k]``, in
 the order the variations are given, and runs with one native thread on every engine, so a sample's inputs
@@ -55,12 +56,12 @@ from .compare import CAUSAL_OUTPUTS, Settings
 from .signals import Chug
 from .study_parts import PartStore
 from .threads import one_thread
-from .transient import modal_transient
+from .transient import ModalTransient, modal_transient
 from .variations import STIFFNESS_SCALE, Variation, parse_variation
 
 #: The routes a study's samples run on.
 ROUTES = {
-    "reduced": "rational Krylov per sample for a law with internal states, exact for the others",
+    "reduced": "every law's model reduced per sample by rational Krylov from structured solves",
     "exact": "every sample's full model",
 }
 #: Samples run on both routes by default, and the largest relative peak difference allowed.
@@ -218,10 +219,12 @@ class _Models:
 
     @functools.cached_property
     def reduced(self) -> _Runner:
-        if not self.points or self.full.modal is None or not self.full.modal.couplings:
+        if not self.points or self.full.modal is None:
             return self.exact
-        model = krylov_reduce(self.full, np.array(self.points))
-        return self.exact if model is None else _runner(model)  # None: unstable by round-off
+        runner = _runner(krylov_reduce(self.full, np.array(self.points)))
+        transient = runner.transient
+        stable = isinstance(transient, ModalTransient) and bool(np.all(transient.lam.real < 0.0))
+        return runner if stable else self.exact  # passive by construction: unstable by round-off only
 
 
 #: The models of the last few distinct systems, per worker process. A sample that changes only [chug]
@@ -511,7 +514,7 @@ def make_study(
     `vary`, `samples` and `seed` from the command line win over the case file's ``[dispersion]`` table
     (``samples``, ``seed``, ``vary = ["FIELD=DIST(A, B)", ...]``), field by field for `vary`. `options`
     must not reduce (the route does): their reduction is set to none. The reduced route's interpolation
-    points come from the nominal model of each law with internal states.
+    points come from each law's nominal model.
     """
     if route not in ROUTES:
         raise InputError("route", f"must be one of {', '.join(ROUTES)}; got {route!r}")
@@ -553,7 +556,7 @@ def make_study(
     if route == "reduced":
         for assumption in chosen:
             nominal = statespace(case, assumption, options)
-            if nominal.modal is not None and nominal.modal.couplings:
+            if nominal.modal is not None:
                 points[assumption] = tuple(float(w) for w in interpolation_points(nominal, BAND_HZ))
     return Study(
         case_name=case.name,

@@ -4,10 +4,15 @@ to 1e-12, tested).
 The FMU runtime's stepper (:mod:`modal_model.zoh`) stays numpy only and steps one history at a time in
 Python. A study runs thousands of 4000-step transients from rest on models it builds once: here the modal
 decomposition is made with an LU of the eigenvectors and LAPACK's condition estimate (no SVD, no explicit
-inverse), and each mode's exact ZOH recursion z_{k+1} = e^{λh} z_k + (e^{λh} − 1)/λ g u_k runs as a
-first-order recursive filter in C (scipy.signal.lfilter), the rigid roll's double integrator as cumulative
-sums; y_k = Re Σ_m cv_m z_{m,k} + the rigid part + D u_k. (An FFT convolution of the modes' impulse
-responses was tried: 1e-11 from the stepper on the lightly damped prony modes, rounding of the long sums.)
+inverse). Each mode's exact ZOH recursion z_{k+1} = e^{λh} z_k + (e^{λh} − 1)/λ g u_k from rest is the
+convolution of u with its impulse response, so the outputs' elastic part is y_k = Σ_{j<k} r_{k−1−j} u_j
+with r_n = Re Σ_m cv_m (e^{λ_m h} − 1)/λ_m g_m e^{nλ_m h}: the outputs' exact discrete impulse response,
+its powers computed as products of two exponentials (e^{(qB+i)λh} = e^{qBλh} e^{iλh}, each correctly
+rounded: no error grows along the history), then one FFT convolution per output. The rigid roll's double
+integrator is cumulative sums; y_k adds it and D u_k. Measured against a first-order recursive filter
+per mode (scipy's lfilter, the previous code): 2.0× faster on the 704-state prony model, 1.6× on the
+184-state elastic one, 0.9 to 1.3× on the 44 to 85-state reduced models; the two agree to 6e-14 of each
+output's peak (measured once against the previous code: docs/VALIDATION.md section 8).
 """
 
 from __future__ import annotations
@@ -15,13 +20,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
+from scipy import fft
 from scipy.linalg import lapack
 
 from modal_model.zoh import ZohStepper
 
 #: Above this condition estimate of the eigenvectors the modal form is not trusted (as the stepper's).
 CONDITION_LIMIT = 1e8
+#: The impulse response's powers: blocks of BLOCK steps, CHUNK steps at a time.
+BLOCK = 64
+CHUNK = 8192
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,26 +44,37 @@ class ModalTransient:
     c_rigid: np.ndarray  # (outputs, 2 per pair): the positions', then the velocities' columns
     d: np.ndarray
 
+    def impulse_response(self, steps: int, h: float, input: int = 0) -> np.ndarray:
+        """r_n, n = 0 … steps − 1, of the elastic modes (module docstring): (outputs, steps)."""
+        lh = self.lam * h
+        small = np.abs(lh) < 1e-8
+        integral = np.where(small, h * (1.0 + 0.5 * lh), np.expm1(lh) / np.where(small, 1.0, self.lam))
+        residue = self.weight[:, :, input] * integral[None, :]  # (outputs, modes)
+        within = np.exp(lh[:, None] * np.arange(BLOCK)[None, :])  # e^{iλh}, i < BLOCK
+        response = np.empty((residue.shape[0], steps))
+        for start in range(0, steps, CHUNK):  # memory bounded for long histories
+            count = min(CHUNK, steps - start)
+            blocks = -(-count // BLOCK)
+            first = np.exp(lh[:, None] * (start + BLOCK * np.arange(blocks))[None, :])  # e^{qBλh}
+            power = (first[:, :, None] * within[:, None, :]).reshape(lh.size, -1)[:, :count]
+            response[:, start : start + count] = residue.real @ power.real - residue.imag @ power.imag
+        return response
+
     def simulate(self, u: np.ndarray, h: float, input: int = 0) -> np.ndarray:
         """Outputs on a uniform grid from rest, u[k] held over step k: (N, outputs), or (N, outputs, k) for
         several histories u (N, k) at once (as :meth:`ZohStepper.simulate`)."""
         u = np.asarray(u, dtype=float)
         single = u.ndim == 1
         u2 = u[:, None] if single else u
-        lh = self.lam * h
-        small = np.abs(lh) < 1e-8
-        integral = np.where(small, h * (1.0 + 0.5 * lh), np.expm1(lh) / np.where(small, 1.0, self.lam))
-        decay = np.exp(lh)
         n_t, n_u = u2.shape
         y = np.zeros((n_t, self.d.shape[0], n_u))
-        weight = self.weight[:, :, input]  # (outputs, modes)
-        chunk = max(1, int(2e7 // max(self.lam.size * n_t, 1)))  # histories per pass: bounded memory
-        for start in range(0, n_u, chunk):
-            part = u2[:, start : start + chunk]
-            z = np.empty((self.lam.size, n_t, part.shape[1]), dtype=complex)
-            for m in range(self.lam.size):  # z_{k+1} = e z_k + (e − 1)/λ u_k, in C
-                z[m] = signal.lfilter([0.0, integral[m]], [1.0, -decay[m]], part, axis=0)
-            y[:, :, start : start + chunk] = np.moveaxis(np.tensordot(weight, z, axes=(1, 0)).real, 0, 1)
+        if self.lam.size and n_t > 1:
+            response = self.impulse_response(n_t - 1, h, input)
+            size = fft.next_fast_len(2 * n_t - 2, real=True)
+            spectrum = fft.rfft(response, size, axis=1)  # (outputs, frequencies)
+            for k in range(n_u):  # y_k = Σ_{j<k} r_{k−1−j} u_j
+                drive = fft.rfft(u2[:-1, k], size)
+                y[1:, :, k] = fft.irfft(spectrum * drive[None, :], size, axis=1)[:, : n_t - 1].T
         for k, (rate, gain) in enumerate(zip(self.rigid_rate, self.rigid_gain[:, input], strict=True)):
             velocity = np.concatenate([np.zeros((1, u2.shape[1])), np.cumsum(gain * h * u2, axis=0)[:-1]])
             drive = np.concatenate([np.zeros((1, u2.shape[1])), (0.5 * gain * h * u2)[:-1]])

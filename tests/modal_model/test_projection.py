@@ -41,13 +41,14 @@ def test_it_interpolates_every_output_at_its_points(prony):
 
 
 def test_off_its_points_it_stays_close_and_is_much_smaller(prony):
-    """Between the points, up to 200 Hz (the chug and its harmonics): 2e-8 of each output's largest gain
-    measured; at the 300 Hz band edge, between the last resonance point and the log grid's next, 1e-3."""
+    """Between the points, up to 200 Hz (the chug and its harmonics): 1.2e-5 of each output's largest gain
+    measured with the 10-point log grid (2e-8 with 24 points, a bigger model for every sample); at the
+    300 Hz band edge, between the last resonance point and the log grid's next, 1e-3."""
     full, _points, reduced = prony
     omega = 2 * np.pi * np.geomspace(1.0, 200.0, 97)
     exact, approx = _h(full, omega), _h(reduced, omega)
     scale = np.abs(exact).max(axis=0)
-    assert (np.abs(approx - exact) <= 1e-6 * scale).all()
+    assert (np.abs(approx - exact) <= 3e-5 * scale).all()
     assert reduced.nstates < full.nstates / 5
     assert reduced.settings["reduction"]["full_states"] == full.nstates
 
@@ -96,7 +97,6 @@ def test_a_sample_far_from_the_nominal_is_stable_with_the_nominal_s_points(
     case = case.with_section("vehicle", dataclasses.replace(section, springs=springs))
     full = full_model(case, "prony")
     reduced = krylov_reduce(full, points)
-    assert reduced is not None
     lam = np.linalg.eigvals(np.asarray(reduced.ss.A)[2:, 2:])
     assert lam.real.max() < 0
     omega = 2 * np.pi * np.array([20.0, 40.0, 80.0])

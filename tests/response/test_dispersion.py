@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modal_model import load_case
-from modal_model.models import FULL
+from modal_model.models import FULL, case_models
 from response.cli import main
 from response.compare import Settings, run_comparison
 from response.dispersion import batches
@@ -128,9 +128,10 @@ def test_nothing_varied_gives_zero_spread_and_the_compare_peaks(tmp_path):
             measured = check["per_output"][assumption][output]
             assert abs(reduced - exact["max"]) <= measured * exact["max"] * (1 + 1e-9) + 1e-300
     models = runs["reduced"]["route"]["models"]
-    assert models["prony"]["method"].startswith("rational Krylov") and models["elastic"]["method"].startswith(
-        "exact"
-    )
+    assert all(m["method"].startswith("rational Krylov") for m in models.values())
+    full_states = {a: m.nstates for a, m in case_models(case, FULL).items()}
+    for assumption, model in models.items():
+        assert model["states_max"] < full_states[assumption]
     assert models["prony"]["states_max"] < 704 / 5
     assert "Nothing is varied" in (out / "report.md").read_text()
 

@@ -16,9 +16,10 @@ README_VARY = [
     "--vary", "chug.frequency=normal(40 Hz, 2 Hz)",
     "--vary", "vehicle.stiffness_scale=lognormal(1, 1.05)",
 ]  # fmt: skip
-#: The Atlas prony model with two shear modes per slice (224 states, its exact route 25 ms a sample):
-#: a 200-sample study on both routes in seconds.
-SMALL_PRONY = ["--assumption", "prony", "--propellant-modes", "2", "--duration", "0.5 s"]
+#: The Atlas models with two shear modes per slice (prony 224 states, its exact route 25 ms a sample): a
+#: 200-sample study on both routes in seconds.
+SMALL = ["--propellant-modes", "2", "--duration", "0.5 s"]
+SMALL_PRONY = ["--assumption", "prony", *SMALL]
 
 
 def _samples(out):
@@ -26,21 +27,25 @@ def _samples(out):
 
 
 def test_reduced_equals_exact_on_every_sample_of_a_200_sample_study(tmp_path, capsys):
-    """Every sample run on both routes (`--check 200`); each sample's every peak compared here, from the
-    saved parts, not through the study's own summary."""
+    """Every sample of every law run on both routes (`--check 200`); each sample's every peak compared
+    here, from the saved parts, not through the study's own summary."""
     out = tmp_path / "d"
     argv = ["dispersion", "atlas-fire", "--out", str(out), "--samples", "200", "--check", "200"]
-    code = main([*argv, *SMALL_PRONY, "--scheduler", "synchronous", "--seed", "4", *README_VARY])
+    code = main([*argv, *SMALL, "--scheduler", "synchronous", "--seed", "4", *README_VARY])
     assert code == 0, capsys.readouterr().err
     samples = _samples(out)
     assert [s["index"] for s in samples] == list(range(200))
     worst = 0.0
     for s in samples:
-        reduced, exact = s["peaks"]["prony"], s["exact"]["prony"]
-        assert reduced.keys() == exact.keys()
-        for output, value in exact.items():
-            assert value > 0
-            worst = max(worst, abs(reduced[output] - value) / value)
+        assert s["peaks"].keys() == s["exact"].keys() == {"elastic", "viscoelastic", "prony", "rigid"}
+        for assumption, exact in s["exact"].items():
+            reduced = s["peaks"][assumption]
+            assert reduced.keys() == exact.keys()
+            for output, value in exact.items():
+                if value == 0.0:  # what a rigid propellant does not do: nothing on either route
+                    assert reduced[output] == 0.0, (assumption, output)
+                else:
+                    worst = max(worst, abs(reduced[output] - value) / value)
         assert s["states"]["prony"] < 224 / 3
     assert 0 < worst <= 1e-4
     check = json.loads((out / "summary.json").read_text())["route"]["check"]
