@@ -29,8 +29,19 @@ README_STUDY = [
 ]
 
 
+def _fastest(work, repeats: int = 3) -> tuple[float, object]:
+    """The least of `repeats` wall times [ms] of ``work()`` (warm: the first call pays for allocations) and
+    its result."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = work()
+        times.append(time.perf_counter() - start)
+    return 1e3 * min(times), result
+
+
 def sample_breakdown(case) -> str:
-    """One sample's cost per assumption: the full model, each route's transient set-up, the transient."""
+    """One sample's cost per assumption (least of 3): the full model, each route's set-up and transient."""
     from modal_model.models import FULL, statespace
     from modal_model.projection import interpolation_points, krylov_reduce
     from response.signals import Chug
@@ -40,30 +51,18 @@ def sample_breakdown(case) -> str:
     parts = []
     with one_thread():
         for assumption in case.assumptions():
-            t0 = time.perf_counter()
-            full = statespace(case, assumption, FULL)
-            t1 = time.perf_counter()
-            exact = modal_transient(full)
-            t2 = time.perf_counter()
-            exact.simulate(torque, 5e-4)
-            t3 = time.perf_counter()
-            text = (
-                f"{assumption} ({full.nstates} states): model {1e3 * (t1 - t0):.0f} ms, exact eig "
-                f"{1e3 * (t2 - t1):.0f} ms + transient {1e3 * (t3 - t2):.0f} ms"
+            t_model, full = _fastest(lambda a=assumption: statespace(case, a, FULL))
+            t_eig, exact = _fastest(lambda m=full: modal_transient(m))
+            t_run, _ = _fastest(lambda e=exact: e.simulate(torque, 5e-4))
+            points = interpolation_points(full)
+            t_krylov, reduced = _fastest(lambda m=full, p=points: krylov_reduce(m, p))
+            t_eig_r, fast = _fastest(lambda m=reduced: modal_transient(m))
+            t_run_r, _ = _fastest(lambda e=fast: e.simulate(torque, 5e-4))
+            parts.append(
+                f"{assumption} ({full.nstates} states): model {t_model:.1f} ms; exact: eig {t_eig:.1f} ms + "
+                f"transient {t_run:.1f} ms; reduced: Krylov to {reduced.nstates} states ({points.size} "
+                f"points) {t_krylov:.1f} ms + eig {t_eig_r:.1f} ms + transient {t_run_r:.1f} ms"
             )
-            if full.modal is not None and full.modal.couplings:
-                points = interpolation_points(full)
-                t4 = time.perf_counter()
-                reduced = krylov_reduce(full, points)
-                fast = modal_transient(reduced)
-                t5 = time.perf_counter()
-                fast.simulate(torque, 5e-4)
-                t6 = time.perf_counter()
-                text += (
-                    f"; Krylov to {reduced.nstates} states + eig {1e3 * (t5 - t4):.0f} ms + transient "
-                    f"{1e3 * (t6 - t5):.0f} ms"
-                )
-            parts.append(text)
     return "\n  ".join(parts)
 
 

@@ -2,11 +2,11 @@
 
 A study builds thousands of models that differ from its nominal model by a few percent. Each sample's
 exact reduction needs its eigendecomposition (704 states for the Atlas prony model, 184 for the elastic
-one: most of a sample's cost). A global projection basis from the nominal model and a few training samples was tried first: on
-the Atlas vehicle (40 stations, 70 lightly damped modes below 600 Hz) a ±25 % shear modulus and ±10 %
-stiffness scale move the modes out of any subspace much smaller than the model (peak errors 2e-2 with the
-nominal's balanced subspace, no reduction left once the training samples' were added). Each sample is
-reduced on its own instead, by moment matching:
+one: most of a sample's cost). A global projection basis from the nominal model and a few training
+samples was tried first: on the Atlas vehicle (40 stations, 70 lightly damped modes below 600 Hz) a
+±25 % shear modulus and ±10 % stiffness scale move the modes out of any subspace much smaller than the
+model (peak errors 2e-2 with the nominal's balanced subspace, no reduction left once the training
+samples' were added). Each sample is reduced on its own instead, by moment matching:
 
 1. The sample's full modal model is cheap to write down (its undamped modes come from an n × n symmetric
    eigenproblem, 92 for Atlas; only the first-order eigendecomposition is expensive).

@@ -388,13 +388,20 @@ class DispersionResult:
 
 def _engine(scheduler: str, workers: int | None):
     """(client, cluster, workers, description) of a Dask engine."""
+    import dask
     from dask.distributed import Client, LocalCluster
 
     if scheduler == "local":
         count = workers or os.cpu_count() or 1
-        cluster = LocalCluster(
-            n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=40
-        )
+        # Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which also turns off glibc's dynamic
+        # mmap threshold: every array above 128 kB is then mapped, faulted in and unmapped again, and a
+        # sample took 85 ms in a worker against 62 ms in this process (measured). Unset for our workers.
+        # Logs: CRITICAL only, since a task's failure reaches the study through its future; what the
+        # workers log at ERROR is shutdown races (a heartbeat to the closing scheduler, with a traceback).
+        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+            cluster = LocalCluster(
+                n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=50
+            )
         return Client(cluster), cluster, count, f"dask LocalCluster ({count} worker processes)"
     try:
         client = Client(scheduler, timeout="5s")
