@@ -393,12 +393,17 @@ def _engine(scheduler: str, workers: int | None):
 
     if scheduler == "local":
         count = workers or os.cpu_count() or 1
-        # Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which also turns off glibc's dynamic
-        # mmap threshold: every array above 128 kB is then mapped, faulted in and unmapped again, and a
-        # sample took 85 ms in a worker against 62 ms in this process (measured). Unset for our workers.
-        # Logs: CRITICAL only, since a task's failure reaches the study through its future; what the
-        # workers log at ERROR is shutdown races (a heartbeat to the closing scheduler, with a traceback).
-        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+        # Two Dask defaults cost a study a third of its speed (measured, a README-study sample in a worker
+        # against 62 ms in this process): MALLOC_TRIM_THRESHOLD_=65536 also turns off glibc's dynamic mmap
+        # threshold, so every array above 128 kB is mapped, faulted in and unmapped again (85 ms); the
+        # statistical profiler samples the task's stack every 10 ms, taking the GIL (69 ms). Both off here
+        # (65 ms). Logs: CRITICAL only, since a task's failure reaches the study through its future; what
+        # the workers log at ERROR is shutdown races (a heartbeat to the closing scheduler, a traceback).
+        worker_settings = {
+            "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+            "distributed.worker.profile.enabled": False,
+        }
+        with dask.config.set(worker_settings):
             cluster = LocalCluster(
                 n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=50
             )
