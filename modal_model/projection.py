@@ -15,8 +15,9 @@ samples' were added). Each sample is reduced on its own instead, by moment match
    (:meth:`modal_model.statespace.ModalPieces.elastic_resolvent`): the branch structure solved, not
    stored.
 3. V = an orthonormal basis of those vectors (real and imaginary parts, and s = 0); the sample's reduced
-   model is the projection A_r = (WᵀV)⁻¹ Wᵀ A_e V, B_r = (WᵀV)⁻¹ Wᵀ B_e, C_r = C_e V with W of point 5,
-   with its exact feedthrough D and its rigid roll's exact double integrator. Since the columns of V span
+   model is the projection A_r = (WᵀV)⁻¹ Wᵀ A_e V (A_e V from the blocks too), B_r = (WᵀV)⁻¹ Wᵀ B_e,
+   C_r = C_e V with W of point 5, with its exact feedthrough D and its rigid roll's exact double
+   integrator. Since the columns of V span
    the resolvent at every s_j, it interpolates the sample's transfer function there for every output
    (input-side moment matching, whatever W).
 4. The points: the nominal model's lightly damped resonances in the band that drives the response (a
@@ -32,6 +33,7 @@ import dataclasses
 
 import control
 import numpy as np
+from scipy import linalg
 
 from .statespace import TorsionStateSpace
 
@@ -94,13 +96,14 @@ def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSp
     x = pieces.elastic_resolvent(points_s)  # (points, states, inputs)
     x = np.moveaxis(x, 1, 0).reshape(x.shape[1], -1)
     columns = [x[:, : b.shape[1]].real, x[:, b.shape[1] :].real, x[:, b.shape[1] :].imag]
-    u, s, _ = np.linalg.svd(np.hstack(columns), full_matrices=False)
-    v = u[:, s > 1e-11 * s[0]]
+    # an orthonormal basis of their span: QR with column pivoting, |R_jj| revealing the rank (half the
+    # cost of an SVD here; the low log points repeat the static vector, so some columns drop)
+    q, r, _ = linalg.qr(np.hstack(columns), mode="economic", pivoting=True, check_finite=False)
+    size = np.abs(np.diag(r))
+    v = q[:, size > 1e-11 * size[0]]
     w = energy_metric(pieces, v)
     gram = w.T @ v
-    v_full = np.zeros((a.shape[0], v.shape[1]))
-    v_full[elastic] = v  # A_e V as (A V) on the elastic rows: no copy of the elastic block of A
-    a_r = np.linalg.solve(gram, w.T @ (a @ v_full)[elastic])
+    a_r = np.linalg.solve(gram, w.T @ pieces.elastic_times(v))
     k, r = len(rigid), v.shape[1]
     a_new = np.zeros((k + r, k + r))
     a_new[:k, :k] = a[np.ix_(rigid, rigid)]
