@@ -63,6 +63,25 @@ def test_its_rigid_roll_is_the_full_model_s(prony):
     np.testing.assert_allclose(_h(reduced, low), _h(full, low), rtol=1e-6)
 
 
+@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
+def test_the_structured_operators_are_the_state_space_s(assumption):
+    """What the reduction uses instead of the first-order matrix: A_e V from the modal blocks, and the
+    resolvent from n × n solves, against the assembled A_e (a dense product and a dense solve)."""
+    full = full_model(ATLAS, assumption)
+    pieces = full.modal
+    a, b = np.asarray(full.ss.A), np.asarray(full.ss.B)
+    n = pieces.scale.size
+    elastic = np.setdiff1d(np.arange(a.shape[0]), [0, n])
+    a_e = a[np.ix_(elastic, elastic)]
+    v = np.random.default_rng(1).standard_normal((elastic.size, 5))
+    product = a_e @ v
+    assert np.abs(pieces.elastic_times(v) - product).max() <= 1e-13 * np.abs(product).max()
+    s = np.array([0.0, 2j * np.pi * 40.0, -3.0 + 2j * np.pi * 250.0])
+    for point, x in zip(s, pieces.elastic_resolvent(s), strict=True):
+        dense = np.linalg.solve(point * np.eye(elastic.size) - a_e, b[elastic])
+        assert np.abs(x - dense).max() <= 1e-9 * np.abs(dense).max()
+
+
 def test_the_energy_metric_makes_the_elastic_part_dissipative(prony):
     """Π A_e + A_eᵀ Π ≤ 0 with Π from energy_metric applied to the identity: why the projection is stable."""
     full, _, _ = prony
