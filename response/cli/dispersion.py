@@ -68,8 +68,8 @@ def register(sub) -> None:
     p.add_argument(
         "--exact",
         action="store_true",
-        help="every sample on the exact route (its full model); default: the reduced route, a law with "
-        "internal states (prony) reduced per sample by rational Krylov, its error measured by --check",
+        help="every sample on the exact route (its full model); default: the reduced route, every law's "
+        "model reduced per sample by rational Krylov, its error measured by --check",
     )
     p.add_argument(
         "--check",
