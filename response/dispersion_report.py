@@ -118,7 +118,7 @@ def _route_lines(route: dict) -> list[str]:
     lines = [
         f"## Route: {route['name']}",
         "",
-        f"{route['description']}.",
+        f"{route['description'][0].upper()}{route['description'][1:]}.",
         "",
         "| assumption | model | states |",
         "|---|---|---|",
