@@ -51,9 +51,6 @@ OutputKind = Literal["angle", "rate", "accel"]
 
 #: ``keep``: the rigid roll in the model (default); ``exclude``: the elastic part only.
 RIGID_ROLL = ("keep", "exclude")
-#: Resolvent points assembled and solved together: 8 matrices of the Atlas model's 91 modes (1 MB) stay in
-#: a core's cache; all 46 at once (6 MB) made a README-study sample 10 % slower (measured, 58 against 64 ms).
-POINTS_PER_SOLVE = 8
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -373,15 +370,9 @@ class ModalPieces:
         """(s I − A_e)⁻¹ B_e of the elastic states (all but the rigid pair) at every point of `s`, shape
         (points, states, inputs), by solves in the modal coordinates, n × n instead of the first-order size:
         (s² + s C̃ + Ω² + Σ E_iᵀ E_i sτ_i/(1 + sτ_i)) u = f̃, then x = [Ω u; s u; E_i u / (1 + sτ_i)]."""
-        s = np.asarray(s, dtype=complex)
-        blocks = [
-            self._resolvent_block(s[k : k + POINTS_PER_SOLVE]) for k in range(0, s.size, POINTS_PER_SOLVE)
-        ]
-        return np.concatenate(blocks) if blocks else self._resolvent_block(s)
-
-    def _resolvent_block(self, s: np.ndarray) -> np.ndarray:
         e = slice(1 if self.rigid else 0, None)
         n = self.omega.size - e.start
+        s = np.asarray(s, dtype=complex)
         matrix = s[:, None, None] * self.damping[e, e]
         diagonal = matrix.reshape(s.size, n * n)[:, :: n + 1]  # a view: the diagonal of every point's matrix
         diagonal += self.omega[e] ** 2 + (s * s)[:, None]
