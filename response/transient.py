@@ -9,10 +9,10 @@ convolution of u with its impulse response, so the outputs' elastic part is y_k 
 with r_n = Re Σ_m cv_m (e^{λ_m h} − 1)/λ_m g_m e^{nλ_m h}: the outputs' exact discrete impulse response,
 its powers computed as products of two exponentials (e^{(qB+i)λh} = e^{qBλh} e^{iλh}, each correctly
 rounded: no error grows along the history), then one FFT convolution per output. The rigid roll's double
-integrator is cumulative sums; y_k adds it and D u_k. Measured against a first-order recursive filter
-per mode (scipy's lfilter, the previous code): 2.0× faster on the 704-state prony model, 1.6× on the
-184-state elastic one, 0.9 to 1.3× on the 44 to 85-state reduced models; the two agree to 6e-14 of each
-output's peak (measured once against the previous code: docs/VALIDATION.md section 8).
+integrator is cumulative sums; y_k adds it and D u_k. Against the previous code, a first-order
+recursive filter per mode (scipy's lfilter), measured once: 2.0× faster on the 704-state prony model,
+1.6× on the 184-state elastic one, 0.9 to 1.3× on the 44 to 85-state reduced models, the two within
+6e-14 of each output's peak (docs/VALIDATION.md section 8).
 """
 
 from __future__ import annotations
