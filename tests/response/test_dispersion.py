@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,7 @@ from modal_model import load_case
 from modal_model.models import FULL, case_models
 from response.cli import main
 from response.compare import Settings, run_comparison
-from response.dispersion import batches
+from response.dispersion import _engine, batches
 from response.signals import Chug
 from response.variations import parse_variation
 
@@ -70,6 +71,25 @@ def test_every_engine_gives_the_same_samples_bit_for_bit(tmp_path, cluster, caps
     assert {"samples.csv", "summary.json", "exceedance.png", "sensitivity.png", "report.md"} <= {
         p.name for p in outs["sync"].iterdir()
     }
+
+
+def _worker_settings() -> tuple[str | None, bool]:
+    import dask
+
+    return os.environ.get("MALLOC_TRIM_THRESHOLD_"), dask.config.get("distributed.worker.profile.enabled")
+
+
+def test_local_workers_start_without_dask_s_trim_threshold_and_profiler(monkeypatch):
+    """The two Dask defaults that cost a study a third of its speed (docs/VALIDATION.md section 8) are off
+    in the embedded cluster's worker processes, whatever this process was started with."""
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    client, cluster, count, _ = _engine("local", 1)
+    try:
+        assert count == 1
+        assert list(client.run(_worker_settings).values()) == [(None, False)]
+    finally:
+        client.close()
+        cluster.close()
 
 
 @given(samples=st.integers(1, 20000))
