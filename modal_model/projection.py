@@ -64,20 +64,9 @@ def energy_metric(pieces, v: np.ndarray) -> np.ndarray:
     |E_i u − β_i|²/τ_i) ≤ 0, so the projection A_r = (Vᵀ Π V)⁻¹ Vᵀ Π A V is stable for any V: the Galerkin
     projection in the Euclidean product was unstable for one prony sample in ten."""
     first = 1 if pieces.rigid else 0
-    scale, omega = pieces.scale[first:], pieces.omega[first:]
-    n = scale.size
-    v1, v2, rest = v[:n], v[n : 2 * n], v[2 * n :]
-    u1 = v1 / scale[:, None]
-    top = (omega**2)[:, None] * u1
-    out, start = [], 0
-    for _, coupling in pieces.couplings:
-        e = coupling[:, first:]
-        block = rest[start : start + e.shape[0]]
-        strain = e @ u1 - block  # E u − β
-        top = top + e.T @ strain
-        out.append(-strain)
-        start += e.shape[0]
-    return np.vstack([top / scale[:, None], v2, *out])
+    u, rate, strains, force = pieces.elastic_parts(v)
+    top = (pieces.omega[first:] ** 2)[:, None] * u + force
+    return np.vstack([top / pieces.scale[first:, None], rate, *(-strain for strain in strains)])
 
 
 def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSpace:

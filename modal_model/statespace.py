@@ -348,23 +348,29 @@ class ModalPieces:
             return np.zeros((0, (self.omega.size - e.start) ** 2))
         return np.stack([(c[:, e].T @ c[:, e]).ravel() for _, c in self.couplings])
 
+    def elastic_parts(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[np.ndarray], np.ndarray]:
+        """The row blocks of elastic-state columns V = [Ω u; u̇; β_i] as (u, u̇, the branches' strains
+        E_i u − β_i, their force Σ E_iᵀ (E_i u − β_i)): what A_e V and the energy metric are made of."""
+        e = slice(1 if self.rigid else 0, None)
+        n = self.scale.size - e.start
+        u, rate, rest = v[:n] / self.scale[e, None], v[n : 2 * n], v[2 * n :]
+        strains, force, start = [], np.zeros_like(u), 0
+        for _, coupling in self.couplings:
+            strain = coupling[:, e] @ u - rest[start : start + coupling.shape[0]]
+            force += coupling[:, e].T @ strain
+            strains.append(strain)
+            start += coupling.shape[0]
+        return u, rate, strains, force
+
     def elastic_times(self, v: np.ndarray) -> np.ndarray:
         """A_e V for the elastic states (all but the rigid pair) from the blocks, without the first-order
         matrix (704 × 704 for the Atlas prony model): with V = [Ω u; u̇; β_i] row blocks, A_e V =
         [Ω u̇; −Ω² u − C̃ u̇ − Σ E_iᵀ (E_i u − β_i); (E_i u − β_i)/τ_i]."""
         e = slice(1 if self.rigid else 0, None)
-        omega, scale = self.omega[e], self.scale[e]
-        n = scale.size
-        x, rate, rest = v[:n], v[n : 2 * n], v[2 * n :]
-        u = x / scale[:, None]
-        accel = -(omega**2)[:, None] * u - self.damping[e, e] @ rate
-        branches, start = [], 0
-        for tau, coupling in self.couplings:
-            strain = coupling[:, e] @ u - rest[start : start + coupling.shape[0]]  # E_i u − β_i
-            accel -= coupling[:, e].T @ strain
-            branches.append(strain / tau)
-            start += coupling.shape[0]
-        return np.vstack([scale[:, None] * rate, accel, *branches])
+        u, rate, strains, force = self.elastic_parts(v)
+        accel = -(self.omega[e] ** 2)[:, None] * u - self.damping[e, e] @ rate - force
+        branches = [strain / tau for strain, (tau, _) in zip(strains, self.couplings, strict=True)]
+        return np.vstack([self.scale[e, None] * rate, accel, *branches])
 
     def elastic_resolvent(self, s: np.ndarray) -> np.ndarray:
         """(s I − A_e)⁻¹ B_e of the elastic states (all but the rigid pair) at every point of `s`, shape

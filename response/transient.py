@@ -38,7 +38,6 @@ class ModalTransient:
 
     lam: np.ndarray  # one eigenvalue of each conjugate pair, and the real ones
     weight: np.ndarray  # (outputs, modes, inputs): cv_m g_m, the pairs' already doubled
-    rigid: list[tuple[int, int]]
     rigid_rate: np.ndarray
     rigid_gain: np.ndarray  # (pairs, inputs)
     c_rigid: np.ndarray  # (outputs, 2 per pair): the positions', then the velocities' columns
@@ -116,7 +115,6 @@ def modal_transient(model) -> ModalTransient:
     return ModalTransient(
         lam=lam[keep],
         weight=weight,
-        rigid=rigid,
         rigid_rate=np.array([a[i, j] for i, j in rigid]),
         rigid_gain=b[[j for _, j in rigid]].reshape(len(rigid), b.shape[1]),
         c_rigid=c[:, pairs],
