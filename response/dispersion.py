@@ -393,12 +393,13 @@ def _engine(scheduler: str, workers: int | None):
 
     if scheduler == "local":
         count = workers or os.cpu_count() or 1
-        # Two Dask defaults cost a study a third of its speed (measured, a README-study sample in a worker
-        # against 62 ms in this process): MALLOC_TRIM_THRESHOLD_=65536 also turns off glibc's dynamic mmap
-        # threshold, so every array above 128 kB is mapped, faulted in and unmapped again (85 ms); the
-        # statistical profiler samples the task's stack every 10 ms, taking the GIL (69 ms). Both off here
-        # (65 ms). Logs: CRITICAL only, since a task's failure reaches the study through its future; what
-        # the workers log at ERROR is shutdown races (a heartbeat to the closing scheduler, a traceback).
+        # Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which also turns off glibc's
+        # dynamic mmap threshold: every array above 128 kB is then mapped, faulted in and unmapped again,
+        # and a README-study sample took 85 ms in a worker against 62 ms in this process (the variable alone
+        # in a plain process, two alternated runs: 63 -> 75 ms). Unset here. The statistical profiler is
+        # off too: nothing here reads it (no measurable effect, repeated). Logs: CRITICAL only, since a
+        # task's failure reaches the study through its future; what the workers log at ERROR is shutdown
+        # races (a heartbeat to the closing scheduler, with a traceback).
         worker_settings = {
             "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
             "distributed.worker.profile.enabled": False,
