@@ -44,6 +44,7 @@ def sample_breakdown(case) -> str:
     """One sample's cost per assumption (least of 3): the full model, each route's set-up and transient."""
     from modal_model.models import FULL, statespace
     from modal_model.projection import interpolation_points, krylov_reduce
+    from response.lifted import LiftedTransient
     from response.signals import Chug
     from response.transient import modal_transient
 
@@ -56,12 +57,12 @@ def sample_breakdown(case) -> str:
             t_run, _ = _fastest(lambda e=exact: e.simulate(torque, 5e-4))
             points = interpolation_points(full)
             t_krylov, reduced = _fastest(lambda m=full, p=points: krylov_reduce(m, p))
-            t_eig_r, fast = _fastest(lambda m=reduced: modal_transient(m))
-            t_run_r, _ = _fastest(lambda e=fast: e.simulate(torque, 5e-4))
+            arrays = [np.asarray(x) for x in (reduced.ss.A, reduced.ss.B, reduced.ss.C, reduced.ss.D)]
+            t_run_r, _ = _fastest(lambda a=arrays: LiftedTransient(*a).simulate(torque, 5e-4))
             parts.append(
                 f"{assumption} ({full.nstates} states): model {t_model:.1f} ms; exact: eig {t_eig:.1f} ms + "
                 f"transient {t_run:.1f} ms; reduced: Krylov to {reduced.nstates} states ({points.size} "
-                f"points) {t_krylov:.1f} ms + eig {t_eig_r:.1f} ms + transient {t_run_r:.1f} ms"
+                f"points) {t_krylov:.1f} ms + lifted transient {t_run_r:.1f} ms (its matrices included)"
             )
     return "\n  ".join(parts)
 

@@ -46,6 +46,9 @@ BAND_HZ = 300.0
 LOG_BAND_HZ = (0.2, 2000.0)
 LOG_POINTS = 10
 RESONANCE_DAMPING = 0.2
+#: The energy growth rate [1/s] a reduced model is certified below (:func:`certify_passive`): the energy of
+#: a 2 s chug transient could then grow by 2e-6 at most, far below a study's tolerance.
+GROWTH_LIMIT = 1e-6
 
 
 def interpolation_points(nominal: TorsionStateSpace, band_hz: float = BAND_HZ) -> np.ndarray:
@@ -69,33 +72,50 @@ def energy_metric(pieces, v: np.ndarray) -> np.ndarray:
     return np.vstack([top / pieces.scale[first:, None], rate, *(-strain for strain in strains)])
 
 
+def certify_passive(gram: np.ndarray, h_r: np.ndarray, rate: float = GROWTH_LIMIT) -> bool:
+    """Whether the reduced elastic energy E = ½ xᵀ G x (G = Vᵀ Π V) grows no faster than `rate` [1/s] for
+    ẋ = G⁻¹ H x (H = Vᵀ Π A V): dE/dt = ½ xᵀ (H + Hᵀ) x, so E(t) ≤ e^{rate t} E(0) wherever
+    rate G − (H + Hᵀ) is positive definite, which one Cholesky factorization decides. In exact arithmetic
+    H + Hᵀ = −2 Vᵀ R V ≤ 0 (the dissipation, :func:`energy_metric`): the reduced model is stable and any
+    rate > 0 passes; round-off leaves its largest generalized eigenvalue near 1e-12/s on Atlas."""
+    try:
+        np.linalg.cholesky(rate * gram - (h_r + h_r.T))
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
 def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSpace:
     """The sample's reduced model (module docstring, points 2, 3 and 5).
 
     `full`: the sample's full modal model (:func:`modal_model.statespace.to_statespace`, whose modal
     blocks give the structured solves); `points`: ω_j [rad/s]. Stable by construction (the energy metric)
-    up to round-off: whoever decomposes it checks its poles (a study's runner falls back to the full model),
-    so it is not decomposed twice here."""
-    pieces = full.modal
-    a, b, c, d = (np.asarray(x, dtype=float) for x in (full.ss.A, full.ss.B, full.ss.C, full.ss.D))
-    n = pieces.scale.size
+    up to round-off, which its record's certificate checks without an eigendecomposition (``passive``:
+    its energy grows no faster than :data:`GROWTH_LIMIT`, :func:`certify_passive`); a study's runner falls
+    back to the full model where it does not hold."""
+    pieces = full.modal  # the blocks only: the full model's first-order matrix is never built
+    b, c, d = pieces.input_matrix(), pieces.c, pieces.d
+    n, n_u = pieces.scale.size, b.shape[1]
     rigid = [0, n] if pieces.rigid else []
-    elastic = np.setdiff1d(np.arange(a.shape[0]), rigid)
+    elastic = np.setdiff1d(np.arange(b.shape[0]), rigid)
     points_s = np.concatenate([[0.0], 1j * np.asarray(points, dtype=float)])
     x = pieces.elastic_resolvent(points_s)  # (points, states, inputs)
     x = np.moveaxis(x, 1, 0).reshape(x.shape[1], -1)
-    columns = [x[:, : b.shape[1]].real, x[:, b.shape[1] :].real, x[:, b.shape[1] :].imag]
+    columns = [x[:, :n_u].real, x[:, n_u:].real, x[:, n_u:].imag]
     # an orthonormal basis of their span: QR with column pivoting, |R_jj| revealing the rank (half the
     # cost of an SVD here; the low log points repeat the static vector, so some columns drop)
     q, r, _ = linalg.qr(np.hstack(columns), mode="economic", pivoting=True, check_finite=False)
     size = np.abs(np.diag(r))
     v = q[:, size > 1e-11 * size[0]]
     w = energy_metric(pieces, v)
-    gram = w.T @ v
-    a_r = np.linalg.solve(gram, w.T @ pieces.elastic_times(v))
+    gram = 0.5 * (w.T @ v + v.T @ w)  # Vᵀ Π V, positive definite
+    h_r = w.T @ pieces.elastic_times(v)  # Vᵀ Π A V
+    lower = np.linalg.cholesky(gram)
+    a_r = linalg.cho_solve((lower, True), h_r, check_finite=False)
     k, r = len(rigid), v.shape[1]
     a_new = np.zeros((k + r, k + r))
-    a_new[:k, :k] = a[np.ix_(rigid, rigid)]
+    if k:
+        a_new[0, 1] = pieces.scale[0]  # the rigid roll's exact double integrator (its scale is 1)
     a_new[k:, k:] = a_r
     names = list(full.state_units)
     state_units = {names[i]: full.state_units[names[i]] for i in rigid} | {
@@ -103,19 +123,24 @@ def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSp
     }
     ss = control.ss(
         a_new,
-        np.vstack([b[rigid], np.linalg.solve(gram, w.T @ b[elastic])]),
+        np.vstack([b[rigid], linalg.cho_solve((lower, True), w.T @ b[elastic], check_finite=False)]),
         np.hstack([c[:, rigid], c[:, elastic] @ v]),
         d,
         inputs=list(full.input_units),
         outputs=list(full.output_units),
         states=list(state_units),
     )
-    record = {"method": "rational Krylov (structured solves)", "points": int(points.size), "states": k + r}
+    record = {
+        "method": "rational Krylov (structured solves)",
+        "points": int(points.size),
+        "states": k + r,
+        "passive": certify_passive(gram, h_r),
+    }
     return dataclasses.replace(
         full,
-        ss=ss,
+        system=ss,
         state_units=state_units,
-        settings=full.settings | {"reduction": record | {"full_states": a.shape[0]}},
+        settings=full.settings | {"reduction": record | {"full_states": b.shape[0]}},
         coordinates=None,
         modal=None,
     )

@@ -423,7 +423,7 @@ def _reduce(model, reduction: Reduction):
     }
     return dataclasses.replace(
         model,
-        ss=ss,
+        system=ss,
         state_units=state_units,
         settings=model.settings | {"reduction": record},
         coordinates=None,

@@ -30,15 +30,16 @@ exactly zero where no input acts at the output's station.
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal
 
 import control
 import numpy as np
 from scipy import linalg
-from scipy.sparse import csgraph
 
 from .assembly import CoupledModel, assemble, undamped_modes
+from .condensation import Condensation, condensation
 from .damping import Damping
 from .errors import InputError
 from .laws import PropellantLaw
@@ -118,38 +119,34 @@ def second_order_model(
     )
 
 
-def branch_factor(k_branch: np.ndarray) -> np.ndarray:
-    """F with Fᵀ F = K for a Maxwell branch's stiffness: a vector (diagonal: one row per coordinate it acts
-    on, sqrt(k_j) there) or a symmetric positive semi-definite matrix (one row per nonzero eigenvalue)."""
+def branch_coupling(k_branch: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """E = F t for a Maxwell branch's stiffness K = Fᵀ F and the modes t. K a vector (diagonal): F has one row
+    per coordinate it acts on, sqrt(k_j) there, so E is those rows of t scaled; K a symmetric positive
+    semi-definite matrix: one row of F per nonzero eigenvalue."""
     if k_branch.ndim == 1:
         acting = np.flatnonzero(k_branch)
-        return np.sqrt(k_branch[acting])[:, None] * np.eye(k_branch.size)[acting]
+        return np.sqrt(k_branch[acting])[:, None] * t[acting]
     lam, vectors = np.linalg.eigh(0.5 * (k_branch + k_branch.T))
     keep = lam > 1e-12 * max(lam.max(), 0.0)
-    return np.sqrt(lam[keep])[:, None] * vectors[:, keep].T
+    return (np.sqrt(lam[keep])[:, None] * vectors[:, keep].T) @ t
 
 
 def feedthrough(model: SecondOrderModel) -> np.ndarray:
     """z̈ for a unit torque at each input with the states at rest: M z̈ + Gᵀ μ = F, G z̈ = 0 (a column each).
 
-    Solved only on the coordinates that the input reaches through the mass matrix and the bond (a
-    connected component of their sparsity graph); every other entry is exactly zero, so outputs at
-    stations the input does not act on have no feedthrough at all, not a round-off one.
+    Entries at coordinates the input does not reach through the mass matrix and the bond are exactly zero,
+    so outputs at stations the input does not act on have no feedthrough at all, not a round-off one: the
+    matrix is block diagonal over those parts up to a permutation, and the LU with partial pivoting never
+    mixes blocks (a row of another block has an exact zero in the pivot column, and its updates are
+    products with exact zeros); tested.
     """
     n, n_c = model.mass.shape[0], model.constraint.shape[0]
     saddle = np.zeros((n + n_c, n + n_c))
     saddle[:n, :n] = model.mass
     saddle[:n, n:] = model.constraint.T
     saddle[n:, :n] = model.constraint
-    _, label = csgraph.connected_components(saddle != 0.0, directed=False)
-    out = np.zeros((n, model.force.shape[1]))
-    for j, column in enumerate(model.force.T):
-        rhs = np.concatenate([column, np.zeros(n_c)])
-        reached = np.isin(label, np.unique(label[rhs != 0.0]))
-        x = np.zeros(n + n_c)
-        x[reached] = linalg.solve(saddle[np.ix_(reached, reached)], rhs[reached])
-        out[:, j] = x[:n]
-    return out
+    rhs = np.vstack([model.force, np.zeros((n_c, model.force.shape[1]))])
+    return linalg.solve(saddle, rhs, check_finite=False)[:n]
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -158,8 +155,9 @@ class TorsionStateSpace:
 
     Attributes
     ----------
-    ss : control.StateSpace
-        Continuous time, SI, with named inputs, outputs and states.
+    system : control.StateSpace or callable
+        The model, or what builds it on first use: a full modal model defers its first-order matrix (704 ×
+        704 for the Atlas prony model), which a study's reduced route never needs (:attr:`ss`).
     input_units, output_units, state_units : dict
         Signal name -> unit string.
     omega : numpy.ndarray
@@ -183,7 +181,7 @@ class TorsionStateSpace:
         The full modal model's blocks (structured solves); None for a reduced model.
     """
 
-    ss: control.StateSpace
+    system: control.StateSpace | Callable[[], control.StateSpace] = field(repr=False)
     input_units: dict[str, str]
     output_units: dict[str, str]
     state_units: dict[str, str]
@@ -197,6 +195,11 @@ class TorsionStateSpace:
     coordinates: np.ndarray | None = field(default=None, repr=False)
     second_order: SecondOrderModel | None = field(default=None, repr=False)
     modal: ModalPieces | None = field(default=None, repr=False)
+
+    @functools.cached_property
+    def ss(self) -> control.StateSpace:
+        """The model as a control.StateSpace: continuous time, SI, named inputs, outputs and states."""
+        return self.system if isinstance(self.system, control.StateSpace) else self.system()
 
     @property
     def assumption(self) -> str:
@@ -331,6 +334,11 @@ class ModalPieces:
         Each Maxwell branch's τ_i and E_i (rows: its internal states; columns: u).
     rigid : bool
         Whether u_0 is the rigid roll (state indices 0 and n its pair).
+    c, d : numpy.ndarray
+        The outputs' rows over the states x, and their feedthrough.
+    model : SecondOrderModel, optional
+        The component-coordinate model, and `shapes` all its mass-normalized undamped modes, the rigid roll
+        first (whether kept or not): the resolvent's condensed solves (:mod:`modal_model.condensation`).
     """
 
     omega: np.ndarray
@@ -339,6 +347,41 @@ class ModalPieces:
     force: np.ndarray
     couplings: tuple[tuple[float, np.ndarray], ...]
     rigid: bool
+    c: np.ndarray
+    d: np.ndarray
+    model: SecondOrderModel | None = field(default=None, repr=False)
+    shapes: np.ndarray | None = field(default=None, repr=False)
+
+    def first_order(self) -> np.ndarray:
+        """A of the full modal state space (module docstring, step 4) from the blocks: [[0, Ω', 0],
+        [−Ω − Σ E_iᵀ E_i Ω⁻¹, −C̃, Eᵀ], [E_i Ω⁻¹ / τ_i, 0, −I / τ_i]]."""
+        n = self.scale.size
+        n_b = sum(e.shape[0] for _, e in self.couplings)
+        a = np.zeros((2 * n + n_b, 2 * n + n_b))
+        a[:n, n : 2 * n] = np.diag(self.scale)
+        a[n : 2 * n, :n] = -np.diag(self.omega)
+        if self.couplings:
+            beta = np.vstack([e for _, e in self.couplings])
+            a[n : 2 * n, :n] -= (beta.T @ beta) / self.scale[None, :]
+        a[n : 2 * n, n : 2 * n] = -self.damping
+        start = 2 * n
+        for tau, e in self.couplings:
+            rows = slice(start, start + e.shape[0])
+            a[n : 2 * n, rows] = e.T
+            a[rows, :n] = e / self.scale[None, :] / tau
+            a[rows, rows] = -np.eye(e.shape[0]) / tau
+            start += e.shape[0]
+        return a
+
+    def input_matrix(self) -> np.ndarray:
+        """B = [0; f̃; 0] of the full modal state space."""
+        n, n_u = self.scale.size, self.force.shape[1]
+        n_b = sum(e.shape[0] for _, e in self.couplings)
+        return np.vstack([np.zeros((n, n_u)), self.force, np.zeros((n_b, n_u))])
+
+    @functools.cached_property
+    def _condensation(self) -> Condensation | None:
+        return None if self.model is None else condensation(self.model)
 
     @functools.cached_property
     def _branch_stiffness(self) -> np.ndarray:
@@ -354,13 +397,21 @@ class ModalPieces:
         e = slice(1 if self.rigid else 0, None)
         n = self.scale.size - e.start
         u, rate, rest = v[:n] / self.scale[e, None], v[n : 2 * n], v[2 * n :]
-        strains, force, start = [], np.zeros_like(u), 0
-        for _, coupling in self.couplings:
-            strain = coupling[:, e] @ u - rest[start : start + coupling.shape[0]]
-            force += coupling[:, e].T @ strain
-            strains.append(strain)
-            start += coupling.shape[0]
-        return u, rate, strains, force
+        if not self.couplings:
+            return u, rate, [], np.zeros_like(u)
+        strain = self._elastic_coupling @ u - rest  # every branch at once
+        return u, rate, np.split(strain, self._branch_ends), self._elastic_coupling.T @ strain
+
+    @functools.cached_property
+    def _elastic_coupling(self) -> np.ndarray:
+        """Every branch's E_i over the elastic coordinates, stacked (contiguous: one product for all)."""
+        e = slice(1 if self.rigid else 0, None)
+        return np.vstack([c[:, e] for _, c in self.couplings])
+
+    @functools.cached_property
+    def _branch_ends(self) -> np.ndarray:
+        """Where each branch's rows end in :attr:`_elastic_coupling` (all but the last)."""
+        return np.cumsum([c.shape[0] for _, c in self.couplings])[:-1]
 
     def elastic_times(self, v: np.ndarray) -> np.ndarray:
         """A_e V for the elastic states (all but the rigid pair) from the blocks, without the first-order
@@ -374,11 +425,41 @@ class ModalPieces:
 
     def elastic_resolvent(self, s: np.ndarray) -> np.ndarray:
         """(s I − A_e)⁻¹ B_e of the elastic states (all but the rigid pair) at every point of `s`, shape
-        (points, states, inputs), by solves in the modal coordinates, n × n instead of the first-order size:
-        (s² + s C̃ + Ω² + Σ E_iᵀ E_i sτ_i/(1 + sτ_i)) u = f̃, then x = [Ω u; s u; E_i u / (1 + sτ_i)]."""
+        (points, states, inputs), by solves of the second-order system instead of the first-order size:
+        (s² + s C̃ + Ω² + Σ E_iᵀ E_i sτ_i/(1 + sτ_i)) u = f̃, then x = [Ω u; s u; E_i u / (1 + sτ_i)].
+
+        u comes from the component coordinates' condensed solve (:mod:`modal_model.condensation`) where the
+        model allows it, else from the n × n modal solve. Condensed, u = t_eᵀ M D(s)⁻¹ (F − M φ₀ φ₀ᵀ F)
+        with φ₀ the rigid roll: the load's self-equilibrated part, which leaves no rigid motion to cancel
+        at low s. The two differ by the round-off the modal model drops (its rigid roll's damping and
+        strain, 1e-9 of the elastic ones). At s = 0, u = Ω⁻² f̃ (the branches relaxed, K singular)."""
+        e = slice(1 if self.rigid else 0, None)
+        s = np.asarray(s, dtype=complex)
+        condensed = self._condensation
+        if condensed is None:
+            u = self._modal_solve(s)
+        else:
+            mass, rigid, elastic = self.model.mass, self.shapes[:, 0], self.shapes[:, 1:]
+            balanced = self.model.force - np.outer(mass @ rigid, rigid @ self.model.force)
+            u = np.empty((s.size, elastic.shape[1], self.force.shape[1]), dtype=complex)
+            static = s == 0.0
+            u[static] = self.force[e] / (self.omega[e] ** 2)[:, None]
+            u[~static] = (elastic.T @ mass) @ condensed.solve(s[~static], balanced)
+        parts = [self.scale[e, None] * u, s[:, None, None] * u]
+        if self.couplings:  # E_i u / (1 + sτ_i), every branch in one real product
+            strain = np.empty((s.size, self._elastic_coupling.shape[0], u.shape[2]), dtype=complex)
+            strain.real = self._elastic_coupling @ u.real
+            strain.imag = self._elastic_coupling @ u.imag
+            blocks = np.split(strain, self._branch_ends, axis=1)
+            for (tau, _), block in zip(self.couplings, blocks, strict=True):
+                block /= (1.0 + s * tau)[:, None, None]
+            parts.append(strain)
+        return np.concatenate(parts, axis=1)
+
+    def _modal_solve(self, s: np.ndarray) -> np.ndarray:
+        """u at every point by n × n solves in the modal coordinates: (points, n, inputs)."""
         e = slice(1 if self.rigid else 0, None)
         n = self.omega.size - e.start
-        s = np.asarray(s, dtype=complex)
         matrix = s[:, None, None] * self.damping[e, e]
         diagonal = matrix.reshape(s.size, n * n)[:, :: n + 1]  # a view: the diagonal of every point's matrix
         diagonal += self.omega[e] ** 2 + (s * s)[:, None]
@@ -389,11 +470,7 @@ class ModalPieces:
             flat.real += relax.real @ self._branch_stiffness
             flat.imag += relax.imag @ self._branch_stiffness
         force = self.force[e].astype(complex)
-        u = np.linalg.solve(matrix, np.broadcast_to(force, (s.size, *force.shape)))
-        parts = [self.scale[e, None] * u, s[:, None, None] * u] + [
-            (c[:, e] @ u) / (1.0 + s * tau)[:, None, None] for tau, c in self.couplings
-        ]
-        return np.concatenate(parts, axis=1)
+        return np.linalg.solve(matrix, np.broadcast_to(force, (s.size, *force.shape)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -426,6 +503,7 @@ def modal_statespace(
 ) -> TorsionStateSpace:
     """Steps 2-4 of the module docstring: eliminate the bond, undamped system modes, A, B, C, D."""
     own = modal_basis(model)
+    shapes = own.t  # every mode, the rigid roll's too: the condensed resolvent needs it
     rigid_accel = np.outer(own.t[:, 0], own.t[:, 0] @ model.force)  # the rigid roll's, (coordinates, inputs)
     if rigid_roll == "exclude":
         own = ModalBasis(own.t[:, 1:], own.scale[1:], False, own.omega)
@@ -447,27 +525,16 @@ def modal_statespace(
     # the internal states carry the units of the modal ones and the branch forces stay symmetric.
     couplings = []
     for tau, k_branch in model.relaxation:
-        e = branch_factor(k_branch) @ t  # Eᵢ, per u
+        e = branch_coupling(k_branch, t)  # Eᵢ, per u
         if rigid:
             e[:, 0] = 0.0  # the rigid roll strains nothing (round-off otherwise, as for the damping)
         couplings.append((tau, e))
     n_b = sum(e.shape[0] for _, e in couplings)
     kept = own.omega if rigid else own.omega[1:]
-    relax = sum((e.T @ e) / scale[None, :] for _, e in couplings)
     beta = np.hstack([e.T for _, e in couplings]) if couplings else np.zeros((n, 0))
-    acc_x, acc_v, acc_beta, acc_u = -np.diag(kept) - relax, -c_modal, beta, f_modal
-    a = np.zeros((2 * n + n_b, 2 * n + n_b))
-    a[:n, n : 2 * n] = np.diag(scale)
-    a[n : 2 * n, :n] = acc_x
-    a[n : 2 * n, n : 2 * n] = acc_v
-    a[n : 2 * n, 2 * n :] = acc_beta
-    start = 2 * n
-    for tau, e in couplings:
-        rows = slice(start, start + e.shape[0])
-        a[rows, :n] = e / scale[None, :] / tau
-        a[rows, rows] = -np.eye(e.shape[0]) / tau
-        start += e.shape[0]
-    b = np.vstack([np.zeros((n, f_modal.shape[1])), acc_u, np.zeros((n_b, f_modal.shape[1]))])
+    relax = (beta @ beta.T) / scale[None, :]  # Σ Eᵢᵀ Eᵢ / ω, one product over every branch
+    acc_x, acc_v, acc_beta = -np.diag(kept) - relax, -c_modal, beta
+    n_u = f_modal.shape[1]
     # The elastic modes' feedthrough: the exact one from the structure less the rigid roll's. Motions take
     # the rigid roll's part where it is kept; loads always (a bond torque is physical, whoever integrates
     # the rigid roll).
@@ -476,9 +543,9 @@ def modal_statespace(
     def output_row(kind: str, row: np.ndarray, static_accel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         r = row @ t
         if kind == "angle":
-            return np.concatenate([r / scale, np.zeros(n + n_b)]), np.zeros(b.shape[1])
+            return np.concatenate([r / scale, np.zeros(n + n_b)]), np.zeros(n_u)
         if kind == "rate":
-            return np.concatenate([np.zeros(n), r, np.zeros(n_b)]), np.zeros(b.shape[1])
+            return np.concatenate([np.zeros(n), r, np.zeros(n_b)]), np.zeros(n_u)
         return np.concatenate([r @ acc_x, r @ acc_v, r @ acc_beta]), row @ static_accel
 
     c_rows, d_rows = [], []
@@ -500,21 +567,26 @@ def modal_statespace(
     } | {f"mode{k + first}_v": "kg^0.5·m·rad/s" for k in range(n)}
     for i, (_, e) in enumerate(couplings):
         state_units |= {f"relax{i}_{j}": "kg^0.5·m·rad/s" for j in range(e.shape[0])}
-    ss = control.ss(
-        a,
-        b,
-        np.array(c_rows),
-        np.array(d_rows),
-        inputs=list(signals.inputs),
-        outputs=list(units),
-        states=list(state_units),
-        name=f"lvtorsion_{model.coupled.assumption}",
-    )
     coordinates = np.hstack([t / scale[None, :], np.zeros((t.shape[0], n + n_b))])  # z = t u = t (x / ω)
-    pieces = ModalPieces(kept, scale, c_modal, f_modal, tuple(couplings), rigid)
+    c, d = np.array(c_rows), np.array(d_rows)
+    pieces = ModalPieces(kept, scale, c_modal, f_modal, tuple(couplings), rigid, c, d, model, shapes)
+
+    @functools.cache  # shared by the model's copies (settings added, ...)
+    def system() -> control.StateSpace:
+        return control.ss(
+            pieces.first_order(),
+            pieces.input_matrix(),
+            pieces.c,
+            pieces.d,
+            inputs=list(signals.inputs),
+            outputs=list(units),
+            states=list(state_units),
+            name=f"lvtorsion_{model.coupled.assumption}",
+        )
+
     frequencies = own.omega  # [0]: the rigid roll, always
     return TorsionStateSpace(
-        ss=ss,
+        system=system,
         input_units=dict.fromkeys(signals.inputs, "N·m"),
         output_units=units,
         state_units=state_units,
@@ -524,7 +596,7 @@ def modal_statespace(
         case=case,
         attach_station=attach,
         outputs=model.outputs,
-        settings=settings | {"full_states": int(a.shape[0])},
+        settings=settings | {"full_states": 2 * n + n_b},
         coordinates=coordinates,
         second_order=model,
         modal=pieces,

@@ -3,6 +3,7 @@ model is built with (propellant law, component basis)."""
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Literal, get_args
 
@@ -180,7 +181,12 @@ class PropellantVehicle:
         )
 
     def rigid_vehicle(self) -> TorsionVehicle:
-        """The vehicle with each slice's rigid polar inertia lumped at its station (rigid assumption)."""
+        """The vehicle with each slice's rigid polar inertia lumped at its station (rigid assumption); made
+        once, since every law's model starts from it."""
+        return self._rigid_vehicle
+
+    @functools.cached_property
+    def _rigid_vehicle(self) -> TorsionVehicle:
         return self.vehicle.with_added_inertia(
             {a.station: s.polar_inertia for a, s in zip(self.attachments, self.slices, strict=True)}
         )

@@ -30,7 +30,6 @@ existing Dask scheduler. One task per batch; a lost worker's batch is run again 
 from __future__ import annotations
 
 import collections
-import copy
 import dataclasses
 import functools
 import json
@@ -53,10 +52,11 @@ from modal_model.reduction import NONE
 from modal_model.statespace import TorsionStateSpace
 
 from .compare import CAUSAL_OUTPUTS, Settings
+from .lifted import LiftedTransient
 from .signals import Chug
 from .study_parts import PartStore
 from .threads import one_thread
-from .transient import ModalTransient, modal_transient
+from .transient import modal_transient
 from .variations import STIFFNESS_SCALE, Variation, parse_variation
 
 #: The routes a study's samples run on.
@@ -192,11 +192,7 @@ class _Runner:
     states: int
 
 
-def _runner(model: TorsionStateSpace) -> _Runner:
-    try:
-        transient = modal_transient(model)
-    except np.linalg.LinAlgError:  # eigenvectors too ill conditioned: the stepper's matrix exponential
-        transient = model.stepper()
+def _runner(model: TorsionStateSpace, transient) -> _Runner:
     slices = {}
     for key in CAUSAL_OUTPUTS:
         names = names_of(model.outputs, key)
@@ -215,16 +211,24 @@ class _Models:
 
     @functools.cached_property
     def exact(self) -> _Runner:
-        return _runner(self.full)
+        try:
+            transient = modal_transient(self.full)
+        except np.linalg.LinAlgError:  # eigenvectors too ill conditioned: the stepper's matrix exponential
+            transient = self.full.stepper()
+        return _runner(self.full, transient)
 
     @functools.cached_property
     def reduced(self) -> _Runner:
         if not self.points or self.full.modal is None:
             return self.exact
-        runner = _runner(krylov_reduce(self.full, np.array(self.points)))
-        transient = runner.transient
-        stable = isinstance(transient, ModalTransient) and bool(np.all(transient.lam.real < 0.0))
-        return runner if stable else self.exact  # passive by construction: unstable by round-off only
+        try:
+            model = krylov_reduce(self.full, np.array(self.points))
+        except np.linalg.LinAlgError:  # its energy's Gram matrix not positive definite by round-off
+            return self.exact
+        if not model.settings["reduction"]["passive"]:
+            return self.exact  # passive by construction: a growing energy is round-off, never seen
+        arrays = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+        return _runner(model, LiftedTransient(*arrays))
 
 
 #: The models of the last few distinct systems, per worker process. A sample that changes only [chug]
@@ -272,7 +276,7 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
     inputs = tuple(v.sample(rng) for v in study.variations)
     peaks, states, exact, error = {}, {}, None, None
     try:
-        document = copy.deepcopy(study.document)
+        document = dict(study.document)  # each variation copies the tables it changes
         factor = 1.0
         for variation, value in zip(study.variations, inputs, strict=True):
             variation.write(document, value)

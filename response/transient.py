@@ -44,19 +44,25 @@ class ModalTransient:
     d: np.ndarray
 
     def impulse_response(self, steps: int, h: float, input: int = 0) -> np.ndarray:
-        """r_n, n = 0 … steps − 1, of the elastic modes (module docstring): (outputs, steps)."""
+        """r_n, n = 0 … steps − 1, of the elastic modes (module docstring): (steps, outputs).
+
+        Time-major throughout: the powers as (steps, modes) complex, read as (steps, 2 modes) reals, so
+        Re Σ_m res_m e^{nλ_m h} is one real matrix product with contiguous operands."""
         lh = self.lam * h
         small = np.abs(lh) < 1e-8
         integral = np.where(small, h * (1.0 + 0.5 * lh), np.expm1(lh) / np.where(small, 1.0, self.lam))
         residue = self.weight[:, :, input] * integral[None, :]  # (outputs, modes)
-        within = np.exp(lh[:, None] * np.arange(BLOCK)[None, :])  # e^{iλh}, i < BLOCK
-        response = np.empty((residue.shape[0], steps))
+        coefficients = np.empty((2 * lh.size, residue.shape[0]))  # Re(r p) = Re r Re p − Im r Im p
+        coefficients[0::2] = residue.real.T
+        coefficients[1::2] = -residue.imag.T
+        within = np.exp(np.arange(BLOCK)[:, None] * lh[None, :])  # e^{iλh}, i < BLOCK: (BLOCK, modes)
+        response = np.empty((steps, residue.shape[0]))
         for start in range(0, steps, CHUNK):  # memory bounded for long histories
             count = min(CHUNK, steps - start)
             blocks = -(-count // BLOCK)
-            first = np.exp(lh[:, None] * (start + BLOCK * np.arange(blocks))[None, :])  # e^{qBλh}
-            power = (first[:, :, None] * within[:, None, :]).reshape(lh.size, -1)[:, :count]
-            response[:, start : start + count] = residue.real @ power.real - residue.imag @ power.imag
+            first = np.exp((start + BLOCK * np.arange(blocks))[:, None] * lh[None, :])  # e^{qBλh}
+            power = (first[:, None, :] * within[None, :, :]).reshape(-1, lh.size)[:count]
+            response[start : start + count] = power.view(float) @ coefficients
         return response
 
     def simulate(self, u: np.ndarray, h: float, input: int = 0) -> np.ndarray:
@@ -66,24 +72,25 @@ class ModalTransient:
         single = u.ndim == 1
         u2 = u[:, None] if single else u
         n_t, n_u = u2.shape
-        y = np.zeros((n_t, self.d.shape[0], n_u))
+        y = np.zeros((n_u, n_t, self.d.shape[0]))  # per history, time-major
         if self.lam.size and n_t > 1:
             response = self.impulse_response(n_t - 1, h, input)
             size = fft.next_fast_len(2 * n_t - 2, real=True)
-            spectrum = fft.rfft(response, size, axis=1)  # (outputs, frequencies)
+            spectrum = fft.rfft(response.T, size, axis=1)  # (outputs, frequencies): rows transform faster
+            drive = fft.rfft(u2[:-1], size, axis=0)  # (frequencies, histories)
             for k in range(n_u):  # y_k = Σ_{j<k} r_{k−1−j} u_j
-                drive = fft.rfft(u2[:-1, k], size)
-                y[1:, :, k] = fft.irfft(spectrum * drive[None, :], size, axis=1)[:, : n_t - 1].T
+                y[k, 1:] = fft.irfft(spectrum * drive[None, :, k], size, axis=1)[:, : n_t - 1].T
         for k, (rate, gain) in enumerate(zip(self.rigid_rate, self.rigid_gain[:, input], strict=True)):
-            velocity = np.concatenate([np.zeros((1, u2.shape[1])), np.cumsum(gain * h * u2, axis=0)[:-1]])
-            drive = np.concatenate([np.zeros((1, u2.shape[1])), (0.5 * gain * h * u2)[:-1]])
-            position = np.cumsum(
-                rate * h * (np.concatenate([np.zeros((1, u2.shape[1])), velocity[:-1]]) + drive), axis=0
-            )
-            y += self.c_rigid[None, :, 2 * k, None] * position[:, None, :]
-            y += self.c_rigid[None, :, 2 * k + 1, None] * velocity[:, None, :]
-        y += self.d[None, :, input, None] * u2[:, None, :]
-        return y[:, :, 0] if single else y
+            velocity = np.zeros_like(u2)
+            velocity[1:] = np.cumsum(gain * h * u2[:-1], axis=0)
+            drive = np.zeros_like(u2)
+            drive[1:] = velocity[:-1] + 0.5 * gain * h * u2[:-1]
+            position = np.cumsum(rate * h * drive, axis=0)
+            y += position.T[:, :, None] * self.c_rigid[None, None, :, 2 * k]
+            y += velocity.T[:, :, None] * self.c_rigid[None, None, :, 2 * k + 1]
+        if self.d[:, input].any():
+            y += u2.T[:, :, None] * self.d[None, None, :, input]
+        return y[0] if single else np.moveaxis(y, 0, 2)
 
 
 def modal_transient(model) -> ModalTransient:

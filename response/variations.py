@@ -67,13 +67,17 @@ class Variation:
         return self.a * math.exp(math.log(self.b) * rng.standard_normal())  # lognormal: median, factor
 
     def write(self, document: dict, value: float) -> None:
-        """Put `value` into the (copied) case document, with its unit, as a case file would have it."""
+        """Put `value` into a shallow copy of a case document, with its unit, as a case file would have it.
+
+        The tables on the way to the field are copied before they change ([chug] may be absent: then a new
+        one), so the document it was copied from, which the other samples share, stays as it was."""
         if self.field == STIFFNESS_SCALE:
             return
         *parents, leaf = self.field.split(".")
         table = document
         for key in parents:
-            table = table.setdefault(key, {})  # [chug] may be absent: the built-in values apply
+            table[key] = dict(table.get(key, {}))
+            table = table[key]
         table[leaf] = f"{value!r} {self.unit}" if self.unit else value
 
 

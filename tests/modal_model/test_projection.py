@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from modal_model import load_case
 from modal_model.case import case_from_document
-from modal_model.projection import energy_metric, interpolation_points, krylov_reduce
+from modal_model.projection import certify_passive, energy_metric, interpolation_points, krylov_reduce
 from tests.helpers import full_model
 
 ATLAS = load_case("atlas-fire")
@@ -121,3 +121,41 @@ def test_a_sample_far_from_the_nominal_is_stable_with_the_nominal_s_points(
     omega = 2 * np.pi * np.array([20.0, 40.0, 80.0])
     exact, approx = _h(full, omega), _h(reduced, omega)
     assert (np.abs(approx - exact) <= 1e-5 * np.abs(exact).max(axis=0)).all()
+
+
+@given(
+    rate=st.floats(-50.0, 50.0),
+    margin=st.floats(1e-3, 1.0),
+    seed=st.integers(0, 2**16),
+)
+@settings(max_examples=40, deadline=None)
+def test_the_passivity_certificate_is_the_generalized_eigenvalue_s(rate, margin, seed):
+    """G positive definite, H with H + Hᵀ congruent to diag(λ) in the G metric (largest λ = `rate`):
+    certified for rates above the largest generalized eigenvalue λ_max(H + Hᵀ, G) (scipy's, an independent
+    solver), refused below."""
+    from scipy import linalg
+
+    rng = np.random.default_rng(seed)
+    n = 12
+    root = rng.standard_normal((n, n)) + n * np.eye(n)
+    gram = root @ root.T
+    spectrum = np.append(rate - np.abs(rng.standard_normal(n - 1)) * 100.0, rate)
+    q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    sym = root @ q @ np.diag(spectrum) @ q.T @ root.T  # congruent to diag(spectrum) in the G metric
+    skew = rng.standard_normal((n, n))
+    h_r = 0.5 * sym + (skew - skew.T)  # H + Hᵀ = sym whatever its skew part
+    largest = linalg.eigh(h_r + h_r.T, gram, eigvals_only=True)[-1]
+    assert largest == pytest.approx(rate, abs=1e-8 * (1.0 + abs(rate)) * 100.0)
+    assert certify_passive(gram, h_r, largest + margin)
+    assert not certify_passive(gram, h_r, largest - margin)
+
+
+def test_every_reduced_law_is_certified_passive_damped_or_not():
+    """The energy metric's promise, checked on the reduced models themselves (undamped too, where the
+    eigenvalues sit on the axis and a pole check would call round-off unstable)."""
+    for undamped in (False, True):
+        for assumption in ("elastic", "viscoelastic", "prony", "rigid"):
+            nominal = full_model(ATLAS, assumption)
+            full = full_model(ATLAS, assumption, undamped=undamped)
+            reduced = krylov_reduce(full, interpolation_points(nominal))
+            assert reduced.settings["reduction"]["passive"] is True, (assumption, undamped)

@@ -265,3 +265,17 @@ def test_bad_input_exits_2_in_one_line_and_writes_nothing(tmp_path, capsys, argv
         assert len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "bad").exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".bad")]
+
+
+def test_samples_leave_the_study_s_document_as_it_was():
+    """Each sample writes its values into copies of the tables it changes ([chug] new where the case has
+    none), not into the document every sample starts from."""
+    import copy
+
+    from response.dispersion import make_study, run_sample
+
+    study = make_study(load_case(CHAIN), [v for v in VARY if "=" in v], samples=3, seed=2, check=0)
+    before = copy.deepcopy(study.document)
+    samples = [run_sample(study, k, study.seed_of(k)) for k in range(3)]
+    assert study.document == before
+    assert all(s.error is None for s in samples) and len({s.inputs for s in samples}) == 3

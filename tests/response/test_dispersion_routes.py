@@ -103,3 +103,21 @@ def test_bad_route_options_exit_2_in_one_line_and_write_nothing(tmp_path, capsys
     assert code == 2 and fragment in err, err
     assert len(err.strip().splitlines()) == 1
     assert not out.exists()
+
+
+def test_a_reduced_model_not_certified_passive_runs_exact(tmp_path, monkeypatch):
+    """The reduced route's fallback: where the energy certificate fails, the sample runs the full model (its
+    224 states), and its peaks are the exact route's."""
+    import collections
+
+    import modal_model.projection
+    import response.dispersion
+
+    argv = ["dispersion", "atlas-fire", "--samples", "1", *SMALL_PRONY, "--scheduler", "synchronous"]
+    assert main([*argv, "--out", str(tmp_path / "r"), "--check", "1"]) == 0
+    monkeypatch.setattr(modal_model.projection, "certify_passive", lambda gram, h_r: False)
+    monkeypatch.setattr(response.dispersion, "_MODELS", collections.OrderedDict())  # not the first run's
+    assert main([*argv, "--out", str(tmp_path / "f"), "--check", "1"]) == 0
+    (reduced,), (fallback,) = _samples(tmp_path / "r"), _samples(tmp_path / "f")
+    assert reduced["states"]["prony"] < 224 / 3 and fallback["states"]["prony"] == 224
+    assert fallback["peaks"] == fallback["exact"] != reduced["peaks"]
