@@ -10,10 +10,12 @@ samples' were added). Each sample is reduced on its own instead, by moment match
 
 1. The sample's full modal model is cheap to write down (its undamped modes come from an n × n symmetric
    eigenproblem, 92 for Atlas; only the first-order eigendecomposition is expensive).
-2. Its elastic part's resolvent (s I − A_e)⁻¹ B_e at chosen points s_j = i ω_j is one n × n solve each in
-   the modal coordinates, the Maxwell branches folded in as the complex stiffness Σ E_iᵀ E_i sτ_i/(1+sτ_i)
-   (:meth:`modal_model.statespace.ModalPieces.elastic_resolvent`): the branch structure solved, not
-   stored.
+2. Its elastic part's resolvent (s I − A_e)⁻¹ B_e at chosen points s_j = i ω_j is one solve of the
+   second-order dynamic stiffness each, the Maxwell branches folded in as the complex stiffness
+   Σ E_iᵀ E_i sτ_i/(1+sτ_i) (:meth:`modal_model.statespace.ModalPieces.elastic_resolvent`): the branch
+   structure solved, not stored. In component coordinates the propellant's shear modes are condensed out
+   exactly (:mod:`modal_model.condensation`), leaving 40 × 40 solves over the vehicle's stations for Atlas
+   instead of 91 × 91 ones in the modal coordinates (the fallback for models without that structure).
 3. V = an orthonormal basis of those vectors (real and imaginary parts, and s = 0); the sample's reduced
    model is the projection A_r = (WᵀV)⁻¹ Wᵀ A_e V (A_e V from the blocks too), B_r = (WᵀV)⁻¹ Wᵀ B_e,
    C_r = C_e V with W of point 5, with its exact feedthrough D and its rigid roll's exact double
@@ -23,8 +25,9 @@ samples' were added). Each sample is reduced on its own instead, by moment match
 4. The points: the nominal model's lightly damped resonances in the band that drives the response (a
    sample's move a little; a point near each keeps them), and a log grid over the whole band.
 5. The projection is in the elastic part's energy metric (:func:`energy_metric`), in which the model is
-   passive, so the reduced model is stable whatever V. The error is measured, not assumed: a study runs
-   some samples on both routes.
+   passive, so the reduced model is stable whatever V; one Cholesky factorization certifies it up to
+   round-off (:func:`certify_passive`), so that no eigendecomposition is needed to trust it. The error is
+   measured, not assumed: a study runs some samples on both routes.
 """
 
 from __future__ import annotations

@@ -11,9 +11,11 @@ Two routes (:data:`ROUTES`):
   stepper to 1e-12).
 * ``reduced`` (the default): every law's model is reduced per sample by rational Krylov from structured
   solves (:mod:`modal_model.projection`), its interpolation points taken once from the law's nominal
-  model: a few dozen n × n solves in the modal coordinates instead of the first-order eigendecomposition
-  (the prony law's 704 states, of which 520 are Maxwell branch states; 184 for the elastic law), and a
-  smaller model to decompose and step. A reduced model that is unstable by round-off (never seen; the
+  model: a few dozen condensed solves of the dynamic stiffness instead of the first-order
+  eigendecomposition (the prony law's 704 states, of which 520 are Maxwell branch states; 184 for the
+  elastic law), and a model of 44 to 88 states whose transient is the lifted ZOH recursion
+  (:mod:`response.lifted`, no eigendecomposition at all). The full model's first-order matrix is never
+  built on this route. A reduced model that its passivity certificate does not pass (never seen; the
   projection is passive) runs exact. The reduction's error is measured, not assumed: `check` samples,
   spread over the study, run on both routes, and the largest relative peak difference per output is the
   study's record against its `tolerance`.

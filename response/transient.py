@@ -11,8 +11,8 @@ its powers computed as products of two exponentials (e^{(qB+i)λh} = e^{qBλh} e
 rounded: no error grows along the history), then one FFT convolution per output. The rigid roll's double
 integrator is cumulative sums; y_k adds it and D u_k. Against the previous code, a first-order
 recursive filter per mode (scipy's lfilter), measured once: 2.0× faster on the 704-state prony model,
-1.6× on the 184-state elastic one, 0.9 to 1.3× on the 44 to 85-state reduced models, the two within
-6e-14 of each output's peak (docs/VALIDATION.md section 8).
+1.6× on the 184-state elastic one, the two within 6e-14 of each output's peak (docs/VALIDATION.md
+section 8). The reduced route's small models use the lifted recursion instead (:mod:`response.lifted`).
 """
 
 from __future__ import annotations
