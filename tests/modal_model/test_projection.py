@@ -63,11 +63,17 @@ def test_its_rigid_roll_is_the_full_model_s(prony):
     np.testing.assert_allclose(_h(reduced, low), _h(full, low), rtol=1e-6)
 
 
-@pytest.mark.parametrize("assumption", ["elastic", "viscoelastic", "prony", "rigid"])
-def test_the_structured_operators_are_the_state_space_s(assumption):
+@pytest.mark.parametrize(
+    ("coupling", "assumption"),
+    [("slices", a) for a in ("elastic", "viscoelastic", "prony", "rigid")] + [("continuum", "prony")],
+)
+def test_the_structured_operators_are_the_state_space_s(coupling, assumption):
     """What the reduction uses instead of the first-order matrix: A_e V from the modal blocks, and the
-    resolvent from n × n solves, against the assembled A_e (a dense product and a dense solve)."""
-    full = full_model(ATLAS, assumption)
+    resolvent from the condensed solves (the slices) or the n × n modal ones (the continuum grain, rigid),
+    against the assembled A_e (a dense product and a dense solve)."""
+    case = ATLAS if coupling == "slices" else ATLAS.with_coupling_model(coupling)
+    full = full_model(case, assumption)
+    assert (full.modal._condensation is not None) == (coupling == "slices" and assumption != "rigid")
     pieces = full.modal
     a, b = np.asarray(full.ss.A), np.asarray(full.ss.B)
     n = pieces.scale.size
