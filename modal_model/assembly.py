@@ -226,7 +226,7 @@ def _fixed_interface(
         mass[block, :n_v] = coupling.T
         r_f = free_radius(s, bond)
         twist = np.zeros(n)
-        twist[block] = m.shape(np.array([r_f]))[:, 0] / r_f  # p_n vanishes at the bond
+        twist[block] = m.free_face / r_f  # p_n vanishes at the bond
         momentum = s.polar_inertia * theta
         momentum[block] += m.rigid_coupling
 

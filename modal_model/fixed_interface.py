@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .propellant import Bond, HollowCylinder, ShearModes, fixed_interface_boundary, shear_modes
+from .propellant import Bond, HollowCylinder, ShearModes, fixed_interface_boundary, free_radius, shear_modes
 
 #: Further exact modes summed into the residual vector.
 RESIDUAL_TERMS = 400
@@ -54,6 +54,9 @@ class FixedInterfaceModes:
     residual : ShearModes or None
         The further modes ψ is summed from, and ``weights`` their coefficients (ψ's normalization: the
         generalized mass of the first mode).
+    free_face : numpy.ndarray or None
+        Every shape at the free face (ψ's too), evaluated once per cross-section: what a slice's twist
+        reads, for every law's model.
     """
 
     cylinder: HollowCylinder
@@ -64,6 +67,7 @@ class FixedInterfaceModes:
     rigid_coupling: np.ndarray
     residual: ShearModes | None = None
     weights: np.ndarray | None = None
+    free_face: np.ndarray | None = None
 
     @property
     def n_modes(self) -> int:
@@ -131,6 +135,12 @@ def fixed_interface_modes(
     )
 
 
+def _with_free_face(basis: FixedInterfaceModes) -> FixedInterfaceModes:
+    """The basis with its shapes at the free face (:attr:`FixedInterfaceModes.free_face`)."""
+    face = free_radius(basis.cylinder, basis.bond)
+    return dataclasses.replace(basis, free_face=basis.shape(np.array([face]))[:, 0])
+
+
 @functools.lru_cache(maxsize=32)
 def _unit_length_modes(
     cylinder: HollowCylinder, bond: Bond, n_modes: int, residual: bool
@@ -138,9 +148,10 @@ def _unit_length_modes(
     boundary = fixed_interface_boundary(bond)
     if not residual:
         modes = shear_modes(cylinder, n_modes, boundary)
-        return FixedInterfaceModes(
+        basis = FixedInterfaceModes(
             cylinder, bond, modes, modes.omega, modes.generalized_mass, modes.rigid_coupling
         )
+        return _with_free_face(basis)
     every = shear_modes(cylinder, n_modes + RESIDUAL_TERMS, boundary)
     modes, tail = every.subset(slice(0, n_modes)), every.subset(slice(n_modes, None))
     coefficients = tail.rigid_coupling / (tail.generalized_mass * tail.omega**2)
@@ -148,7 +159,7 @@ def _unit_length_modes(
     weights = coefficients * np.sqrt(modes.generalized_mass[0] / m_psi)
     mass = np.sum(weights**2 * tail.generalized_mass)
     stiffness = np.sum(weights**2 * tail.generalized_mass * tail.omega**2)
-    return FixedInterfaceModes(
+    basis = FixedInterfaceModes(
         cylinder,
         bond,
         modes,
@@ -158,3 +169,4 @@ def _unit_length_modes(
         tail,
         weights,
     )
+    return _with_free_face(basis)
