@@ -160,7 +160,9 @@ class Study:
 @dataclass(frozen=True)
 class Sample:
     """One sample's inputs (in the variations' units) and peaks: assumption -> output -> peak |y| (SI);
-    `states`: the order each assumption's model ran with; `exact`: a checked sample's exact-route peaks."""
+    `states`: the order each assumption's model ran with; `exact`: a checked sample's exact-route peaks;
+    `fell_back`: the assumptions whose reduced model its passivity certificate did not pass, which ran
+    their full model instead."""
 
     index: int
     inputs: tuple[float, ...]
@@ -169,6 +171,7 @@ class Sample:
     seconds: float
     states: dict[str, int] = field(default_factory=dict)
     exact: dict[str, dict[str, float]] | None = None
+    fell_back: tuple[str, ...] = ()
 
 
 def _scaled_vehicle(case: Case, factor: float) -> Case:
@@ -276,7 +279,7 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
     start = clock.perf_counter()
     rng = np.random.default_rng(seed)
     inputs = tuple(v.sample(rng) for v in study.variations)
-    peaks, states, exact, error = {}, {}, None, None
+    peaks, states, exact, error, fell_back = {}, {}, None, None, []
     try:
         document = dict(study.document)  # each variation copies the tables it changes
         factor = 1.0
@@ -293,11 +296,13 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
             runner = model.exact if study.route == "exact" else model.reduced
             peaks[assumption] = peaks_of(runner, torque, step)
             states[assumption] = runner.states
+            if study.route == "reduced" and model.points and runner is model.exact:
+                fell_back.append(assumption)
         if index in study.checked:
             exact = {a: peaks_of(m.exact, torque, step) for a, m in models.items()}
     except (InputError, np.linalg.LinAlgError, ValueError, ArithmeticError) as exc:
-        peaks, states, exact, error = {}, {}, None, str(exc)
-    return Sample(index, inputs, peaks, error, clock.perf_counter() - start, states, exact)
+        peaks, states, exact, error, fell_back = {}, {}, None, str(exc), []
+    return Sample(index, inputs, peaks, error, clock.perf_counter() - start, states, exact, tuple(fell_back))
 
 
 def run_batch(study: Study, indices: Sequence[int]) -> list[Sample]:
@@ -313,7 +318,8 @@ def sample_record(sample: Sample) -> dict:
 
 
 def sample_from_record(record: dict) -> Sample:
-    return Sample(**(record | {"inputs": tuple(record["inputs"])}))
+    tuples = {"inputs": tuple(record["inputs"]), "fell_back": tuple(record.get("fell_back", ()))}
+    return Sample(**(record | tuples))
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ import json
 from pathlib import Path
 
 from modal_model.outputs import KEY_OUTPUTS
+from modal_model.projection import GROWTH_LIMIT
 
 from .dispersion import PERCENTILES, ROUTES, DispersionResult, rank_correlations, statistics
 from .files import atomic_folder
@@ -66,6 +67,22 @@ def summary(result: DispersionResult, units: dict[str, str]) -> dict:
     }
 
 
+#: How each route's transients are computed (the record's words).
+EXACT_TRANSIENT = "modal, exact discrete impulse response by FFT convolution (response.transient)"
+REDUCED_TRANSIENT = "lifted ZOH recursion, no eigendecomposition (response.lifted)"
+
+
+def _reduced_record(result: DispersionResult, assumption: str) -> dict:
+    """A reduced law's points, transient, certificate and the samples that fell back to its full model."""
+    fell_back = [s.index for s in result.samples if assumption in s.fell_back]
+    return {
+        "interpolation_points": len(result.study.points[assumption]),
+        "transient": REDUCED_TRANSIENT,
+        "passivity": f"certified per sample, energy growth rate below {GROWTH_LIMIT:g}/s",
+        "fell_back_to_exact": fell_back,
+    }
+
+
 def route_record(result: DispersionResult) -> dict:
     """How the samples ran: the route, each assumption's model order, and the reduced route's check."""
     study = result.study
@@ -77,7 +94,7 @@ def route_record(result: DispersionResult) -> dict:
             "method": "rational Krylov (structured solves)" if reduced else "exact (full modal model)",
             "states_min": states[0] if states else None,
             "states_max": states[1] if states else None,
-        } | ({"interpolation_points": len(study.points[assumption])} if reduced else {})
+        } | (_reduced_record(result, assumption) if reduced else {"transient": EXACT_TRANSIENT})
     check = result.check()
     if check is not None:
         record["check"] = {
@@ -120,15 +137,28 @@ def _route_lines(route: dict) -> list[str]:
         "",
         f"{route['description'][0].upper()}{route['description'][1:]}.",
         "",
-        "| assumption | model | states |",
-        "|---|---|---|",
+        "| assumption | model | states | transient |",
+        "|---|---|---|---|",
     ]
+    fell_back = {}
     for assumption, m in route["models"].items():
         states = (
             m["states_min"] if m["states_min"] == m["states_max"] else f"{m['states_min']}-{m['states_max']}"
         )
-        lines.append(f"| {assumption} | {m['method']} | {states} |")
+        lines.append(f"| {assumption} | {m['method']} | {states} | {m['transient']} |")
+        if m.get("fell_back_to_exact"):
+            fell_back[assumption] = m["fell_back_to_exact"]
     lines.append("")
+    passivity = next((m["passivity"] for m in route["models"].values() if "passivity" in m), None)
+    if passivity is not None:
+        lines += [f"Passivity of the reduced models: {passivity} (a Cholesky factorization).", ""]
+    for assumption, indices in fell_back.items():
+        count = f"{len(indices)} sample{'s' if len(indices) > 1 else ''}"
+        lines += [
+            f"{assumption}: {count} ran the full model instead, the reduced model not certified passive "
+            f"({_listing(indices)}).",
+            "",
+        ]
     check = route.get("check")
     if check is None:
         return lines

@@ -8,6 +8,7 @@ import json
 import pytest
 
 from response.cli import main
+from response.dispersion_report import EXACT_TRANSIENT, REDUCED_TRANSIENT
 
 README_VARY = [
     "--vary", "propellant.shear_modulus=uniform(150 psi, 250 psi)",
@@ -75,6 +76,7 @@ def test_the_exact_route_checks_nothing_and_runs_the_full_model(tmp_path):
         "method": "exact (full modal model)",
         "states_min": 224,
         "states_max": 224,
+        "transient": EXACT_TRANSIENT,
     }
     assert all(s["exact"] is None for s in _samples(out))
 
@@ -121,3 +123,10 @@ def test_a_reduced_model_not_certified_passive_runs_exact(tmp_path, monkeypatch)
     (reduced,), (fallback,) = _samples(tmp_path / "r"), _samples(tmp_path / "f")
     assert reduced["states"]["prony"] < 224 / 3 and fallback["states"]["prony"] == 224
     assert fallback["peaks"] == fallback["exact"] != reduced["peaks"]
+    assert (reduced["fell_back"], fallback["fell_back"]) == ([], ["prony"])
+    models = {name: json.loads((tmp_path / name / "summary.json").read_text())["route"]["models"]["prony"]
+              for name in "rf"}  # fmt: skip
+    assert (models["r"]["fell_back_to_exact"], models["f"]["fell_back_to_exact"]) == ([], [0])
+    assert models["r"]["transient"] == REDUCED_TRANSIENT and "certified" in models["r"]["passivity"]
+    assert "prony: 1 sample ran the full model instead" in (tmp_path / "f" / "report.md").read_text()
+    assert "ran the full model instead" not in (tmp_path / "r" / "report.md").read_text()
