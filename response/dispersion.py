@@ -213,6 +213,7 @@ class _Models:
     def __init__(self, full: TorsionStateSpace, points: tuple[float, ...]):
         self.full = full
         self.points = points
+        self.fell_back = False  # whether `reduced` is the full model, its reduction not trusted
 
     @functools.cached_property
     def exact(self) -> _Runner:
@@ -229,9 +230,10 @@ class _Models:
         try:
             model = krylov_reduce(self.full, np.array(self.points))
         except np.linalg.LinAlgError:  # its energy's Gram matrix not positive definite by round-off
+            model = None
+        if model is None or not model.settings["reduction"]["passive"]:
+            self.fell_back = True  # passive by construction: a growing energy is round-off, never seen
             return self.exact
-        if not model.settings["reduction"]["passive"]:
-            return self.exact  # passive by construction: a growing energy is round-off, never seen
         arrays = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
         return _runner(model, LiftedTransient(*arrays))
 
@@ -296,7 +298,7 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
             runner = model.exact if study.route == "exact" else model.reduced
             peaks[assumption] = peaks_of(runner, torque, step)
             states[assumption] = runner.states
-            if study.route == "reduced" and model.points and runner is model.exact:
+            if model.fell_back:
                 fell_back.append(assumption)
         if index in study.checked:
             exact = {a: peaks_of(m.exact, torque, step) for a, m in models.items()}
