@@ -59,7 +59,8 @@ class Condensation:
 
     def solve(self, s: np.ndarray, force: np.ndarray) -> np.ndarray:
         """z = D(s)⁻¹ F at every point of `s` (none of them 0, where K is singular with the rigid roll) for
-        the loads F (coordinates × inputs): (points, coordinates, inputs)."""
+        the loads F (coordinates × inputs): (points, coordinates, inputs). D is symmetric (every term is, to
+        round-off: :func:`condensation` checks), so its p × r block is the transposed r × p one."""
         s = np.asarray(s, dtype=complex)
         factor = self.coefficients(s)
         d_rr, d_tp, d_pp = (_combine(factor, block) for block in
@@ -107,12 +108,16 @@ def _split(pattern: bytes, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] 
 
 def condensation(model) -> Condensation | None:
     """The condensation of a :class:`~modal_model.statespace.SecondOrderModel`'s dynamic stiffness, or None
-    where it has a constraint or no coordinate to condense (module docstring)."""
+    where it has a constraint, a term that is not symmetric (to 1e-12) or no coordinate to condense (module
+    docstring)."""
     if model.constraint.shape[0]:
         return None
     n = model.mass.shape[0]
     branches = [np.diag(k) if k.ndim == 1 else k for _, k in model.relaxation]
     terms = np.stack([model.mass, model.damping, model.stiffness, *branches])
+    asymmetry = np.abs(terms - np.swapaxes(terms, 1, 2)).max(axis=(1, 2))
+    if np.any(asymmetry > 1e-12 * np.abs(terms).max(axis=(1, 2))):
+        return None  # the Schur complement assumes symmetric terms (up to their assembly's round-off)
     links = np.any(terms != 0.0, axis=0)
     np.fill_diagonal(links, False)
     split = _split(np.packbits(links).tobytes(), n)

@@ -80,3 +80,14 @@ def test_it_equals_a_dense_solve_on_random_models_of_that_structure(kept, per_st
     for s, z in zip(POINTS, split.solve(POINTS, force), strict=True):
         dense = _dense(model, s)
         assert np.abs(z - dense).max() <= 1e-9 * np.abs(dense).max()
+
+
+def test_a_term_that_is_not_symmetric_is_left_to_the_modal_solve():
+    """The Schur complement reads the p × r block as the transposed r × p one: a damping matrix that is not
+    symmetric (beyond round-off) must not be condensed."""
+    model = full_model(ATLAS, "elastic").second_order
+    damping = model.damping.copy()
+    damping[0, 45] += 1e-6 * np.abs(damping).max()
+    kept = ("mass", "stiffness", "relaxation", "force", "constraint")
+    skewed = types.SimpleNamespace(**{k: getattr(model, k) for k in kept}, damping=damping)
+    assert condensation(model) is not None and condensation(skewed) is None
