@@ -596,11 +596,10 @@ def undamped_modes(model, *, rigid_roll: bool = True) -> tuple[np.ndarray, np.nd
 
     `model` is anything with ``mass``, ``stiffness`` and ``constraint`` (a :class:`CoupledModel`, a
     state-space model's second-order form). The bond, where it is a constraint, is eliminated with an
-    orthonormal null-space basis (the primal form); then ``eigh(K, M)`` as LAPACK's dsygv does it (M = L Lᵀ,
-    the standard problem of L⁻¹ K L⁻ᵀ, y = L⁻ᵀ w), with numpy's divide-and-conquer ``eigh``: twice as fast as
-    scipy's generalized driver on these 92 × 92 models, which a study builds four per sample. With
-    `rigid_roll` the lowest mode is the connected free-free system's one rigid roll, its frequency set to
-    exactly 0.
+    orthonormal null-space basis (the primal form); then ``eigh(K, M)``. Without a constraint the matrices
+    are used as they are (a study builds four models a sample: the identity basis's four dense products
+    were a fifth of the time). With `rigid_roll` the lowest mode is the connected free-free system's one
+    rigid roll, its frequency set to exactly 0.
     """
     if model.constraint.shape[0]:
         basis = linalg.null_space(model.constraint)
@@ -608,11 +607,7 @@ def undamped_modes(model, *, rigid_roll: bool = True) -> tuple[np.ndarray, np.nd
         mm = basis.T @ model.mass @ basis
     else:
         basis, km, mm = None, model.stiffness, model.mass
-    lower = np.linalg.cholesky(0.5 * (mm + mm.T))
-    half = linalg.solve_triangular(lower, km, lower=True, check_finite=False)  # L⁻¹ K
-    standard = linalg.solve_triangular(lower, half.T, lower=True, check_finite=False)  # L⁻¹ K L⁻ᵀ
-    omega2, w = np.linalg.eigh(0.5 * (standard + standard.T))
-    y = linalg.solve_triangular(lower, w, lower=True, trans="T", check_finite=False)
+    omega2, y = linalg.eigh(0.5 * (km + km.T), 0.5 * (mm + mm.T))
     if basis is not None:
         y = basis @ y
     if rigid_roll:

@@ -19,9 +19,8 @@ samples' were added). Each sample is reduced on its own instead, by moment match
 3. V = an orthonormal basis of those vectors (real and imaginary parts, and s = 0); the sample's reduced
    model is the projection A_r = (WᵀV)⁻¹ Wᵀ A_e V (A_e V from the blocks too), B_r = (WᵀV)⁻¹ Wᵀ B_e,
    C_r = C_e V with W of point 5, with its exact feedthrough D and its rigid roll's exact double
-   integrator. Since the columns of V span
-   the resolvent at every s_j, it interpolates the sample's transfer function there for every output
-   (input-side moment matching, whatever W).
+   integrator. Since the columns of V span the resolvent at every s_j, it interpolates the sample's
+   transfer function there for every output (input-side moment matching, whatever W).
 4. The points: the nominal model's lightly damped resonances in the band that drives the response (a
    sample's move a little; a point near each keeps them), and a log grid over the whole band.
 5. The projection is in the elastic part's energy metric (:func:`energy_metric`), in which the model is

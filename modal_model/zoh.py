@@ -73,6 +73,13 @@ def _one_of_each_pair(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return keep, upper[keep]
 
 
+def histories(u: np.ndarray) -> tuple[np.ndarray, bool]:
+    """Input histories u of shape (N,) or (N, k) as (N, k), and whether there was one (the transients'
+    shared convention: one history in, (N, outputs) out; k of them, (N, outputs, k))."""
+    u = np.asarray(u, dtype=float)
+    return (u[:, None], True) if u.ndim == 1 else (u, False)
+
+
 class ZohStepper:
     """Exact zero-order-hold stepping of ẋ = A x + B u, y = C x + D u for any step h > 0 (u: m inputs).
 
@@ -233,9 +240,7 @@ class ZohStepper:
         numpy.ndarray
             Shape (N, n_outputs) or (N, n_outputs, k).
         """
-        u = np.asarray(u, dtype=float)
-        single = u.ndim == 1
-        u2 = u[:, None] if single else u
+        u2, single = histories(u)
         n_t, k = u2.shape
         y = np.empty((n_t, self.c.shape[0], k))
         d = self.d[:, input]

@@ -13,10 +13,11 @@ is the only sequential part (125 products of an n-vector for a 4000-step history
 
 is two matrix products over all blocks at once: with the rows C Φ^i (i < L) and the block's Toeplitz matrix
 of Markov parameters C Φ^m Γ, both made by doubling (log₂ L products). No eigendecomposition, so no modal
-conditioning to check either. On the study's reduced models (44 to 86 states) it is 2.5 to 2.9× faster
-than the modal transient with its eigendecomposition (:mod:`response.transient`), and agrees with it to
-1e-13 (docs/VALIDATION.md section 8). Its cost grows as n² L + n³ log L with the states: the full models'
-exact route (704 states for prony) keeps the modal transient.
+conditioning to check either. On the four nominal Atlas reduced models (44 to 86 states) it took 4.1 ms
+against 13.7 ms for the modal transient with its eigendecomposition (:mod:`response.transient`; one run
+repeated three times), and agrees with it to 1e-13 (docs/VALIDATION.md section 8). Its cost grows as
+n² L + n³ log L with the states: the full models' exact route (704 states for prony) keeps the modal
+transient.
 """
 
 from __future__ import annotations
@@ -24,8 +25,10 @@ from __future__ import annotations
 import numpy as np
 from scipy import linalg
 
-#: Steps per block: the sequential recursion takes N / L steps, the products grow with L (32: 1.27× faster
-#: than 64 and 16 on the README study's reduced models, measured once).
+from modal_model.zoh import histories
+
+#: Steps per block: the sequential recursion takes N / L steps, the products grow with L (on the nominal
+#: Atlas reduced models, one run: 32 took 4.2 ms for the four laws, 16 4.4 ms, 64 5.3 ms, 128 9.5 ms).
 BLOCK = 32
 
 
@@ -66,9 +69,7 @@ class LiftedTransient:
     def simulate(self, u: np.ndarray, h: float, input: int = 0) -> np.ndarray:
         """Outputs on a uniform grid from rest, u[k] held over step k: (N, outputs), or (N, outputs, k) for
         several histories u (N, k) at once (as :meth:`ZohStepper.simulate`)."""
-        u = np.asarray(u, dtype=float)
-        single = u.ndim == 1
-        u2 = u[:, None] if single else u
+        u2, single = histories(u)
         n_t, n_u = u2.shape
         advance, drive, observe, toeplitz = self._blocks(h, input)
         blocks = -(-n_t // BLOCK)

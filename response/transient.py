@@ -23,7 +23,7 @@ import numpy as np
 from scipy import fft
 from scipy.linalg import lapack
 
-from modal_model.zoh import ZohStepper
+from modal_model.zoh import ZohStepper, histories
 
 #: Above this condition estimate of the eigenvectors the modal form is not trusted (as the stepper's).
 CONDITION_LIMIT = 1e8
@@ -68,9 +68,7 @@ class ModalTransient:
     def simulate(self, u: np.ndarray, h: float, input: int = 0) -> np.ndarray:
         """Outputs on a uniform grid from rest, u[k] held over step k: (N, outputs), or (N, outputs, k) for
         several histories u (N, k) at once (as :meth:`ZohStepper.simulate`)."""
-        u = np.asarray(u, dtype=float)
-        single = u.ndim == 1
-        u2 = u[:, None] if single else u
+        u2, single = histories(u)
         n_t, n_u = u2.shape
         y = np.zeros((n_u, n_t, self.d.shape[0]))  # per history, time-major
         if self.lam.size and n_t > 1:
@@ -83,9 +81,9 @@ class ModalTransient:
         for k, (rate, gain) in enumerate(zip(self.rigid_rate, self.rigid_gain[:, input], strict=True)):
             velocity = np.zeros_like(u2)
             velocity[1:] = np.cumsum(gain * h * u2[:-1], axis=0)
-            drive = np.zeros_like(u2)
-            drive[1:] = velocity[:-1] + 0.5 * gain * h * u2[:-1]
-            position = np.cumsum(rate * h * drive, axis=0)
+            mean_velocity = np.zeros_like(u2)  # over each step: its start's plus half the step's gain
+            mean_velocity[1:] = velocity[:-1] + 0.5 * gain * h * u2[:-1]
+            position = np.cumsum(rate * h * mean_velocity, axis=0)
             y += position.T[:, :, None] * self.c_rigid[None, None, :, 2 * k]
             y += velocity.T[:, :, None] * self.c_rigid[None, None, :, 2 * k + 1]
         if self.d[:, input].any():
