@@ -59,8 +59,10 @@ def test_its_rigid_roll_is_the_full_model_s(prony):
     n = full.modal.scale.size
     np.testing.assert_array_equal(a_red[:2, :2], a_full[np.ix_([0, n], [0, n])])
     # at low frequency every motion output is the rigid roll's 1/s² (plus what the elastic part adds)
+    # (to 1e-5: the reference is a dense solve of the 704-state model, whose round-off at 1 mHz, where the
+    # rigid roll's 1/s² dominates, reached 2e-6 of the acceleration's gain on one run)
     low = np.array([2 * np.pi * 1e-3])
-    np.testing.assert_allclose(_h(reduced, low), _h(full, low), rtol=1e-6)
+    np.testing.assert_allclose(_h(reduced, low), _h(full, low), rtol=1e-5)
 
 
 @pytest.mark.parametrize(
