@@ -1,4 +1,11 @@
-"""Quantities with units at the edges: strings such as ``"14.85 in"`` parsed with pint to SI floats."""
+"""Quantities with units at the edges: strings such as ``"14.85 in"`` parsed with pint to SI floats.
+
+Frequencies are read by kind, not by pint's dimension alone: pint takes the radian as dimensionless, so
+rad/s, rpm and Hz share one dimension and pint converts "251.3 rad/s" to 251.3 Hz. Here a frequency unit is
+either *cyclic* (Hz, kHz: cycles per unit time) or *angular* (rad/s, deg/s, rpm, rps, cycle/s: an angle per
+unit time), converted exactly with ω = 2π f; a bare inverse time ("1/s", "1/min") names neither and is
+refused (:func:`hz_per`), as is anything else (rad²/s, rad·Hz, %/s).
+"""
 
 from __future__ import annotations
 
@@ -58,6 +65,58 @@ def parse_quantity(value: object, units: str, field: str, *, positive: bool = Tr
     return magnitude
 
 
+#: The dimension every frequency unit has in pint (1/[time], the radian being dimensionless).
+_PER_TIME = "1 / [time]"
+
+
+def is_frequency(units: str) -> bool:
+    """Whether `units` (a target such as ``"Hz"``) is a frequency, read by kind (module docstring)."""
+    return str(registry().Unit(units).dimensionality) == _PER_TIME
+
+
+@functools.lru_cache(maxsize=1024)
+def hz_per(unit: str) -> tuple[float, str | None]:
+    """How many hertz one `unit` is (1 for Hz, 1/(2π) for rad/s, 1/60 for rpm), or why the unit is refused.
+
+    A unit is cyclic if it contains the hertz once and no angle, angular if its root units carry the radian
+    once and it names no hertz; pint's magnitude in Hz resp. rad/s then gives the scale. A bare inverse time
+    is refused: SI defines the hertz as 1/s, but engineers write 1/s for rad/s as often, and a 2π error in a
+    load must not pass without a word.
+    """
+    ureg = registry()
+    try:
+        parsed = ureg.Unit(unit)
+    except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError) as exc:
+        return math.nan, f"cannot read the unit {unit!r} ({exc})"
+    if str(parsed.dimensionality) != _PER_TIME:
+        return math.nan, f"{unit!r} is not a frequency (it has dimension {parsed.dimensionality})"
+    hertz = sum(e for name, e in parsed._units.items() if ureg.parse_unit_name(name)[0][1] == "hertz")
+    root = ureg.Quantity(1.0, parsed).to_root_units()
+    angle = root.units._units.get("radian", 0)
+    if hertz == 1 and angle == 0:
+        return float(ureg.Quantity(1.0, parsed).to("Hz").magnitude), None
+    if hertz == 0 and angle == 1:
+        return float(ureg.Quantity(1.0, parsed).to("rad/s").magnitude) / (2.0 * math.pi), None
+    if hertz == 0 and angle == 0:
+        return math.nan, (
+            f"{unit!r} does not say whether it counts cycles or radians per unit time: write Hz "
+            "(cycles per second) or rad/s (ω = 2π f), or rpm"
+        )
+    return math.nan, f"{unit!r} mixes cycles and angles: write Hz, rad/s or rpm"
+
+
+def frequency_in(quantity: pint.Quantity, unit: str) -> float:
+    """A frequency quantity's magnitude in another frequency unit, by kind (rad/s to Hz is 1/(2π)).
+
+    Raises ValueError naming what is wrong for a unit :func:`hz_per` refuses.
+    """
+    scale, problem = hz_per(str(quantity.units))
+    target, target_problem = hz_per(unit)
+    if problem or target_problem:
+        raise ValueError(problem or target_problem)
+    return float(quantity.magnitude) * scale / target
+
+
 @functools.lru_cache(maxsize=8192)
 def _magnitude(value: str, units: str) -> tuple[float, str | None]:
     """The magnitude of `value` in `units`, or what is wrong with it (cached: a study reads the same strings
@@ -76,6 +135,11 @@ def _magnitude(value: str, units: str) -> tuple[float, str | None]:
             f"{value!r} has dimension {quantity.dimensionality}, expected {target.dimensionality} "
             f"(e.g. {example})"
         )
+    if is_frequency(units):
+        try:
+            return frequency_in(quantity, units), None
+        except ValueError as exc:
+            return math.nan, f"{value!r}: {exc}"
     return float(quantity.to(target).magnitude), None
 
 
@@ -105,6 +169,9 @@ def _conversion(unit: str, target: str) -> tuple[float, float] | None:
     writes each sample's values as new strings: parsing only their units once is what keeps reading
     thousands of cases cheap."""
     ureg = registry()
+    if is_frequency(target):
+        scale, problem = hz_per(unit)
+        return None if problem else (scale / hz_per(target)[0], 0.0)
     try:
         zero = float(ureg.Quantity(0.0, unit).to(target).magnitude)
         one = float(ureg.Quantity(1.0, unit).to(target).magnitude)

@@ -13,7 +13,7 @@ import pint
 
 from modal_model import InputError
 from modal_model.case.chug import CHUG_UNITS
-from modal_model.units import number_and_unit, registry
+from modal_model.units import frequency_in, hz_per, is_frequency, number_and_unit, registry
 
 from .compare import Settings
 from .signals import Chug
@@ -189,6 +189,11 @@ def parse_variation(text: str, document: dict) -> Variation:
         )
     unit = first.units
     a = float(first.magnitude)
+    frequency = not first.dimensionless and is_frequency(str(unit))
+    for part, value in zip(parts, (first, second), strict=True):
+        problem = hz_per(str(value.units))[1] if frequency and not value.dimensionless else None
+        if problem:
+            raise InputError(where, f"{part!r}: {problem}")
     if kind == "lognormal":
         if _offset(unit):
             raise InputError(where, "lognormal needs an absolute scale: give the temperature in K")
@@ -205,8 +210,11 @@ def parse_variation(text: str, document: dict) -> Variation:
                 where,
                 f"SD {parts[1]!r} has dimension {second.dimensionality}, not {reference.dimensionality}",
             )
-        spread = registry().Quantity(float(second.magnitude), _difference_unit(second.units))
-        b = float(spread.to(_difference_unit(unit)).magnitude)
+        if frequency:  # by kind: an SD of 5 rad/s around 157 Hz is 0.80 Hz
+            b = frequency_in(second, str(unit))
+        else:
+            spread = registry().Quantity(float(second.magnitude), _difference_unit(second.units))
+            b = float(spread.to(_difference_unit(unit)).magnitude)
         if b < 0:
             raise InputError(where, f"SD must be >= 0; got {parts[1]!r}")
     else:
@@ -214,7 +222,7 @@ def parse_variation(text: str, document: dict) -> Variation:
             raise InputError(
                 where, f"{parts[1]!r} has dimension {second.dimensionality}, not {reference.dimensionality}"
             )
-        b = float(second.to(unit).magnitude)
+        b = frequency_in(second, str(unit)) if frequency else float(second.to(unit).magnitude)
         if b < a:
             raise InputError(where, f"uniform needs LOW <= HIGH; got {parts[0]!r}, {parts[1]!r}")
     return Variation(name, kind, a, b, "" if first.dimensionless else str(unit))
