@@ -21,11 +21,12 @@ from collections.abc import Callable
 import numpy as np
 from scipy import special
 
-from .damping import Damping, vehicle_damping_matrix
+from .damping import UNDAMPED, Damping, vehicle_damping_matrix
 from .errors import InputError
 from .outputs import Values, model_outputs
 from .ports import Signals
 from .propellant import Bond, HollowCylinder, bond_radius, free_radius
+from .sections import vehicle_sections
 from .system import PropellantVehicle
 
 #: G*(ω) [Pa] for ω [rad/s] (complex), or None for a rigid propellant.
@@ -150,6 +151,8 @@ def exact_response(
         att.station: (z * theta[:, j], twist * theta[:, j], 2.0 * np.pi * a**2 * s.length)
         for att, s, j, z, twist in zip(system.attachments, slices, stations, zs, twists, strict=True)
     }
-    values = Values(omega, theta, index, signals, system.attachments[0].station, bonds)
-    outputs = model_outputs(signals, [att.station for att in system.attachments])
+    attach = signals.attachment or system.attachments[0].station
+    values = Values(omega, theta, index, signals, attach, bonds)
+    sections = vehicle_sections(vehicle, damping or UNDAMPED) if signals.section_torques else ()
+    outputs = model_outputs(signals, [att.station for att in system.attachments], sections)
     return {o.name: o.exact(values) for o in outputs}

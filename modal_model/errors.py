@@ -29,3 +29,11 @@ class ToolchainError(RuntimeError):
 
     The command line reports it in one line with its own exit code (3).
     """
+
+
+def did_you_mean(value: object, allowed) -> str:
+    """``"; did you mean 'x'?"`` for the closest of `allowed` to a mistyped `value`, or ``""``."""
+    import difflib
+
+    close = difflib.get_close_matches(str(value), [str(a) for a in allowed], n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""

@@ -4,11 +4,13 @@ builds a case's model for one propellant law with them (full, then reduced as th
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from .case import Case
 from .damping import UNDAMPED
-from .errors import InputError
+from .errors import InputError, did_you_mean
+from .ports import Signals
 from .reduction import NONE, Reduction, reduce_model
 from .statespace import RIGID_ROLL, TorsionStateSpace, to_statespace
 
@@ -28,6 +30,10 @@ class ModelOptions:
     reduction : Reduction or None
         None: the case's ``[reduction]`` (default: tolerance 1e-6), which an undamped model, having no
         finite Gramians, skips (the record says so); given explicitly it must apply.
+    section_torques : bool
+        The torque of every vehicle section among the outputs (:mod:`modal_model.sections`).
+    attachment : str or None
+        The station of the ``attach_*`` outputs and the twist (None: the first propellant slice's).
     """
 
     basis: str | None = None
@@ -36,6 +42,8 @@ class ModelOptions:
     rigid_roll: str = "keep"
     undamped: bool = False
     reduction: Reduction | None = None
+    section_torques: bool = False
+    attachment: str | None = None
 
     def __post_init__(self) -> None:
         if self.rigid_roll not in RIGID_ROLL:
@@ -48,7 +56,21 @@ class ModelOptions:
             "vehicle_modes": self.vehicle_modes,
             "rigid_roll": self.rigid_roll,
             "undamped": self.undamped,
+            "section_torques": self.section_torques,
+            "attachment": self.attachment,
         }
+
+    def signals(self, case: Case) -> Signals:
+        """The case's signals with these options' attachment station and section torques."""
+        signals = case.require_signals()
+        if self.attachment is not None:
+            stations = case.vehicle.names
+            if self.attachment not in stations:
+                raise InputError(
+                    "attachment",
+                    f"unknown station {self.attachment!r}{did_you_mean(self.attachment, stations)}",
+                )
+        return dataclasses.replace(signals, attachment=self.attachment, section_torques=self.section_torques)
 
 
 FULL = ModelOptions(reduction=NONE)
@@ -59,7 +81,7 @@ def full_statespace(case: Case, assumption: str, options: ModelOptions = FULL) -
     return to_statespace(
         case.require_system(),
         assumption,
-        case.require_signals(),
+        options.signals(case),
         UNDAMPED if options.undamped else case.damping,
         basis=case.basis if options.basis is None else options.basis,
         propellant_modes=options.propellant_modes,
@@ -93,8 +115,6 @@ def statespace(case: Case, assumption: str, options: ModelOptions | None = None)
 
 
 def _with_settings(model: TorsionStateSpace, extra: dict) -> TorsionStateSpace:
-    import dataclasses
-
     return dataclasses.replace(model, settings=model.settings | extra)
 
 

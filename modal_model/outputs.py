@@ -1,8 +1,10 @@
 """The one table of the torsion model's outputs: every consumer (state space, exact reference, FMI
 descriptions, plots, summaries, studies) reads it, so a new output is one row of :data:`OUTPUTS`.
 
-An output is a quantity (an :class:`OutputSpec`) at the model level (``attach_accel``) or per propellant
-slice, named by its station (``propellant_twist_36``), or a port (:mod:`modal_model.ports`) the user adds.
+An output is a quantity (an :class:`OutputSpec`) at the model level (``attach_accel``), per propellant
+slice, named by its station (``propellant_twist_36``), per vehicle section, named by its two stations
+(``section_torque_28_29``: :mod:`modal_model.sections`, when the signals ask for them), or a port
+(:mod:`modal_model.ports`) the user adds.
 Each spec says how its state-space row is built from the coupled model in component coordinates z (an
 angle-type row · z, a rate row · ż, an acceleration-type row · z̈, or a sum of such terms plus gains on the
 inputs) and how its value follows from the exact, mode-free solution (:mod:`modal_model.dynamic_stiffness`).
@@ -20,6 +22,7 @@ import numpy as np
 
 from .errors import InputError
 from .ports import QUANTITIES, OutputPort, Signals, check_unique
+from .sections import Section
 
 #: Unit -> (FMI unit name, SI base-unit exponents). FMI names follow the Modelica unit syntax that
 #: importers parse (N.m, rad/s2); everywhere else the unit is written as the key.
@@ -51,7 +54,7 @@ class Rows:
 
     @property
     def attach(self) -> np.ndarray:
-        return self.station(self.model.slices[0].station)
+        return self.station(self.signals.attachment or self.model.slices[0].station)
 
     @property
     def at_input(self) -> np.ndarray:
@@ -89,6 +92,8 @@ class OutputSpec:
         One of :data:`UNITS`.
     per_slice : bool
         One output per bonded station, named ``<key>_<station>``.
+    per_section : bool
+        One output per vehicle section (:class:`modal_model.sections.Section`), named by it.
     load : bool
         A load (torque, stress): physical whoever integrates the rigid roll, so a model without the rigid
         roll keeps its rigid-body part.
@@ -108,6 +113,7 @@ class OutputSpec:
     key: str
     unit: str
     per_slice: bool = False
+    per_section: bool = False
     load: bool = False
     motion: bool = False
     description: str
@@ -115,6 +121,11 @@ class OutputSpec:
     summary: str | None = None
     row: Callable[[Rows, str | None], OutputRow]
     exact: Callable[[Values, str | None], np.ndarray]
+
+    @property
+    def per_part(self) -> bool:
+        """One output per slice or per section: a quantity whose worst part the reports show."""
+        return self.per_slice or self.per_section
 
     def name(self, signals: Signals, station: str | None = None) -> str:
         if self.per_slice:
@@ -240,6 +251,21 @@ OUTPUTS: tuple[OutputSpec, ...] = (
         row=_stress_row,
         exact=lambda v, s: v.bonds[s][0] / v.bonds[s][2],
     ),
+    OutputSpec(
+        key="section_torque",
+        unit="N·m",
+        per_section=True,
+        load=True,
+        description="internal torque of the vehicle section {station}: the torque the first station's side "
+        "applies to the second's (spring and parallel damper)",
+        label="section torque",
+        row=lambda r, s: (
+            "sum",
+            (("angle", s.angle @ r.model.vehicle), ("rate", s.rate @ r.model.vehicle)),
+            np.zeros(len(r.signals.inputs)),
+        ),
+        exact=lambda v, s: v.theta @ s.angle + 1j * v.omega * (v.theta @ s.rate),
+    ),
 )
 
 #: Port outputs (:mod:`modal_model.ports`): quantity -> (kind, description at {station}; a twist: minus
@@ -275,6 +301,7 @@ class Output:
     spec: OutputSpec | None = None
     station: str | None = None
     port: OutputPort | None = None
+    section: Section | None = None
 
     @property
     def load(self) -> bool:
@@ -288,8 +315,13 @@ class Output:
         if self.port is not None:
             first, other = self.port.stations[0], self.port.stations[-1]
             return PORT_DESCRIPTIONS[self.port.quantity].format(station=first, other=other) + " (port)"
-        station = self.station if self.spec.per_slice else signals.input_station
+        station = self.station if self.spec.per_part else signals.input_station
         return self.spec.description.format(station=station, attach=attach)
+
+    @property
+    def part(self) -> str | Section | None:
+        """What a per-part spec is evaluated for: the slice's station or the section."""
+        return self.section if self.section is not None else self.station
 
     def row(self, rows: Rows) -> OutputRow:
         if self.port is not None:
@@ -297,7 +329,7 @@ class Output:
             if self.port.quantity == "twist":
                 return ("angle", first - rows.station(self.port.stations[1]))
             return (self.port.quantity, first)
-        return self.spec.row(rows, self.station)
+        return self.spec.row(rows, self.part)
 
     def exact(self, values: Values) -> np.ndarray:
         if self.port is not None:
@@ -306,17 +338,23 @@ class Output:
                 return first - values.station(self.port.stations[1])
             power = {"angle": 0, "rate": 1, "accel": 2}[self.port.quantity]
             return (1j * values.omega) ** power * first
-        return self.spec.exact(values, self.station)
+        return self.spec.exact(values, self.part)
 
 
-def model_outputs(signals: Signals, stations: list[str]) -> list[Output]:
+def model_outputs(signals: Signals, stations: list[str], sections: tuple[Section, ...] = ()) -> list[Output]:
     """Every output of a model whose propellant is bonded at `stations`, in contract order: the
-    model-level quantities, each per-slice quantity for every station, then the output ports."""
+    model-level quantities, each per-slice quantity for every station, the section torques where the
+    signals ask for them (`sections`: the vehicle's, :func:`modal_model.sections.vehicle_sections`), then
+    the output ports."""
     labels = [Signals.slice_label(s) for s in stations]
     if len(set(labels)) != len(labels):
         raise InputError("coupling.stations", f"slice output names collide: {', '.join(stations)}")
     out = []
     for o in OUTPUTS:
+        if o.per_section:
+            if signals.section_torques:
+                out += [Output(s.name, o.unit, o, s.label, section=s) for s in sections]
+            continue
         for station in stations if o.per_slice else [None]:
             out.append(Output(o.name(signals, station), o.unit, o, station))
     out += [Output(p.name, QUANTITIES[p.quantity], port=p) for p in signals.output_ports]
@@ -325,9 +363,9 @@ def model_outputs(signals: Signals, stations: list[str]) -> list[Output]:
     return out
 
 
-def output_units(signals: Signals, stations: list[str]) -> dict[str, str]:
+def output_units(signals: Signals, stations: list[str], sections: tuple[Section, ...] = ()) -> dict[str, str]:
     """Output name -> unit, in contract order."""
-    return {o.name: o.unit for o in model_outputs(signals, stations)}
+    return {o.name: o.unit for o in model_outputs(signals, stations, sections)}
 
 
 def per_slice_names(prefix: str, stations: list[str]) -> dict[str, str]:
@@ -344,11 +382,11 @@ KEY_OUTPUTS = ("propellant_interface_shear_stress", "propellant_twist", "attach_
 def names_of(outputs: list[Output] | tuple[Output, ...], key: str) -> dict[str | None, str]:
     """The output names of one quantity: {None: name} for a model-level one, {station: name} for a
     per-slice one (a model-level name wins over a per-slice prefix of the same key)."""
-    model_level = [o for o in outputs if o.spec is not None and not o.spec.per_slice and o.spec.key == key]
+    model_level = [o for o in outputs if o.spec is not None and not o.spec.per_part and o.spec.key == key]
     if model_level or any(o.port is not None and o.name == key for o in outputs):
         return {None: model_level[0].name if model_level else key}
     found = {
-        o.station: o.name for o in outputs if o.spec is not None and o.spec.per_slice and o.spec.key == key
+        o.station: o.name for o in outputs if o.spec is not None and o.spec.per_part and o.spec.key == key
     }
     if not found:
         raise KeyError(key)

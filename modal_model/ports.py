@@ -15,7 +15,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from .errors import InputError
+from .errors import InputError, did_you_mean
 
 #: Port output quantity -> unit.
 QUANTITIES = {"angle": "rad", "rate": "rad/s", "accel": "rad/s²", "twist": "rad"}
@@ -45,12 +45,19 @@ class OutputPort:
 @dataclass(frozen=True)
 class Signals:
     """The model's signals: ``<name>_torque`` in at `input_station`, ``<name>_angle`` out there, and the
-    ports: more torque inputs and more outputs, after the default ones."""
+    ports: more torque inputs and more outputs, after the default ones.
+
+    `attachment` is the station the ``attach_*`` outputs and the twist are taken at (None: the first
+    propellant slice's); `section_torques` adds the torque of every vehicle section
+    (:mod:`modal_model.sections`) to the outputs.
+    """
 
     input_station: str
     name: str = "booster"
     input_ports: tuple[InputPort, ...] = ()
     output_ports: tuple[OutputPort, ...] = ()
+    attachment: str | None = None
+    section_torques: bool = False
 
     @property
     def input(self) -> str:
@@ -92,7 +99,11 @@ def port_name(value: object, where: str) -> str:
 
 def port_station(value: object, stations: Sequence[str], where: str) -> str:
     if not isinstance(value, str) or value not in stations:
-        raise InputError(where, f"unknown station {value!r}; the vehicle has {', '.join(stations)}")
+        raise InputError(
+            where,
+            f"unknown station {value!r}{did_you_mean(value, stations)} "
+            f"(the vehicle has {', '.join(stations)})",
+        )
     return value
 
 

@@ -45,6 +45,7 @@ from .errors import InputError
 from .laws import PropellantLaw
 from .outputs import Output, Rows, model_outputs
 from .ports import Signals
+from .sections import vehicle_sections
 from .system import DEFAULT_BASIS, Basis, PropellantVehicle
 from .zoh import ZohStepper
 
@@ -105,7 +106,8 @@ def second_order_model(
         damping=damping,
     )
     force = np.stack([model.vehicle[index[s]] for s in signals.inputs.values()], axis=1)
-    outputs = tuple(model_outputs(signals, [a.station for a in system.attachments]))
+    sections = vehicle_sections(system.vehicle, damping) if signals.section_torques else ()
+    outputs = tuple(model_outputs(signals, [a.station for a in system.attachments], sections))
     context = Rows(model, signals, index)
     return SecondOrderModel(
         mass=model.mass,
@@ -315,7 +317,7 @@ def to_statespace(
         settings,
         rigid_roll=rigid_roll,
         case=case,
-        attach=system.attachments[0].station,
+        attach=signals.attachment or system.attachments[0].station,
     )
 
 

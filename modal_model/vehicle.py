@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import linalg
 
-from .errors import InputError
+from .errors import InputError, did_you_mean
 from .units import require_finite
 
 
@@ -93,7 +93,10 @@ class TorsionVehicle:
             for e in elements:
                 for end in (e.a, e.b):
                     if end not in known:
-                        raise InputError(f"vehicle.{kind}", f"unknown station {end!r} in {e.a}-{e.b}")
+                        raise InputError(
+                            f"vehicle.{kind}",
+                            f"unknown station {end!r} in {e.a}-{e.b}{did_you_mean(end, known)}",
+                        )
         self._check_connected()
 
     def _check_connected(self) -> None:

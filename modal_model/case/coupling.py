@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 
 from ..bore import Bore, CircularBore, PolygonBore, StarBore
-from ..errors import InputError
+from ..errors import InputError, did_you_mean
 from ..grain import BoreProfile
 from ..propellant import HollowCylinder
 from ..solid import ANGULAR_ELEMENTS, POISSON_RATIO, RADIAL_ELEMENTS, SolidSettings
@@ -117,7 +117,9 @@ class CouplingSection:
         index = vehicle.index
         for n in self.stations:
             if n not in index:
-                raise InputError("coupling.stations", f"unknown vehicle station {n!r}")
+                raise InputError(
+                    "coupling.stations", f"unknown vehicle station {n!r}{did_you_mean(n, index)}"
+                )
         if len(self.stations) == 1:
             return (Attachment(self.stations[0], 1.0),)
         with_propellant = dict(section.with_propellant)

@@ -7,10 +7,9 @@ a test keeps the two equal), so the reference and the parser cannot drift apart.
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass
 
-from ..errors import InputError
+from ..errors import InputError, did_you_mean
 from ..units import parse_quantity, require_finite
 
 
@@ -79,11 +78,9 @@ def check_keys(table: object, where: str, required: set[str], optional: set[str]
     allowed = required | optional
     for key in table:
         if key not in allowed:
-            close = difflib.get_close_matches(key, allowed, n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
             raise InputError(
                 f"{where}.{key}" if where else key,
-                f"unknown key{hint} (allowed: {', '.join(sorted(allowed))})",
+                f"unknown key{did_you_mean(key, allowed)} (allowed: {', '.join(sorted(allowed))})",
             )
     for key in sorted(required):
         if key not in table:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import InputError
+from ..errors import InputError, did_you_mean
 from ..ports import Signals
 from ..units import parse_quantity
 from ..vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
@@ -132,7 +132,10 @@ class VehicleSection:
         if self.input_station is None:
             return None
         if self.input_station not in vehicle.index:
-            raise InputError("vehicle.input_station", f"unknown station {self.input_station!r}")
+            raise InputError(
+                "vehicle.input_station",
+                f"unknown station {self.input_station!r}{did_you_mean(self.input_station, vehicle.index)}",
+            )
         return Signals(self.input_station, self.input_name)
 
 
