@@ -9,6 +9,7 @@ frequency response. It returns data; :mod:`response.report` writes the files.
 
 from __future__ import annotations
 
+import dataclasses
 import time as clock
 from dataclasses import dataclass, field
 
@@ -26,6 +27,7 @@ from .frequency import FrequencyResponse, default_band, frequency_response, outp
 from .progress import Progress
 from .run import TimeHistory, max_relative_difference, run_fmu, run_statespace
 from .signals import Chug
+from .sweep import Sweep, run_sweep
 from .threads import describe as threads
 
 #: The quantities the causal comparison and the temperature sweep report (per-slice ones: worst slice).
@@ -118,17 +120,6 @@ class AssumptionResult:
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
-class Sweep:
-    """Peak |output| against chug frequency, per law (result object); `worst_station` says, for each
-    per-slice quantity, which slice peaks at each frequency."""
-
-    frequency_hz: np.ndarray
-    chug: Chug
-    peaks: dict[str, dict[str, np.ndarray]]
-    worst_station: dict[str, dict[str, list[str]]] = field(default_factory=dict)
-
-
-@dataclass(frozen=True, eq=False, kw_only=True)
 class TemperatureSweep:
     """Peaks of the temperature-dependent law against the propellant temperature (result object).
 
@@ -209,7 +200,7 @@ def _causal_comparison(
     if sweep is not None:
         out["ratio_over_sweep"] = {}
         for o in CAUSAL_OUTPUTS:
-            ratio = sweep.peaks["viscoelastic"][o] / sweep.peaks["prony"][o]
+            ratio = sweep.on_even_grid("viscoelastic", o) / sweep.on_even_grid("prony", o)
             out["ratio_over_sweep"][o] = {"min": float(ratio.min()), "max": float(ratio.max())}
     return out
 
@@ -242,32 +233,6 @@ class Comparison:
         return next(iter(self.results.values())).history.time
 
 
-def _sweep(
-    models: dict[str, TorsionStateSpace], chug: Chug, settings: Settings, t: np.ndarray, progress
-) -> Sweep:
-    if settings.sweep_band is None:
-        lowest = min(m.omega[1] for m in models.values()) / (2 * np.pi)
-        sixth = max(m.omega[min(6, m.omega.size - 1)] for m in models.values()) / (2 * np.pi)
-        band = (0.5 * lowest, 1.15 * sixth)
-    else:
-        band = settings.sweep_band
-    freqs = np.linspace(band[0], band[1], settings.sweep_points)
-    inputs = np.stack([chug.with_frequency(f).torque(t) for f in freqs], axis=1)
-    peaks: dict[str, dict[str, np.ndarray]] = {}
-    stations: dict[str, dict[str, list[str]]] = {}
-    for name, model in models.items():
-        y = model.stepper().simulate(inputs, settings.step)  # (time, output, frequency)
-        by_name = dict(zip(model.output_units, np.abs(y).max(axis=0), strict=True))
-        peaks[name], stations[name] = dict(by_name), {}
-        for o in model.outputs:  # each per-slice quantity once: its worst slice per frequency
-            if o.spec is not None and o.spec.per_slice and o.spec.key not in peaks[name]:
-                peaks[name][o.spec.key], stations[name][o.spec.key] = worst(
-                    model.outputs, o.spec.key, by_name
-                )
-        progress.advance(note=f"sweep {name}")
-    return Sweep(frequency_hz=freqs, chug=chug, peaks=peaks, worst_station=stations)
-
-
 def run_comparison(
     case: Case,
     signal,
@@ -293,7 +258,8 @@ def run_comparison(
     options : ModelOptions, optional
         How the models are built (:mod:`modal_model.models`).
     """
-    options = ModelOptions() if options is None else options
+    # the torque diagram needs every section's torque
+    options = dataclasses.replace(ModelOptions() if options is None else options, section_torques=True)
     timings: dict[str, float] = {}
     start = clock.perf_counter()
     assumptions = case.assumptions()
@@ -346,7 +312,10 @@ def run_comparison(
             sweep_chug = (
                 signal if isinstance(signal, Chug) else Chug(amplitude=float(np.abs(torque).max()) or 1.0)
             )
-        sweep = _sweep(models, sweep_chug, settings, t, progress)
+        sweep = run_sweep(
+            models, sweep_chug, t, settings.step, points=settings.sweep_points, band=settings.sweep_band,
+            progress=progress,
+        )  # fmt: skip
         timings["sweep_s"] = clock.perf_counter() - t0
     t0 = clock.perf_counter()
     bode = frequency_response(models, "attach_accel", default_band(models, points=240))

@@ -215,11 +215,15 @@ def plot_sweep(comparison, path: str | Path) -> Path:
     first = next(iter(comparison.results.values()))
     outputs = ["attach_accel", "propellant_interface_torque", "propellant_twist", "twist"]
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
+    low, high = sweep.band
     for ax, output in zip(axes.ravel(), outputs, strict=True):
         for name, peaks in sweep.peaks.items():
-            ax.plot(sweep.frequency_hz, peaks[output], color=color(name), label=name)
+            f = sweep.frequency_hz[name]
+            ax.plot(f, peaks[output], color=color(name), label=name, lw=1.0)
+            k = int(np.argmax(peaks[output]))
+            ax.plot(f[k], peaks[output][k], "v", color=color(name), ms=5)
             for p in comparison.results[name].system_frequencies:
-                if sweep.frequency_hz[0] <= p.frequency_hz <= sweep.frequency_hz[-1]:
+                if low <= p.frequency_hz <= high:
                     ax.axvline(p.frequency_hz, color=color(name), lw=0.5, ls=":")
         worst = " (worst slice)" if output in sweep.worst_station.get(first.assumption, {}) else ""
         ax.set_title(f"peak {label_of(output)}{worst} [{unit_of(first.model.outputs, output)}]", fontsize=9)
@@ -232,7 +236,7 @@ def plot_sweep(comparison, path: str | Path) -> Path:
         _title(
             f"{comparison.case.name}: chug-frequency sweep (amplitude {chug.amplitude:g} N·m, "
             f"{chug.ramp_cycles:g} ramp cycles, hold {chug.hold:g} s, decay {chug.decay:g} s); "
-            "dotted: system frequencies",
+            "dotted: system frequencies; ▼ worst case",
             100,
         ),
         fontsize=10,

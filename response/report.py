@@ -33,6 +33,8 @@ TIME_FIGURES = {
     ),
     "time_twist.png": (["propellant_twist", "twist"], "Twist (propellant: worst slice)"),
 }
+#: The quantities whose worst case over the sweep the summary gives (a per-part one: its worst part's).
+SWEEP_OUTPUTS = (*SUMMARY, "section_torque")
 #: The per-slice quantities whose worst slice the summary names.
 SLICE_PEAKS = ("propellant_twist", "propellant_interface_shear_stress")
 
@@ -100,21 +102,16 @@ def summary(comparison: Comparison) -> dict:
     if comparison.sweep is not None:
         sweep = comparison.sweep
         out["sweep"] = {
-            "frequency_hz": [float(f) for f in sweep.frequency_hz],
-            "worst_case": {a: _worst_case(sweep, a) for a in sweep.peaks},
+            "band_hz": list(sweep.band),
+            "even_grid_points": int(sweep.even_hz.size),
+            "estimated_tolerance_relative": sweep.tolerance,
+            "worst_case": {a: {o: sweep.worst_case(a, o) for o in SWEEP_OUTPUTS} for a in sweep.peaks},
+            "curves": {
+                a: {"frequency_hz": sweep.frequency_hz[a].tolist()}
+                | {f"peak_{o}": sweep.peaks[a][o].tolist() for o in SWEEP_OUTPUTS}
+                for a in sweep.peaks
+            },
         }
-    return out
-
-
-def _worst_case(sweep, assumption: str) -> dict:
-    """Per summary quantity: the largest peak over the sweep, its chug frequency (and slice)."""
-    out = {}
-    for output in SUMMARY:
-        values = sweep.peaks[assumption][output]
-        k = int(np.argmax(values))
-        out[output] = {"peak": float(values[k]), "at_hz": float(sweep.frequency_hz[k])}
-        if output in sweep.worst_station.get(assumption, {}):
-            out[output]["station"] = sweep.worst_station[assumption][output][k]
     return out
 
 
@@ -289,7 +286,7 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
     ]
     if comparison.sweep is not None:
         worst = data["sweep"]["worst_case"]
-        band = comparison.sweep.frequency_hz
+        sweep = comparison.sweep
         sweep_rows = [["worst case over the sweep", *names]]
         for output in ("attach_accel", "propellant_interface_torque", "propellant_twist"):
             sweep_rows.append(
@@ -302,8 +299,16 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
                     ),
                 ]
             )
+        runs = ", ".join(f"{n} {sweep.frequency_hz[n].size}" for n in names)
         lines += [
-            f"## Chug-frequency sweep ({band[0]:.1f} to {band[-1]:.1f} Hz, {band.size} frequencies)",
+            f"## Chug-frequency sweep ({sweep.band[0]:.1f} to {sweep.band[1]:.1f} Hz)",
+            "",
+            f"The transient at {sweep.even_hz.size} evenly spaced chug frequencies plus, around every "
+            "output's resonances (found on its steady-state response) and its best frequency, more until the "
+            f"spacing there is an eighth of the half-power width ({runs} chug frequencies in all). Estimated "
+            "gap to the true worst case, largest over the outputs: "
+            + ", ".join(f"{n} {sweep.tolerance[n]:.1e}" for n in names)
+            + " (absolute roll angles aside: their rigid drift is no resonance).",
             "",
             _table(sweep_rows),
             "",

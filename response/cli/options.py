@@ -177,6 +177,18 @@ def add_model_options(p: argparse.ArgumentParser, *, statespace: bool) -> None:
         "perturbation, the DC gain exact but a small feedthrough on every output",
     )
     p.add_argument(
+        "--attachment",
+        metavar="STATION",
+        default=None,
+        help="the station of the attach_* outputs and the twist (default: the first propellant slice's)",
+    )
+    p.add_argument(
+        "--section-torques",
+        action="store_true",
+        help="add the internal torque of every vehicle section, section_torque_<A>_<B> [N·m] (what A's side "
+        "applies to B's), to the outputs (compare and dispersion always have them)",
+    )
+    p.add_argument(
         "--input-port",
         action="append",
         metavar="NAME=STATION",
@@ -257,6 +269,8 @@ def model_options(args: argparse.Namespace) -> ModelOptions:
         rigid_roll=getattr(args, "rigid_roll", "keep"),
         undamped=getattr(args, "undamped", False),
         reduction=reduction(args),
+        section_torques=getattr(args, "section_torques", False),
+        attachment=getattr(args, "attachment", None),
     )
 
 
@@ -338,4 +352,5 @@ FLAGS = {
     "frequency": "--frequency-range",
     "output_signal": "--signal",
     "input_signal": "--input",
+    "attachment": "--attachment",
 }

@@ -71,12 +71,14 @@ def test_chug_at_a_system_mode_beats_one_between_modes():
 
 def test_sweep_finds_the_resonance(default_run):
     sweep = default_run.sweep
-    assert sweep.frequency_hz.size == 12
+    assert sweep.even_hz.size == 12
+    f = sweep.frequency_hz["rigid"]
+    assert f.size > 12 and np.all(np.diff(f) > 0) and np.isin(sweep.even_hz, f).all()
     rigid = sweep.peaks["rigid"]["attach_accel"]
     f1 = default_run.results["rigid"].system_frequencies[0].frequency_hz
-    assert sweep.frequency_hz[0] < f1 < sweep.frequency_hz[-1]
+    assert sweep.band[0] < f1 < sweep.band[1]
     highest_six = max(r.model.omega[6] for r in default_run.results.values()) / (2 * np.pi)
-    assert sweep.frequency_hz[-1] >= highest_six  # covers the first six system modes
+    assert sweep.band[1] >= highest_six  # covers the first six system modes
     assert rigid.max() > rigid[0]
 
 
