@@ -372,3 +372,35 @@ def plot_bond_stress(answers: list, path: str | Path, titles: list[str] | None =
     )  # fmt: skip
     fig.tight_layout()
     return _save(fig, path, 110)
+
+
+def plot_torque_diagram(diagrams: list, path: str | Path, title: str = "") -> Path:
+    """Torque diagrams (:class:`response.loads.TorqueDiagram`), one panel each: every section's peak torque
+    as a bar across its stations' x, per law, the envelope over the laws in black, its largest labelled."""
+    fig, axes = plt.subplots(len(diagrams), 1, figsize=(11, 3.6 * len(diagrams) + 0.6), squeeze=False)
+    for ax, diagram in zip(axes[:, 0], diagrams, strict=True):
+        x = diagram.positions
+        spans = [(x[s.a], x[s.b]) for s in diagram.sections]
+        for law, peaks in [*diagram.peaks.items(), ("envelope", diagram.envelope)]:
+            style = {"color": "k", "lw": 2.6, "alpha": 0.35} if law == "envelope" else {"color": color(law)}
+            for k, (a, b) in enumerate(spans):
+                ax.plot([a, b], [peaks[k], peaks[k]], solid_capstyle="butt", label=law if k == 0 else None,
+                        **style)  # fmt: skip
+        k = diagram.largest
+        section = diagram.sections[k]
+        ax.annotate(
+            f"{section.label}: {diagram.envelope[k]:.3g} N·m ({diagram.governing[k]})",
+            (0.5 * sum(spans[k]), diagram.envelope[k]),
+            xytext=(0, 6),
+            textcoords="offset points",
+            ha="center",
+            fontsize=8,
+        )
+        ax.set_yscale("log")
+        ax.set_ylabel("peak section torque [N·m]")
+        ax.set_title(f"from {diagram.what}", fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize=8, ncol=5)
+    axes[-1, 0].set_xlabel("vehicle station x [m]  (each bar spans its section's two stations)")
+    fig.suptitle(_title(title or "Torque diagram"), fontsize=10)
+    return _save(fig, path, 110)
