@@ -63,6 +63,10 @@ class PropellantDamping:
     def describe(self) -> dict:
         return {"propellant": self.kind}
 
+    def text(self) -> str:
+        """The kind in words, for a report."""
+        return "propellant undamped"
+
 
 @dataclass(frozen=True)
 class ModalRatio(PropellantDamping):
@@ -83,6 +87,9 @@ class ModalRatio(PropellantDamping):
     def describe(self) -> dict:
         return {"propellant": self.kind, "propellant_ratio": self.ratio}
 
+    def text(self) -> str:
+        return f"propellant ζ {self.ratio:g} on every shear mode"
+
 
 @dataclass(frozen=True)
 class LossModulus(PropellantDamping):
@@ -101,6 +108,9 @@ class LossModulus(PropellantDamping):
         g0 = system.propellant.shear_modulus
         eta = np.where(omega > 0.0, visco.loss(omega) / law.storage_modulus(omega, g0), 0.0)
         return eta * omega  # 2 ζ ω with ζ = η/2
+
+    def text(self) -> str:
+        return "propellant ζ = G″/(2G′) of [propellant.viscoelastic] at each shear mode"
 
 
 @dataclass(frozen=True)
@@ -121,6 +131,9 @@ class KelvinVoigt(PropellantDamping):
 
     def describe(self) -> dict:
         return {"propellant": self.kind, "propellant_viscosity_pa_s": self.viscosity}
+
+    def text(self) -> str:
+        return f"Kelvin–Voigt propellant, viscosity {self.viscosity:g} Pa·s"
 
 
 @dataclass(frozen=True)
@@ -150,6 +163,9 @@ class Coefficients(PropellantDamping):
 
     def describe(self) -> dict:
         return {"propellant": self.kind, "propellant_coefficients_n_s_m2": list(self.coefficients)}
+
+    def text(self) -> str:
+        return f"the report's k_n (eq 3-23) on {len(self.coefficients)} free-free shear modes"
 
 
 #: Propellant damping kinds by their case-file name.
@@ -214,6 +230,22 @@ class Damping:
     @property
     def is_zero(self) -> bool:
         return self.vehicle_ratio == 0.0 and self.propellant.kind == "none"
+
+    def text(self, law=None) -> str:
+        """The damping applied (under `law`), in words: what report.md's settings table shows."""
+        vehicle = (
+            f"vehicle ζ {self.vehicle_ratio:g} on every elastic mode"
+            if self.vehicle_ratio > 0
+            else "vehicle modes undamped"
+        )
+        dampers = "discrete dampers in" if self.discrete_dampers else "no discrete dampers"
+        if law is not None and law.own_loss:
+            propellant = f"propellant: the {law.name} material's own loss"
+        elif law is not None and not law.deformable:
+            propellant = "propellant rigid (no shear, no damping)"
+        else:
+            propellant = self.propellant.text()
+        return f"{vehicle}; {dampers}; {propellant}"
 
     def describe(self, law=None) -> dict:
         """The damping applied (under `law`, if given: a law with its own loss shows its material loss

@@ -55,7 +55,7 @@ NAMES = {
 EXCEEDS = 1.1
 
 
-def _g(value: float) -> str:
+def format_value(value: float) -> str:
     """Four significant digits, no exponent for the torques and stresses an engineer reads."""
     return f"{value:.0f}" if 1e3 <= abs(value) < 1e7 else f"{value:.4g}"
 
@@ -108,7 +108,7 @@ def _governs(comparison, table: dict, where: str) -> Finding:
     parts = []
     for law, keys in by_law.items():
         quantities = ", ".join(
-            f"{NAMES.get(k, table[k]['label'])} ({_g(_value(table[k], where))} {table[k]['unit']}"
+            f"{NAMES.get(k, table[k]['label'])} ({format_value(_value(table[k], where))} {table[k]['unit']}"
             + (f" at {table[k]['sweep']['at_hz']:.1f} Hz" if where == "sweep" else "")
             + ")"
             for k in keys
@@ -149,10 +149,10 @@ def _absorber(comparison) -> list[Finding]:
         station = result.model.attach_station
         text = (
             f"The {law} propellant's roll acceleration at the attachment station {station} is "
-            f"{_g(result.peak('attach_accel'))} rad/s² at {chug:g} Hz, {ratio:.3g} of the rigid propellant's "
-            f"{_g(rigid)}: its attachment response has an antiresonance at {anti:.1f} Hz, near its first "
-            f"fixed-interface shear frequency ({shear_hz:.1f} Hz), where the grain moves against the case "
-            "and absorbs the chug (a tuned-absorber effect)."
+            f"{format_value(result.peak('attach_accel'))} rad/s² at {chug:g} Hz, {ratio:.3g} of the rigid "
+            f"propellant's {format_value(rigid)}: its attachment response has an antiresonance at "
+            f"{anti:.1f} Hz, near its first fixed-interface shear frequency ({shear_hz:.1f} Hz), where the "
+            "grain moves against the case and absorbs the chug (a tuned-absorber effect)."
         )
         numbers = {"law": law, "ratio": ratio, "shear_hz": shear_hz, "antiresonance_hz": anti}
         found.append(Finding("absorber", text, numbers))
@@ -232,13 +232,13 @@ def _above_rigid(comparison) -> list[Finding]:
 def _largest_section(table: dict) -> Finding:
     entry = table["section_torque"]
     text = (
-        f"The largest section torque over the run is {_g(entry['peak'])} N·m in section {entry['section']} "
-        f"({entry['governed_by']} propellant)"
+        f"The largest section torque over the run is {format_value(entry['peak'])} N·m in section "
+        f"{entry['section']} ({entry['governed_by']} propellant)"
     )
     if "sweep" in entry:
         s = entry["sweep"]
         text += (
-            f"; over the sweep {_g(s['peak'])} N·m in section {s['station']} ({s['governed_by']}, "
+            f"; over the sweep {format_value(s['peak'])} N·m in section {s['station']} ({s['governed_by']}, "
             f"{s['at_hz']:.1f} Hz)"
         )
     return Finding(

@@ -12,6 +12,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -20,8 +21,22 @@ from modal_model import InputError
 from modal_model.outputs import SUMMARY
 
 from .compare import Comparison
+from .conclusions_report import (
+    conclusion_lines,
+    summary_entries,
+    torque_diagrams,
+    torque_lines,
+    write_section_csv,
+)
 from .files import atomic_folder
-from .plots import plot_bode, plot_bond_stress, plot_sweep, plot_temperature_sweep, plot_time_histories
+from .plots import (
+    plot_bode,
+    plot_bond_stress,
+    plot_sweep,
+    plot_temperature_sweep,
+    plot_time_histories,
+    plot_torque_diagram,
+)
 
 MARKER = ".lvtorsion-output"
 
@@ -56,6 +71,11 @@ def check_output_dir(path: str | Path, force: bool) -> Path:
     return path
 
 
+def fmu_name(result) -> str:
+    """The name a law's FMU is copied under into the report's folder (``fmus/``)."""
+    return f"{result.model.case or 'case'}_{result.assumption}.fmu".replace("-", "_")
+
+
 def _frequencies(poles) -> list[dict]:
     return [
         {"omega_rad_s": p.omega_n, "frequency_hz": p.frequency_hz}
@@ -69,12 +89,12 @@ def summary(comparison: Comparison) -> dict:
     assumptions = {}
     for name, result in comparison.results.items():
         entry = {key: result.peak(output) for output, (key, _, _) in SUMMARY.items()}
-        for prefix in SLICE_PEAKS:  # which slice the peak over slices comes from
-            entry[f"peak_{prefix}_station"] = result.worst_slice(prefix)
+        for prefix in SLICE_PEAKS:  # which slice the peak over slices comes from (none for a zero quantity)
+            entry[f"peak_{prefix}_station"] = result.worst_slice(prefix) if result.peak(prefix) > 0 else None
         entry["rms_attach_accel_rad_s2"] = result.rms("attach_accel")
         kind = "damped poles" if result.model.law.own_loss else "undamped modes"
         entry["system_frequencies"] = {"kind": kind, "modes": _frequencies(result.system_frequencies[:12])}
-        entry["fmu"] = Path(result.fmu).name
+        entry["fmu"] = f"fmus/{fmu_name(result)}"
         entry["model"] = result.model.record()
         assumptions[name] = dict(sorted(entry.items()))
     out = {
@@ -86,6 +106,7 @@ def summary(comparison: Comparison) -> dict:
         "backend": comparison.backend,
         "numerics": comparison.numerics,
         "timings_s": {k: round(v, 3) for k, v in comparison.timings.items()},
+        **summary_entries(comparison),
     }
     if comparison.causal is not None:
         out["causal"] = comparison.causal
@@ -213,7 +234,8 @@ def _settings_table(comparison: Comparison) -> list[str]:
     row("propellant modes", lambda r: str(r.get("propellant_modes", r.get("grain_modes", ""))))
     row("vehicle modes", lambda r: str(r.get("vehicle_modes", "")))
     row("rigid roll", lambda r: r.get("rigid_roll", "keep"))
-    row("damping applied", lambda r: ", ".join(f"{k} {v}" for k, v in r["damping"].items()))
+    damping = {n: comparison.results[n].model for n in names}
+    rows.append(["damping applied", *(damping[n].damping.text(damping[n].law) for n in names)])
     row("states (full → model)", lambda r: f"{r.get('full_states', r['states'])} → {r['states']}")
     row("reduction", _reduction_text)
     ports = records[names[0]].get("input_ports") or records[names[0]].get("output_ports")
@@ -237,15 +259,20 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
     case = comparison.case
     signal = data["input"]
     names = list(comparison.results)
+    attach = next(iter(comparison.results.values())).model.attach_station
     rows = [["quantity", *names]]
     for key, (summary_key, label, unit) in SUMMARY.items():
         worst = " (worst slice)" if key in SLICE_PEAKS else ""
+        where = f" (station {attach})" if key.startswith("attach") else ""
         rows.append(
-            [f"peak {label}{worst} [{unit}]", *(f"{data['assumptions'][n][summary_key]:.4g}" for n in names)]
+            [
+                f"peak {label}{where}{worst} [{unit}]",
+                *(f"{data['assumptions'][n][summary_key]:.4g}" for n in names),
+            ]
         )
     rows.append(
         [
-            "RMS roll acceleration at the attachment [rad/s²]",
+            f"RMS roll acceleration at the attachment (station {attach}) [rad/s²]",
             *(f"{data['assumptions'][n]['rms_attach_accel_rad_s2']:.4g}" for n in names),
         ]
     )
@@ -259,21 +286,27 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
                 *(f"{data['assumptions'][n][summary_key] / amplitude:.4g}" for n in names),
             ]
         )
-    stations = [["slice with the peak", *names]]
+    stations = [["slice with the peak (— where the quantity is zero)", *names]]
     for prefix in SLICE_PEAKS:
         stations.append(
             [
                 prefix.replace("_", " "),
-                *(str(data["assumptions"][n][f"peak_{prefix}_station"]) for n in names),
+                *(str(data["assumptions"][n][f"peak_{prefix}_station"] or "—") for n in names),
             ]
         )
-    described = ", ".join(f"{k} {v}" for k, v in signal.items() if v is not None)
+    settings = comparison.settings
+    run = f"run {settings.duration:g} s at {1e3 * settings.step:g} ms steps"
+    input_station = comparison.case.require_signals().input_station
     lines = [
         f"# Booster-chug response: {case.name}",
         "",
-        f"{case.title}. Input: {described}. Propellant laws: {', '.join(names)}.",
-        "Responses are linear in the input amplitude (the model is linear and starts from rest).",
+        f"{case.title}.",
         "",
+        f"Input: {comparison.signal.text()}, at station {input_station}; {run}. Propellant assumptions: "
+        f"{', '.join(names)}. The attachment station (the attach_* outputs and the vehicle twist) is "
+        f"{attach}. Responses are linear in the input amplitude (the model is linear and starts from rest).",
+        "",
+        *conclusion_lines(comparison, data),
         "## Peaks and RMS over the run",
         "",
         _table(rows),
@@ -282,6 +315,7 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         "",
         _table(stations),
         "",
+        *torque_lines(comparison),
         *_frequency_table(comparison),
     ]
     if comparison.sweep is not None:
@@ -303,10 +337,11 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         lines += [
             f"## Chug-frequency sweep ({sweep.band[0]:.1f} to {sweep.band[1]:.1f} Hz)",
             "",
-            f"The transient at {sweep.even_hz.size} evenly spaced chug frequencies plus, around every "
-            "output's resonances (found on its steady-state response) and its best frequency, more until the "
-            f"spacing there is an eighth of the half-power width ({runs} chug frequencies in all). Estimated "
-            "gap to the true worst case, largest over the outputs: "
+            f"The transient at {sweep.even_hz.size} evenly spaced chug frequencies, at three across the "
+            "half-power width of every output's two highest resonances (found on its steady-state response), "
+            "then three times at the midpoints around every output's best one ("
+            f"{runs} chug frequencies in all). Estimated gap to the true worst case, largest over the "
+            "outputs: "
             + ", ".join(f"{n} {sweep.tolerance[n]:.1e}" for n in names)
             + " (absolute roll angles aside: their rigid drift is no resonance).",
             "",
@@ -394,8 +429,8 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
     )
     numerics = data["numerics"]
     lines += [
-        f"FMUs (fmpy, {comparison.backend} backend, exact zero-order hold, step "
-        f"{comparison.settings.step:g} s): "
+        f"FMUs (fmpy, {comparison.backend} backend, FMI co-simulation, exact zero-order hold, step "
+        f"{comparison.settings.step:g} s; the section torques among their outputs), copied into this folder: "
         + ", ".join(f"`{data['assumptions'][n]['fmu']}`" for n in names)
         + f". Verification: {check}. Native threads: {numerics.get('native_threads')} "
         f"({numerics.get('set_by')}).",
@@ -442,7 +477,16 @@ def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = 
         if comparison.bond_stress:
             plot_bond_stress(comparison.bond_stress, tmp / "bond_stress.png")
         plot_bode(comparison.bode, tmp / "bode.png", title=comparison.case.name)
+        plot_torque_diagram(
+            torque_diagrams(comparison),
+            tmp / "torque_diagram.png",
+            title=f"{comparison.case.name}: torque diagram",
+        )
         write_csv(comparison, tmp / "time_histories.csv")
+        write_section_csv(comparison, tmp / "section_torques.csv")
+        (tmp / "fmus").mkdir()
+        for result in comparison.results.values():
+            shutil.copyfile(result.fmu, tmp / "fmus" / fmu_name(result))
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, default=str) + "\n")
         (tmp / "report.md").write_text(report_markdown(comparison, data))
         (tmp / MARKER).write_text("created by lvtorsion compare\n")

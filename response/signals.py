@@ -66,6 +66,14 @@ class Chug:
     def with_frequency(self, frequency: float) -> Chug:
         return Chug(frequency, self.amplitude, self.onset, self.ramp_cycles, self.hold, self.decay)
 
+    def text(self) -> str:
+        """The input in words, for a report."""
+        return (
+            f"booster chug at {self.frequency:g} Hz ({2 * math.pi * self.frequency:.1f} rad/s), amplitude "
+            f"{self.amplitude:g} N·m, from {self.onset:g} s, ramped over {self.ramp_cycles:g} cycles, held "
+            f"{self.hold:g} s, then decaying with a {self.decay:g} s time constant"
+        )
+
     def describe(self) -> dict:
         d = asdict(self)
         return {
@@ -105,6 +113,12 @@ class SineDwell:
             "amplitude_n_m": self.amplitude,
             "onset_s": self.onset,
         }
+
+    def text(self) -> str:
+        return (
+            f"sine dwell at {self.frequency:g} Hz ({2 * math.pi * self.frequency:.1f} rad/s), amplitude "
+            f"{self.amplitude:g} N·m, from {self.onset:g} s"
+        )
 
 
 @dataclass(frozen=True)
@@ -149,10 +163,18 @@ class Chirp:
             "frequency_hz": None,
         }
 
+    def text(self) -> str:
+        return (
+            f"{self.method} chirp from {self.f0:g} to {self.f1:g} Hz over {self.sweep_time:g} s, amplitude "
+            f"{self.amplitude:g} N·m"
+        )
+
 
 @dataclass(frozen=True, eq=False)
 class MeasuredTrace:
-    """A measured torque history, linearly interpolated and zero outside its time span."""
+    """A measured torque history, linearly interpolated between its samples and zero before the first and
+    after the last (a trace that does not end at zero steps to zero there); each communication step then
+    holds the value at its start."""
 
     source: str
     time: np.ndarray
@@ -177,6 +199,13 @@ class MeasuredTrace:
             "start_s": float(self.time[0]),
             "end_s": float(self.time[-1]),
         }
+
+    def text(self) -> str:
+        return (
+            f"measured torque from {Path(self.source).name} ({self.time.size} samples, {self.time[0]:g} to "
+            f"{self.time[-1]:g} s, peak {self.amplitude:g} N·m), linearly interpolated between samples, zero "
+            "before the first and after the last"
+        )
 
 
 def read_trace(path: str | Path) -> MeasuredTrace:
