@@ -130,6 +130,8 @@ def _absorber(comparison) -> list[Finding]:
     if chug is None or "rigid" not in comparison.results or comparison.case.system.coupling_model != "slices":
         return []
     rigid = comparison.results["rigid"].peak("attach_accel")
+    if rigid <= 0.0:  # a run with no input yet (it ends before the onset)
+        return []
     system = comparison.case.system
     shear_hz = min(shear_modes(s, 1, "free-pinned").omega[0] for s in system.slices) / (2 * np.pi)
     found = []
@@ -155,7 +157,7 @@ def _absorber(comparison) -> list[Finding]:
             "grain moves against the case and absorbs the chug (a tuned-absorber effect)."
         )
         numbers = {"law": law, "ratio": ratio, "shear_hz": shear_hz, "antiresonance_hz": anti}
-        found.append(Finding("absorber", text, numbers))
+        found.append(Finding(f"absorber ({law})", text, numbers))
     return found
 
 
@@ -192,7 +194,7 @@ def exceedance_bands(
     for name in (law, "rigid"):
         model = comparison.results[name].model
         h[name] = np.abs(output_response(model, list(model.output_units).index(key), 2 * np.pi * f))
-    ratio = h[law] / h["rigid"]
+    ratio = np.divide(h[law], h["rigid"], out=np.zeros_like(h[law]), where=h["rigid"] > 0)
     above = ratio > 1.0
     bands = []
     edges = np.flatnonzero(np.diff(np.concatenate([[0], above.astype(int), [0]])))
@@ -225,7 +227,7 @@ def _above_rigid(comparison) -> list[Finding]:
                 f"{what} is above the rigid one's from {spans} (bands where it is at most "
                 f"{100 * (EXCEEDS - 1):.0f} % above left out)."
             )
-        found.append(Finding("above rigid", text, {"law": law, "bands": bands}))
+        found.append(Finding(f"above rigid ({law})", text, {"law": law, "bands": bands}))
     return found
 
 

@@ -396,7 +396,8 @@ def plot_torque_diagram(diagrams: list, path: str | Path, title: str = "") -> Pa
             ha="center",
             fontsize=8,
         )
-        ax.set_yscale("log")
+        if (diagram.envelope > 0).all():  # a run that ends before its input starts has only zeros
+            ax.set_yscale("log")
         ax.set_ylabel("peak section torque [N·m]")
         ax.set_title(f"from {diagram.what}", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)

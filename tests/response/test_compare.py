@@ -121,7 +121,8 @@ def test_cli_writes_the_report(capsys, tmp_path):
     assert prony["kind"] == "damped poles" and all("damping_ratio" in m for m in prony["modes"])
     report = (out / "report.md").read_text()
     assert (
-        "![sweep](sweep.png)" in report and "| peak roll acceleration at the attachment [rad/s²] |" in report
+        "![sweep](sweep.png)" in report
+        and "| peak roll acceleration at the attachment (station 29) [rad/s²] |" in report
     )
     assert "## Causal propellant" in report
     lines = (out / "time_histories.csv").read_text(encoding="utf-8").splitlines()

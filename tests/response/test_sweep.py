@@ -28,7 +28,7 @@ def rigid():
 
 
 def test_worst_case_within_one_percent_of_a_fifteen_times_finer_sweep(rigid):
-    model, sweep, fine, reference = rigid
+    model, sweep, _fine, reference = rigid
     checked = 0
     for k, output in enumerate(model.outputs):
         truth = reference[k].max()
@@ -45,7 +45,7 @@ def test_worst_case_within_one_percent_of_a_fifteen_times_finer_sweep(rigid):
 def test_the_even_grid_alone_would_miss_it(rigid):
     """The test has teeth: the 60 even points alone fall short of the fine sweep's attachment
     acceleration by more than the tolerance."""
-    model, sweep, fine, reference = rigid
+    model, sweep, _fine, reference = rigid
     k = list(model.output_units).index("attach_accel")
     even = sweep.on_even_grid("rigid", "attach_accel").max()
     assert even < 0.995 * reference[k].max()
