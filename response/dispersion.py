@@ -51,6 +51,7 @@ from modal_model.outputs import names_of
 from modal_model.outputs import output_units as units_of
 from modal_model.projection import BAND_HZ, interpolation_points, krylov_reduce
 from modal_model.reduction import NONE
+from modal_model.sections import vehicle_sections
 from modal_model.statespace import TorsionStateSpace
 
 from .compare import CAUSAL_OUTPUTS, Settings
@@ -197,9 +198,13 @@ class _Runner:
     states: int
 
 
+#: The per-part quantities whose worst part a sample records too (the worst slice, the worst section).
+PART_PEAKS = (*CAUSAL_OUTPUTS, "section_torque")
+
+
 def _runner(model: TorsionStateSpace, transient) -> _Runner:
     slices = {}
-    for key in CAUSAL_OUTPUTS:
+    for key in PART_PEAKS:
         names = names_of(model.outputs, key)
         if None not in names:
             slices[key] = list(names.values())
@@ -578,7 +583,8 @@ def make_study(
         check = min(DEFAULT_CHECK, samples)
     elif check > samples:
         raise InputError("--check", f"at most the number of samples ({samples}); got {check}")
-    options = dataclasses.replace(options or ModelOptions(), reduction=NONE)
+    # the route reduces; the section torques give the torque diagram's percentiles
+    options = dataclasses.replace(options or ModelOptions(), reduction=NONE, section_torques=True)
     points = {}
     if route == "reduced":
         for assumption in chosen:
@@ -602,11 +608,12 @@ def make_study(
     )
 
 
-def output_units(case: Case) -> dict[str, str]:
-    """Output name -> unit of every peak a sample records (the per-slice quantities' worst-slice too)."""
+def output_units(case: Case, options: ModelOptions) -> dict[str, str]:
+    """Output name -> unit of every peak a sample records (the per-part quantities' worst part too)."""
     system = case.require_system()
-    units = dict(units_of(case.require_signals(), [a.station for a in system.attachments]))
-    for prefix in CAUSAL_OUTPUTS:
+    sections = vehicle_sections(case.vehicle, case.damping)
+    units = dict(units_of(options.signals(case), [a.station for a in system.attachments], sections))
+    for prefix in PART_PEAKS:
         if prefix not in units:
             units[prefix] = next(u for name, u in units.items() if name.startswith(f"{prefix}_"))
     return units

@@ -10,12 +10,18 @@ import csv
 import json
 from pathlib import Path
 
+import numpy as np
+
+from modal_model.case import case_from_document
 from modal_model.outputs import KEY_OUTPUTS
 from modal_model.projection import GROWTH_LIMIT
+from modal_model.sections import vehicle_sections
 
 from .dispersion import PERCENTILES, ROUTES, DispersionResult, rank_correlations, statistics
 from .files import atomic_folder
-from .plots import plot_exceedance, plot_sensitivity
+from .findings import format_value
+from .loads import TorqueDiagram
+from .plots import plot_exceedance, plot_sensitivity, plot_torque_diagram
 from .report import MARKER
 from .study_parts import KEPT
 
@@ -185,6 +191,41 @@ def _route_lines(route: dict) -> list[str]:
     return lines
 
 
+def percentile_torque_diagram(result: DispersionResult) -> TorqueDiagram | None:
+    """Every section's P99.87 peak torque over the samples, per assumption (None: no sample ran)."""
+    study = result.study
+    laws = [a for a in study.assumptions if result.outputs(a)]
+    if not laws:
+        return None
+    case = case_from_document(study.case_name, study.source, study.document)
+    sections = vehicle_sections(case.vehicle, case.damping)
+    peaks = {a: np.array([statistics(result.values(a, s.name))["p99_87"] for s in sections]) for a in laws}
+    positions = {s.name: s.position for s in case.vehicle.stations}
+    return TorqueDiagram(sections, positions, peaks, "P99.87 of the samples")
+
+
+def _torque_lines(diagram: TorqueDiagram) -> list[str]:
+    laws = list(diagram.peaks)
+    rows = ["| section | " + " | ".join(f"{a} [N·m]" for a in laws) + " | envelope [N·m] | governed by |"]
+    rows.append("|---|" + "---|" * (len(laws) + 2))
+    for k, s in enumerate(diagram.sections):
+        values = " | ".join(format_value(diagram.peaks[a][k]) for a in laws)
+        rows.append(
+            f"| {s.label} | {values} | **{format_value(diagram.envelope[k])}** | {diagram.governing[k]} |"
+        )
+    return [
+        "## Torque diagram (P99.87 per section)",
+        "",
+        "Each vehicle section's peak torque (`section_torque_<A>_<B>`), its 99.87th percentile over the "
+        "samples per assumption, and the envelope over the assumptions.",
+        "",
+        "![torque diagram](torque_diagram.png)",
+        "",
+        *rows,
+        "",
+    ]
+
+
 def report_markdown(result: DispersionResult, data: dict) -> str:
     study = result.study
     lines = [
@@ -211,7 +252,7 @@ def report_markdown(result: DispersionResult, data: dict) -> str:
         "|---|---|---|---|---|---|---|---|",
     ]
     for assumption, entry in data["assumptions"].items():
-        for output in KEY_OUTPUTS:
+        for output in (*KEY_OUTPUTS, "section_torque"):
             if output in entry:
                 e = entry[output]
                 lines.append(
@@ -227,6 +268,9 @@ def report_markdown(result: DispersionResult, data: dict) -> str:
         "![exceedance](exceedance.png)",
         "",
     ]
+    diagram = percentile_torque_diagram(result)
+    if diagram is not None:
+        lines += _torque_lines(diagram)
     if study.variations:
         lines += [
             "## Which inputs drive the peaks (Spearman rank correlation)",
@@ -265,6 +309,13 @@ def write_dispersion(result: DispersionResult, units: dict[str, str], out_dir: s
             }
             plot_sensitivity(
                 correlations, [v.label for v in result.study.variations], tmp / "sensitivity.png"
+            )
+        diagram = percentile_torque_diagram(result)
+        if diagram is not None:
+            plot_torque_diagram(
+                [diagram],
+                tmp / "torque_diagram.png",
+                title=f"{result.study.case_name}: dispersion torque diagram",
             )
         (tmp / "report.md").write_text(report_markdown(result, data))
         (tmp / MARKER).write_text("created by lvtorsion dispersion\n")

@@ -80,6 +80,8 @@ def _signal(args, chug: Chug, run: dict):
 
 
 def run(args) -> int:
+    if args.section_torques:
+        options.refuse("--section-torques", "compare always has every section's torque (the torque diagram)")
     case = options.load(args)
     case.require_signals()
     out = check_output_dir(args.out or f"out/{case.name}", args.force)

@@ -115,6 +115,8 @@ def run(args) -> int:
                 "a study reduces each sample by its own route (the default, measured by --check) or not at "
                 "all (--exact)",
             )
+    if args.section_torques:
+        options.refuse("--section-torques", "a study always records every section's torque")
     if args.exact and args.check:
         options.refuse(
             "--check", "compares the reduced route with the exact one; --exact runs only the latter"
@@ -158,7 +160,7 @@ def run(args) -> int:
     progress.close()
     if len(result.failed) == study.samples:
         raise InputError("--vary", f"every sample failed; the first: {result.failed[0].error}")
-    write_dispersion(result, output_units(case), out)
+    write_dispersion(result, output_units(case, study.options), out)
     ran = result.ran and result.seconds > 0
     rate = f"{result.ran / result.seconds:.2f}/s" if ran else "nothing left to run"
     resumed = f" ({result.resumed} samples read back)" if result.resumed else ""
