@@ -60,6 +60,16 @@ class ModelOptions:
             "attachment": self.attachment,
         }
 
+    def effective(self, record: dict) -> dict:
+        """:meth:`describe` with what the case chose where these options leave it (None), read from a
+        model's :meth:`~modal_model.statespace.TorsionStateSpace.record`: the values that acted."""
+        out = self.describe()
+        for key in ("basis", "propellant_modes", "vehicle_modes"):
+            if out[key] is None:
+                out[key] = record.get(key, record.get("grain_modes") if key == "propellant_modes" else None)
+        out["attachment"] = out["attachment"] or record.get("attach_station")
+        return out
+
     def signals(self, case: Case) -> Signals:
         """The case's signals with these options' attachment station and section torques."""
         signals = case.require_signals()

@@ -239,6 +239,7 @@ class TorsionStateSpace:
         return {
             "case": self.case,
             "assumption": self.assumption,
+            "attach_station": self.attach_station,
             "law": self.law.describe(),
             "damping": self.damping.describe(self.law),
             "states": self.nstates,

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import json
-
-import numpy as np
+import math
 
 from modal_model import Case
+from modal_model.case.chug import CHUG_UNITS
 
 
 def case_summary(case: Case) -> dict:
@@ -55,10 +55,33 @@ def case_summary(case: Case) -> dict:
             "inputs": case.signals.inputs,
             "output_ports": {p.name: [p.quantity, *p.stations] for p in case.signals.output_ports},
         }
-    out["damping"] = case.damping.describe()
+    out["damping"] = case.damping.describe() | {"text": case.damping.text()}
     out["reduction"] = case.reduction.describe()
-    out["chug"] = case.chug
+    out["chug"] = {_with_unit(k): v for k, v in case.chug.items()}
     return out
+
+
+#: The JSON key suffix of each [chug] value's SI unit.
+_SUFFIX = {"Hz": "_hz", "N*m": "_n_m", "s": "_s", "": ""}
+
+
+def _with_unit(key: str) -> str:
+    return key + _SUFFIX[CHUG_UNITS[key]]
+
+
+def _chug_text(chug: dict) -> str:
+    """The [chug] values with their units (a frequency in Hz and rad/s)."""
+    parts = []
+    for key, unit in CHUG_UNITS.items():
+        value = chug.get(_with_unit(key))
+        if value is None:
+            continue
+        shown = {"N*m": "N·m"}.get(unit, unit)
+        text = f"{key.replace('_', ' ')} {value:g}" + (f" {shown}" if shown else "")
+        if unit == "Hz":
+            text += f" ({2 * math.pi * value:.4g} rad/s)"
+        parts.append(text)
+    return ", ".join(parts)
 
 
 def to_json(data: dict) -> str:
@@ -87,8 +110,11 @@ def to_text(data: dict) -> str:
         lines += [
             "",
             f"vehicle: {len(v['stations'])} stations, {v['springs']} springs, {v['dampers']} dampers; "
-            "input at "
-            f"station {v['input_station']}",
+            + (
+                f"input at station {v['input_station']}"
+                if v["input_station"] is not None
+                else "no input station (no state space, FMU or comparison)"
+            ),
             f"  roll inertia J: {v['roll_inertia_without_propellant_kg_m2']:.6g} kg·m² without the "
             "propellant, "
             f"{v['roll_inertia_with_propellant_kg_m2']:.6g} kg·m² with it (the rigid roll's 1/(J s²))",
@@ -111,12 +137,9 @@ def to_text(data: dict) -> str:
             + ("; output ports " + ", ".join(s["output_ports"]) if s["output_ports"] else "")
         )
     lines += [
-        "damping: " + ", ".join(f"{k} {v}" for k, v in data["damping"].items()),
+        "damping: " + data["damping"]["text"],
         "reduction: " + ", ".join(f"{k} {v}" for k, v in data["reduction"].items()),
     ]
     if data["chug"]:
-        lines.append(
-            "chug (SI): "
-            + ", ".join(f"{k} {np.format_float_positional(v, 6)}" for k, v in data["chug"].items())
-        )
+        lines.append("chug: " + _chug_text(data["chug"]))
     return "\n".join(lines)

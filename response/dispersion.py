@@ -205,7 +205,10 @@ PART_PEAKS = (*CAUSAL_OUTPUTS, "section_torque")
 def _runner(model: TorsionStateSpace, transient) -> _Runner:
     slices = {}
     for key in PART_PEAKS:
-        names = names_of(model.outputs, key)
+        try:
+            names = names_of(model.outputs, key)
+        except KeyError:  # no section torques asked for
+            continue
         if None not in names:
             slices[key] = list(names.values())
     return _Runner(tuple(model.output_units), transient, slices, model.nstates)
@@ -583,8 +586,7 @@ def make_study(
         check = min(DEFAULT_CHECK, samples)
     elif check > samples:
         raise InputError("--check", f"at most the number of samples ({samples}); got {check}")
-    # the route reduces; the section torques give the torque diagram's percentiles
-    options = dataclasses.replace(options or ModelOptions(), reduction=NONE, section_torques=True)
+    options = dataclasses.replace(options or ModelOptions(), reduction=NONE)  # the route reduces
     points = {}
     if route == "reduced":
         for assumption in chosen:
@@ -611,9 +613,9 @@ def make_study(
 def output_units(case: Case, options: ModelOptions) -> dict[str, str]:
     """Output name -> unit of every peak a sample records (the per-part quantities' worst part too)."""
     system = case.require_system()
-    sections = vehicle_sections(case.vehicle, case.damping)
+    sections = vehicle_sections(case.vehicle, case.damping) if options.section_torques else ()
     units = dict(units_of(options.signals(case), [a.station for a in system.attachments], sections))
-    for prefix in PART_PEAKS:
+    for prefix in PART_PEAKS[: None if sections else -1]:
         if prefix not in units:
             units[prefix] = next(u for name, u in units.items() if name.startswith(f"{prefix}_"))
     return units

@@ -195,7 +195,7 @@ def percentile_torque_diagram(result: DispersionResult) -> TorqueDiagram | None:
     """Every section's P99.87 peak torque over the samples, per assumption (None: no sample ran)."""
     study = result.study
     laws = [a for a in study.assumptions if result.outputs(a)]
-    if not laws:
+    if not laws or not study.options.section_torques:
         return None
     case = case_from_document(study.case_name, study.source, study.document)
     sections = vehicle_sections(case.vehicle, case.damping)
@@ -271,6 +271,11 @@ def report_markdown(result: DispersionResult, data: dict) -> str:
     diagram = percentile_torque_diagram(result)
     if diagram is not None:
         lines += _torque_lines(diagram)
+    elif not study.options.section_torques:
+        lines += [
+            "Section torques were not recorded (`--section-torques` adds them and their torque diagram).",
+            "",
+        ]
     if study.variations:
         lines += [
             "## Which inputs drive the peaks (Spearman rank correlation)",

@@ -100,7 +100,7 @@ def summary(comparison: Comparison) -> dict:
     out = {
         "case": comparison.case.name,
         "input": comparison.signal.describe() | comparison.settings.describe(),
-        "options": comparison.options.describe(),
+        "options": comparison.options.effective(next(iter(comparison.results.values())).model.record()),
         "assumptions": assumptions,
         "verification": comparison.verification,
         "backend": comparison.backend,
@@ -134,6 +134,14 @@ def summary(comparison: Comparison) -> dict:
             },
         }
     return out
+
+
+def _worst_text(worst: dict) -> str:
+    """A sweep's worst case in a table cell ("—" for a quantity that is zero at every frequency)."""
+    if worst["peak"] == 0.0:
+        return "— (zero)"
+    where = f", slice {worst['station']}" if "station" in worst else ""
+    return f"{worst['peak']:.4g} at {worst['at_hz']:.1f} Hz{where}"
 
 
 def _provenance_lines(comparison: Comparison) -> list[str]:
@@ -326,11 +334,7 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
             sweep_rows.append(
                 [
                     f"peak {output}" + (" (worst slice)" if output in SLICE_PEAKS else ""),
-                    *(
-                        f"{worst[n][output]['peak']:.4g} at {worst[n][output]['at_hz']:.1f} Hz"
-                        + (f", slice {worst[n][output]['station']}" if "station" in worst[n][output] else "")
-                        for n in names
-                    ),
+                    *(_worst_text(worst[n][output]) for n in names),
                 ]
             )
         runs = ", ".join(f"{n} {sweep.frequency_hz[n].size}" for n in names)

@@ -38,6 +38,7 @@ def summary(case: Case, model: TorsionStateSpace) -> dict:
         "inputs": model.input_units,
         "outputs": model.output_units,
         "model": model.record(),
+        "damping_text": model.damping.text(model.law),
         "poles": pole_records(model),
     }
 
@@ -51,6 +52,11 @@ def to_text(data: dict, count: int = 12) -> str:
     reduction = record.get("reduction", {})
     if reduction.get("method", "none") == "none":
         reduced = "full model (no reduction" + (f": {reduction['why']}" if "why" in reduction else "") + ")"
+    elif reduction["full_states"] == data["states"]:
+        reduced = (
+            f"all {data['states']} states kept: no balanced state could go within the tolerance "
+            f"({reduction['method']}; measured error {reduction['max_measured_error_relative']:.2g})"
+        )
     else:
         reduced = (
             f"reduced from {reduction['full_states']} states: {reduction['method']}, a-priori bound "
@@ -63,7 +69,7 @@ def to_text(data: dict, count: int = 12) -> str:
         reduced,
         "inputs:  " + ", ".join(f"{k} [{v}]" for k, v in data["inputs"].items()),
         "outputs: " + ", ".join(f"{k} [{v}]" for k, v in data["outputs"].items()),
-        "damping applied: " + ", ".join(f"{k} {v}" for k, v in record["damping"].items()),
+        "damping applied: " + data["damping_text"],
         "law: " + ", ".join(f"{k} {v}" for k, v in record["law"].items()),
         "",
         f"{'pole':>5} {'omega_n [rad/s]':>16} {'f [Hz]':>10} {'zeta':>8}",

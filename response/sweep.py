@@ -91,7 +91,7 @@ class Sweep:
         k = int(np.argmax(values))
         found = {"peak": float(values[k]), "at_hz": float(self.frequency_hz[assumption][k])}
         stations = self.worst_station.get(assumption, {})
-        if output in stations:
+        if output in stations and found["peak"] > 0.0:  # a quantity zero everywhere has no worst part
             found["station"] = stations[output][k]
         return found
 

@@ -25,6 +25,7 @@ from ..ports import Signals, parse_input_port, parse_output_port
 from ..propellant import HollowCylinder
 from ..reduction import Reduction
 from ..system import PropellantVehicle, check_coupling_model
+from ..units import parse_temperature, require_finite
 from ..vehicle import TorsionVehicle
 from . import chug, coupling, damping, dispersion, ports, propellant, reduction, vehicle
 from .keys import Key, Table, check_keys
@@ -115,7 +116,7 @@ class Case:
         return PropellantVehicle(
             propellant=self.propellant,
             vehicle=self.vehicle,
-            attachments=c.attachments(self.vehicle, self.sections["vehicle"]),
+            attachments=c.attachments(self.vehicle, self.sections["vehicle"], self.propellant.polar_inertia),
             attachment_radius=c.attachment_radius,
             materials=self.materials,
             coupling_model=c.model,
@@ -193,8 +194,15 @@ class Case:
         """The case with one section's value replaced (everything that follows from it follows)."""
         return dataclasses.replace(self, sections=self.sections | {name: value})
 
-    def with_temperature(self, temperature: float) -> Case:
-        """The same case at another temperature [K]: the Prony terms shifted by the case's WLF constants."""
+    def with_temperature(self, temperature: float | str) -> Case:
+        """The same case at another temperature: the Prony terms shifted by the case's WLF constants.
+
+        `temperature` with units as in a case file (``"-20 degC"``, ``"253.15 K"``), or a number in K.
+        """
+        if isinstance(temperature, str):
+            temperature = parse_temperature(temperature, "temperature")
+        else:
+            temperature = require_finite(temperature, "temperature")
         material = self.materials.prony
         if material is None:
             raise InputError("temperature", f"case {self.name!r} has no [propellant.prony] to shift")

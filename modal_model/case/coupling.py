@@ -111,18 +111,37 @@ class CouplingSection:
     grain_start: float | None = None
     solid: SolidSettings | None = None
 
-    def attachments(self, vehicle: TorsionVehicle, section: VehicleSection) -> tuple[Attachment, ...]:
+    def attachments(
+        self, vehicle: TorsionVehicle, section: VehicleSection, propellant_inertia: float | None = None
+    ) -> tuple[Attachment, ...]:
         """One slice per station; several: lengths proportional to the propellant inertia the table puts at
-        each station (with minus without)."""
+        each station (with minus without).
+
+        Where the table gives inertia_with_propellant at the bonded stations, the propellant it adds must be
+        the [propellant] cylinder's polar inertia (`propellant_inertia`, unless a bore profile makes the
+        cylinder not the modelled grain) within :data:`INERTIA_AGREEMENT`: the column only sets the shares,
+        and two values of one inertia that disagree mean one of them is wrong.
+        """
         index = vehicle.index
         for n in self.stations:
             if n not in index:
                 raise InputError(
                     "coupling.stations", f"unknown vehicle station {n!r}{did_you_mean(n, index)}"
                 )
+        with_propellant = dict(section.with_propellant)
+        given = [n for n in self.stations if n in with_propellant]
+        if given and propellant_inertia is not None and self.bore is None:
+            added = sum(with_propellant[n] - vehicle.inertias[index[n]] for n in given)
+            if abs(added / propellant_inertia - 1.0) > INERTIA_AGREEMENT:
+                raise InputError(
+                    "vehicle.stations.inertia_with_propellant",
+                    f"adds {added:.6g} kg·m² of propellant at station{'s' * (len(given) > 1)} "
+                    f"{', '.join(given)}, but the [propellant] cylinder has {propellant_inertia:.6g} kg·m² "
+                    f"(from its radii, length and density): they must agree within "
+                    f"{100 * INERTIA_AGREEMENT:.0f} % (the column only sets each station's share)",
+                )
         if len(self.stations) == 1:
             return (Attachment(self.stations[0], 1.0),)
-        with_propellant = dict(section.with_propellant)
         shares = []
         for n in self.stations:
             if n not in with_propellant:
@@ -139,6 +158,11 @@ class CouplingSection:
             shares.append(extra)
         total = sum(shares)
         return tuple(Attachment(n, e / total) for n, e in zip(self.stations, shares, strict=True))
+
+
+#: How far the propellant inertia_with_propellant adds may be from the cylinder's (atlas-fire's table: 3.8 %
+#: below, the report's own rounding).
+INERTIA_AGREEMENT = 0.1
 
 
 def _bore(points: object, cylinder: HollowCylinder) -> BoreProfile:

@@ -27,7 +27,11 @@ def register(sub) -> None:
     options.add_chug(p)
     kind = p.add_mutually_exclusive_group()
     kind.add_argument(
-        "--input-csv", metavar="FILE", help="measured torque: CSV with header 'time [s], torque [N*m]'"
+        "--input-csv",
+        metavar="FILE",
+        help="measured torque: CSV with header 'time [s], torque [N*m]' (any units of those dimensions), "
+        "linearly interpolated between its samples, zero before the first and after the last (a trace "
+        "that does not end at zero steps to zero there), held over each --step",
     )
     kind.add_argument("--sine", action="store_true", help="a sine dwell at the chug frequency and amplitude")
     kind.add_argument(

@@ -115,8 +115,6 @@ def run(args) -> int:
                 "a study reduces each sample by its own route (the default, measured by --check) or not at "
                 "all (--exact)",
             )
-    if args.section_torques:
-        options.refuse("--section-torques", "a study always records every section's torque")
     if args.exact and args.check:
         options.refuse(
             "--check", "compares the reduced route with the exact one; --exact runs only the latter"

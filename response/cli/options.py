@@ -186,7 +186,8 @@ def add_model_options(p: argparse.ArgumentParser, *, statespace: bool) -> None:
         "--section-torques",
         action="store_true",
         help="add the internal torque of every vehicle section, section_torque_<A>_<B> [N·m] (what A's side "
-        "applies to B's), to the outputs (compare and dispersion always have them)",
+        "applies to B's), to the outputs; dispersion: their percentiles and torque diagram (about 20 %% "
+        "slower); compare always has them",
     )
     p.add_argument(
         "--input-port",
