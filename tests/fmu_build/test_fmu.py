@@ -240,3 +240,22 @@ def test_an_fmu_without_the_rigid_roll_runs_the_elastic_part_exactly(tmp_path, b
         assert np.abs(fmu_run.outputs[name] - lagged).max() <= 1e-9 * scale, name
     angle = fmu_run.outputs["attach_angle"]
     assert np.abs(angle).max() < 10 * np.abs(angle[t > 0.2]).max()  # bounded, not growing as t²
+
+
+@pytest.mark.parametrize("backend", ["pythonfmu", "native"])
+def test_section_torques_as_an_option(tmp_path, backend):
+    """`--section-torques`: every section's torque among the FMU's outputs, with its unit and description,
+    the same in both backends, and the FMU's run equal to the state space it was built from."""
+    model = statespace(load_case("atlas-fire"), "rigid", ModelOptions(section_torques=True))
+    path = build_fmu(model, tmp_path / "s.fmu", backend=backend)
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    sections = [v for v in md.modelVariables if v.name.startswith("section_torque_")]
+    assert len(sections) == 39 and all(v.unit == "N.m" for v in sections)
+    assert "section 28-29" in next(v.description for v in sections if v.name == "section_torque_28_29")
+    t = np.arange(0.0, 0.4, 5e-4)
+    torque = chug(t)
+    names = list(model.output_units)
+    history = run_fmu(path, t, torque, "booster_torque", names)
+    reference = run_statespace(model, t, torque)
+    assert max_relative_difference(history, reference) < 1e-9
