@@ -10,6 +10,8 @@ import pytest
 
 from modal_model import load_case
 from response.compare import Settings, run_comparison
+from response.demo_numbers import block, demo_block, orders_block
+from response.report import summary
 from response.signals import Chug
 
 README = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
@@ -21,15 +23,14 @@ def _quoted(pattern: str) -> str:
     return match.group(1)
 
 
-def test_the_demo_s_quoted_ratios_are_today_s():
-    comparison = run_comparison(load_case("atlas-fire"), Chug(), Settings())
-    twist = {a: r.peak("propellant_twist") for a, r in comparison.results.items()}
-    elastic_over_causal = _quoted(r"shear twist \(worst slice\) peaks at ([\d.]+) times the causal one's")
-    assert f"{twist['elastic'] / twist['prony']:.1f}" == elastic_over_causal
-    at_chug = _quoted(r"quasi-elastic model's twist is ([\d.]+) times the causal one at 40 Hz")
-    assert f"{comparison.causal['ratio_at_chug']['propellant_twist']:.2f}" == at_chug
-    over_sweep = _quoted(r"and up to ([\d.]+) times across the sweep")
-    assert f"{comparison.causal['ratio_over_sweep']['propellant_twist']['max']:.0f}" == over_sweep
+def test_the_generated_blocks_are_a_fresh_run_s():
+    """The demo's conclusions and state counts, and the default models' orders, as a fresh run gives them
+    (scripts/readme_numbers.py writes them)."""
+    case = load_case("atlas-fire")
+    comparison = run_comparison(case, Chug(), Settings())
+    fresh = {"demo-numbers": demo_block(comparison, summary(comparison)), "model-orders": orders_block(case)}
+    for name, text in fresh.items():
+        assert block(README, name) == text, f"README's {name} is out of date: run scripts/readme_numbers.py"
 
 
 @pytest.mark.parametrize("command", ["lvtorsion compare atlas-fire --out out/atlas-fire --verify"])

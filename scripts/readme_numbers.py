@@ -1,0 +1,27 @@
+"""Write README's generated blocks (the demo's conclusions and state counts, the default models' orders)
+from a fresh run of the demo's comparison.
+
+.venv/bin/python scripts/readme_numbers.py
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from modal_model import load_case
+from response.compare import Settings, run_comparison
+from response.demo_numbers import demo_block, orders_block, replace_block
+from response.report import summary
+from response.signals import Chug
+from response.threads import limit_native_threads
+
+if __name__ == "__main__":
+    limit_native_threads()  # the command line's policy: the reduced orders follow the round-off
+    readme = Path(__file__).parents[1] / "README.md"
+    case = load_case("atlas-fire")
+    comparison = run_comparison(case, Chug(), Settings())  # `make demo`'s numbers (--verify adds checks only)
+    text = replace_block(
+        readme.read_text(encoding="utf-8"), "demo-numbers", demo_block(comparison, summary(comparison))
+    )
+    readme.write_text(replace_block(text, "model-orders", orders_block(case)), encoding="utf-8")
+    print(f"wrote {readme}")
