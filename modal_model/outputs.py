@@ -417,9 +417,10 @@ def unit_of(outputs, key: str) -> str:
 
 
 def label_of(key: str) -> str:
-    """What figures call a quantity (its key where the table has no label: a port)."""
+    """What figures call a quantity (its key where the table has no label: a port); the model-level one
+    where a key is both (as :func:`names_of` reads it)."""
     found = [o for o in OUTPUTS if o.key == key]
-    return found[-1].label if found else key
+    return found[0].label if found else key
 
 
 #: The summary's quantities in report order: key -> (summary key, label, unit); a per-slice one is the

@@ -221,7 +221,8 @@ def plot_sweep(comparison, path: str | Path) -> Path:
             f = sweep.frequency_hz[name]
             ax.plot(f, peaks[output], color=color(name), label=name, lw=1.0)
             k = int(np.argmax(peaks[output]))
-            ax.plot(f[k], peaks[output][k], "v", color=color(name), ms=5)
+            if peaks[output][k] > 0:  # a quantity zero everywhere (the rigid law's twist) has no worst case
+                ax.plot(f[k], peaks[output][k], "v", color=color(name), ms=5)
             for p in comparison.results[name].system_frequencies:
                 if low <= p.frequency_hz <= high:
                     ax.axvline(p.frequency_hz, color=color(name), lw=0.5, ls=":")

@@ -1,17 +1,19 @@
 """Write README's generated blocks (the demo's conclusions and state counts, the default models' orders)
-from a fresh run of the demo's comparison.
+and its demo figures (the sweep, the torque diagram) from a fresh run of the demo's comparison.
 
 .venv/bin/python scripts/readme_numbers.py
 """
 
 from __future__ import annotations
 
+import shutil
+import tempfile
 from pathlib import Path
 
 from modal_model import load_case
 from response.compare import Settings, run_comparison
 from response.demo_numbers import demo_block, orders_block, replace_block
-from response.report import summary
+from response.report import summary, write_outputs
 from response.signals import Chug
 from response.threads import limit_native_threads
 
@@ -24,4 +26,9 @@ if __name__ == "__main__":
         readme.read_text(encoding="utf-8"), "demo-numbers", demo_block(comparison, summary(comparison))
     )
     readme.write_text(replace_block(text, "model-orders", orders_block(case)), encoding="utf-8")
-    print(f"wrote {readme}")
+    figures = readme.parent / "docs" / "figures"
+    with tempfile.TemporaryDirectory() as folder:
+        out = write_outputs(comparison, Path(folder) / "demo")
+        for name in ("sweep", "torque_diagram"):
+            shutil.copyfile(out / f"{name}.png", figures / f"{name}_atlas_fire.png")
+    print(f"wrote {readme} and {figures}/sweep_atlas_fire.png, torque_diagram_atlas_fire.png")
