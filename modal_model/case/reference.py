@@ -32,6 +32,12 @@ INTRO_END = """
 A quantity's column gives its dimension as an SI unit; the value may be written in any unit of that
 dimension. Temperatures take `degC`, `degF` or `K`. Inertias in `lb*in^2` are pound-mass (the report's
 convention), forces in `lbf`.
+
+**Frequencies are read by kind**, not by dimension alone (pint takes the radian as dimensionless, so to it
+rad/s and Hz are one dimension): a cyclic unit (`Hz`, `kHz`) is cycles per second; an angular one (`rad/s`,
+`deg/s`, `rpm`, `rps`, `cycle/s`) is converted with ω = 2π f, so `"251.3 rad/s"` and `"2400 rpm"` are both
+40 Hz. A bare inverse time (`"40 1/s"`, `"40/s"`) says neither and is refused, as is a unit that mixes the
+two (`rad*Hz`). The same holds on the command line, in `--vary` distributions and in CSV headers.
 """
 
 

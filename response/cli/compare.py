@@ -35,20 +35,31 @@ def register(sub) -> None:
     )
     kind.add_argument("--sine", action="store_true", help="a sine dwell at the chug frequency and amplitude")
     kind.add_argument(
-        "--chirp", nargs=2, metavar=("F0", "F1"), help="a chirp from F0 to F1 [Hz] over the run"
+        "--chirp",
+        nargs=2,
+        metavar=("F0", "F1"),
+        help="a chirp from F0 to F1 over the run (Hz, rad/s or rpm with units; bare numbers Hz)",
     )
     p.add_argument("--chirp-log", action="store_true", help="logarithmic instead of linear chirp")
     p.add_argument(
         "--sweep",
         action=argparse.BooleanOptionalAction,
         default=True,
-        help="chug-frequency sweep over the first system modes (default on)",
+        help="each output's worst case over the chug frequency: an even grid plus the transient refined "
+        "around every resonance (default on)",
     )
     p.add_argument(
-        "--sweep-points", type=options.positive_int, default=60, help="frequencies in the sweep (default 60)"
+        "--sweep-points",
+        type=options.positive_int,
+        default=60,
+        help="the sweep's even grid (default 60; the refinement adds its own)",
     )
     p.add_argument(
-        "--sweep-band", nargs=2, metavar=("F0", "F1"), help="sweep band [Hz] (default: the first six modes)"
+        "--sweep-band",
+        nargs=2,
+        metavar=("F0", "F1"),
+        help="sweep band (Hz, rad/s or rpm with units; bare numbers Hz; default: half the lowest to 1.15 "
+        "times the sixth lightly damped system mode, ζ < 0.3)",
     )
     p.add_argument(
         "--verify",

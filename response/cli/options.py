@@ -295,7 +295,12 @@ def load(args: argparse.Namespace, assumptions: list[str] | None = None) -> Case
 
 
 def add_chug(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--chug-frequency", metavar="F", help="chug frequency [Hz]")
+    p.add_argument(
+        "--chug-frequency",
+        metavar="F",
+        help="chug frequency: '40 Hz', '251.3 rad/s' or '2400 rpm' (read by kind, ω = 2π f; '1/s' is refused "
+        "as ambiguous); a bare number is Hz",
+    )
     p.add_argument("--amplitude", metavar="A", help="torque amplitude [N·m]")
     p.add_argument("--onset", metavar="T", help="chug start [s]")
     p.add_argument("--ramp-cycles", metavar="N", help="cycles of linear build-up")
