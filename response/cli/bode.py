@@ -35,9 +35,8 @@ def register(sub) -> None:
         nargs=2,
         metavar=("LOW", "HIGH"),
         default=None,
-        help="frequency band, e.g. 1 300 or '0.5 Hz' '2 kHz' (default: half the lowest to 1.5 times the "
-        "eighth "
-        "system frequency)",
+        help="frequency band, e.g. 1 300 (Hz) or '0.5 Hz' '2 kHz' or '10 rad/s' '1000 rad/s' (read by kind; "
+        "default: half the lowest to 1.5 times the eighth system frequency)",
     )
     p.add_argument(
         "--points", type=options.positive_int, default=400, help="number of frequencies (default 400)"
