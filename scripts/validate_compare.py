@@ -43,7 +43,7 @@ def main() -> None:
         twisted = entry["peak_propellant_twist_station"] if entry["peak_propellant_twist_rad"] > 0 else "-"
         stations.append(f"{twisted} / {entry['peak_propellant_interface_shear_stress_station']}")
     print("| slice of the peak twist / stress | " + " | ".join(stations) + " |")
-    print("\nWorst case over the sweep (60 chug frequencies):\n")
+    print("\nWorst case over the sweep (the even grid of 60 and the refinement around each resonance):\n")
     print("| output | " + " | ".join(laws) + " |")
     print("|---|" + "---|" * len(laws))
     for output in SWEPT:
