@@ -117,10 +117,10 @@ class CouplingSection:
         """One slice per station; several: lengths proportional to the propellant inertia the table puts at
         each station (with minus without).
 
-        Where the table gives inertia_with_propellant at the bonded stations, the propellant it adds must be
-        the [propellant] cylinder's polar inertia (`propellant_inertia`, unless a bore profile makes the
-        cylinder not the modelled grain) within :data:`INERTIA_AGREEMENT`: the column only sets the shares,
-        and two values of one inertia that disagree mean one of them is wrong.
+        Where the table gives inertia_with_propellant, the propellant the column adds over all its stations
+        must be the [propellant] cylinder's polar inertia (`propellant_inertia`, unless a bore profile makes
+        the cylinder not the modelled grain) within :data:`INERTIA_AGREEMENT`: the column only sets the
+        shares, and two values of one inertia that disagree mean one of them is wrong.
         """
         index = vehicle.index
         for n in self.stations:
@@ -129,7 +129,7 @@ class CouplingSection:
                     "coupling.stations", f"unknown vehicle station {n!r}{did_you_mean(n, index)}"
                 )
         with_propellant = dict(section.with_propellant)
-        given = [n for n in self.stations if n in with_propellant]
+        given = [n for n in vehicle.names if n in with_propellant]
         if given and propellant_inertia is not None and self.bore is None:
             added = sum(with_propellant[n] - vehicle.inertias[index[n]] for n in given)
             if abs(added / propellant_inertia - 1.0) > INERTIA_AGREEMENT:
