@@ -125,6 +125,22 @@ def test_cli_writes_the_report(capsys, tmp_path):
         and "| peak roll acceleration at the attachment (station 29) [rad/s²] |" in report
     )
     assert "## Causal propellant" in report
+    # no internal key in what a reviewer reads (the settings table below it names the settings)
+    for key in (
+        "frequency_hz",
+        "amplitude_n_m",
+        "vehicle_ratio",
+        "propellant_ratio",
+        "discrete_dampers",
+        "True",
+    ):
+        assert key not in report.split("## What produced these numbers")[0], key
+    assert "## What this shows" in report and "torque_diagram.png" in report
+    assert {"torque_diagram.png", "section_torques.csv"} <= files
+    assert sorted(p.name for p in (out / "fmus").iterdir()) == [
+        f"atlas_fire_{a}.fmu" for a in sorted(data["assumptions"])
+    ]
+    assert all(v["fmu"].startswith("fmus/") for v in data["assumptions"].values())
     lines = (out / "time_histories.csv").read_text(encoding="utf-8").splitlines()
     header = next(line for line in lines if not line.startswith("#"))
     assert header.startswith("time [s],booster_torque [N·m],elastic.attach_angle [rad]")

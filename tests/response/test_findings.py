@@ -99,23 +99,3 @@ def test_the_bond_torque_above_rigid_sentence(comparison, sentences):
             rigid, "propellant_interface_torque", inside
         )
         assert (above > 0.98).all()
-
-
-def test_no_internal_key_in_the_report(comparison, tmp_path):
-    from response.report import write_outputs
-
-    write_outputs(comparison, tmp_path / "out")
-    report = (tmp_path / "out" / "report.md").read_text()
-    for key in (
-        "frequency_hz",
-        "amplitude_n_m",
-        "vehicle_ratio",
-        "propellant_ratio",
-        "discrete_dampers",
-        "True",
-    ):
-        assert key not in report.split("## What produced these numbers")[0], key
-    assert "station 29" in report and "torque_diagram.png" in report
-    assert sorted(p.name for p in (tmp_path / "out" / "fmus").iterdir()) == [
-        f"atlas_fire_{a}.fmu" for a in sorted(comparison.results)
-    ]

@@ -25,6 +25,15 @@ def _chain_document() -> dict:
 
 
 @pytest.mark.parametrize("spelling", SPELLINGS_OF_40_HZ)
+def test_chug_frequency_option(spelling):
+    from response.cli import build_parser
+    from response.cli.options import chug_options
+
+    args = build_parser().parse_args(["compare", "--chug-frequency", spelling])
+    assert chug_options(args)["frequency"] == pytest.approx(40.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("spelling", [OMEGA_40])
 def test_compare_chug_frequency(capsys, tmp_path, spelling):
     code, out, err = run(
         capsys, "compare", CHAIN, "--out", str(tmp_path / "o"), "--no-sweep", "--duration", "0.05 s",

@@ -88,13 +88,16 @@ def test_temperature_in_a_script_takes_units():
 
 def test_summary_records_the_options_as_they_acted(capsys, tmp_path):
     out = tmp_path / "o"
-    code, _, err = run(capsys, "compare", CHAIN, "--out", str(out), "--no-sweep", "--duration", "0.2 s")
+    code, _, err = run(
+        capsys, "compare", CHAIN, "--out", str(out), "--no-sweep", "--duration", "0.2 s", "--attachment", "c"
+    )
     assert code == 0, err
     options = json.loads((out / "summary.json").read_text())["options"]
     assert options["basis"] == "fixed-interface" and options["vehicle_modes"] == 3
-    assert options["attachment"] == "b" and options["section_torques"] is True
+    assert options["attachment"] == "c" and options["section_torques"] is True
     report = (out / "report.md").read_text()
-    assert "slice with the peak" in report and "| propellant twist | b | — |" in report
+    assert "attachment station (the attach_* outputs and the vehicle twist) is c" in report
+    assert "| propellant twist | b | — |" in report
 
 
 def test_compare_refuses_section_torques_it_always_has(capsys, tmp_path):
@@ -102,21 +105,25 @@ def test_compare_refuses_section_torques_it_always_has(capsys, tmp_path):
     assert code == 2 and "--section-torques" in err and not (tmp_path / "o").exists()
 
 
-def test_another_attachment_station_moves_the_attach_outputs(capsys, tmp_path):
-    out = tmp_path / "o"
-    code, _, err = run(
-        capsys, "compare", CHAIN, "--out", str(out), "--no-sweep", "--duration", "0.3 s", "--onset", "0 s",
-        "--attachment", "c",
-    )  # fmt: skip
-    assert code == 0, err
-    data = json.loads((out / "summary.json").read_text())
-    assert data["options"]["attachment"] == "c"
-    assert (
-        "attachment station (the attach_* outputs and the vehicle twist) is c"
-        in (out / "report.md").read_text()
-    )
-    base = tmp_path / "b"
-    run(capsys, "compare", CHAIN, "--out", str(base), "--no-sweep", "--duration", "0.3 s", "--onset", "0 s")
-    default = json.loads((base / "summary.json").read_text())
-    moved = data["assumptions"]["rigid"]["peak_attach_accel_rad_s2"]
-    assert moved != pytest.approx(default["assumptions"]["rigid"]["peak_attach_accel_rad_s2"], rel=1e-3)
+def test_another_attachment_station_moves_the_attach_outputs():
+    """With the attachment at c, attach_accel and the twist are an acceleration port at c and the angle at c
+    minus the input's, in the default model (the same model otherwise)."""
+    import control
+    import numpy as np
+
+    from modal_model.models import ModelOptions
+    from tests.helpers import full_model
+
+    case = load_case(CHAIN)
+    moved = full_model(case, "elastic", attachment="c")
+    ports = full_model(case.with_ports(outputs=["acc_c=accel:c", "twist_c=twist:c,a"]), "elastic")
+    omega = 2 * np.pi * np.array([3.0, 30.0, 300.0])
+
+    def h(model, name):
+        k = list(model.output_units).index(name)
+        return np.asarray(control.frequency_response(model.ss, omega).complex)[k, 0]
+
+    np.testing.assert_allclose(h(moved, "attach_accel"), h(ports, "acc_c"), rtol=1e-9)
+    np.testing.assert_allclose(h(moved, "twist"), h(ports, "twist_c"), rtol=1e-9)
+    assert np.abs(h(ports, "attach_accel") / h(ports, "acc_c") - 1).max() > 0.01  # b and c differ
+    assert ModelOptions(attachment="c").describe()["attachment"] == "c"
