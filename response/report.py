@@ -229,14 +229,7 @@ def _settings_table(comparison: Comparison) -> list[str]:
     def row(label: str, value) -> None:
         rows.append([label, *(value(records[n]) for n in names)])
 
-    def law(record: dict) -> str:
-        data = record["law"]
-        if data.get("temperature_k") is not None:
-            celsius = data["temperature_k"] - 273.15
-            return f"{data['law']} at {celsius:.1f} °C (WLF shift {data['wlf_shift']:.3g})"
-        return data["law"]
-
-    row("propellant law", law)
+    rows.append(["propellant law", *(comparison.results[n].model.law.text() for n in names)])
     row("coupling model", lambda r: r.get("coupling_model", "slices"))
     row("basis", lambda r: r.get("basis", ""))
     row("propellant modes", lambda r: str(r.get("propellant_modes", r.get("grain_modes", ""))))

@@ -39,6 +39,7 @@ def summary(case: Case, model: TorsionStateSpace) -> dict:
         "outputs": model.output_units,
         "model": model.record(),
         "damping_text": model.damping.text(model.law),
+        "law_text": model.law.text(),
         "poles": pole_records(model),
     }
 
@@ -70,7 +71,7 @@ def to_text(data: dict, count: int = 12) -> str:
         "inputs:  " + ", ".join(f"{k} [{v}]" for k, v in data["inputs"].items()),
         "outputs: " + ", ".join(f"{k} [{v}]" for k, v in data["outputs"].items()),
         "damping applied: " + data["damping_text"],
-        "law: " + ", ".join(f"{k} {v}" for k, v in record["law"].items()),
+        "law: " + data["law_text"],
         "",
         f"{'pole':>5} {'omega_n [rad/s]':>16} {'f [Hz]':>10} {'zeta':>8}",
     ]

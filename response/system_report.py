@@ -40,7 +40,11 @@ def to_json(case: Case, modes: SystemModes, count: int) -> str:
 
 def to_table(case: Case, modes: SystemModes, count: int) -> str:
     """A readable table of the lowest `count` system modes."""
-    settings = ", ".join(f"{k} {v}" for k, v in modes.settings.items() if k != "method")
+    settings = ", ".join(
+        f"{k.replace('_', ' ')} { ({True: 'yes', False: 'no'}.get(v, v) if isinstance(v, bool) else v) }"
+        for k, v in modes.settings.items()
+        if k != "method"
+    )
     lines = [
         f"System modes: {case.name} ({case.title})",
         f"assumption {modes.assumption}, method {modes.method}" + (f" ({settings})" if settings else ""),

@@ -102,3 +102,7 @@ class PropellantLaw:
     def describe(self) -> dict:
         """What the law is, as plain data for the records of an answer."""
         return {"law": self.name}
+
+    def text(self) -> str:
+        """What the law is, in words for a report."""
+        return self.name

@@ -66,3 +66,12 @@ class Prony(PropellantLaw):
             "long_term_modulus_pa": s.long_term_modulus,
             "glassy_modulus_pa": s.glassy_modulus,
         }
+
+    def text(self) -> str:
+        record = self.describe()
+        if record["temperature_k"] is None:
+            return f"{self.name} ({record['terms']} terms)"
+        return (
+            f"{self.name} at {record['temperature_k'] - 273.15:.1f} °C (WLF shift {record['wlf_shift']:.3g}, "
+            f"{record['terms']} terms)"
+        )

@@ -45,3 +45,10 @@ class QuasiElastic(PropellantLaw):
             "storage_coefficient_pa_s_kappa": m.storage_coefficient,
             "storage_exponent": m.storage_exponent,
         }
+
+    def text(self) -> str:
+        m = self.modulus
+        return (
+            f"{self.name} (quasi-elastic, eq 2-39: G′ = G0 + {m.storage_coefficient:.4g} Pa·s^κ ω^κ, "
+            f"κ = {m.storage_exponent:g}, at each mode's frequency)"
+        )
