@@ -121,8 +121,9 @@ def write_section_csv(comparison, path: Path) -> None:
 
 def summary_entries(comparison) -> dict:
     """summary.json's conclusions, envelope and torque diagrams."""
+    table = envelope(comparison)
     return {
-        "conclusions": [{"topic": f.topic, "text": f.text} for f in findings(comparison)],
-        "envelope": envelope(comparison),
+        "conclusions": [{"topic": f.topic, "text": f.text} for f in findings(comparison, table)],
+        "envelope": table,
         "torque_diagram": [d.record() for d in torque_diagrams(comparison)],
     }

@@ -248,9 +248,10 @@ def _largest_section(table: dict) -> Finding:
     )
 
 
-def findings(comparison) -> list[Finding]:
-    """The conclusions of a comparison (module docstring), in report order."""
-    table = envelope(comparison)
+def findings(comparison, table: dict | None = None) -> list[Finding]:
+    """The conclusions of a comparison (module docstring), in report order (`table`: its
+    :func:`envelope`, computed here if not given)."""
+    table = envelope(comparison) if table is None else table
     out = [_governs(comparison, table, "run")]
     if comparison.sweep is not None:
         out.append(_governs(comparison, table, "sweep"))

@@ -31,7 +31,7 @@ import numpy as np
 
 from modal_model import InputError
 from modal_model.outputs import worst
-from modal_model.poles import system_frequencies
+from modal_model.poles import poles, system_frequencies
 from modal_model.statespace import TorsionStateSpace
 
 from .frequency import output_response
@@ -128,8 +128,6 @@ class Resonance:
 
 def _smallest_ratio(model: TorsionStateSpace) -> float:
     """The lightest damping ratio of the model's poles (the grid's spacing follows it)."""
-    from modal_model.poles import poles
-
     ratios = [p.damping_ratio for p in poles(model) if p.kind == "oscillatory"]
     return max(min(ratios, default=0.02), SMALLEST_RATIO)
 
