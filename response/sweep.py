@@ -100,9 +100,9 @@ class Sweep:
 def _lightly_damped_hz(model: TorsionStateSpace) -> np.ndarray:
     """The model's elastic system frequencies [Hz] with ζ below :data:`LIGHTLY_DAMPED` (undamped modes of a
     law without its own loss count as lightly damped: its damping is the case's small ratios)."""
-    poles = system_frequencies(model)
+    found = system_frequencies(model)
     return np.array(
-        [p.frequency_hz for p in poles if p.damping_ratio is None or p.damping_ratio < LIGHTLY_DAMPED]
+        [p.frequency_hz for p in found if p.damping_ratio is None or p.damping_ratio < LIGHTLY_DAMPED]
     )
 
 
