@@ -1,33 +1,43 @@
 """Physics of lvtorsion: propellant shear modes, vehicle torsion modes, coupling, state-space reduction.
 
-This layer imports no FMU, fmpy, plotting or command-line code.
+This layer imports no FMU, fmpy, plotting or command-line code. Its public names load with their modules
+on first use (PEP 562), so ``import modal_model`` and the command line's ``--version`` and ``--help``
+load none of numpy's heavier companions until a name that needs them is asked for.
 """
 
+import importlib
 from importlib import metadata
 
-from .asymptotic import asymptotic_shear_modes
-from .case import Case, builtin_cases, load_case
-from .errors import InputError
-from .propellant import BOUNDARIES, HollowCylinder, ShearModes, shear_modes
-from .radial_fe import radial_fe_modes
-from .viscoelastic import ViscoelasticModulus, loss_factor, viscoelastic_frequency
+#: Public name -> the module that defines it.
+_WHERE = {
+    "BOUNDARIES": ".propellant",
+    "HollowCylinder": ".propellant",
+    "ShearModes": ".propellant",
+    "shear_modes": ".propellant",
+    "Case": ".case",
+    "builtin_cases": ".case",
+    "load_case": ".case",
+    "InputError": ".errors",
+    "asymptotic_shear_modes": ".asymptotic",
+    "radial_fe_modes": ".radial_fe",
+    "ViscoelasticModulus": ".viscoelastic",
+    "loss_factor": ".viscoelastic",
+    "viscoelastic_frequency": ".viscoelastic",
+}
 
-__all__ = [
-    "BOUNDARIES",
-    "Case",
-    "HollowCylinder",
-    "InputError",
-    "ShearModes",
-    "ViscoelasticModulus",
-    "asymptotic_shear_modes",
-    "builtin_cases",
-    "load_case",
-    "loss_factor",
-    "radial_fe_modes",
-    "shear_modes",
-    "tool_version",
-    "viscoelastic_frequency",
-]
+__all__ = sorted([*_WHERE, "tool_version"])
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_WHERE[name], __name__), name)
+    globals()[name] = value  # once: later lookups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
 
 
 def tool_version() -> str:

@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import dataclasses
 
-import control
 import numpy as np
 from scipy import linalg
 
@@ -95,6 +94,8 @@ def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSp
     up to round-off, which its record's certificate checks without an eigendecomposition (``passive``:
     its energy grows no faster than :data:`GROWTH_LIMIT`, :func:`certify_passive`); a study's runner falls
     back to the full model where it does not hold."""
+    import control
+
     pieces = full.modal  # the blocks only: the full model's first-order matrix is never built
     b, c, d = pieces.input_matrix(), pieces.c, pieces.d
     n, n_u = pieces.scale.size, b.shape[1]

@@ -37,9 +37,12 @@ import dataclasses
 import hashlib
 import json
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
+
+if TYPE_CHECKING:  # python-control (and through it matplotlib) loads where a model is first used
+    import control
 
 from .errors import InputError
 
@@ -269,6 +272,7 @@ def _slicot(scaled: control.StateSpace, order: int, method: str) -> tuple[contro
     balancing square-root truncation, AB09ND's balancing-free singular perturbation. (AB09AD's
     balancing-free variant, JOB = 'N', writes past its integer workspace through slycot 0.7, seen under
     valgrind and as heap corruption at exit: not used.)"""
+    import control
     from slycot import ab09ad, ab09nd
 
     a, b, c, d = (np.asarray(x, dtype=float) for x in (scaled.A, scaled.B, scaled.C, scaled.D))
@@ -290,6 +294,8 @@ def reduce_elastic(realization: ModalRealization, reduction: Reduction, *, state
     tolerance. `states_offset`: states the model keeps besides the elastic part (the rigid roll's), which
     ``reduction.states`` counts.
     """
+    import control
+
     omega = frequency_grid(realization.poles)
     full = realization.response(omega)  # (frequencies, outputs, inputs)
     peak = np.abs(full).max(axis=(0, 2))
@@ -381,6 +387,8 @@ def reduce_model(model, reduction: Reduction):
 
 
 def _reduce(model, reduction: Reduction):
+    import control
+
     realization = modal_realization(model)
     rigid = realization.rigid_states
     result = reduce_elastic(realization, reduction, states_offset=rigid.size)

@@ -32,11 +32,13 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import control
 import numpy as np
 from scipy import linalg
+
+if TYPE_CHECKING:  # python-control (and through it matplotlib) loads where a model is first used
+    import control
 
 from .assembly import CoupledModel, assemble, undamped_modes
 from .condensation import Condensation, condensation
@@ -201,6 +203,8 @@ class TorsionStateSpace:
     @functools.cached_property
     def ss(self) -> control.StateSpace:
         """The model as a control.StateSpace: continuous time, SI, named inputs, outputs and states."""
+        import control
+
         return self.system if isinstance(self.system, control.StateSpace) else self.system()
 
     @property
@@ -576,6 +580,8 @@ def modal_statespace(
 
     @functools.cache  # shared by the model's copies (settings added, ...)
     def system() -> control.StateSpace:
+        import control
+
         return control.ss(
             pieces.first_order(),
             pieces.input_matrix(),

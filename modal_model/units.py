@@ -14,17 +14,29 @@ import functools
 import math
 import re
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pint
 
 from .errors import InputError
+
+if TYPE_CHECKING:  # pint (which imports dask where it is installed) loads with the first quantity read
+    import pint
 
 
 @functools.cache
 def registry() -> pint.UnitRegistry:
     """The shared pint registry (created once: building it costs a few hundred milliseconds)."""
+    import pint
+
     return pint.UnitRegistry()
+
+
+def _unreadable() -> tuple[type[Exception], ...]:
+    """What pint raises for a string it cannot read as a quantity or unit."""
+    import pint
+
+    return (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError)
 
 
 def parse_quantity(value: object, units: str, field: str, *, positive: bool = True) -> float:
@@ -86,7 +98,7 @@ def hz_per(unit: str) -> tuple[float, str | None]:
     ureg = registry()
     try:
         parsed = ureg.Unit(unit)
-    except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError) as exc:
+    except _unreadable() as exc:
         return math.nan, f"cannot read the unit {unit!r} ({exc})"
     if str(parsed.dimensionality) != _PER_TIME:
         return math.nan, f"{unit!r} is not a frequency (it has dimension {parsed.dimensionality})"
@@ -126,9 +138,9 @@ def _magnitude(value: str, units: str) -> tuple[float, str | None]:
     example = f'"1 {target:~}"'
     try:
         quantity = ureg.Quantity(value)
-    except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
+    except _unreadable() as exc:
         return math.nan, f"cannot read {value!r} as a quantity with units ({exc})"
-    if not isinstance(quantity, pint.Quantity):
+    if not isinstance(quantity, ureg.Quantity):
         return math.nan, f"must be a string with units, e.g. {example}; got {value!r}"
     if quantity.dimensionality != target.dimensionality:
         return math.nan, (
@@ -175,7 +187,7 @@ def _conversion(unit: str, target: str) -> tuple[float, float] | None:
     try:
         zero = float(ureg.Quantity(0.0, unit).to(target).magnitude)
         one = float(ureg.Quantity(1.0, unit).to(target).magnitude)
-    except (pint.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError):
+    except _unreadable():
         return None
     return one - zero, zero
 

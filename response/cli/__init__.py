@@ -2,39 +2,59 @@
 
 Exit codes: 0 success, 2 bad input (one line on stderr naming the option or case-file field), 3 a tool
 the command needs is missing or failed (a C compiler), 1 an internal failure.
+
+Only the command asked for is imported (its module registers its options and runs it): ``--help`` and
+``--version`` load none of the physics, plotting or FMU libraries.
 """
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
 from collections.abc import Sequence
 
-from modal_model import InputError, tool_version
-from modal_model.errors import ToolchainError
+from modal_model import tool_version
 
-from . import bode, case, compare, dispersion, fmu, modes, options, propellant, statespace, system
+from .parser import Parser
 
-#: The commands, in the order ``--help`` lists them; each module has register() and run().
-COMMANDS = (case, propellant, system, modes, statespace, bode, fmu, compare, dispersion)
+#: The commands, in the order ``--help`` lists them, with their one-line help; the module of each name
+#: has register(parser) and run(args).
+COMMANDS = {
+    "case": "the parsed case: every value in SI with units, the roll inertia J with and without propellant",
+    "propellant": "shear modes of a case's propellant (or its Prony material)",
+    "system": "system frequencies of propellant and vehicle coupled",
+    "modes": "plot system mode shapes (propellant and vehicle)",
+    "statespace": "continuous-time state-space torsion model (A, B, C, D)",
+    "bode": "frequency response per unit input torque, the propellant laws overlaid",
+    "fmu": "export the state-space model as an FMU (FMI 2.0 or 3.0)",
+    "compare": "the main job: booster-chug response compared across propellant laws",
+    "dispersion": "Monte Carlo study of the chug response (Dask): percentiles, worst case, sensitivities",
+}
 
 
-def build_parser() -> options.Parser:
-    parser = options.Parser(
+def build_parser(argv: Sequence[str] = ()) -> Parser:
+    """The parser, with the options of the command `argv` names (the others listed by name only)."""
+    parser = Parser(
         prog="lvtorsion",
         description="Launch-vehicle torsion with a solid-propellant upper stage flexible in shear.",
     )
     parser.add_argument("--version", action="version", version=f"lvtorsion {tool_version()}")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=options.Parser)
-    for command in COMMANDS:
-        command.register(sub)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=Parser)
+    chosen = next((a for a in argv if a in COMMANDS), None)
+    for name, help in COMMANDS.items():
+        p = sub.add_parser(name, help=help)
+        if name == chosen:
+            importlib.import_module(f".{name}", __name__).register(p)
     return parser
 
 
 def _flag(field: str, argv: Sequence[str]) -> str:
     """The option a library field was set by, where the user gave that option; else the field itself (a
     case-file key, which the case file set)."""
-    flag = options.FLAGS.get(field)
+    from .options import FLAGS
+
+    flag = FLAGS.get(field)
     if flag is not None and (
         flag in argv or any(a.startswith(flag + "=") for a in argv) or field == "output"
     ):
@@ -44,11 +64,13 @@ def _flag(field: str, argv: Sequence[str]) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``lvtorsion`` console script."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser(argv).parse_args(argv)
+    from modal_model.errors import InputError, ToolchainError
+
     from ..run import FmuRunError
     from ..threads import limit_native_threads
 
-    argv = list(sys.argv[1:] if argv is None else argv)
-    args = build_parser().parse_args(argv)
     limit_native_threads()
     try:
         return args.run(args)

@@ -12,14 +12,13 @@ from ..frequency import default_band, frequency_range, frequency_response
 from . import options
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "bode",
-        help="frequency response per unit input torque, the propellant laws overlaid",
-        description="Magnitude and phase of one output per unit input torque for every propellant law the "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "Magnitude and phase of one output per unit input torque for every propellant law the "
         "case "
         "has data for (or those --assumption names), from the models every command builds (reduced unless "
-        "--reduce none).",
+        "--reduce none)."
     )
     options.add_case(p)
     p.add_argument(

@@ -8,14 +8,13 @@ from .. import case_report
 from . import options
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "case",
-        help="the parsed case: every value in SI with units, the roll inertia J with and without propellant",
-        description="Prints what lvtorsion reads from a case file (docs/CASE_FILE.md), in SI, and what "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "Prints what lvtorsion reads from a case file (docs/CASE_FILE.md), in SI, and what "
         "follows "
         "from it: the propellant's mass and polar inertia, the vehicle's roll inertia J without and with the "
-        "propellant, the stations, the slices' shares, the damping, the reduction.",
+        "propellant, the stations, the slices' shares, the damping, the reduction."
     )
     options.add_case(p)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the text")

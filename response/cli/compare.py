@@ -13,14 +13,13 @@ from ..signals import Chirp, Chug, SineDwell, read_trace
 from . import options
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "compare",
-        help="the main job: booster-chug response compared across propellant laws",
-        description="Runs one FMU per propellant law on the booster-chug torque (or a sine dwell, a chirp, a "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "Runs one FMU per propellant law on the booster-chug torque (or a sine dwell, a chirp, a "
         "measured CSV trace), sweeps the chug frequency and writes report.md, summary.json, a CSV of every "
         "time history and figures into --out, each saying what produced it. Values may carry units ('40 Hz', "
-        "'10 kN*m'); bare numbers are in the unit shown. Defaults come from the case file's [chug] section.",
+        "'10 kN*m'); bare numbers are in the unit shown. Defaults come from the case file's [chug] section."
     )
     options.add_case(p, default="atlas-fire")
     options.add_out(p, "out/CASE")

@@ -21,18 +21,17 @@ from ..study_parts import open_store
 from . import options
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "dispersion",
-        help="Monte Carlo study of the chug response (Dask): percentiles, worst case, sensitivities",
-        description="Samples the fields given by --vary (and the case file's [dispersion] table), runs the "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "Samples the fields given by --vary (and the case file's [dispersion] table), runs the "
         "chug transient of every sample and propellant law, and writes samples.csv, summary.json (mean, sd, "
         "P50, P95, P99, P99.87, max and the worst sample of every output), exceedance.png, sensitivity.png "
         "and report.md into --out. Fields are dotted case-file paths (propellant.shear_modulus, "
         "propellant.viscoelastic.storage_coefficient, propellant.temperature, damping.vehicle_ratio, "
         "chug.frequency, chug.amplitude, ...) or vehicle.stiffness_scale, a factor on every vehicle spring; "
         "distributions normal(MEAN, SD), uniform(LOW, HIGH), lognormal(MEDIAN, FACTOR), with units as in "
-        "case files. The same seed gives the same samples on any engine.",
+        "case files. The same seed gives the same samples on any engine."
     )
     options.add_case(p)
     p.add_argument(

@@ -9,15 +9,14 @@ from ..compare import Settings
 from . import options
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "fmu",
-        help="export the state-space model as an FMU (FMI 2.0 or 3.0)",
-        description="FMU of the case's state-space model for one propellant law (reduced unless --reduce "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "FMU of the case's state-space model for one propellant law (reduced unless --reduce "
         "none): exact steps for any communication step, units in the modelDescription, the case's ports, "
         "and a description saying what produced it. pythonfmu (co-simulation; the importing side needs a "
         "Python with numpy) or native C (Model Exchange and co-simulation, first-order-hold inputs, "
-        "directional derivatives, FMI 2.0 or 3.0); see docs/FMU.md.",
+        "directional derivatives, FMI 2.0 or 3.0); see docs/FMU.md."
     )
     options.add_case(p)
     options.add_assumption(p, required=True)

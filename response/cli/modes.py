@@ -8,13 +8,12 @@ from . import options
 from .system import add_system_options, answer_of
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "modes",
-        help="plot system mode shapes (propellant and vehicle)",
-        description="System mode shapes like the report's figures 19-24; for a law that damps itself (prony) "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "System mode shapes like the report's figures 19-24; for a law that damps itself (prony) "
         "the damped modes at the phase of their largest vehicle rotation, with natural frequency and "
-        "damping.",
+        "damping."
     )
     add_system_options(p)
     p.set_defaults(count=6)

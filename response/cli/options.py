@@ -8,7 +8,6 @@ Every option either acts or is refused (:func:`refuse`); choices come from the r
 from __future__ import annotations
 
 import argparse
-import re
 from pathlib import Path
 
 from fmu_build.builder import BACKENDS
@@ -23,17 +22,6 @@ from modal_model.system import BASES, COUPLING_MODELS, DEFAULT_PROPELLANT_MODES
 from modal_model.units import parse_quantity, parse_temperature
 
 from ..plots import FIGURE_FORMATS
-
-#: A value that starts with a minus sign and a digit is a value, not an option ("-20degC", "-1e-3").
-NEGATIVE_VALUE = re.compile(r"^-(\d|\.\d)")
-
-
-class Parser(argparse.ArgumentParser):
-    """argparse with negative values that carry units ("--temperature -20degC") read as values."""
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self._negative_number_matcher = NEGATIVE_VALUE  # argparse's hook for values that look like options
 
 
 def positive_int(text: str) -> int:

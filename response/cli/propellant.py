@@ -12,13 +12,12 @@ from ..files import atomic_path
 from . import options
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "propellant",
-        help="shear modes of a case's propellant (or its Prony material)",
-        description="Pure circumferential shear modes of the propellant (report ch. II, App. A-C) at the "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "Pure circumferential shear modes of the propellant (report ch. II, App. A-C) at the "
         "frequencies of a propellant law; with --assumption prony the causal material's terms, fit and loss "
-        "factor; with --coupling-model continuum the grain's modes with its bonded face held.",
+        "factor; with --coupling-model continuum the grain's modes with its bonded face held."
     )
     options.add_case(p)
     p.add_argument(

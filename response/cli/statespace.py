@@ -11,13 +11,12 @@ from ..files import atomic_path
 from . import options
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "statespace",
-        help="continuous-time state-space torsion model (A, B, C, D)",
-        description="State-space model of the coupled system for one propellant law, SI units, with the "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "State-space model of the coupled system for one propellant law, SI units, with the "
         "case's damping unless --undamped, reduced by balanced truncation (the rigid roll exact) to the "
-        "case's tolerance unless --reduce none.",
+        "case's tolerance unless --reduce none."
     )
     options.add_case(p)
     options.add_assumption(p, required=True)

@@ -33,13 +33,12 @@ def add_system_options(p) -> None:
     p.add_argument("--count", type=options.positive_int, default=12, help="system modes shown (default 12)")
 
 
-def register(sub) -> None:
-    p = sub.add_parser(
-        "system",
-        help="system frequencies of propellant and vehicle coupled",
-        description="Coupled propellant-vehicle system modes (report ch. III-V) for one propellant law; a "
+def register(p) -> None:
+    """The command's description and options on its parser `p` (its one-line help: ``COMMANDS``)."""
+    p.description = (
+        "Coupled propellant-vehicle system modes (report ch. III-V) for one propellant law; a "
         "law "
-        "that damps itself (prony) has damped poles: natural frequency and damping ratio.",
+        "that damps itself (prony) has damped poles: natural frequency and damping ratio."
     )
     add_system_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")

@@ -29,7 +29,8 @@ def test_chug_frequency_option(spelling):
     from response.cli import build_parser
     from response.cli.options import chug_options
 
-    args = build_parser().parse_args(["compare", "--chug-frequency", spelling])
+    argv = ["compare", "--chug-frequency", spelling]
+    args = build_parser(argv).parse_args(argv)
     assert chug_options(args)["frequency"] == pytest.approx(40.0, rel=1e-12)
 
 
