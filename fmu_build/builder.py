@@ -7,14 +7,24 @@ module checks the request, names the model and writes the result atomically.
 
 from __future__ import annotations
 
+import json
 import shutil
 import tempfile
+import zipfile
 from pathlib import Path
 
 from modal_model import InputError
 from modal_model.statespace import TorsionStateSpace
 
-from .model_description import Identity, build_metadata, model_guid, model_identifier, variable_descriptions
+from .model_description import (
+    PROVENANCE_FILE,
+    Identity,
+    model_guid,
+    model_identifier,
+    provenance,
+    summary_sentence,
+    variable_descriptions,
+)
 from .native import FMI_VERSIONS, build_native
 from .pythonfmu_backend import build_pythonfmu
 
@@ -94,11 +104,11 @@ def build_fmu(
     if not folder.is_dir():
         raise InputError("output", f"folder {str(folder)!r} does not exist")
     identifier = model_identifier(model.case, model.assumption)
-    description = build_metadata(model, backend)
+    record = provenance(model, backend)
     identity = Identity(
         identifier,
-        model_guid(model, identifier, description, f"{backend}-fmi{fmi_version}"),
-        description,
+        model_guid(model, identifier, record, f"{backend}-fmi{fmi_version}"),
+        summary_sentence(model, backend),
         variable_descriptions(model),
         experiment,
     )
@@ -107,6 +117,8 @@ def build_fmu(
             final = build_native(model, Path(tmp), identity, fmi_version)
         else:
             final = build_pythonfmu(model, Path(tmp), identity)
+        with zipfile.ZipFile(final, "a", compression=zipfile.ZIP_DEFLATED) as fmu:
+            fmu.writestr(zipfile.ZipInfo(PROVENANCE_FILE, date_time=(1980, 1, 1, 0, 0, 0)), record)
         partial = folder / f".{path.name}.partial"
         try:
             shutil.copyfile(final, partial)
@@ -115,3 +127,20 @@ def build_fmu(
             partial.unlink(missing_ok=True)
             raise InputError("output", f"cannot write {str(path)!r}: {exc.strerror}") from None
     return path
+
+
+def read_provenance(path: str | Path) -> dict:
+    """The provenance an lvtorsion FMU carries (:data:`~fmu_build.model_description.PROVENANCE_FILE`), or
+    InputError for a file that is not one."""
+    path = Path(path)
+    try:
+        with zipfile.ZipFile(path) as fmu:
+            return json.loads(fmu.read(PROVENANCE_FILE))
+    except FileNotFoundError:
+        raise InputError("fmu", f"no such file {str(path)!r}") from None
+    except (zipfile.BadZipFile, IsADirectoryError):
+        raise InputError("fmu", f"{str(path)!r} is not an FMU (not a zip archive)") from None
+    except KeyError:
+        raise InputError(
+            "fmu", f"{str(path)!r} has no {PROVENANCE_FILE}: not written by this lvtorsion"
+        ) from None

@@ -58,11 +58,34 @@ def _signals(model: TorsionStateSpace) -> Signals:
     return Signals(model.settings.get("input_station", "?"), name)
 
 
-def build_metadata(model: TorsionStateSpace, backend: str) -> str:
-    """The description attribute: what produced the model (case, law, damping applied, settings, reduction),
-    the backend and the tool version."""
+#: The FMU's full provenance, in its resources folder (:func:`provenance`; ``lvtorsion fmu --info``).
+PROVENANCE_FILE = "resources/lvtorsion.json"
+
+
+def provenance(model: TorsionStateSpace, backend: str) -> str:
+    """What produced the model (case, law, damping applied, settings, reduction with its error per
+    output), the backend and the tool version, as JSON: the FMU's resources carry it."""
     meta = model.record() | {"backend": backend, "tool": f"lvtorsion {tool_version()}"}
-    return f"lvtorsion torsion model, {json.dumps(meta, sort_keys=True, default=_plain)}"
+    return json.dumps(meta, sort_keys=True, indent=1, default=_plain)
+
+
+def summary_sentence(model: TorsionStateSpace, backend: str) -> str:
+    """The description attribute, one sentence for the people a simulator shows it to: case, law (with its
+    temperature), states and the reduction's measured error, backend and tool."""
+    reduction = model.settings.get("reduction", {})
+    if reduction.get("method", "none") == "none":
+        order = f"{model.nstates} states (full model)"
+    else:
+        error = reduction["max_measured_error_relative"]
+        order = (
+            f"{model.nstates} of {reduction['full_states']} states (measured error {error:.2g} of each "
+            "output's peak)"
+        )
+    return (
+        f"lvtorsion torsion model of {model.case}, propellant {model.law.text()}, {order}, {backend} "
+        f"backend, lvtorsion {tool_version()}; the full provenance is in {PROVENANCE_FILE} (lvtorsion fmu "
+        "--info)."
+    )
 
 
 def _plain(value):
@@ -70,10 +93,11 @@ def _plain(value):
     return value.tolist() if isinstance(value, np.ndarray | np.generic) else str(value)
 
 
-def model_guid(model: TorsionStateSpace, identifier: str, description: str, backend: str) -> str:
-    """A GUID that is a hash of the model (matrices, names, units), its metadata, the backend and the tool
-    version: the same inputs always build the same FMU, a different model never shares a GUID."""
-    digest = hashlib.sha256(f"{identifier}|{backend}|{tool_version()}|{description}".encode())
+def model_guid(model: TorsionStateSpace, identifier: str, metadata: str, backend: str) -> str:
+    """A GUID that is a hash of the model (matrices, names, units), its provenance (`metadata`), the backend
+    and the tool version: the same inputs always build the same FMU, a different model never shares a
+    GUID."""
+    digest = hashlib.sha256(f"{identifier}|{backend}|{tool_version()}|{metadata}".encode())
     for name, array in sorted(model.arrays().items()):
         digest.update(name.encode())
         digest.update(np.ascontiguousarray(array).tobytes())
@@ -108,7 +132,7 @@ class Identity:
     Attributes
     ----------
     identifier, guid, description : str
-        Model identifier, GUID (:func:`model_guid`) and description attribute (:func:`build_metadata`).
+        Model identifier, GUID (:func:`model_guid`) and description attribute (:func:`summary_sentence`).
     descriptions : mapping
         Variable name -> description (:func:`variable_descriptions`).
     experiment : tuple of float, optional

@@ -58,9 +58,12 @@ class Prony(PropellantLaw):
     def describe(self) -> dict:
         s = self.series
         shift = s.times[0] / self.material.reference.times[0]
+        # 12 digits: the kelvin of "-20 degC" is 253.15, not the 253.14999999999998 the offset's sum gives
+        temperature = None if self.temperature is None else float(f"{self.temperature:.12g}")
         return {
             "law": self.name,
-            "temperature_k": self.temperature,
+            "temperature_k": temperature,
+            "temperature_c": None if temperature is None else float(f"{temperature - 273.15:.12g}"),
             "wlf_shift": shift,
             "terms": s.n_terms,
             "long_term_modulus_pa": s.long_term_modulus,

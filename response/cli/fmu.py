@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from fmu_build.builder import build_fmu, check_request, fmu_file_name
+import json
+
+from fmu_build.builder import build_fmu, check_request, fmu_file_name, read_provenance
 from modal_model.models import statespace
 
 from ..compare import Settings
@@ -18,8 +20,15 @@ def register(p) -> None:
         "Python with numpy) or native C (Model Exchange and co-simulation, first-order-hold inputs, "
         "directional derivatives, FMI 2.0 or 3.0); see docs/FMU.md."
     )
-    options.add_case(p)
-    options.add_assumption(p, required=True)
+    p.add_argument(
+        "case", metavar="CASE", nargs="?", help="built-in case name (e.g. atlas-fire) or path to a TOML file"
+    )
+    options.add_assumption(p, required=False)
+    p.add_argument(
+        "--info",
+        metavar="FILE.fmu",
+        help="print what produced an lvtorsion FMU (its resources' provenance) instead of building one",
+    )
     p.add_argument(
         "-o",
         "--output",
@@ -34,6 +43,10 @@ def register(p) -> None:
 
 
 def run(args) -> int:
+    if args.info is not None:
+        return _info(args)
+    if args.case is None or args.assumption is None:
+        options.refuse("--assumption" if args.case else "case", "building an FMU needs CASE and --assumption")
     check_request(args.backend, args.fmi_version)  # before any work
     case = options.load(args, [args.assumption])
     model = statespace(case, args.assumption, options.model_options(args))
@@ -52,4 +65,17 @@ def run(args) -> int:
         f"wrote {path} (FMI {args.fmi_version}.0 {interfaces}, {args.backend} backend, {model.nstates} "
         "states)"
     )
+    return 0
+
+
+def _info(args) -> int:
+    """``--info FILE.fmu``: the FMU's one-sentence description and its full provenance, as JSON."""
+    if args.case is not None or args.assumption is not None:
+        options.refuse("--info", "reads an FMU: give no CASE or --assumption with it")
+    from fmpy import read_model_description
+
+    record = read_provenance(args.info)
+    description = read_model_description(args.info)
+    print(description.description)
+    print(json.dumps(record, indent=2, sort_keys=True))
     return 0

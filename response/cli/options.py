@@ -347,4 +347,5 @@ FLAGS = {
     "output_signal": "--signal",
     "input_signal": "--input",
     "attachment": "--attachment",
+    "fmu": "--info",
 }

@@ -15,7 +15,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from fmu_build.builder import build_fmu
+from fmu_build.builder import build_fmu, read_provenance
 from fmu_build.model_description import model_identifier
 from modal_model import InputError, load_case
 from modal_model.models import ModelOptions, statespace
@@ -38,7 +38,10 @@ def test_fmus_validate_and_declare_units(atlas_fmus):
         assert [v.name for v in md.modelVariables] == ["booster_torque", *OUTPUTS]
         assert [v.valueReference for v in md.modelVariables] == list(range(len(OUTPUTS) + 1))
         assert all(v.description for v in md.modelVariables)
-        assert f'"assumption": "{assumption}"' in md.description and '"vehicle_ratio": 0.02' in md.description
+        record = read_provenance(path)  # the full provenance in its resources; one sentence in description
+        assert record["assumption"] == assumption and record["damping"]["vehicle_ratio"] == 0.02
+        assert md.description.startswith(f"lvtorsion torsion model of atlas-fire, propellant {assumption}")
+        assert len(md.description) < 300 and "{" not in md.description
         root = ElementTree.fromstring(zipfile.ZipFile(path).read("modelDescription.xml"))
         assert [e.tag for e in root][:2] == ["CoSimulation", "UnitDefinitions"]
         initial = root.find("ModelStructure/InitialUnknowns")
@@ -224,7 +227,8 @@ def test_an_fmu_without_the_rigid_roll_runs_the_elastic_part_exactly(tmp_path, b
     )
     # The command's model: reduced to its default tolerance, the rigid roll left out.
     model = statespace(load_case("atlas-fire"), "rigid", ModelOptions(rigid_roll="exclude"))
-    assert f'"states": {model.nstates}' in md.description  # the description says the order
+    assert f"{model.nstates} of " in md.description  # the description says the order
+    assert read_provenance(path)["states"] == model.nstates
     t = np.arange(0.0, 0.4 + 1e-12, 1e-3)
     u = np.where(t > 0.01, 1e5, 0.0)  # a step: a net torque that would spin the whole vehicle up
     fmu_run = run_fmu(path, t, u, "booster_torque", OUTPUTS)

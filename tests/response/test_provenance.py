@@ -8,6 +8,7 @@ import json
 
 import fmpy
 
+from fmu_build.builder import read_provenance
 from tests.helpers import run
 
 
@@ -42,7 +43,33 @@ def test_an_fmu_built_cold_says_so_in_its_name_and_description(capsys, tmp_path,
         "-20 degC": "lvtorsion_atlas_fire_prony_T-20C.fmu",
         "25 degC": "lvtorsion_atlas_fire_prony_T+25C.fmu",
     }
-    description = json.loads(fmpy.read_model_description(names["-20 degC"]).description.split(", ", 1)[1])
-    assert abs(description["law"]["temperature_k"] - 253.15) < 1e-9
+    description = read_provenance(names["-20 degC"])
+    assert description["law"]["temperature_k"] == 253.15 and description["law"]["temperature_c"] == -20.0
+    assert "prony at -20.0 °C" in fmpy.read_model_description(names["-20 degC"]).description
     assert description["damping"]["propellant"] == "the prony material's own loss"
     assert description["reduction"]["full_states"] == 704
+
+
+def test_fmu_info_reads_the_provenance_back(capsys, tmp_path):
+    path = tmp_path / "r.fmu"
+    code, _, err = run(capsys, "fmu", "atlas-fire", "--assumption", "rigid", "-o", str(path))
+    assert code == 0, err
+    code, out, err = run(capsys, "fmu", "--info", str(path))
+    assert code == 0, err
+    sentence, record = out.split("\n", 1)
+    assert sentence == fmpy.read_model_description(str(path)).description
+    data = json.loads(record)
+    assert (
+        data["assumption"] == "rigid"
+        and data["backend"] == "pythonfmu"
+        and "measured_error_relative" in data["reduction"]
+    )
+    (tmp_path / "not.fmu").write_text("no zip")
+    for argv, fragment in (
+        (["fmu", "--info", str(tmp_path / "not.fmu")], "not an FMU"),
+        (["fmu", "--info", str(tmp_path / "missing.fmu")], "no such file"),
+        (["fmu", "atlas-fire", "--info", str(path)], "give no CASE"),
+        (["fmu", "atlas-fire"], "needs CASE and --assumption"),
+    ):
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and fragment in err and len(err.strip().splitlines()) == 1, err
