@@ -17,7 +17,7 @@ import numpy as np
 
 from benchmarks.bench_propellant import machine
 from modal_model import load_case
-from response.dispersion import make_study, run_study
+from response.study.dispersion import make_study, run_study
 from response.threads import one_thread
 
 README_STUDY = [
@@ -43,7 +43,7 @@ def _fastest(work, repeats: int = 3) -> tuple[float, object]:
 def sample_breakdown(case) -> str:
     """One sample's cost per assumption (least of 3): the full model, each route's set-up and transient."""
     from modal_model.models import FULL, statespace
-    from modal_model.projection import interpolation_points, krylov_reduce
+    from modal_model.statespace.projection import interpolation_points, krylov_reduce
     from response.lifted import LiftedTransient
     from response.signals import Chug
     from response.transient import modal_transient

@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 from modal_model import HollowCylinder, load_case, radial_fe_modes, shear_modes
-from modal_model.propellant import dimensionless_roots
+from modal_model.propellant.shear_modes import dimensionless_roots
 
 
 def best_of(fn, repeat: int = 7, number: int = 1) -> float:

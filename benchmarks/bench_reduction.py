@@ -18,7 +18,7 @@ from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
 from modal_model.models import FULL, ModelOptions, statespace
-from modal_model.reduction import Reduction
+from modal_model.statespace.reduction import Reduction
 from response.signals import Chug
 from response.threads import one_thread
 

@@ -10,8 +10,8 @@ import time
 
 from benchmarks.bench_propellant import best_of, machine
 from modal_model import load_case
-from modal_model.assembly import assemble
-from modal_model.coupling import couple
+from modal_model.coupled.assembly import assemble
+from modal_model.coupled.coupling import couple
 from modal_model.models import FULL, statespace
 
 

@@ -14,7 +14,7 @@ import zipfile
 from pathlib import Path
 
 from modal_model import InputError
-from modal_model.statespace import TorsionStateSpace
+from modal_model.statespace.model import TorsionStateSpace
 
 from .model_description import (
     PROVENANCE_FILE,

@@ -20,9 +20,9 @@ from xml.etree import ElementTree
 import numpy as np
 
 from modal_model import tool_version
-from modal_model.outputs import UNITS
-from modal_model.ports import Signals
-from modal_model.statespace import TorsionStateSpace
+from modal_model.statespace.model import TorsionStateSpace
+from modal_model.statespace.outputs import UNITS
+from modal_model.statespace.ports import Signals
 
 #: The log categories of every backend: each one logs its refusals (status fmi2Error) under this one.
 LOG_CATEGORIES = {"logStatusError": "Errors: calls the FMI state machine forbids, refused inputs and steps"}
@@ -35,7 +35,7 @@ def model_identifier(case_name: str, assumption: str) -> str:
 
 def variable_descriptions(model: TorsionStateSpace) -> dict[str, str]:
     """Signal name -> description, inputs first, then the outputs in value-reference order (from the
-    output table, :mod:`modal_model.outputs`)."""
+    output table, :mod:`modal_model.statespace.outputs`)."""
     signals_station = model.settings.get("input_station", "?")
     relative = model.settings.get("rigid_roll") == "exclude"
     out = {}

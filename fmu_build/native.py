@@ -6,13 +6,13 @@ the FMI skeleton written once for both versions (state machine, argument checks,
 derivatives, FMU states, directional derivatives), ``native/fmi2.c`` and ``native/fmi3.c``, each version's
 entry points only, and ``native/model.c``, the equations, with ``native/model.h`` the only thing the
 skeleton knows of the model. The model goes into a generated header ``lvtorsion_model.h``, read by
-model.c only: the modal decomposition of the exact stepper (:class:`modal_model.zoh.ZohStepper`: rigid-body
-double integrators plus the eigenbasis of the rest of A), written as constant arrays. Steps are therefore
-exact for any step size, like the pythonfmu FMU's. Model Exchange hands the same modal states to the
+model.c only: the modal decomposition of the exact stepper (:class:`modal_model.statespace.zoh.ZohStepper`:
+rigid-body double integrators plus the eigenbasis of the rest of A), written as constant arrays. Steps are
+therefore exact for any step size, like the pythonfmu FMU's. Model Exchange hands the same modal states to the
 host's integrator (:func:`continuous_states` names them). The FMU carries its sources (``sources/`` with
 ``buildDescription.xml``, and the FMI 2.0 ``SourceFiles`` element) and a binary compiled here with the
-machine's C compiler (``$CC``, else cc, gcc or clang) against the standard's headers in
-``native/include`` (their licence is in that folder).
+machine's C compiler (``$CC``, else cc, gcc or clang) against the standard's headers in ``native/include``
+(their licence is in that folder).
 """
 
 from __future__ import annotations
@@ -30,8 +30,8 @@ import numpy as np
 
 from modal_model import InputError, tool_version
 from modal_model.errors import ToolchainError
-from modal_model.statespace import TorsionStateSpace
-from modal_model.zoh import ZohStepper
+from modal_model.statespace.model import TorsionStateSpace
+from modal_model.statespace.zoh import ZohStepper
 
 from .model_description import ContinuousStates, Identity, model_description
 

@@ -1,7 +1,7 @@
 """The pythonfmu backend: an FMI 2.0 co-simulation FMU that runs the model in Python (numpy) at run time.
 
 The FMU holds the slave module generated from :mod:`fmu_build.slave_template` and a copy of
-:mod:`modal_model.zoh`, both under names unique to the case and assumption, the matrices as an .npz
+:mod:`modal_model.statespace.zoh`, both under names unique to the case and assumption, the matrices as an .npz
 resource, pythonfmu's C wrapper as the binary, and the modelDescription of
 :func:`fmu_build.model_description.model_description` in place of the one pythonfmu writes (which has a
 random, time-based GUID, its build time, no units and no InitialUnknowns).
@@ -15,15 +15,16 @@ from pathlib import Path
 
 import numpy as np
 
-from modal_model import tool_version, zoh
-from modal_model.statespace import TorsionStateSpace
+from modal_model import tool_version
+from modal_model.statespace import zoh
+from modal_model.statespace.model import TorsionStateSpace
 
 from .model_description import Identity, model_description
 from .slave_template import MODEL_FILE
 
 TEMPLATE = Path(__file__).with_name("slave_template.py")
 TEMPLATE_CLASS = "TorsionSlave"
-STEPPER_IMPORT = "from modal_model.zoh import ZohStepper"
+STEPPER_IMPORT = "from modal_model.statespace.zoh import ZohStepper"
 
 #: What this backend can do, as the CoSimulation element says it.
 COSIMULATION = {

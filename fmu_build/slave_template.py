@@ -3,8 +3,8 @@
 This file is the *template* of the slave module. :mod:`fmu_build.pythonfmu_backend` copies it into each FMU
 under a module name unique to the case and assumption, with the class renamed to the model identifier
 (pythonfmu finds the class by the literal pattern ``class <name>(Fmi2Slave):``, and FMUs loaded into one
-process share one interpreter, so the modules must not collide); the stepper :mod:`modal_model.zoh` travels
-with it as a copy under a unique name too, so the FMU needs numpy and pythonfmu only.
+process share one interpreter, so the modules must not collide); the stepper :mod:`modal_model.statespace.zoh`
+travels with it as a copy under a unique name too, so the FMU needs numpy and pythonfmu only.
 
 The model travels as ``lvtorsion_model.npz`` in the FMU's resources, loaded with ``allow_pickle=False``.
 
@@ -36,7 +36,7 @@ import numpy as np
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real
 from pythonfmu.enums import Fmi2Status
 
-from modal_model.zoh import ZohStepper  # the builder points this at the FMU's own copy
+from modal_model.statespace.zoh import ZohStepper  # the builder points this at the FMU's own copy
 
 MODEL_FILE = "lvtorsion_model.npz"
 STATE_MAGIC = "LVTSTATE"

@@ -10,19 +10,19 @@ from importlib import metadata
 
 #: Public name -> the module that defines it.
 _WHERE = {
-    "BOUNDARIES": ".propellant",
-    "HollowCylinder": ".propellant",
-    "ShearModes": ".propellant",
-    "shear_modes": ".propellant",
+    "BOUNDARIES": ".propellant.shear_modes",
+    "HollowCylinder": ".propellant.shear_modes",
+    "ShearModes": ".propellant.shear_modes",
+    "shear_modes": ".propellant.shear_modes",
     "Case": ".case",
     "builtin_cases": ".case",
     "load_case": ".case",
     "InputError": ".errors",
-    "asymptotic_shear_modes": ".asymptotic",
-    "radial_fe_modes": ".radial_fe",
-    "ViscoelasticModulus": ".viscoelastic",
-    "loss_factor": ".viscoelastic",
-    "viscoelastic_frequency": ".viscoelastic",
+    "asymptotic_shear_modes": ".propellant.asymptotic",
+    "radial_fe_modes": ".grain.radial_fe",
+    "ViscoelasticModulus": ".propellant.viscoelastic",
+    "loss_factor": ".propellant.viscoelastic",
+    "viscoelastic_frequency": ".propellant.viscoelastic",
 }
 
 __all__ = sorted([*_WHERE, "tool_version"])

@@ -8,11 +8,11 @@ import dataclasses
 from dataclasses import dataclass
 
 from .case import Case
-from .damping import UNDAMPED
+from .coupled.damping import UNDAMPED
 from .errors import InputError, did_you_mean
-from .ports import Signals
-from .reduction import NONE, Reduction, reduce_model
-from .statespace import RIGID_ROLL, TorsionStateSpace, to_statespace
+from .statespace.model import RIGID_ROLL, TorsionStateSpace, to_statespace
+from .statespace.ports import Signals
+from .statespace.reduction import NONE, Reduction, reduce_model
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -31,7 +31,7 @@ class ModelOptions:
         None: the case's ``[reduction]`` (default: tolerance 1e-6), which an undamped model, having no
         finite Gramians, skips (the record says so); given explicitly it must apply.
     section_torques : bool
-        The torque of every vehicle section among the outputs (:mod:`modal_model.sections`).
+        The torque of every vehicle section among the outputs (:mod:`modal_model.statespace.sections`).
     attachment : str or None
         The station of the ``attach_*`` outputs and the twist (None: the first propellant slice's).
     """
@@ -62,7 +62,7 @@ class ModelOptions:
 
     def effective(self, record: dict) -> dict:
         """:meth:`describe` with what the case chose where these options leave it (None), read from a
-        model's :meth:`~modal_model.statespace.TorsionStateSpace.record`: the values that acted."""
+        model's :meth:`~modal_model.statespace.model.TorsionStateSpace.record`: the values that acted."""
         out = self.describe()
         for key in ("basis", "propellant_modes", "vehicle_modes"):
             if out[key] is None:

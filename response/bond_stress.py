@@ -3,7 +3,7 @@ frequency: where on the case the bond is loaded most (the state-space outputs gi
 
 The coupled model is solved at s = iω for the input torque's amplitude (its damping and, for a Prony law,
 its Maxwell branches as complex stiffness), its grain coordinates expanded to the FE unknowns, and the
-bond traction recovered from the bonded nodes' reactions (:func:`modal_model.solid.bond_stress`).
+bond traction recovered from the bonded nodes' reactions (:func:`modal_model.grain.solid.bond_stress`).
 """
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from modal_model import Case, InputError
-from modal_model.assembly import assemble
-from modal_model.damping import UNDAMPED
+from modal_model.coupled.assembly import assemble
+from modal_model.coupled.damping import UNDAMPED
+from modal_model.grain.solid import BondStress, bond_stress
 from modal_model.models import ModelOptions
-from modal_model.solid import BondStress, bond_stress
 
 #: The ends' zone left out of the peak [fraction of the grain's length]: where the bonded face meets a free
 #: end the stress is singular (the peak there grows with every refinement).

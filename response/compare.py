@@ -4,7 +4,7 @@
 checks the runs are complete, optionally verifies them against ``control.forced_response`` of the model
 they were built from and the reduced model against the full one, sweeps the chug frequency across the
 first system modes (exact ZOH of the same state-space models, all frequencies at once) and evaluates the
-frequency response. It returns data; :mod:`response.report` writes the files.
+frequency response. It returns data; :mod:`response.report.comparison` writes the files.
 """
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError
+from modal_model.coupled.poles import Pole, system_frequencies
 from modal_model.models import ModelOptions, full_statespace, statespace
-from modal_model.outputs import SUMMARY, worst
-from modal_model.poles import Pole, system_frequencies
-from modal_model.statespace import TorsionStateSpace
+from modal_model.statespace.model import TorsionStateSpace
+from modal_model.statespace.outputs import SUMMARY, worst
 
 from .bond_stress import bond_stress_at
 from .fmu_cache import cached_fmu
@@ -93,7 +93,7 @@ class AssumptionResult:
 
     @property
     def system_frequencies(self) -> list[Pole]:
-        """Undamped modes, or damped poles for a law with its own loss (:mod:`modal_model.poles`)."""
+        """Undamped modes, or damped poles for a law with its own loss (:mod:`modal_model.coupled.poles`)."""
         return system_frequencies(self.model)
 
     def worst_slice(self, key: str) -> str:

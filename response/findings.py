@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from modal_model.outputs import SUMMARY, label_of
-from modal_model.propellant import shear_modes
+from modal_model.propellant.shear_modes import shear_modes
+from modal_model.statespace.outputs import SUMMARY, label_of
 
 from .frequency import output_response
 from .loads import TorqueDiagram, run_torque_diagram, sweep_torque_diagram

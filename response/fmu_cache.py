@@ -10,8 +10,9 @@ from pathlib import Path
 import fmu_build
 from fmu_build.builder import build_fmu
 from fmu_build.model_description import model_identifier
-from modal_model import tool_version, zoh
-from modal_model.statespace import TorsionStateSpace
+from modal_model import tool_version
+from modal_model.statespace import zoh
+from modal_model.statespace.model import TorsionStateSpace
 
 
 def cache_dir() -> Path:

@@ -8,8 +8,8 @@ import control
 import numpy as np
 
 from modal_model import InputError
-from modal_model.poles import Pole, system_frequencies
-from modal_model.statespace import TorsionStateSpace
+from modal_model.coupled.poles import Pole, system_frequencies
+from modal_model.statespace.model import TorsionStateSpace
 
 
 @dataclass(frozen=True, eq=False)
@@ -26,7 +26,7 @@ class FrequencyResponse:
         Assumption -> complex response, same length as `frequency_hz`.
     system : dict
         Assumption -> its system frequencies (rigid roll excluded): undamped modes, or the damped poles of
-        a law with its own loss (:func:`modal_model.poles.system_frequencies`).
+        a law with its own loss (:func:`modal_model.coupled.poles.system_frequencies`).
     """
 
     output: str

@@ -1,5 +1,5 @@
 """Exact zero-order-hold transients of small models from rest, the recursion lifted to blocks of steps (a
-study's reduced route; equal to :class:`modal_model.zoh.ZohStepper` to 1e-12, tested).
+study's reduced route; equal to :class:`modal_model.statespace.zoh.ZohStepper` to 1e-12, tested).
 
 The ZOH recursion x_{k+1} = Φ x_k + Γ u_k, y_k = C x_k + D u_k, with Φ = e^{Ah} and Γ = ∫₀ʰ e^{As} ds B from
 one matrix exponential of the augmented h [[A, B], [0, 0]] (exact for any A, the rigid roll's double
@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import linalg
 
-from modal_model.zoh import histories
+from modal_model.statespace.zoh import histories
 
 #: Steps per block: the sequential recursion takes N / L steps, the products grow with L (on the nominal
 #: Atlas reduced models, one run: 32 took 4.2 ms for the four laws, 16 4.4 ms, 64 5.3 ms, 128 9.5 ms).

@@ -1,5 +1,6 @@
 """Internal loads of a comparison: the torque diagram (peak section torque along the vehicle, per law, with
-the envelope over the laws) from the run and from the sweep's worst cases (:mod:`modal_model.sections`).
+the envelope over the laws) from the run and from the sweep's worst cases
+(:mod:`modal_model.statespace.sections`).
 """
 
 from __future__ import annotations
@@ -8,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from modal_model.sections import Section
+from modal_model.statespace.sections import Section
 
 
 @dataclass(frozen=True, eq=False)

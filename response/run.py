@@ -8,7 +8,7 @@ from pathlib import Path
 import control
 import numpy as np
 
-from modal_model.statespace import TorsionStateSpace
+from modal_model.statespace.model import TorsionStateSpace
 
 
 class FmuRunError(RuntimeError):

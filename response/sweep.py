@@ -30,9 +30,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import InputError
-from modal_model.outputs import worst
-from modal_model.poles import poles, system_frequencies
-from modal_model.statespace import TorsionStateSpace
+from modal_model.coupled.poles import poles, system_frequencies
+from modal_model.statespace.model import TorsionStateSpace
+from modal_model.statespace.outputs import worst
 
 from .frequency import output_response
 from .signals import Chug

@@ -1,18 +1,18 @@
-"""Fast exact transients from rest (the study's exact route; equal to :class:`modal_model.zoh.ZohStepper`
-to 1e-12, tested).
+"""Fast exact transients from rest (the study's exact route; equal to
+:class:`modal_model.statespace.zoh.ZohStepper` to 1e-12, tested).
 
-The FMU runtime's stepper (:mod:`modal_model.zoh`) stays numpy only and steps one history at a time in
-Python. A study runs thousands of 4000-step transients from rest on models it builds once: here the modal
+The FMU runtime's stepper (:mod:`modal_model.statespace.zoh`) stays numpy only and steps one history at a time
+in Python. A study runs thousands of 4000-step transients from rest on models it builds once: here the modal
 decomposition is made with an LU of the eigenvectors and LAPACK's condition estimate (no SVD, no explicit
 inverse). Each mode's exact ZOH recursion z_{k+1} = e^{λh} z_k + (e^{λh} − 1)/λ g u_k from rest is the
-convolution of u with its impulse response, so the outputs' elastic part is y_k = Σ_{j<k} r_{k−1−j} u_j
-with r_n = Re Σ_m cv_m (e^{λ_m h} − 1)/λ_m g_m e^{nλ_m h}: the outputs' exact discrete impulse response,
-its powers computed as products of two exponentials (e^{(qB+i)λh} = e^{qBλh} e^{iλh}, each correctly
-rounded: no error grows along the history), then one FFT convolution per output. The rigid roll's double
-integrator is cumulative sums; y_k adds it and D u_k. Against the previous code, a first-order
-recursive filter per mode (scipy's lfilter), measured once: 2.0× faster on the 704-state prony model,
-1.6× on the 184-state elastic one, the two within 6e-14 of each output's peak (docs/VALIDATION.md
-section 8). The reduced route's small models use the lifted recursion instead (:mod:`response.lifted`).
+convolution of u with its impulse response, so the outputs' elastic part is y_k = Σ_{j<k} r_{k−1−j} u_j with
+r_n = Re Σ_m cv_m (e^{λ_m h} − 1)/λ_m g_m e^{nλ_m h}: the outputs' exact discrete impulse response, its powers
+computed as products of two exponentials (e^{(qB+i)λh} = e^{qBλh} e^{iλh}, each correctly rounded: no error
+grows along the history), then one FFT convolution per output. The rigid roll's double integrator is
+cumulative sums; y_k adds it and D u_k. Against the previous code, a first-order recursive filter per mode
+(scipy's lfilter), measured once: 2.0× faster on the 704-state prony model, 1.6× on the 184-state elastic one,
+the two within 6e-14 of each output's peak (docs/VALIDATION.md section 8). The reduced route's small models
+use the lifted recursion instead (:mod:`response.lifted`).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import numpy as np
 from scipy import fft
 from scipy.linalg import lapack
 
-from modal_model.zoh import ZohStepper, histories
+from modal_model.statespace.zoh import ZohStepper, histories
 
 #: Above this condition estimate of the eigenvectors the modal form is not trusted (as the stepper's).
 CONDITION_LIMIT = 1e8

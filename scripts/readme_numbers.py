@@ -12,8 +12,8 @@ from pathlib import Path
 
 from modal_model import load_case
 from response.compare import Settings, run_comparison
-from response.demo_numbers import demo_block, orders_block, replace_block
-from response.report import summary, write_outputs
+from response.report.comparison import summary, write_outputs
+from response.report.demo_numbers import demo_block, orders_block, replace_block
 from response.signals import Chug
 from response.threads import limit_native_threads
 

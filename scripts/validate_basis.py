@@ -15,12 +15,12 @@ import control
 import numpy as np
 
 from modal_model import load_case
-from modal_model.assembly import assemble, undamped_modes
-from modal_model.coupling import couple, fe_reference
-from modal_model.damping import UNDAMPED
-from modal_model.dynamic_stiffness import exact_response
+from modal_model.coupled.assembly import assemble, undamped_modes
+from modal_model.coupled.coupling import couple, fe_reference
+from modal_model.coupled.damping import UNDAMPED
 from modal_model.models import FULL, ModelOptions, statespace
-from modal_model.reduction import NONE
+from modal_model.statespace.dynamic_stiffness import exact_response
+from modal_model.statespace.reduction import NONE
 
 CHAIN = str(Path(__file__).parents[1] / "tests" / "cases" / "chain.toml")
 COUNTS = (2, 3, 5, 10, 20, 40, 80)

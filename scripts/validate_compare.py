@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from modal_model import load_case
 from response.compare import Settings, run_comparison
-from response.report import summary
+from response.report.comparison import summary
 from response.signals import Chug
 from response.threads import limit_native_threads
 

@@ -20,8 +20,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from modal_model import load_case
-from modal_model.assembly import assemble, undamped_modes
-from modal_model.grain import (
+from modal_model.coupled.assembly import assemble, undamped_modes
+from modal_model.grain.continuum import (
     BoreProfile,
     Grain,
     closed_form_modes,

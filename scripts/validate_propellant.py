@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from modal_model import BOUNDARIES, asymptotic_shear_modes, load_case, radial_fe_modes, shear_modes
-from modal_model.propellant import dimensionless_roots
-from modal_model.viscoelastic import viscoelastic_frequency
+from modal_model.propellant.shear_modes import dimensionless_roots
+from modal_model.propellant.viscoelastic import viscoelastic_frequency
 
 CASES = ("atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel")
 

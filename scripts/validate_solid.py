@@ -27,13 +27,13 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parents[1]))
 
 from modal_model import load_case
-from modal_model.assembly import assemble
-from modal_model.bore import Bore, CircularBore, StarBore
-from modal_model.grain import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
+from modal_model.coupled.assembly import assemble
+from modal_model.grain.bore import Bore, CircularBore, StarBore
+from modal_model.grain.continuum import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
+from modal_model.grain.solid import SolidGrain, SolidSettings, bond_stress, solid_mesh
 from modal_model.models import FULL, statespace
-from modal_model.solid import SolidGrain, SolidSettings, bond_stress, solid_mesh
 from response.bond_stress import bond_stress_at
-from response.plots import plot_bond_stress
+from response.report.plots import plot_bond_stress
 from response.threads import limit_native_threads
 from tests.modal_model.calculix import fixed_interface_frequencies, station_stiffness
 

@@ -9,8 +9,8 @@ import numpy as np
 from scipy import optimize
 
 from modal_model import load_case
-from modal_model.coupling import couple
-from modal_model.system import Attachment, PropellantVehicle
+from modal_model.coupled.coupling import couple
+from modal_model.coupled.system import Attachment, PropellantVehicle
 from modal_model.units import parse_quantity
 from modal_model.vehicle import Spring, Station, TorsionVehicle, uniform_shaft, vehicle_modes
 

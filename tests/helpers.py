@@ -18,7 +18,7 @@ from fmpy.fmi2 import (
 
 from modal_model import load_case
 from modal_model.models import ModelOptions, statespace
-from modal_model.reduction import NONE
+from modal_model.statespace.reduction import NONE
 
 BUILTIN_GEOMETRIES = ("atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel")
 #: The test case of our own: three inertias in a chain, two slices of different length.

@@ -24,7 +24,7 @@ def _loaded(code: str) -> set[str]:
     ("code", "absent"),
     [
         ("import modal_model", (*HEAVY, "numpy", "scipy", "pint")),
-        ("import modal_model.zoh", (*HEAVY, "scipy", "pint")),  # what an FMU's runtime imports
+        ("import modal_model.statespace.zoh", (*HEAVY, "scipy", "pint")),  # what an FMU's runtime imports
         ("from modal_model import load_case; load_case('atlas-fire').system", HEAVY[:2] + HEAVY[4:]),
         ("from response.cli import build_parser; build_parser(['--help'])", (*HEAVY, "numpy", "scipy")),
     ],

@@ -10,8 +10,8 @@ import pytest
 
 from modal_model import load_case
 from response.compare import Settings, run_comparison
-from response.demo_numbers import block, demo_block, orders_block
-from response.report import summary
+from response.report.comparison import summary
+from response.report.demo_numbers import block, demo_block, orders_block
 from response.signals import Chug
 
 README = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")

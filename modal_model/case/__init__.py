@@ -18,13 +18,13 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from ..damping import Damping
+from ..coupled.damping import Damping
+from ..coupled.system import PropellantVehicle, check_coupling_model
 from ..errors import InputError
-from ..laws import Materials, PropellantLaw
-from ..ports import Signals, parse_input_port, parse_output_port
-from ..propellant import HollowCylinder
-from ..reduction import Reduction
-from ..system import PropellantVehicle, check_coupling_model
+from ..propellant.laws import Materials, PropellantLaw
+from ..propellant.shear_modes import HollowCylinder
+from ..statespace.ports import Signals, parse_input_port, parse_output_port
+from ..statespace.reduction import Reduction
 from ..units import parse_temperature, require_finite
 from ..vehicle import TorsionVehicle
 from . import chug, coupling, damping, dispersion, ports, propellant, reduction, vehicle
@@ -179,7 +179,7 @@ class Case:
     def laws(self) -> dict[str, PropellantLaw]:
         """The propellant laws this case has data for, in report order (those its system takes, where it
         has one: :meth:`PropellantVehicle.laws`)."""
-        from ..laws import available_laws
+        from ..propellant.laws import available_laws
 
         system = self.system
         return system.laws() if system is not None else available_laws(self.materials)
@@ -243,7 +243,7 @@ class Case:
     def check_signals(self) -> None:
         """Every signal name once, ports included (InputError otherwise)."""
         if self.system is not None and self.signals is not None:
-            from ..outputs import output_units
+            from ..statespace.outputs import output_units
 
             output_units(self.signals, [a.station for a in self.system.attachments])
 

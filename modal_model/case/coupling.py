@@ -5,12 +5,19 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..bore import Bore, CircularBore, PolygonBore, StarBore
+from ..coupled.system import (
+    BASES,
+    COUPLING_MODELS,
+    DEFAULT_BASIS,
+    Attachment,
+    check_basis,
+    check_coupling_model,
+)
 from ..errors import InputError, did_you_mean
-from ..grain import BoreProfile
-from ..propellant import HollowCylinder
-from ..solid import ANGULAR_ELEMENTS, POISSON_RATIO, RADIAL_ELEMENTS, SolidSettings
-from ..system import BASES, COUPLING_MODELS, DEFAULT_BASIS, Attachment, check_basis, check_coupling_model
+from ..grain.bore import Bore, CircularBore, PolygonBore, StarBore
+from ..grain.continuum import BoreProfile
+from ..grain.solid import ANGULAR_ELEMENTS, POISSON_RATIO, RADIAL_ELEMENTS, SolidSettings
+from ..propellant.shear_modes import HollowCylinder
 from ..vehicle import TorsionVehicle
 from .keys import Key, Table, quantity, si
 from .vehicle import VehicleSection

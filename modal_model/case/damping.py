@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..damping import (
+from ..coupled.damping import (
     PROPELLANT_DAMPING,
     Coefficients,
     Damping,

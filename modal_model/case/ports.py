@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ..errors import InputError
-from ..ports import QUANTITIES, InputPort, OutputPort, output_port, port_name, port_station
+from ..statespace.ports import QUANTITIES, InputPort, OutputPort, output_port, port_name, port_station
 from .keys import Key, Table, check_keys
 
 PORTS = Table(

@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import InputError
-from ..laws import Materials
-from ..prony import (
+from ..propellant.laws import Materials
+from ..propellant.prony import (
     WLF,
     PronyMaterial,
     PronySeries,
@@ -17,9 +17,9 @@ from ..prony import (
     read_master_curve,
     storage_law_data,
 )
-from ..propellant import HollowCylinder
+from ..propellant.shear_modes import HollowCylinder
+from ..propellant.viscoelastic import ViscoelasticModulus
 from ..units import parse_quantity, parse_temperature, require_finite
-from ..viscoelastic import ViscoelasticModulus
 from .keys import Key, Table, pair, quantity, si
 
 PROPELLANT = Table(

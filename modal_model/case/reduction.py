@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..errors import InputError
-from ..reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
+from ..statespace.reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
 from .keys import Key, Table
 
 REDUCTION = Table(

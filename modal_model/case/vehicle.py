@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import InputError, did_you_mean
-from ..ports import Signals
+from ..statespace.ports import Signals
 from ..units import parse_quantity
 from ..vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
 from .keys import Key, Table, check_keys, quantity, si

@@ -6,9 +6,9 @@ import json
 
 from modal_model.models import statespace
 
-from .. import statespace_report
 from ..files import atomic_path
 from ..frequency import default_band, frequency_range, frequency_response
+from ..report import statespace_report
 from . import options
 
 
@@ -47,7 +47,7 @@ def register(p) -> None:
 
 
 def run(args) -> int:
-    from ..plots import plot_bode
+    from ..report.plots import plot_bode
 
     options.check_figure(args.output)
     case = options.load(args, args.assumption)

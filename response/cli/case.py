@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from modal_model import load_case
 
-from .. import case_report
+from ..report import case_report
 from . import options
 
 

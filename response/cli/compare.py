@@ -8,7 +8,7 @@ from modal_model import InputError
 from modal_model.units import parse_temperature
 
 from ..compare import Settings, run_comparison
-from ..report import check_output_dir, summary, write_outputs
+from ..report.comparison import check_output_dir, summary, write_outputs
 from ..signals import Chirp, Chug, SineDwell, read_trace
 from . import options
 
@@ -140,7 +140,7 @@ def run(args) -> int:
 
 
 def _text(comparison, out) -> str:
-    from modal_model.outputs import SUMMARY
+    from modal_model.statespace.outputs import SUMMARY
 
     data = summary(comparison)
     names = list(data["assumptions"])

@@ -6,7 +6,8 @@ import sys
 
 from modal_model import InputError
 
-from ..dispersion import (
+from ..progress import Progress
+from ..study.dispersion import (
     DEFAULT_CHECK,
     DEFAULT_TOLERANCE,
     batches,
@@ -15,9 +16,8 @@ from ..dispersion import (
     run_study,
     statistics,
 )
-from ..dispersion_report import write_dispersion
-from ..progress import Progress
-from ..study_parts import open_store
+from ..study.dispersion_report import write_dispersion
+from ..study.study_parts import open_store
 from . import options
 
 

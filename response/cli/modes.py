@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from .. import system_report
 from ..files import atomic_path
+from ..report import system_report
 from . import options
 from .system import add_system_options, answer_of
 
@@ -22,7 +22,7 @@ def register(p) -> None:
 
 
 def run(args) -> int:
-    from ..plots import plot_system_modes  # matplotlib only for the commands that draw
+    from ..report.plots import plot_system_modes  # matplotlib only for the commands that draw
 
     options.check_figure(args.output)
     answer = answer_of(args)

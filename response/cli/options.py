@@ -14,14 +14,14 @@ from fmu_build.builder import BACKENDS
 from fmu_build.native import FMI_VERSIONS
 from modal_model import InputError, load_case
 from modal_model.case import Case
-from modal_model.laws import law_names
+from modal_model.coupled.system import BASES, COUPLING_MODELS, DEFAULT_PROPELLANT_MODES
 from modal_model.models import ModelOptions
-from modal_model.reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
-from modal_model.statespace import RIGID_ROLL
-from modal_model.system import BASES, COUPLING_MODELS, DEFAULT_PROPELLANT_MODES
+from modal_model.propellant.laws import law_names
+from modal_model.statespace.model import RIGID_ROLL
+from modal_model.statespace.reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
 from modal_model.units import parse_quantity, parse_temperature
 
-from ..plots import FIGURE_FORMATS
+from ..report.plots import FIGURE_FORMATS
 
 
 def positive_int(text: str) -> int:

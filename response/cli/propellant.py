@@ -5,10 +5,10 @@ from __future__ import annotations
 import sys
 
 from modal_model import BOUNDARIES
-from modal_model.system import COUPLING_MODELS
+from modal_model.coupled.system import COUPLING_MODELS
 
-from .. import propellant_report
 from ..files import atomic_path
+from ..report import propellant_report
 from . import options
 
 
@@ -84,7 +84,7 @@ def run(args) -> int:
                 options.refuse(flag, "does not apply to --assumption prony (the material's terms and fit)")
         report = propellant_report.prony_report(case)
         if args.output:
-            from ..plots import plot_prony
+            from ..report.plots import plot_prony
 
             with atomic_path(args.output, "-o") as tmp:
                 plot_prony(report, tmp)

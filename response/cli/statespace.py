@@ -6,8 +6,8 @@ import numpy as np
 
 from modal_model.models import statespace
 
-from .. import statespace_report
 from ..files import atomic_path
+from ..report import statespace_report
 from . import options
 
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import sys
 
-from modal_model.coupling import METHODS
+from modal_model.coupled.coupling import METHODS
 
-from .. import system_report
+from ..report import system_report
 from . import options
 
 

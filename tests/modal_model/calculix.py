@@ -11,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from modal_model.grain import hat_functions
-from modal_model.solid import SolidMesh
+from modal_model.grain.continuum import hat_functions
+from modal_model.grain.solid import SolidMesh
 
 #: C3D10's node order after the corners: the middles of edges 1-2, 2-3, 3-1, 1-4, 2-4, 3-4.
 C3D10_EDGES = ((0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3))

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modal_model import load_case
-from modal_model.condensation import MAX_COUPLED, condensation
+from modal_model.coupled.condensation import MAX_COUPLED, condensation
 from tests.helpers import full_model
 
 ATLAS = load_case("atlas-fire")

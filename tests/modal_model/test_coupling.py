@@ -7,10 +7,10 @@ import pytest
 from scipy import optimize
 
 from modal_model import HollowCylinder, InputError, ViscoelasticModulus, load_case
-from modal_model.coupling import StressConstraintWarning, couple
-from modal_model.laws import Materials
-from modal_model.propellant import bessel_jy
-from modal_model.system import Attachment, PropellantVehicle
+from modal_model.coupled.coupling import StressConstraintWarning, couple
+from modal_model.coupled.system import Attachment, PropellantVehicle
+from modal_model.propellant.laws import Materials
+from modal_model.propellant.shear_modes import bessel_jy
 from modal_model.vehicle import Station, TorsionVehicle
 
 

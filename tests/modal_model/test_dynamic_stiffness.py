@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from modal_model import HollowCylinder, load_case, shear_modes
-from modal_model.coupling import couple
-from modal_model.damping import UNDAMPED, Damping, KelvinVoigt
-from modal_model.dynamic_stiffness import bonded_slice, exact_response
+from modal_model.coupled.coupling import couple
+from modal_model.coupled.damping import UNDAMPED, Damping, KelvinVoigt
+from modal_model.statespace.dynamic_stiffness import bonded_slice, exact_response
 from tests.helpers import atlas_with_input_at, full_model
 
 CHAIN = Path(__file__).parents[1] / "cases" / "chain.toml"

@@ -11,10 +11,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modal_model import BOUNDARIES, HollowCylinder, load_case, shear_modes
-from modal_model.assembly import assemble, undamped_modes
-from modal_model.coupling import couple, fe_reference
-from modal_model.fixed_interface import fixed_interface_modes
-from modal_model.radial_fe import radial_mesh
+from modal_model.coupled.assembly import assemble, undamped_modes
+from modal_model.coupled.coupling import couple, fe_reference
+from modal_model.grain.fixed_interface import fixed_interface_modes
+from modal_model.grain.radial_fe import radial_mesh
 from tests.helpers import gauss_legendre
 
 

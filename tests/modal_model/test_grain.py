@@ -12,12 +12,12 @@ from scipy import sparse
 from scipy.sparse.linalg import splu
 
 from modal_model import InputError, load_case
-from modal_model.assembly import assemble, undamped_modes
 from modal_model.case import case_from_document, read_document
-from modal_model.dynamic_stiffness import bonded_slice
-from modal_model.grain import BoreProfile, Grain, craig_bampton, fixed_face_modes, grain_mesh
-from modal_model.propellant import HollowCylinder, shear_modes
-from modal_model.system import Attachment, PropellantVehicle
+from modal_model.coupled.assembly import assemble, undamped_modes
+from modal_model.coupled.system import Attachment, PropellantVehicle
+from modal_model.grain.continuum import BoreProfile, Grain, craig_bampton, fixed_face_modes, grain_mesh
+from modal_model.propellant.shear_modes import HollowCylinder, shear_modes
+from modal_model.statespace.dynamic_stiffness import bonded_slice
 from modal_model.vehicle import Spring, Station, TorsionVehicle
 from tests.helpers import direct_response, full_model
 

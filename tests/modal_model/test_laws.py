@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from modal_model import InputError, load_case
-from modal_model.damping import UNDAMPED
-from modal_model.dynamic_stiffness import exact_response
-from modal_model.laws import PropellantLaw, law_names, register, unregister
+from modal_model.coupled.damping import UNDAMPED
+from modal_model.propellant.laws import PropellantLaw, law_names, register, unregister
+from modal_model.statespace.dynamic_stiffness import exact_response
 from tests.helpers import CHAIN, full_model
 
 TAU = 2e-3  # s: the relaxation near the chain's first shear modes

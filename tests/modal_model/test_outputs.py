@@ -8,10 +8,10 @@ import fmpy
 import numpy as np
 
 from modal_model import load_case
-from modal_model import outputs as table
-from modal_model.damping import UNDAMPED
-from modal_model.dynamic_stiffness import exact_response
-from modal_model.outputs import OutputSpec
+from modal_model.coupled.damping import UNDAMPED
+from modal_model.statespace import outputs as table
+from modal_model.statespace.dynamic_stiffness import exact_response
+from modal_model.statespace.outputs import OutputSpec
 from tests.helpers import CHAIN, full_model
 
 INPUT_RATE = OutputSpec(

@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 
 from modal_model import InputError, load_case
 from modal_model.case import case_from_document, read_document
-from modal_model.damping import UNDAMPED
-from modal_model.dynamic_stiffness import exact_response
+from modal_model.coupled.damping import UNDAMPED
+from modal_model.statespace.dynamic_stiffness import exact_response
 from tests.helpers import full_model
 
 #: atlas-fire: the booster input at 24, the attachment 29; 19 is the roll-control station of the examples.

@@ -15,7 +15,12 @@ from hypothesis import strategies as st
 
 from modal_model import load_case
 from modal_model.case import case_from_document
-from modal_model.projection import certify_passive, energy_metric, interpolation_points, krylov_reduce
+from modal_model.statespace.projection import (
+    certify_passive,
+    energy_metric,
+    interpolation_points,
+    krylov_reduce,
+)
 from tests.helpers import full_model
 
 ATLAS = load_case("atlas-fire")

@@ -14,14 +14,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modal_model import InputError, load_case
-from modal_model.damping import UNDAMPED, Damping, KelvinVoigt
-from modal_model.dynamic_stiffness import exact_response
-from modal_model.laws import Materials
-from modal_model.ports import Signals
-from modal_model.prony import WLF, PronyMaterial, PronySeries, fit_prony
-from modal_model.propellant import HollowCylinder, shear_modes
-from modal_model.statespace import to_statespace
-from modal_model.system import Attachment, PropellantVehicle
+from modal_model.coupled.damping import UNDAMPED, Damping, KelvinVoigt
+from modal_model.coupled.system import Attachment, PropellantVehicle
+from modal_model.propellant.laws import Materials
+from modal_model.propellant.prony import WLF, PronyMaterial, PronySeries, fit_prony
+from modal_model.propellant.shear_modes import HollowCylinder, shear_modes
+from modal_model.statespace.dynamic_stiffness import exact_response
+from modal_model.statespace.model import to_statespace
+from modal_model.statespace.ports import Signals
 from modal_model.vehicle import Station, TorsionVehicle
 
 CHAIN = Path(__file__).parents[1] / "cases" / "chain.toml"
@@ -166,7 +166,7 @@ def test_step_response_is_glassy_first_and_relaxed_at_last():
     """A torque step on the chain with one slow term (τ = 2 s): for t << τ the propellant twist follows the
     elastic model with the glassy modulus, for t >> τ the one with the relaxed modulus (both their own
     exact ZOH runs; vehicle damping lets the vibration die out)."""
-    from modal_model.zoh import ZohStepper
+    from modal_model.statespace.zoh import ZohStepper
 
     case = load_case(CHAIN)
     g0 = case.propellant.shear_modulus

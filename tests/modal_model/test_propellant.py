@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy import optimize, special
 
 from modal_model import BOUNDARIES, HollowCylinder, InputError, shear_modes
-from modal_model.propellant import dimensionless_roots, secular_function
+from modal_model.propellant.shear_modes import dimensionless_roots, secular_function
 from tests.helpers import gauss_legendre
 
 ATLAS = HollowCylinder(0.37719, 0.1143, 1.4224, 1757.67, 1.37895e6)
@@ -214,7 +214,7 @@ def test_bad_mode_request_is_rejected():
 @pytest.mark.parametrize("order", [0, 1, 2])
 def test_fast_bessel_pair_equals_scipy_jv_yv(order):
     """j0/j1/y0/y1 plus the order-2 recurrence match jv/yv to 1e-12 of the envelope sqrt(2/(πx))."""
-    from modal_model.propellant import bessel_jy
+    from modal_model.propellant.shear_modes import bessel_jy
 
     x = np.concatenate([np.geomspace(1e-8, 1.0, 500), np.linspace(1.0, 5000.0, 20000)])
     j, y = bessel_jy(order, x)

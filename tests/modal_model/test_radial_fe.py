@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modal_model import BOUNDARIES, HollowCylinder, InputError, radial_fe_modes, shear_modes
-from modal_model.radial_fe import radial_mesh
+from modal_model.grain.radial_fe import radial_mesh
 
 
 def relative_error(fe, exact):

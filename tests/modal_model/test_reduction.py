@@ -11,10 +11,10 @@ from hypothesis import strategies as st
 from scipy import linalg
 
 from modal_model import InputError, load_case
-from modal_model.damping import Damping, ModalRatio
-from modal_model.dynamic_stiffness import exact_response
+from modal_model.coupled.damping import Damping, ModalRatio
 from modal_model.models import ModelOptions, statespace
-from modal_model.reduction import Reduction, frequency_grid, modal_realization, reduce_elastic
+from modal_model.statespace.dynamic_stiffness import exact_response
+from modal_model.statespace.reduction import Reduction, frequency_grid, modal_realization, reduce_elastic
 from tests.helpers import CHAIN, full_model
 
 ATLAS = load_case("atlas-fire")

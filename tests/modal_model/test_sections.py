@@ -1,8 +1,8 @@
-"""Section torques (:mod:`modal_model.sections`), checked by what they must obey, not by the rows they are
-made of: Holzer's hand method on a chain (torque passed from the free end, station by station), each
-station's equilibrium with its inertial torque from an acceleration port, the propellant's bond torque and
-the applied torque (on a tree and on a graph with a loop, with modal and discrete damping), and the
-inertia-relief limit at low frequency."""
+"""Section torques (:mod:`modal_model.statespace.sections`), checked by what they must obey, not by the rows
+they are made of: Holzer's hand method on a chain (torque passed from the free end, station by station), each
+station's equilibrium with its inertial torque from an acceleration port, the propellant's bond torque and the
+applied torque (on a tree and on a graph with a loop, with modal and discrete damping), and the inertia-relief
+limit at low frequency."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from modal_model import load_case
-from modal_model.damping import Damping, ModalRatio
-from modal_model.sections import vehicle_sections
+from modal_model.coupled.damping import Damping, ModalRatio
+from modal_model.statespace.sections import vehicle_sections
 from modal_model.vehicle import Spring
 from tests.helpers import CHAIN, full_model
 

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from modal_model.bore import Bore, StarBore
-from modal_model.grain import craig_bampton, fixed_face_modes
-from modal_model.solid import SolidGrain, solid_mesh
+from modal_model.grain.bore import Bore, StarBore
+from modal_model.grain.continuum import craig_bampton, fixed_face_modes
+from modal_model.grain.solid import SolidGrain, solid_mesh
 from tests.modal_model.calculix import fixed_interface_frequencies, station_stiffness
 
 NU = 0.49

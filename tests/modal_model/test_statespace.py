@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from modal_model import InputError, load_case
-from modal_model.coupling import couple
-from modal_model.damping import UNDAMPED, Coefficients, Damping, KelvinVoigt, LossModulus, ModalRatio
-from modal_model.statespace import modal_statespace, second_order_model, to_statespace
+from modal_model.coupled.coupling import couple
+from modal_model.coupled.damping import UNDAMPED, Coefficients, Damping, KelvinVoigt, LossModulus, ModalRatio
+from modal_model.statespace.model import modal_statespace, second_order_model, to_statespace
 from tests.helpers import ATLAS_SLICES, CONTRACT_OUTPUTS, direct_response, full_model
 
 ATLAS = load_case("atlas-fire")
@@ -130,7 +130,7 @@ def test_light_rayleigh_damping_gives_minus_zeta_omega():
 def test_vehicle_damping_is_the_bare_vehicles_modal_ratio():
     """The vehicle damping matrix gives every elastic mode of the bare vehicle exactly ζ; the rigid
     assumption (propellant inertia added, same structural damping) stays stable and damped."""
-    from modal_model.damping import vehicle_damping_matrix
+    from modal_model.coupled.damping import vehicle_damping_matrix
     from modal_model.vehicle import vehicle_modes
 
     vehicle = ATLAS.system.vehicle

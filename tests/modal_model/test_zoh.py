@@ -1,6 +1,6 @@
-"""The exact ZOH stepper the FMU runtime uses (modal_model.zoh): its matrix exponential against scipy's,
-its ZOH of every atlas-fire model against scipy's, its modal and dense forms against control's c2d, and its
-fallback for a defective matrix."""
+"""The exact ZOH stepper the FMU runtime uses (modal_model.statespace.zoh): its matrix exponential against
+scipy's, its ZOH of every atlas-fire model against scipy's, its modal and dense forms against control's c2d,
+and its fallback for a defective matrix."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy import linalg
 
-from modal_model.zoh import expm, zoh
+from modal_model.statespace.zoh import expm, zoh
 from response.run import run_statespace
 from tests.helpers import CONTRACT_OUTPUTS, chug
 
@@ -54,7 +54,7 @@ def test_zoh_of_the_models_equals_scipy(atlas_models, assumption, h):
 def test_modal_and_dense_stepping_agree_and_match_c2d(atlas_models, assumption):
     """The modal form (rigid roll in closed form, the rest diagonalized) and the dense expm form are the
     same exact ZOH; both match control's c2d reference."""
-    from modal_model.zoh import ZohStepper
+    from modal_model.statespace.zoh import ZohStepper
 
     model = atlas_models[assumption]
     a, b, c, d = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
@@ -83,7 +83,7 @@ def test_modal_and_dense_stepping_agree_and_match_c2d(atlas_models, assumption):
 
 def test_stepper_falls_back_to_dense_for_a_defective_matrix():
     """A critically damped oscillator (a Jordan block) is not diagonalizable: the dense form is used."""
-    from modal_model.zoh import ZohStepper
+    from modal_model.statespace.zoh import ZohStepper
 
     a = np.array([[0.0, 1.0], [-1.0, -2.0]])
     stepper = ZohStepper(a, np.array([[0.0], [1.0]]), np.eye(2), np.zeros((2, 1)))

@@ -178,7 +178,7 @@ def test_refuses_a_foreign_folder_and_writes_nothing_on_error(capsys, tmp_path, 
     assert code == 2 and "not created by lvtorsion" in err
     assert [p.name for p in foreign.iterdir()] == ["notes.txt"]
 
-    import response.report as report
+    import response.report.comparison as report
 
     def boom(*args, **kwargs):
         raise KeyboardInterrupt
@@ -304,9 +304,9 @@ def test_the_report_s_prony_frequencies_are_the_system_command_s_poles(default_r
     """The causal law's system frequencies in the report are its damped poles, those `lvtorsion system
     --assumption prony` lists (its vehicle undamped: 2e-4 apart with the report's 2 % vehicle damping), not
     the relaxed modulus's elastic-like 225, 281, 288 rad/s."""
+    from modal_model.coupled.poles import system_frequencies
     from modal_model.models import ModelOptions
-    from modal_model.poles import system_frequencies
-    from response.system_report import system_answer
+    from response.report.system_report import system_answer
 
     report = [p.omega_n for p in default_run.results["prony"].system_frequencies[:5]]
     answer = system_answer(CASE, "prony", ModelOptions(), method=None, stress_constraint=False)

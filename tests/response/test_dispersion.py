@@ -16,9 +16,9 @@ from modal_model import load_case
 from modal_model.models import FULL, case_models
 from response.cli import main
 from response.compare import Settings, run_comparison
-from response.dispersion import _engine, batches
 from response.signals import Chug
-from response.variations import parse_variation
+from response.study.dispersion import _engine, batches
+from response.study.variations import parse_variation
 
 CHAIN = str(Path(__file__).parents[1] / "cases" / "chain.toml")
 VARY = [
@@ -272,7 +272,7 @@ def test_samples_leave_the_study_s_document_as_it_was():
     none), not into the document every sample starts from."""
     import copy
 
-    from response.dispersion import make_study, run_sample
+    from response.study.dispersion import make_study, run_sample
 
     study = make_study(load_case(CHAIN), [v for v in VARY if "=" in v], samples=3, seed=2, check=0)
     before = copy.deepcopy(study.document)

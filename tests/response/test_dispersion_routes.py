@@ -8,7 +8,7 @@ import json
 import pytest
 
 from response.cli import main
-from response.dispersion_report import EXACT_TRANSIENT, REDUCED_TRANSIENT
+from response.study.dispersion_report import EXACT_TRANSIENT, REDUCED_TRANSIENT
 
 README_VARY = [
     "--vary", "propellant.shear_modulus=uniform(150 psi, 250 psi)",
@@ -112,13 +112,14 @@ def test_a_reduced_model_not_certified_passive_runs_exact(tmp_path, monkeypatch)
     224 states), and its peaks are the exact route's."""
     import collections
 
-    import modal_model.projection
-    import response.dispersion
+    import modal_model.statespace.projection
+    import response.study.dispersion
 
     argv = ["dispersion", "atlas-fire", "--samples", "1", *SMALL_PRONY, "--scheduler", "synchronous"]
     assert main([*argv, "--out", str(tmp_path / "r"), "--check", "1"]) == 0
-    monkeypatch.setattr(modal_model.projection, "certify_passive", lambda gram, h_r: False)
-    monkeypatch.setattr(response.dispersion, "_MODELS", collections.OrderedDict())  # not the first run's
+    monkeypatch.setattr(modal_model.statespace.projection, "certify_passive", lambda gram, h_r: False)
+    # not the first run's models
+    monkeypatch.setattr(response.study.dispersion, "_MODELS", collections.OrderedDict())
     assert main([*argv, "--out", str(tmp_path / "f"), "--check", "1"]) == 0
     (reduced,), (fallback,) = _samples(tmp_path / "r"), _samples(tmp_path / "f")
     assert reduced["states"]["prony"] < 224 / 3 and fallback["states"]["prony"] == 224

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from modal_model import load_case
-from modal_model.outputs import SUMMARY
+from modal_model.statespace.outputs import SUMMARY
 from response.compare import Settings, run_comparison
 from response.findings import NAMES, findings, format_value
 from response.signals import Chug

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from modal_model import load_case
-from modal_model.projection import interpolation_points, krylov_reduce
-from modal_model.zoh import ZohStepper
+from modal_model.statespace.projection import interpolation_points, krylov_reduce
+from modal_model.statespace.zoh import ZohStepper
 from response.lifted import BLOCK, LiftedTransient
 from tests.helpers import CHAIN, chug, full_model
 

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from modal_model import load_case
 from response.cli import main
-from response.dispersion import batches, make_study, run_study
+from response.study.dispersion import batches, make_study, run_study
 from tests.helpers import CHAIN
 
 VARY = [

@@ -9,7 +9,7 @@ import pytest
 
 from modal_model import load_case
 from modal_model.models import ModelOptions, statespace
-from modal_model.reduction import NONE
+from modal_model.statespace.reduction import NONE
 from response.signals import Chug
 from response.sweep import LIGHTLY_DAMPED, _drifts, _transient_peaks, run_sweep, sweep_band
 

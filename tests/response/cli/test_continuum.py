@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from modal_model import load_case
-from modal_model.grain import closed_form_modes
+from modal_model.grain.continuum import closed_form_modes
 from tests.helpers import run
 
 

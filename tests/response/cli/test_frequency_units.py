@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from modal_model.case import case_from_document
-from response.variations import parse_variation
+from response.study.variations import parse_variation
 from tests.helpers import CHAIN, run
 
 OMEGA_40 = f"{2 * math.pi * 40.0!r} rad/s"

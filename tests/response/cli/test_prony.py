@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from modal_model import load_case
-from modal_model.prony import PronySeries
+from modal_model.propellant.prony import PronySeries
 from tests.helpers import run
 
 ATLAS_TEXT = (resources.files("modal_model.case") / "builtin" / "atlas-fire.toml").read_text()

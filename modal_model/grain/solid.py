@@ -1,0 +1,577 @@
+"""The propellant grain as a three-dimensional, nearly incompressible solid: mixed finite elements.
+
+The grain, R0 (the bonded radius) outside, any star-shaped bore inside (:mod:`modal_model.grain.bore`), 0 <= x
+<= L along its axis, is linear elastic and isotropic with shear modulus G and Poisson's ratio ν close to ½
+(the propellant's binder is a rubber: ν = 0.4995 by default, a bulk modulus K = 2G(1 + ν)/(3(1 − 2ν)) of about
+1000 G, i.e. 1.5 GPa for G = 1.4 MPa, as measured bulk moduli of composite propellants, 1-5 GPa). Displacement
+elements lock as ν → ½ (they cannot represent isochoric fields; shown in docs/VALIDATION.md): the pressure is
+an unknown of its own, p = K div u, with the energy
+
+    U = ½ ∫ 2G dev ε(u) : dev ε(u) dV + ∫ p div u dV − ½ ∫ p²/K dV,    T = ½ ∫ δ |u̇|² dV,
+
+on Taylor–Hood tetrahedra (quadratic displacement, linear continuous pressure: inf-sup stable, scikit-fem).
+The pressure is scaled by G (p = G p̂) so both unknowns are of the order of a strain. Static solutions
+and modes satisfy the pressure's equation, so the reduced matrices of
+:func:`modal_model.grain.continuum.craig_bampton` on them are the condensed ones; their shear part Vᵀ A V (∝
+G) is kept apart, because a Prony law relaxes the shear modulus and not the bulk one.
+
+Mesh: structured, mapped. A hexahedral grid in (s, θ, x), s from the bore (0) to R0 (1), is mapped to
+r = r_b(θ, x) + s (R0 − r_b(θ, x)), with the angular nodes spaced evenly along the bore's arc length (so a
+point's fillet gets its share), axial nodes at every station's x (the bond's piecewise-linear rotation
+is then exact), and each hexahedron cut into six tetrahedra along its main diagonal (Kuhn), conforming
+throughout. Straight-sided: the curved bore and case are resolved by refinement (measured).
+
+Symmetry: the torsion-relevant field of a bore with N mirror planes through its points and N through its
+valleys is antisymmetric about each plane (a rotation about the axis changes sign under a reflection), so
+one half-sector 0 <= θ <= π/N carries it, with u_x = 0, u·e_r = 0 and p = 0 on both cut planes and u·e_θ
+free; its matrices times 2N are the grain's. Verified against the whole cross-section (tests). A polygon
+bore without symmetry takes the whole cross-section.
+
+The bonded face r = R0 turns with the case: u = θ(x) e_x × r, θ(x) the stations' rotations interpolated
+linearly in x (:func:`modal_model.grain.continuum.hat_functions`), as the continuum grain's.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import sparse
+
+from ..errors import InputError
+from .bore import Bore
+from .continuum import _axial_grid, hat_functions
+
+#: Default mesh: elements across the wall, around a half-sector, and along the grain per wall thickness.
+RADIAL_ELEMENTS = 3
+ANGULAR_ELEMENTS = 6
+AXIAL_PER_THICKNESS = 1.0
+#: The element choices of :func:`solid_mesh`.
+ELEMENTS = {
+    "taylor-hood": "Taylor-Hood P2/P1 tetrahedra",
+    "p1": "P1 tetrahedra (displacement only)",
+    "p2": "P2 tetrahedra (displacement only)",
+}
+#: Poisson's ratio when the case gives none (module docstring).
+POISSON_RATIO = 0.4995
+
+
+@dataclass(frozen=True)
+class SolidSettings:
+    """What ``[coupling.solid]`` says: the bore along the grain, Poisson's ratio, the mesh density."""
+
+    bore: Bore
+    poisson_ratio: float = POISSON_RATIO
+    radial_elements: int = RADIAL_ELEMENTS
+    angular_elements: int = ANGULAR_ELEMENTS
+
+    def __post_init__(self) -> None:
+        if not (0.0 < self.poisson_ratio < 0.5):
+            raise InputError(
+                "coupling.solid.poisson_ratio", f"must be in (0, 0.5); got {self.poisson_ratio!r}"
+            )
+        for name in ("radial_elements", "angular_elements"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise InputError(f"coupling.solid.{name}", f"must be an integer >= 1; got {value!r}")
+
+    def describe(self) -> dict:
+        return {
+            "bore": self.bore.describe(),
+            "poisson_ratio": self.poisson_ratio,
+            "mesh": {"radial_elements": self.radial_elements, "angular_elements": self.angular_elements},
+        }
+
+
+@dataclass(frozen=True)
+class SolidGrain:
+    """A case-bonded grain as a solid: bonded radius R0 [m], length L [m], bore, density δ [kg/m³], shear
+    modulus G [Pa], Poisson's ratio ν."""
+
+    outer_radius: float
+    length: float
+    bore_shape: Bore
+    density: float
+    shear_modulus: float
+    poisson_ratio: float = POISSON_RATIO
+
+    def __post_init__(self) -> None:
+        if not (0.0 < self.poisson_ratio < 0.5):
+            raise InputError(
+                "coupling.solid.poisson_ratio", f"must be in (0, 0.5); got {self.poisson_ratio!r}"
+            )
+        for name in ("outer_radius", "length", "density", "shear_modulus"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise InputError(f"propellant.{name}", f"must be finite and > 0; got {value!r}")
+        theta = np.linspace(0.0, 2 * np.pi, 721)
+        x = np.linspace(0.0, self.length, 41)
+        largest = float(self.bore_shape.radius_at(theta[:, None], x[None, :]).max())
+        if largest >= self.outer_radius:
+            raise InputError(
+                "coupling.solid",
+                f"the bore must stay inside the bonded radius R0 = {self.outer_radius:g} m; it reaches "
+                f"{largest:g} m",
+            )
+
+    @property
+    def bulk_modulus(self) -> float:
+        nu = self.poisson_ratio
+        return 2.0 * self.shear_modulus * (1.0 + nu) / (3.0 * (1.0 - 2.0 * nu))
+
+    def area(self, x: float = 0.0) -> float:
+        """The cross-section's area at x [m²]."""
+        theta = np.linspace(0.0, 2 * np.pi, 4097)
+        rb = self.bore_shape.radius_at(theta, x)
+        return float(0.5 * np.trapezoid(self.outer_radius**2 - rb**2, theta))
+
+    def bore(self, x: np.ndarray) -> np.ndarray:
+        """The circular bore of the same area at x [m] (the slices' and the bond stress's equivalent)."""
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        out = np.array([math.sqrt(self.outer_radius**2 - self.area(float(xi)) / math.pi) for xi in x])
+        return out if out.size > 1 else out[0]
+
+    def polar_inertia(self) -> float:
+        """∫ δ r² dV [kg·m²]: ¼ δ ∫∫ (R0⁴ − r_b⁴) dθ dx."""
+        theta = np.linspace(0.0, 2 * np.pi, 2049)
+        x = np.linspace(0.0, self.length, 401)
+        rb = self.bore_shape.radius_at(theta[:, None], x[None, :])
+        inner = np.trapezoid(self.outer_radius**4 - rb**4, theta, axis=0)
+        return float(0.25 * self.density * np.trapezoid(inner, x))
+
+    def mass(self) -> float:
+        x = np.linspace(0.0, self.length, 201)
+        return float(self.density * np.trapezoid([self.area(xi) for xi in x], x))
+
+
+def _arc_length_angles(grain: SolidGrain, start: float, stop: float, count: int) -> np.ndarray:
+    """`count` + 1 angles from `start` to `stop`, evenly spaced along the bore's arc length at mid-grain."""
+    theta = np.linspace(start, stop, 2001)
+    r = grain.bore_shape.radius_at(theta, 0.5 * grain.length)
+    y, z = r * np.cos(theta), r * np.sin(theta)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(y), np.diff(z)))])
+    return np.interp(np.linspace(0.0, s[-1], count + 1), s, theta)
+
+
+def _mapped(grain: SolidGrain, params: np.ndarray) -> np.ndarray:
+    """(x, y, z) of points given as (s, θ, x): r = r_b(θ, x) + s (R0 − r_b(θ, x))."""
+    s, theta, x = params
+    rb = grain.bore_shape.radius_at(theta, x)
+    r = rb + s * (grain.outer_radius - rb)
+    return np.stack([x, r * np.cos(theta), r * np.sin(theta)])
+
+
+def _kuhn(shape: tuple[int, int, int]) -> np.ndarray:
+    """Tetrahedra (4, 6 · cells) of a structured grid of `shape` nodes (i fastest), six per hexahedron, all
+    cut along the same main diagonal: conforming across every face."""
+    ni, nj, nk = shape
+    i, j, k = np.meshgrid(np.arange(ni - 1), np.arange(nj - 1), np.arange(nk - 1), indexing="ij")
+    i, j, k = i.ravel(), j.ravel(), k.ravel()
+
+    def node(a, b, c):
+        return (i + a) + ni * ((j + b) + nj * (k + c))
+
+    tets = []
+    for order in ((0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)):
+        corner = [0, 0, 0]
+        path = [node(*corner)]
+        for axis in order:
+            corner[axis] = 1
+            path.append(node(*corner))
+        tets.append(np.stack(path))
+    return np.concatenate(tets, axis=1)
+
+
+@dataclass(frozen=True, eq=False)
+class SolidMesh:
+    """The assembled mixed FE model of a solid grain, the cut planes' conditions applied (result object).
+
+    The unknowns are the reduced ones, w = [displacement dofs left by the cut planes; scaled pressures];
+    `expand` gives the full displacement vector u = expand @ w. Everything is the whole grain's (a
+    half-sector's matrices are multiplied by the number of half-sectors).
+
+    Attributes
+    ----------
+    grain : SolidGrain
+    mesh, displacement, pressure : skfem objects
+    mass, stiffness, shear : scipy.sparse.csr_matrix
+        Over w: the mass, the whole mixed stiffness [[A, Bᵀ], [B, −C]] and its shear part [[A, 0], [0, 0]].
+    bonded : numpy.ndarray
+        Indices of w on the bonded face.
+    expand : scipy.sparse.csr_matrix
+        (displacement dofs in the skfem basis's order, len(w)): u = expand @ w; its columns are orthonormal
+        (a unit component, or a cut-plane node's unit e_θ), zero for the pressures.
+    sectors : int
+        How many copies of the mesh make the grain (2N for a half-sector, 1 for the whole section).
+    half_angle : float
+        The mesh's angular extent [rad] (π/N; 2π for the whole section).
+    """
+
+    grain: SolidGrain
+    mesh: object = field(repr=False)
+    displacement: object = field(repr=False)
+    pressure: object = field(repr=False)
+    mass: sparse.csr_matrix = field(repr=False)
+    stiffness: sparse.csr_matrix = field(repr=False)
+    shear: sparse.csr_matrix = field(repr=False)
+    bonded: np.ndarray = field(repr=False)
+    expand: sparse.csr_matrix = field(repr=False)
+    sectors: int
+    half_angle: float
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def n_dofs(self) -> int:
+        return int(self.stiffness.shape[0])
+
+    @functools.cached_property
+    def _nodes(self) -> np.ndarray:
+        """(3, displacement dofs / 3): where each displacement node is."""
+        return self.displacement.doflocs[:, self.displacement.split_indices()[0]]
+
+    def rigid_rotation(self) -> np.ndarray:
+        """w of a unit rotation about the axis (u = e_x × r): its row with the mass gives the momentum."""
+        y, z = self._nodes[1], self._nodes[2]
+        u = np.zeros(self.displacement.N)
+        index = self.displacement.split_indices()
+        u[index[1]], u[index[2]] = -z, y
+        return self._restrict(u)
+
+    def interface(self, station_x: np.ndarray) -> np.ndarray:
+        """T (bonded unknowns, stations): the bonded face's displacement θ(x) e_x × r for unit station
+        rotations (:func:`modal_model.grain.continuum.hat_functions`)."""
+        columns = []
+        y, z = self._nodes[1], self._nodes[2]
+        index = self.displacement.split_indices()
+        for n in hat_functions(self._nodes[0], station_x).T:
+            u = np.zeros(self.displacement.N)
+            u[index[1]], u[index[2]] = -z * n, y * n
+            columns.append(self._restrict(u)[self.bonded])
+        return np.stack(columns, axis=1)
+
+    def _restrict(self, u: np.ndarray) -> np.ndarray:
+        """w of a full displacement u that satisfies the cut planes' conditions (its pressures zero):
+        `expand` has orthonormal columns (a unit component, or a node's unit e_θ), so its transpose."""
+        return np.asarray(self.expand.T @ u).ravel()
+
+    def rotation_rows(self, x: float, radius: str | float) -> np.ndarray:
+        """A row over w: the mean rotation u_θ / r over the nodes of the cross-section nearest x on the bore
+        (`radius` "bore") or on the bonded face ("bonded"); at a radius [m], on the ray through a valley
+        (the mesh's last angle) at the node nearest it."""
+        nodes = self._nodes
+        planes = np.unique(np.round(nodes[0], 12))
+        plane = planes[np.argmin(np.abs(planes - x))]
+        r = np.hypot(nodes[1], nodes[2])
+        on = np.isclose(nodes[0], plane, atol=1e-9 * self.grain.length)
+        theta = np.arctan2(nodes[2], nodes[1])
+        if radius == "bonded":
+            on &= np.isclose(r, self.grain.outer_radius, rtol=1e-9)
+        elif radius == "bore":
+            bore = self.grain.bore_shape.radius_at(theta, nodes[0])
+            on &= np.isclose(r, bore, rtol=1e-7)
+        else:  # linear between the two nodes of the ray that bracket the radius
+            ray = np.flatnonzero(
+                on & np.isclose(np.mod(theta, 2 * np.pi), np.mod(theta[on], 2 * np.pi).max(), atol=1e-9)
+            )
+            ray = ray[np.argsort(r[ray])]
+            k = int(np.clip(np.searchsorted(r[ray], float(radius)), 1, ray.size - 1))
+            near, far = ray[k - 1], ray[k]
+            t = float(np.clip((float(radius) - r[near]) / (r[far] - r[near]), 0.0, 1.0))
+            index = self.displacement.split_indices()
+            row = np.zeros(self.displacement.N)
+            for node, weight in ((near, 1.0 - t), (far, t)):
+                row[index[1][node]] += -np.sin(theta[node]) / r[node] * weight
+                row[index[2][node]] += np.cos(theta[node]) / r[node] * weight
+            return np.asarray(self.expand.T @ row).ravel()
+        picked = np.flatnonzero(on)
+        index = self.displacement.split_indices()
+        row = np.zeros(self.displacement.N)
+        row[index[1][picked]] = -np.sin(theta[picked]) / r[picked] / picked.size
+        row[index[2][picked]] = np.cos(theta[picked]) / r[picked] / picked.size
+        return np.asarray(self.expand.T @ row).ravel()
+
+
+def solid_mesh(
+    grain: SolidGrain,
+    *,
+    radial_elements: int = RADIAL_ELEMENTS,
+    angular_elements: int = ANGULAR_ELEMENTS,
+    axial_elements: int | None = None,
+    breaks: np.ndarray | None = None,
+    whole: bool = False,
+    elements: str = "taylor-hood",
+) -> SolidMesh:
+    """Mesh and assemble the grain (module docstring).
+
+    Parameters
+    ----------
+    radial_elements, angular_elements : int
+        Elements across the wall and around one half-sector (around the whole section: that times the
+        number of half-sectors).
+    axial_elements : int, optional
+        Elements along the length (default: the length over the wall at the valleys, times
+        :data:`AXIAL_PER_THICKNESS` and `radial_elements`), plus nodes at `breaks` (the stations' x).
+    whole : bool
+        Mesh the whole cross-section even where the bore has mirror planes (the check of the half-sector).
+    elements : {"taylor-hood", "p1", "p2"}
+        Taylor–Hood P2/P1 (default); "p1" or "p2": displacement elements only, the bulk modulus in the
+        stiffness (the locking demonstration).
+    """
+    from skfem import Basis, ElementTetP1, ElementTetP2, ElementVector, MeshTet, MeshTet2
+
+    from . import fe_forms
+
+    if elements not in ELEMENTS:
+        raise InputError("elements", f"must be one of {', '.join(ELEMENTS)}; got {elements!r}")
+    mixed = elements == "taylor-hood"
+    if min(radial_elements, angular_elements) < 1 or (axial_elements is not None and axial_elements < 1):
+        raise InputError("mesh", "needs at least one element in each direction")
+    symmetry = grain.bore_shape.symmetry
+    if whole or symmetry == 0:
+        sectors, extent = 1, 2 * np.pi
+        count = angular_elements * max(2 * symmetry, 8)
+    else:
+        sectors, extent = 2 * symmetry, np.pi / symmetry
+        count = angular_elements
+    r0, length = grain.outer_radius, grain.length
+    wall = r0 - grain.bore_shape.section.radius_at(np.array([np.pi / max(symmetry, 1)]))[0]
+    if axial_elements is None:
+        axial_elements = max(2, int(np.ceil(AXIAL_PER_THICKNESS * radial_elements * length / wall)))
+    xs = _axial_grid(length, np.asarray([] if breaks is None else breaks, dtype=float), axial_elements)
+    if symmetry:  # the half-sector's angles, mirrored around the whole section where asked
+        half = _arc_length_angles(grain, 0.0, np.pi / symmetry, angular_elements)
+        copies = 1 if sectors > 1 else 2 * symmetry
+        pieces = [
+            (half if k % 2 == 0 else np.pi / symmetry - half[::-1])[:-1] + k * np.pi / symmetry
+            for k in range(copies)
+        ]
+        thetas = np.concatenate(pieces) if sectors == 1 else half
+    else:
+        thetas = _arc_length_angles(grain, 0.0, 2 * np.pi, count)[:-1]  # periodic: the last is the first
+    s = np.linspace(0.0, 1.0, radial_elements + 1)
+    ss, tt, xx = (a.ravel("F") for a in np.meshgrid(s, thetas, xs, indexing="ij"))
+    params = np.stack([ss, tt, xx])  # (s, θ, x) of every vertex, i fastest
+    shape = (s.size, thetas.size, xs.size)
+    if sectors == 1:  # close the ring: the last angular column of cells joins the first
+        ni, nj = s.size, thetas.size
+        if symmetry:  # the half-sector's cells reflected into each half-sector: a mirror-symmetric mesh
+            tets = _kuhn((ni, angular_elements + 1, xs.size))
+            a = angular_elements
+            i, j, k = tets % ni, (tets // ni) % (a + 1), tets // (ni * (a + 1))
+            mirrored = [(c * a + (j if c % 2 == 0 else a - j)) % nj for c in range(2 * symmetry)]
+            tets = np.hstack([i + ni * (jc + nj * k) for jc in mirrored])
+        else:
+            tets = _kuhn((ni, nj + 1, xs.size))
+            i, j, k = tets % ni, (tets // ni) % (nj + 1), tets // (ni * (nj + 1))
+            tets = i + ni * ((j % nj) + nj * k)
+    else:
+        tets = _kuhn(shape)
+    points = _mapped(grain, params)
+    p = points[:, tets]
+    volume = np.einsum("ij,ij->j", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], axis=0), p[:, 3] - p[:, 0])
+    tets[[1, 2]] = np.where(volume < 0, tets[[2, 1]], tets[[1, 2]])  # every tetrahedron positive
+    linear = MeshTet(points, tets)
+    # Isoparametric quadratic geometry: each edge's middle node is the map of its middle in (s, θ, x), so
+    # the bore, the fillets and the bonded face are curved as they are (not cut by chords).
+    a, b = params[:, linear.edges[0]], params[:, linear.edges[1]]
+    span = b[1] - a[1]
+    middle = 0.5 * (a + b)
+    middle[1] = a[1] + 0.5 * (span - 2 * np.pi * np.round(span / (2 * np.pi)))  # across θ = 0 of the ring
+    mesh = MeshTet2(np.hstack([points, _mapped(grain, middle)]), linear.t)
+    if elements == "p1":
+        mesh = linear
+    ub = Basis(mesh, ElementVector(ElementTetP1() if elements == "p1" else ElementTetP2()), intorder=4)
+    pb = Basis(mesh, ElementTetP1(), intorder=4)
+    material = {"g": grain.shear_modulus, "bulk": grain.bulk_modulus, "rho": grain.density}
+    a = fe_forms.deviatoric.assemble(ub, **material)
+    m_u = fe_forms.inertia.assemble(ub, **material)
+    nu, npr = ub.N, pb.N
+    if mixed:
+        b = fe_forms.divergence.assemble(ub, pb, **material)
+        c = fe_forms.compliance.assemble(pb, **material)
+        stiffness = sparse.bmat([[a, b.T], [b, -c]]).tocsr()
+        shear = sparse.bmat([[a, None], [None, sparse.csr_matrix((npr, npr))]]).tocsr()
+        mass = sparse.bmat([[m_u, None], [None, sparse.csr_matrix((npr, npr))]]).tocsr()
+    else:
+        stiffness = (a + fe_forms.volumetric.assemble(ub, **material)).tocsr()
+        shear, mass = a.tocsr(), m_u.tocsr()
+        npr = 0
+    # the cut planes' conditions as a map from the kept unknowns w to [u; p̂]
+    index = ub.split_indices()
+    nodes = ub.doflocs[:, index[0]]
+    theta = np.arctan2(nodes[2], nodes[1])
+    columns, rows, values = [], [], []
+    kept = 0
+    cut = np.zeros(nodes.shape[1], dtype=int)  # 0: interior; 1: the plane θ = 0; 2: θ = extent
+    if sectors > 1:
+        cut[np.isclose(theta, 0.0, atol=1e-9)] = 1
+        cut[np.isclose(theta, extent, atol=1e-9)] = 2
+    for n in range(nodes.shape[1]):
+        if cut[n] == 0:
+            for comp in range(3):
+                rows.append(index[comp][n])
+                columns.append(kept)
+                values.append(1.0)
+                kept += 1
+        else:  # u_x = 0, u·e_r = 0: one unknown along e_θ
+            angle = 0.0 if cut[n] == 1 else extent
+            rows += [index[1][n], index[2][n]]
+            columns += [kept, kept]
+            values += [-math.sin(angle), math.cos(angle)]
+            kept += 1
+    displacement_columns = kept
+    if npr:
+        pressure_nodes = pb.doflocs
+        pt = np.arctan2(pressure_nodes[2], pressure_nodes[1])
+        on_cut = (np.isclose(pt, 0.0, atol=1e-9) | np.isclose(pt, extent, atol=1e-9)) if sectors > 1 else None
+        for q in range(npr):
+            if on_cut is not None and on_cut[q]:
+                continue  # p = 0 on the cut planes (an odd field)
+            rows.append(nu + q)
+            columns.append(kept)
+            values.append(1.0)
+            kept += 1
+    t = sparse.csr_matrix((values, (rows, columns)), shape=(nu + npr, kept))
+    scale = float(sectors)
+    reduced = {
+        k: (scale * (t.T @ mat @ t)).tocsr() for k, mat in (("k", stiffness), ("s", shear), ("m", mass))
+    }
+    radius = np.hypot(nodes[1], nodes[2])
+    on_bond = np.isclose(radius, r0, rtol=1e-9)
+    bonded_full = np.zeros(nu + npr, dtype=bool)
+    for comp in range(3):
+        bonded_full[index[comp][on_bond]] = True
+    bonded = np.flatnonzero(np.asarray(abs(t[:nu]).T @ bonded_full[:nu].astype(float)).ravel() > 0)
+    bonded = bonded[bonded < displacement_columns]
+    settings = {
+        "elements": ELEMENTS[elements],
+        "tetrahedra": int(mesh.t.shape[1]),
+        "dofs": int(kept),
+        "sectors": sectors,
+        "mesh": [radial_elements, count, int(xs.size - 1)],
+        "poisson_ratio": grain.poisson_ratio,
+    }
+    return SolidMesh(
+        grain=grain,
+        mesh=mesh,
+        displacement=ub,
+        pressure=pb,
+        mass=reduced["m"],
+        stiffness=reduced["k"],
+        shear=reduced["s"],
+        bonded=bonded,
+        expand=t[:nu].tocsr(),
+        sectors=sectors,
+        half_angle=extent,
+        settings=settings,
+    )
+
+
+#: A mode's character: the share of its kinetic energy in one displacement direction that names it.
+CHARACTER_SHARE = 0.8
+
+
+def mode_characters(fe: SolidMesh, shapes: np.ndarray) -> list[str]:
+    """ "torsional", "radial/breathing", "axial" or "other" for each mode (columns of `shapes`, over w):
+    the direction (e_θ, e_r, e_x) holding at least :data:`CHARACTER_SHARE` of its kinetic energy."""
+    index = fe.displacement.split_indices()
+    nodes = fe._nodes
+    theta = np.arctan2(nodes[2], nodes[1])
+    from . import fe_forms
+
+    m = fe_forms.inertia.assemble(fe.displacement, rho=fe.grain.density)  # each direction's part alone
+    out = []
+    for k in range(shapes.shape[1]):
+        u = fe.expand @ shapes[:, k]
+        uy, uz = u[index[1]], u[index[2]]
+        parts = {
+            "torsional": (-np.sin(theta) * uy + np.cos(theta) * uz, -np.sin(theta), np.cos(theta)),
+            "radial/breathing": (np.cos(theta) * uy + np.sin(theta) * uz, np.cos(theta), np.sin(theta)),
+        }
+        energy = {}
+        for name, (amplitude, cy, cz) in parts.items():
+            v = np.zeros_like(u)
+            v[index[1]], v[index[2]] = amplitude * cy, amplitude * cz
+            energy[name] = float(v @ (m @ v))
+        v = np.zeros_like(u)
+        v[index[0]] = u[index[0]]
+        energy["axial"] = float(v @ (m @ v))
+        total = sum(energy.values())
+        name = max(energy, key=energy.get)
+        out.append(name if total > 0 and energy[name] >= CHARACTER_SHARE * total else "other")
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class BondStress:
+    """The bond shear stress τ_rθ over the bonded face (result object): at the face's nodes, x [m] from the
+    grain's aft end, θ [rad], and the amplitude [Pa] (complex for a harmonic response)."""
+
+    x: np.ndarray
+    theta: np.ndarray
+    stress: np.ndarray
+    area: np.ndarray
+    radius: float
+
+    @property
+    def torque(self) -> complex:
+        """∫ τ_rθ R0 dA over the face [N·m] (each node's share of the area: the P1 face mass's row sums)."""
+        return complex(np.sum(self.area * self.stress) * self.radius)
+
+    def peak(self, away_from_ends: float = 0.0) -> tuple[float, float, float]:
+        """(|τ| [Pa], x [m], θ [rad]) where the amplitude is largest, leaving out `away_from_ends` [m] at
+        each end of the grain (where the bonded face meets a free end the stress is singular: its peak
+        there grows with every refinement)."""
+        keep = (self.x >= self.x.min() + away_from_ends) & (self.x <= self.x.max() - away_from_ends)
+        k = np.flatnonzero(keep)[int(np.argmax(np.abs(self.stress[keep])))]
+        return float(np.abs(self.stress[k])), float(self.x[k]), float(self.theta[k])
+
+
+def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0, modulus_ratio: complex = 1.0) -> BondStress:
+    """τ_rθ on the bonded face for the unknowns `w` (real or complex) of a harmonic response at ω [rad/s]
+    (0: static) of a propellant whose shear modulus is `modulus_ratio` times G (a Prony law's G*(iω)/G0;
+    the bulk part stays), recovered from the bonded nodes' reactions (K − ω²M) w, not from derivatives: the
+    traction t_θ whose work on every linear face field equals the reactions' (M₁ t = Iᵀ f_θ, M₁ the face's
+    P1 mass matrix, I the P1-in-P2 interpolation), so its integral over the face is exactly the bond
+    torque. (Derivatives of P2 at the face converge as h and miss the torque by per cent; the P2 traction
+    M₂⁻¹ f_θ oscillates between corner and edge nodes.) The half-sector's values are mirrored around the
+    circumference (τ_rθ of the antisymmetric field is even under the reflections). Values at the face's
+    corner nodes."""
+    from scipy.sparse.linalg import splu
+    from skfem import ElementTetP1, FacetBasis
+
+    from . import fe_forms
+
+    mesh = fe.mesh
+    n_vertices = int(mesh.t.max()) + 1
+    corners = mesh.doflocs[:, :n_vertices]
+    on = np.isclose(np.hypot(corners[1], corners[2]), fe.grain.outer_radius, rtol=1e-9)
+    facets = np.flatnonzero(on[mesh.facets].all(axis=0))
+    face = FacetBasis(mesh, ElementTetP1(), facets=facets, intorder=4)
+
+    vertices = np.unique(mesh.facets[:, facets])
+    m_face = fe_forms.face_mass.assemble(face).tocsc()[vertices][:, vertices]
+    stiffness = fe.stiffness + (modulus_ratio - 1.0) * fe.shear if modulus_ratio != 1.0 else fe.stiffness
+    reaction = ((stiffness - omega**2 * fe.mass) @ np.asarray(w)) / fe.sectors  # the mesh's own share
+    forces = fe.expand @ reaction  # on the full displacement dofs (e_θ for a cut-plane node)
+    index = fe.displacement.split_indices()
+    points = fe._nodes
+    theta_all = np.arctan2(points[2], points[1])
+    f_theta = -np.sin(theta_all) * forces[index[1]] + np.cos(theta_all) * forces[index[2]]  # per node
+    # onto the corners: an edge's middle node gives half its force to each end (Iᵀ)
+    f_corner = f_theta[:n_vertices].copy()
+    bonded_edges = np.flatnonzero(on[mesh.edges].all(axis=0))
+    for end in mesh.edges[:, bonded_edges]:
+        np.add.at(f_corner, end, 0.5 * f_theta[n_vertices + bonded_edges])
+    solve = splu(m_face).solve
+    rhs = f_corner[vertices]
+    stress = solve(rhs.real) + 1j * solve(rhs.imag) if np.iscomplexobj(rhs) else solve(rhs)
+    x, theta = corners[0, vertices], np.arctan2(corners[2, vertices], corners[1, vertices])
+    area = np.asarray(m_face.sum(axis=1)).ravel()
+    if fe.sectors > 1:  # mirror the half-sector around the circumference
+        copies = [(x, (k * fe.half_angle + (theta if k % 2 == 0 else fe.half_angle - theta)), stress, area)
+                  for k in range(fe.sectors)]  # fmt: skip
+        x, theta, stress, area = (np.concatenate(c) for c in zip(*copies, strict=True))
+    return BondStress(x, np.mod(theta, 2 * np.pi), stress, area, fe.grain.outer_radius)

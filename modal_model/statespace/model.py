@@ -1,0 +1,614 @@
+"""State-space torsion model of the coupled system, with optional damping.
+
+Construction:
+
+1. The coupled model in component coordinates z (:mod:`modal_model.coupled.assembly`): mass, stiffness and
+   damping matrices, the free-free bond G z = 0 where that basis is used, output rows
+   (:mod:`modal_model.statespace.outputs`).
+2. z = Z y with Z an orthonormal null-space basis of G (the identity without a constraint).
+3. The undamped modes of (Zᵀ K Z, Zᵀ M Z), mass-normalized: y = Φ u, so that M̃ = I, K̃ = diag(ω²) and
+   C̃ = Φᵀ Zᵀ C Z Φ, a full matrix: non-proportional damping is kept exactly.
+4. Balanced modal states x = [ω u (u for the rigid roll); u̇]: ẋ = A x + B T with
+   A = [[0, Ω'], [−Ω, −C̃]] (Ω' = Ω with 1 for the rigid roll), B = [0; Φᵀ Zᵀ f]; a law's Maxwell branches
+   add internal states.
+5. Optionally (the default of every command), balanced truncation of the elastic part with the rigid roll
+   kept exactly (:mod:`modal_model.statespace.reduction`).
+
+The free-free rigid roll stays in the model as a double integrator (ω = 0, undamped): angle outputs are
+absolute (inertial) rotations and grow under a net torque; twists are relative and stay bounded.
+
+Signals (names are a contract shared with the FMU): the input ``<name>_torque`` [N·m] at the input
+station, the port inputs after it (B and D have one column per input); the outputs of
+:func:`modal_model.statespace.outputs.model_outputs`.
+
+The bond torque of a slice is the rate of change of its angular momentum H = 2π l δ ∫ r² ρ̇ dr, an
+acceleration-type output. Accelerations feed through: D = r · z̈ for a unit torque with the states at rest,
+solved from the mass matrix itself (and the bond) on the part of the structure the input reaches, so D is
+exactly zero where no input acts at the output's station.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+from scipy import linalg
+
+if TYPE_CHECKING:  # python-control (and through it matplotlib) loads where a model is first used
+    import control
+
+from ..coupled.assembly import CoupledModel, assemble, undamped_modes
+from ..coupled.condensation import Condensation, condensation
+from ..coupled.damping import Damping
+from ..coupled.system import DEFAULT_BASIS, Basis, PropellantVehicle
+from ..errors import InputError
+from ..propellant.laws import PropellantLaw
+from .outputs import Output, Rows, model_outputs
+from .ports import Signals
+from .sections import vehicle_sections
+from .zoh import ZohStepper
+
+OutputKind = Literal["angle", "rate", "accel"]
+
+#: ``keep``: the rigid roll in the model (default); ``exclude``: the elastic part only.
+RIGID_ROLL = ("keep", "exclude")
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class SecondOrderModel:
+    """M z̈ + C ż + K z = F T subject to G z = 0, with output rows (result object, component coordinates).
+
+    ``force`` F has one column per input torque T (:attr:`Signals.inputs` order); ``outputs`` the model's
+    outputs in contract order with ``rows[name]`` their rows
+    (:data:`modal_model.statespace.outputs.OutputRow`).
+    """
+
+    mass: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    constraint: np.ndarray
+    force: np.ndarray
+    outputs: tuple[Output, ...]
+    rows: dict[str, tuple]
+    coupled: CoupledModel = field(repr=False)
+
+    @property
+    def output_units(self) -> dict[str, str]:
+        return {o.name: o.unit for o in self.outputs}
+
+    @property
+    def relaxation(self) -> tuple[tuple[float, np.ndarray], ...]:
+        """The Maxwell branches (τ_i, stiffness per coordinate) of a lossy law; empty otherwise."""
+        return self.coupled.relaxation
+
+
+def second_order_model(
+    system: PropellantVehicle,
+    assumption: str,
+    signals: Signals,
+    damping: Damping,
+    *,
+    basis: Basis = DEFAULT_BASIS,
+    propellant_modes: int | None = None,
+    vehicle_modes_count: int | None = None,
+) -> SecondOrderModel:
+    """The damped second-order model in component coordinates, before the constraint is eliminated."""
+    index = system.vehicle.index
+    for name, station in signals.inputs.items():
+        if station not in index:
+            raise InputError("vehicle.input_station", f"input {name}: unknown station {station!r}")
+    model = assemble(
+        system,
+        assumption,
+        basis,
+        propellant_modes=propellant_modes,
+        vehicle_modes_count=vehicle_modes_count,
+        damping=damping,
+    )
+    force = np.stack([model.vehicle[index[s]] for s in signals.inputs.values()], axis=1)
+    sections = vehicle_sections(system.vehicle, damping) if signals.section_torques else ()
+    outputs = tuple(model_outputs(signals, [a.station for a in system.attachments], sections))
+    context = Rows(model, signals, index)
+    return SecondOrderModel(
+        mass=model.mass,
+        stiffness=model.stiffness,
+        damping=model.damping,
+        constraint=model.constraint,
+        force=force,
+        outputs=outputs,
+        rows={o.name: o.row(context) for o in outputs},
+        coupled=model,
+    )
+
+
+def branch_coupling(k_branch: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """E = F t for a Maxwell branch's stiffness K = Fᵀ F and the modes t. K a vector (diagonal): F has one row
+    per coordinate it acts on, sqrt(k_j) there, so E is those rows of t scaled; K a symmetric positive
+    semi-definite matrix: one row of F per nonzero eigenvalue."""
+    if k_branch.ndim == 1:
+        acting = np.flatnonzero(k_branch)
+        return np.sqrt(k_branch[acting])[:, None] * t[acting]
+    lam, vectors = np.linalg.eigh(0.5 * (k_branch + k_branch.T))
+    keep = lam > 1e-12 * max(lam.max(), 0.0)
+    return (np.sqrt(lam[keep])[:, None] * vectors[:, keep].T) @ t
+
+
+def feedthrough(model: SecondOrderModel) -> np.ndarray:
+    """z̈ for a unit torque at each input with the states at rest: M z̈ + Gᵀ μ = F, G z̈ = 0 (a column each).
+
+    Entries at coordinates the input does not reach through the mass matrix and the bond are exactly zero,
+    so outputs at stations the input does not act on have no feedthrough at all, not a round-off one: the
+    matrix is block diagonal over those parts up to a permutation, and the LU with partial pivoting never
+    mixes blocks (a row of another block has an exact zero in the pivot column, and its updates are
+    products with exact zeros); tested.
+    """
+    n, n_c = model.mass.shape[0], model.constraint.shape[0]
+    saddle = np.zeros((n + n_c, n + n_c))
+    saddle[:n, :n] = model.mass
+    saddle[:n, n:] = model.constraint.T
+    saddle[n:, :n] = model.constraint
+    rhs = np.vstack([model.force, np.zeros((n_c, model.force.shape[1]))])
+    return linalg.solve(saddle, rhs, check_finite=False)[:n]
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class TorsionStateSpace:
+    """A state-space torsion model of one case for one propellant law (result object).
+
+    Attributes
+    ----------
+    system : control.StateSpace or callable
+        The model, or what builds it on first use: a full modal model defers its first-order matrix (704 ×
+        704 for the Atlas prony model), which a study's reduced route never needs (:attr:`ss`).
+    input_units, output_units, state_units : dict
+        Signal name -> unit string.
+    omega : numpy.ndarray
+        Undamped system frequencies of the full model's modes [rad/s], the rigid roll (0) first even where
+        the model excludes it.
+    law : PropellantLaw
+    damping : Damping
+    case, attach_station : str
+        The identity: the case's name and the first attachment station (what ``attach_*`` outputs mean).
+    outputs : tuple of Output
+        The outputs in contract order (:mod:`modal_model.statespace.outputs`).
+    settings : dict
+        Everything that produced the model, as plain data (basis, modes, coupling model, rigid roll,
+        ports, law data, reduction with its order and errors).
+    coordinates : numpy.ndarray or None
+        Z (component coordinates × states): z = Z x for angle-type quantities of the full modal model
+        (complex modes, fields); None for a reduced model.
+    second_order : SecondOrderModel
+        The component-coordinate model it was reduced from (for verification).
+    modal : ModalPieces or None
+        The full modal model's blocks (structured solves); None for a reduced model.
+    """
+
+    system: control.StateSpace | Callable[[], control.StateSpace] = field(repr=False)
+    input_units: dict[str, str]
+    output_units: dict[str, str]
+    state_units: dict[str, str]
+    omega: np.ndarray
+    law: PropellantLaw
+    damping: Damping
+    case: str = ""
+    attach_station: str = ""
+    outputs: tuple[Output, ...] = ()
+    settings: dict = field(default_factory=dict)
+    coordinates: np.ndarray | None = field(default=None, repr=False)
+    second_order: SecondOrderModel | None = field(default=None, repr=False)
+    modal: ModalPieces | None = field(default=None, repr=False)
+
+    @functools.cached_property
+    def ss(self) -> control.StateSpace:
+        """The model as a control.StateSpace: continuous time, SI, named inputs, outputs and states."""
+        import control
+
+        return self.system if isinstance(self.system, control.StateSpace) else self.system()
+
+    @property
+    def assumption(self) -> str:
+        return self.law.name
+
+    @property
+    def nstates(self) -> int:
+        return int(self.ss.nstates)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """A, B, C, D and the name/unit string arrays (what the .npz export and the FMU carry)."""
+        return {
+            "A": np.asarray(self.ss.A, dtype=float),
+            "B": np.asarray(self.ss.B, dtype=float),
+            "C": np.asarray(self.ss.C, dtype=float),
+            "D": np.asarray(self.ss.D, dtype=float),
+            "input_names": np.array(list(self.input_units), dtype=str),
+            "output_names": np.array(list(self.output_units), dtype=str),
+            "state_names": np.array(list(self.state_units), dtype=str),
+            "input_units": np.array(list(self.input_units.values()), dtype=str),
+            "output_units": np.array(list(self.output_units.values()), dtype=str),
+        }
+
+    @functools.cached_property
+    def _stepper(self) -> ZohStepper:
+        return ZohStepper(*(self.arrays()[k] for k in "ABCD"))
+
+    def stepper(self) -> ZohStepper:
+        """The exact zero-order-hold stepper of this model (built once; :meth:`ZohStepper.simulate` starts
+        from rest every call, so it is shared safely)."""
+        return self._stepper
+
+    def record(self) -> dict:
+        """What produced the model, as plain data: case, law, damping applied, settings."""
+        return {
+            "case": self.case,
+            "assumption": self.assumption,
+            "attach_station": self.attach_station,
+            "law": self.law.describe(),
+            "damping": self.damping.describe(self.law),
+            "states": self.nstates,
+            **self.settings,
+        }
+
+
+def to_statespace(
+    system: PropellantVehicle,
+    assumption: str,
+    signals: Signals,
+    damping: Damping,
+    *,
+    basis: Basis = DEFAULT_BASIS,
+    propellant_modes: int | None = None,
+    vehicle_modes_count: int | None = None,
+    rigid_roll: str = "keep",
+    case: str = "",
+) -> TorsionStateSpace:
+    """The full (unreduced) continuous-time state-space model of the coupled system.
+
+    Parameters
+    ----------
+    system : PropellantVehicle
+    assumption : str
+        The propellant law (:func:`modal_model.propellant.laws.law_names`).
+    signals : Signals
+        Input station and signal names, ports.
+    damping : Damping
+        All-zero (:data:`modal_model.coupled.damping.UNDAMPED`) gives the report's undamped system.
+    basis : {"fixed-interface", "free-free"}
+        The propellant's component basis (:func:`modal_model.coupled.assembly.assemble`).
+    propellant_modes, vehicle_modes_count : int, optional
+        Component modes (defaults as in :func:`modal_model.coupled.assembly.assemble`).
+    rigid_roll : {"keep", "exclude"}
+        "exclude" leaves the rigid roll out, for a host that integrates the rigid-body roll itself
+        (inertia-relief form): the modes are the elastic ones, whose modal forces are the applied torque's
+        self-equilibrated part; angles, rates and accelerations are deformations relative to the rigid roll;
+        loads (bond torques and stresses) stay the physical ones, their rigid-acceleration part
+        (J_slice T / J_total) a direct feedthrough. Full = excluded + rigid roll (tested).
+    case : str
+        The case's name (the model's identity).
+
+    Returns
+    -------
+    TorsionStateSpace
+        2 states per mode: ``mode<k>_x`` = ω_k u_k (u_0 for the rigid roll) and ``mode<k>_v`` = u̇_k, then
+        the Maxwell branches' ``relax<i>_<j>``.
+    """
+    if rigid_roll not in RIGID_ROLL:
+        raise InputError("rigid_roll", f"must be one of {', '.join(RIGID_ROLL)}; got {rigid_roll!r}")
+    model = second_order_model(
+        system,
+        assumption,
+        signals,
+        damping,
+        basis=basis,
+        propellant_modes=propellant_modes,
+        vehicle_modes_count=vehicle_modes_count,
+    )
+    settings = {
+        "coupling_model": system.coupling_model,
+        **model.coupled.settings,
+        "input_station": signals.input_station,
+        "rigid_roll": rigid_roll,
+    }
+    if signals.input_ports or signals.output_ports:
+        settings |= {
+            "input_ports": {p.name: p.station for p in signals.input_ports},
+            "output_ports": {p.name: [p.quantity, *p.stations] for p in signals.output_ports},
+        }
+    return modal_statespace(
+        model,
+        signals,
+        damping,
+        settings,
+        rigid_roll=rigid_roll,
+        case=case,
+        attach=signals.attachment or system.attachments[0].station,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class ModalPieces:
+    """The blocks a modal state space is made of (result object), for structured solves: with
+    x = [Ω u; u̇; β_i], ü = −Ω² u − C̃ u̇ − Σ E_iᵀ (E_i u − β_i) + f̃ T and τ_i β̇_i = E_i u − β_i.
+
+    Attributes
+    ----------
+    omega, scale : numpy.ndarray
+        The modes' undamped frequencies and state scaling (1 for the rigid roll).
+    damping, force : numpy.ndarray
+        C̃ and f̃ in the modal coordinates u.
+    couplings : tuple of (float, numpy.ndarray)
+        Each Maxwell branch's τ_i and E_i (rows: its internal states; columns: u).
+    rigid : bool
+        Whether u_0 is the rigid roll (state indices 0 and n its pair).
+    c, d : numpy.ndarray
+        The outputs' rows over the states x, and their feedthrough.
+    model : SecondOrderModel, optional
+        The component-coordinate model, and `shapes` all its mass-normalized undamped modes, the rigid roll
+        first (whether kept or not): the resolvent's condensed solves
+        (:mod:`modal_model.coupled.condensation`).
+    """
+
+    omega: np.ndarray
+    scale: np.ndarray
+    damping: np.ndarray
+    force: np.ndarray
+    couplings: tuple[tuple[float, np.ndarray], ...]
+    rigid: bool
+    c: np.ndarray
+    d: np.ndarray
+    model: SecondOrderModel | None = field(default=None, repr=False)
+    shapes: np.ndarray | None = field(default=None, repr=False)
+
+    def first_order(self) -> np.ndarray:
+        """A of the full modal state space (module docstring, step 4) from the blocks: [[0, Ω', 0],
+        [−Ω − Σ E_iᵀ E_i Ω⁻¹, −C̃, Eᵀ], [E_i Ω⁻¹ / τ_i, 0, −I / τ_i]]."""
+        n = self.scale.size
+        n_b = sum(e.shape[0] for _, e in self.couplings)
+        a = np.zeros((2 * n + n_b, 2 * n + n_b))
+        a[:n, n : 2 * n] = np.diag(self.scale)
+        a[n : 2 * n, :n] = -np.diag(self.omega)
+        if self.couplings:
+            beta = np.vstack([e for _, e in self.couplings])
+            a[n : 2 * n, :n] -= (beta.T @ beta) / self.scale[None, :]
+        a[n : 2 * n, n : 2 * n] = -self.damping
+        start = 2 * n
+        for tau, e in self.couplings:
+            rows = slice(start, start + e.shape[0])
+            a[n : 2 * n, rows] = e.T
+            a[rows, :n] = e / self.scale[None, :] / tau
+            a[rows, rows] = -np.eye(e.shape[0]) / tau
+            start += e.shape[0]
+        return a
+
+    def input_matrix(self) -> np.ndarray:
+        """B = [0; f̃; 0] of the full modal state space."""
+        n, n_u = self.scale.size, self.force.shape[1]
+        n_b = sum(e.shape[0] for _, e in self.couplings)
+        return np.vstack([np.zeros((n, n_u)), self.force, np.zeros((n_b, n_u))])
+
+    @functools.cached_property
+    def _condensation(self) -> Condensation | None:
+        return None if self.model is None else condensation(self.model)
+
+    @functools.cached_property
+    def _branch_stiffness(self) -> np.ndarray:
+        """Every branch's E_iᵀ E_i over the elastic coordinates, flattened: (branches, n²)."""
+        e = slice(1 if self.rigid else 0, None)
+        if not self.couplings:
+            return np.zeros((0, (self.omega.size - e.start) ** 2))
+        return np.stack([(c[:, e].T @ c[:, e]).ravel() for _, c in self.couplings])
+
+    def elastic_parts(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[np.ndarray], np.ndarray]:
+        """The row blocks of elastic-state columns V = [Ω u; u̇; β_i] as (u, u̇, the branches' strains
+        E_i u − β_i, their force Σ E_iᵀ (E_i u − β_i)): what A_e V and the energy metric are made of."""
+        e = slice(1 if self.rigid else 0, None)
+        n = self.scale.size - e.start
+        u, rate, rest = v[:n] / self.scale[e, None], v[n : 2 * n], v[2 * n :]
+        if not self.couplings:
+            return u, rate, [], np.zeros_like(u)
+        strain = self._elastic_coupling @ u - rest  # every branch at once
+        return u, rate, np.split(strain, self._branch_ends), self._elastic_coupling.T @ strain
+
+    @functools.cached_property
+    def _elastic_coupling(self) -> np.ndarray:
+        """Every branch's E_i over the elastic coordinates, stacked (contiguous: one product for all)."""
+        e = slice(1 if self.rigid else 0, None)
+        return np.vstack([c[:, e] for _, c in self.couplings])
+
+    @functools.cached_property
+    def _branch_ends(self) -> np.ndarray:
+        """Where each branch's rows end in :attr:`_elastic_coupling` (all but the last)."""
+        return np.cumsum([c.shape[0] for _, c in self.couplings])[:-1]
+
+    def elastic_times(self, v: np.ndarray) -> np.ndarray:
+        """A_e V for the elastic states (all but the rigid pair) from the blocks, without the first-order
+        matrix (704 × 704 for the Atlas prony model): with V = [Ω u; u̇; β_i] row blocks, A_e V =
+        [Ω u̇; −Ω² u − C̃ u̇ − Σ E_iᵀ (E_i u − β_i); (E_i u − β_i)/τ_i]."""
+        e = slice(1 if self.rigid else 0, None)
+        u, rate, strains, force = self.elastic_parts(v)
+        accel = -(self.omega[e] ** 2)[:, None] * u - self.damping[e, e] @ rate - force
+        branches = [strain / tau for strain, (tau, _) in zip(strains, self.couplings, strict=True)]
+        return np.vstack([self.scale[e, None] * rate, accel, *branches])
+
+    def elastic_resolvent(self, s: np.ndarray) -> np.ndarray:
+        """(s I − A_e)⁻¹ B_e of the elastic states (all but the rigid pair) at every point of `s`, shape
+        (points, states, inputs), by solves of the second-order system instead of the first-order size:
+        (s² + s C̃ + Ω² + Σ E_iᵀ E_i sτ_i/(1 + sτ_i)) u = f̃, then x = [Ω u; s u; E_i u / (1 + sτ_i)].
+
+        u comes from the component coordinates' condensed solve (:mod:`modal_model.coupled.condensation`)
+        where the model allows it, else from the n × n modal solve. Condensed, u = t_eᵀ M D(s)⁻¹ (F − M φ₀ φ₀ᵀ
+        F) with φ₀ the rigid roll: the load's self-equilibrated part, which leaves no rigid motion to cancel
+        at low s. The two differ by the round-off the modal model drops (its rigid roll's damping and strain,
+        1e-9 of the elastic ones). At s = 0, u = Ω⁻² f̃ (the branches relaxed, K singular)."""
+        e = slice(1 if self.rigid else 0, None)
+        s = np.asarray(s, dtype=complex)
+        condensed = self._condensation
+        if condensed is None:
+            u = self._modal_solve(s)
+        else:
+            mass, rigid, elastic = self.model.mass, self.shapes[:, 0], self.shapes[:, 1:]
+            balanced = self.model.force - np.outer(mass @ rigid, rigid @ self.model.force)
+            u = np.empty((s.size, elastic.shape[1], self.force.shape[1]), dtype=complex)
+            static = s == 0.0
+            u[static] = self.force[e] / (self.omega[e] ** 2)[:, None]
+            u[~static] = (elastic.T @ mass) @ condensed.solve(s[~static], balanced)
+        parts = [self.scale[e, None] * u, s[:, None, None] * u]
+        if self.couplings:  # E_i u / (1 + sτ_i), every branch in one real product
+            strain = np.empty((s.size, self._elastic_coupling.shape[0], u.shape[2]), dtype=complex)
+            strain.real = self._elastic_coupling @ u.real
+            strain.imag = self._elastic_coupling @ u.imag
+            blocks = np.split(strain, self._branch_ends, axis=1)
+            for (tau, _), block in zip(self.couplings, blocks, strict=True):
+                block /= (1.0 + s * tau)[:, None, None]
+            parts.append(strain)
+        return np.concatenate(parts, axis=1)
+
+    def _modal_solve(self, s: np.ndarray) -> np.ndarray:
+        """u at every point by n × n solves in the modal coordinates: (points, n, inputs)."""
+        e = slice(1 if self.rigid else 0, None)
+        n = self.omega.size - e.start
+        matrix = s[:, None, None] * self.damping[e, e]
+        diagonal = matrix.reshape(s.size, n * n)[:, :: n + 1]  # a view: the diagonal of every point's matrix
+        diagonal += self.omega[e] ** 2 + (s * s)[:, None]
+        if self.couplings:
+            taus = np.array([tau for tau, _ in self.couplings])
+            relax = s[:, None] * taus / (1.0 + s[:, None] * taus)  # (points, branches)
+            flat = matrix.reshape(s.size, n * n)
+            flat.real += relax.real @ self._branch_stiffness
+            flat.imag += relax.imag @ self._branch_stiffness
+        force = self.force[e].astype(complex)
+        return np.linalg.solve(matrix, np.broadcast_to(force, (s.size, *force.shape)))
+
+
+@dataclass(frozen=True, eq=False)
+class ModalBasis:
+    """The coordinates of a modal state space: z = t u (rigid roll first, where kept), each coordinate's
+    scaling ω (1 for the rigid roll), whether the rigid roll is kept, and the undamped frequencies."""
+
+    t: np.ndarray
+    scale: np.ndarray
+    rigid: bool
+    omega: np.ndarray
+
+
+def modal_basis(model: SecondOrderModel) -> ModalBasis:
+    """The model's own undamped modes, mass-normalized (step 3 of the module docstring), the rigid roll
+    first."""
+    omega, shapes = undamped_modes(model)
+    return ModalBasis(shapes.T, np.where(omega > 0.0, omega, 1.0), True, omega)
+
+
+def modal_statespace(
+    model: SecondOrderModel,
+    signals: Signals,
+    damping: Damping,
+    settings: dict,
+    *,
+    rigid_roll: str = "keep",
+    case: str = "",
+    attach: str = "",
+) -> TorsionStateSpace:
+    """Steps 2-4 of the module docstring: eliminate the bond, undamped system modes, A, B, C, D."""
+    own = modal_basis(model)
+    shapes = own.t  # every mode, the rigid roll's too: the condensed resolvent needs it
+    rigid_accel = np.outer(own.t[:, 0], own.t[:, 0] @ model.force)  # the rigid roll's, (coordinates, inputs)
+    if rigid_roll == "exclude":
+        own = ModalBasis(own.t[:, 1:], own.scale[1:], False, own.omega)
+    t, scale, rigid = own.t, own.scale, own.rigid
+    n = scale.size
+    c_modal = t.T @ model.damping @ t
+    # The rigid roll carries no damping (no strain rate, no relative rotation); only round-off in its
+    # eigenvector (up to 1e-9) leaves entries here. Zeroing them keeps the double integrator exactly
+    # decoupled, which the FMU's modal stepping relies on.
+    if rigid:
+        c_modal[0, :] = 0.0
+        c_modal[:, 0] = 0.0
+    f_modal = t.T @ model.force
+    # Balanced modal states x = [ω u (u for the rigid roll); u̇]: A = [[0, Ω'], [−Ω, −C̃]] with Ω' = Ω except
+    # 1 for the rigid roll (in the model's own modes, M̃ = I, K̃ = Ω²). Entries stay of order ω instead of
+    # ω², which keeps the matrix exponential of the FMU and any importer's integrator well conditioned.
+    # M̃ ü = −K̃ u − C̃ u̇ − Σ_i Eᵢᵀ (Eᵢ u − βᵢ) + f̃ T  and  τᵢ β̇ᵢ = Eᵢ u − βᵢ  for the Maxwell branches of a
+    # lossy law: Eᵢ = sqrt(kᵢ) (rows of the coordinates the branch acts on) times t, βᵢ = sqrt(kᵢ) bᵢ, so
+    # the internal states carry the units of the modal ones and the branch forces stay symmetric.
+    couplings = []
+    for tau, k_branch in model.relaxation:
+        e = branch_coupling(k_branch, t)  # Eᵢ, per u
+        if rigid:
+            e[:, 0] = 0.0  # the rigid roll strains nothing (round-off otherwise, as for the damping)
+        couplings.append((tau, e))
+    n_b = sum(e.shape[0] for _, e in couplings)
+    kept = own.omega if rigid else own.omega[1:]
+    beta = np.hstack([e.T for _, e in couplings]) if couplings else np.zeros((n, 0))
+    relax = (beta @ beta.T) / scale[None, :]  # Σ Eᵢᵀ Eᵢ / ω, one product over every branch
+    acc_x, acc_v, acc_beta = -np.diag(kept) - relax, -c_modal, beta
+    n_u = f_modal.shape[1]
+    # The elastic modes' feedthrough: the exact one from the structure less the rigid roll's. Motions take
+    # the rigid roll's part where it is kept; loads always (a bond torque is physical, whoever integrates
+    # the rigid roll).
+    elastic_accel = feedthrough(model) - rigid_accel
+
+    def output_row(kind: str, row: np.ndarray, static_accel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        r = row @ t
+        if kind == "angle":
+            return np.concatenate([r / scale, np.zeros(n + n_b)]), np.zeros(n_u)
+        if kind == "rate":
+            return np.concatenate([np.zeros(n), r, np.zeros(n_b)]), np.zeros(n_u)
+        return np.concatenate([r @ acc_x, r @ acc_v, r @ acc_beta]), row @ static_accel
+
+    c_rows, d_rows = [], []
+    for o in model.outputs:
+        output = model.rows[o.name]
+        static_accel = elastic_accel + rigid_accel if (rigid or o.load) else elastic_accel
+        if output[0] == "sum":
+            parts = [output_row(kind, row, static_accel) for kind, row in output[1]]
+            c_rows.append(sum(p[0] for p in parts))
+            d_rows.append(sum(p[1] for p in parts) + output[2])
+        else:
+            c_row, d_row = output_row(output[0], output[1], static_accel)
+            c_rows.append(c_row)
+            d_rows.append(d_row)
+    units = model.output_units
+    first = 0 if rigid else 1  # state names keep the system mode numbers
+    state_units = {
+        f"mode{k + first}_x": "kg^0.5·m·rad/s" if kept[k] > 0 else "kg^0.5·m·rad" for k in range(n)
+    } | {f"mode{k + first}_v": "kg^0.5·m·rad/s" for k in range(n)}
+    for i, (_, e) in enumerate(couplings):
+        state_units |= {f"relax{i}_{j}": "kg^0.5·m·rad/s" for j in range(e.shape[0])}
+    coordinates = np.hstack([t / scale[None, :], np.zeros((t.shape[0], n + n_b))])  # z = t u = t (x / ω)
+    c, d = np.array(c_rows), np.array(d_rows)
+    pieces = ModalPieces(kept, scale, c_modal, f_modal, tuple(couplings), rigid, c, d, model, shapes)
+
+    @functools.cache  # shared by the model's copies (settings added, ...)
+    def system() -> control.StateSpace:
+        import control
+
+        return control.ss(
+            pieces.first_order(),
+            pieces.input_matrix(),
+            pieces.c,
+            pieces.d,
+            inputs=list(signals.inputs),
+            outputs=list(units),
+            states=list(state_units),
+            name=f"lvtorsion_{model.coupled.assumption}",
+        )
+
+    frequencies = own.omega  # [0]: the rigid roll, always
+    return TorsionStateSpace(
+        system=system,
+        input_units=dict.fromkeys(signals.inputs, "N·m"),
+        output_units=units,
+        state_units=state_units,
+        omega=frequencies,
+        law=model.coupled.law,
+        damping=damping,
+        case=case,
+        attach_station=attach,
+        outputs=model.outputs,
+        settings=settings | {"full_states": 2 * n + n_b},
+        coordinates=coordinates,
+        second_order=model,
+        modal=pieces,
+    )

@@ -1,0 +1,1 @@
+"""Reports and plots: the files each command writes."""

@@ -1,0 +1,1 @@
+"""Dispersion studies: variations, samples on Dask, saved parts, their report."""

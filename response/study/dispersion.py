@@ -1,0 +1,620 @@
+"""Dispersion (Monte Carlo) studies of the chug response, run on Dask.
+
+A study varies case-file fields (:mod:`response.study.variations`), and for each sample builds the case from a
+copy of its TOML document with the sampled values written in (so a sampled value passes the same checks as
+one in a case file), builds every assumption's full state-space model, runs the chug transient and records
+the peak |y| of every output.
+
+Two routes (:data:`ROUTES`):
+
+* ``exact``: the full model's modal transient (:mod:`response.transient`, equal to the FMU runtime's ZOH
+  stepper to 1e-12).
+* ``reduced`` (the default): every law's model is reduced per sample by rational Krylov from structured
+  solves (:mod:`modal_model.statespace.projection`), its interpolation points taken once from the law's
+  nominal model: a few dozen condensed solves of the dynamic stiffness instead of the first-order
+  eigendecomposition (the prony law's 704 states, of which 520 are Maxwell branch states; 184 for the elastic
+  law), and a model of 44 to 88 states whose transient is the lifted ZOH recursion (:mod:`response.lifted`, no
+  eigendecomposition at all). The full model's first-order matrix is never built on this route. A reduced
+  model that its passivity certificate does not pass (never seen; the projection is passive) runs exact. The
+  reduction's error is measured, not assumed: `check` samples, spread over the study, run on both routes, and
+  the largest relative peak difference per output is the study's record against its `tolerance`.
+
+Reproducibility: sample k draws its values from its own generator, ``SeedSequence(seed).spawn(N)[k]``, in
+the order the variations are given, and runs with one native thread on every engine, so a sample's inputs
+and results do not depend on the engine, the batch or the number of workers. The batches depend on the
+number of samples only, which lets a study saved batch by batch (:mod:`response.study.study_parts`) resume on
+any engine. Engines: ``synchronous`` (in this process, the reference), ``local`` (an embedded
+``dask.distributed.LocalCluster``, one single-threaded worker process per core) or the address of an existing
+Dask scheduler. One task per batch; a lost worker's batch is run again by Dask.
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import functools
+import json
+import math
+import os
+import re
+import time as clock
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from modal_model import Case, InputError, tool_version
+from modal_model.case import case_from_document
+from modal_model.models import ModelOptions, statespace
+from modal_model.statespace.model import TorsionStateSpace
+from modal_model.statespace.outputs import names_of
+from modal_model.statespace.outputs import output_units as units_of
+from modal_model.statespace.projection import BAND_HZ, interpolation_points, krylov_reduce
+from modal_model.statespace.reduction import NONE
+from modal_model.statespace.sections import vehicle_sections
+
+from ..compare import CAUSAL_OUTPUTS, Settings
+from ..lifted import LiftedTransient
+from ..signals import Chug
+from ..threads import one_thread
+from ..transient import modal_transient
+from .study_parts import PartStore
+from .variations import STIFFNESS_SCALE, Variation, parse_variation
+
+#: The routes a study's samples run on.
+ROUTES = {
+    "reduced": "every law's model reduced per sample by rational Krylov from structured solves",
+    "exact": "every sample's full model",
+}
+#: Samples run on both routes by default, and the largest relative peak difference allowed.
+DEFAULT_CHECK = 5
+DEFAULT_TOLERANCE = 1e-4
+#: Percentiles of the summary: the 99.87th is the one-sided 3-sigma load.
+PERCENTILES = {"p50": 50.0, "p95": 95.0, "p99": 99.0, "p99_87": 99.87}
+#: A study's batches: about 32 of them (load balance on a few workers against task overhead), at most 50
+#: samples each; their size depends on the number of samples only, so a saved study resumes on any engine.
+BATCHES = 32
+BATCH_LIMIT = 50
+
+
+def batches(samples: int) -> list[list[int]]:
+    """The study's batches of sample indices (:data:`BATCHES`)."""
+    size = max(1, min(BATCH_LIMIT, math.ceil(samples / BATCHES)))
+    return [list(range(k, min(k + size, samples))) for k in range(0, samples, size)]
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class Study:
+    """What a study runs: picklable, sent once to every worker.
+
+    Attributes
+    ----------
+    case_name, source : str
+        The case (name, and where it came from: relative paths inside it are resolved from there).
+    document : dict
+        The case's TOML document; each sample changes a copy.
+    variations : tuple of Variation
+    assumptions : tuple of str
+    options : ModelOptions
+        How each sample's full models are built (never reduced: the route decides).
+    samples, seed : int
+    overrides : dict
+        Chug and run values from the command line (SI), applied to every sample after its document.
+    route : str
+        A key of :data:`ROUTES`.
+    check : int
+        Samples also run on the exact route (reduced route only; default :data:`DEFAULT_CHECK`, at most
+        the samples).
+    tolerance : float
+        The largest relative peak difference the check allows.
+    points : dict
+        Assumption -> the Krylov interpolation points [rad/s] of the reduced route (laws with internal
+        states only), from the nominal model.
+    """
+
+    case_name: str
+    source: str
+    document: dict
+    variations: tuple[Variation, ...]
+    assumptions: tuple[str, ...]
+    options: ModelOptions
+    samples: int
+    seed: int
+    overrides: dict = field(default_factory=dict)
+    route: str = "reduced"
+    check: int = DEFAULT_CHECK
+    tolerance: float = DEFAULT_TOLERANCE
+    points: dict[str, tuple[float, ...]] = field(default_factory=dict)
+
+    def seed_of(self, index: int) -> np.random.SeedSequence:
+        """Sample `index`'s seed: ``SeedSequence(seed).spawn(N)[index]``, made directly (spawn key)."""
+        return np.random.SeedSequence(self.seed, spawn_key=(index,))
+
+    @functools.cached_property
+    def checked(self) -> frozenset[int]:
+        """The samples run on both routes: `check` of them, evenly spread over the study."""
+        if self.route != "reduced" or self.check == 0:
+            return frozenset()
+        spread = np.linspace(0, self.samples - 1, min(self.check, self.samples)).round()
+        return frozenset(int(k) for k in spread)
+
+    def fingerprint(self) -> dict:
+        """Everything that decides the study's samples (what ``--resume`` checks), as JSON values."""
+        return {
+            "lvtorsion": tool_version(),
+            "case": self.case_name,
+            "document": json.loads(json.dumps(self.document, default=str)),
+            "variations": [v.describe() for v in self.variations],
+            "assumptions": list(self.assumptions),
+            "options": repr(self.options),
+            "samples": self.samples,
+            "seed": self.seed,
+            "overrides": dict(sorted(self.overrides.items())),
+            "route": self.route,
+            "check": sorted(self.checked),
+            "tolerance": self.tolerance,
+            "batches": len(batches(self.samples)),
+        }
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One sample's inputs (in the variations' units) and peaks: assumption -> output -> peak |y| (SI);
+    `states`: the order each assumption's model ran with; `exact`: a checked sample's exact-route peaks;
+    `fell_back`: the assumptions whose reduced model its passivity certificate did not pass, which ran
+    their full model instead."""
+
+    index: int
+    inputs: tuple[float, ...]
+    peaks: dict[str, dict[str, float]]
+    error: str | None
+    seconds: float
+    states: dict[str, int] = field(default_factory=dict)
+    exact: dict[str, dict[str, float]] | None = None
+    fell_back: tuple[str, ...] = ()
+
+
+def _scaled_vehicle(case: Case, factor: float) -> Case:
+    """Every spring of the vehicle times `factor` (the vehicle and the coupled system both)."""
+    if factor <= 0:
+        raise InputError(STIFFNESS_SCALE, f"must be > 0; got {factor!r}")
+    section = case.sections["vehicle"]
+    springs = tuple(dataclasses.replace(s, stiffness=s.stiffness * factor) for s in section.springs)
+    shaft = section.shaft
+    if shaft is not None:
+        shaft = dataclasses.replace(shaft, shear_modulus=shaft.shear_modulus * factor)
+    return case.with_section("vehicle", dataclasses.replace(section, springs=springs, shaft=shaft))
+
+
+@dataclass(frozen=True, eq=False)
+class _Runner:
+    """A model ready to run: output names, its transient from rest, the slices of each per-slice quantity
+    and its number of states."""
+
+    outputs: tuple[str, ...]
+    transient: object  # simulate(u, h) -> (N, outputs)
+    slices: dict[str, list[str]]
+    states: int
+
+
+#: The per-part quantities whose worst part a sample records too (the worst slice, the worst section).
+PART_PEAKS = (*CAUSAL_OUTPUTS, "section_torque")
+
+
+def _runner(model: TorsionStateSpace, transient) -> _Runner:
+    slices = {}
+    for key in PART_PEAKS:
+        try:
+            names = names_of(model.outputs, key)
+        except KeyError:  # no section torques asked for
+            continue
+        if None not in names:
+            slices[key] = list(names.values())
+    return _Runner(tuple(model.output_units), transient, slices, model.nstates)
+
+
+class _Models:
+    """One assumption's models of one system: the full one, and its runners on each route (built when
+    first asked for)."""
+
+    def __init__(self, full: TorsionStateSpace, points: tuple[float, ...]):
+        self.full = full
+        self.points = points
+        self.fell_back = False  # whether `reduced` is the full model, its reduction not trusted
+
+    @functools.cached_property
+    def exact(self) -> _Runner:
+        try:
+            transient = modal_transient(self.full)
+        except np.linalg.LinAlgError:  # eigenvectors too ill conditioned: the stepper's matrix exponential
+            transient = self.full.stepper()
+        return _runner(self.full, transient)
+
+    @functools.cached_property
+    def reduced(self) -> _Runner:
+        if not self.points or self.full.modal is None:
+            return self.exact
+        try:
+            model = krylov_reduce(self.full, np.array(self.points))
+        except np.linalg.LinAlgError:  # its energy's Gram matrix not positive definite by round-off
+            model = None
+        if model is None or not model.settings["reduction"]["passive"]:
+            self.fell_back = True  # passive by construction: a growing energy is round-off, never seen
+            return self.exact
+        arrays = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+        return _runner(model, LiftedTransient(*arrays))
+
+
+#: The models of the last few distinct systems, per worker process. A sample that changes only [chug]
+#: (frequency, amplitude, ...) reuses its system's models.
+_MODELS: collections.OrderedDict[str, dict[str, _Models]] = collections.OrderedDict()
+_CACHE_SIZE = 4
+
+
+def _models(study: Study, document: dict, case: Case, factor: float) -> dict[str, _Models]:
+    """The assumptions' models of the sample's system (`case`, read from `document`), from the cache when
+    a sample before had the same system."""
+    key = json.dumps(
+        [{k: v for k, v in document.items() if k != "chug"}, factor, study.assumptions, repr(study.options),
+         study.case_name, study.source, study.points],
+        sort_keys=True,
+        default=str,
+    )  # fmt: skip
+    if key in _MODELS:
+        _MODELS.move_to_end(key)
+        return _MODELS[key]
+    if factor != 1.0:
+        case = _scaled_vehicle(case, factor)
+    models = {
+        a: _Models(statespace(case, a, study.options), study.points.get(a, ())) for a in study.assumptions
+    }
+    _MODELS[key] = models
+    while len(_MODELS) > _CACHE_SIZE:
+        _MODELS.popitem(last=False)
+    return models
+
+
+def peaks_of(runner: _Runner, torque: np.ndarray, step: float) -> dict[str, float]:
+    """Peak |y| of every output, and for each per-slice quantity the worst slice's."""
+    y = runner.transient.simulate(torque, step)  # from rest: the transient is reusable
+    values = {name: float(v) for name, v in zip(runner.outputs, np.abs(y).max(axis=0), strict=True)}
+    for prefix, names in runner.slices.items():
+        values[prefix] = max(values[n] for n in names)
+    return values
+
+
+def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample:
+    """Draw sample `index`, build its case and run it; a failure is recorded, not raised."""
+    start = clock.perf_counter()
+    rng = np.random.default_rng(seed)
+    inputs = tuple(v.sample(rng) for v in study.variations)
+    peaks, states, exact, error, fell_back = {}, {}, None, None, []
+    try:
+        document = dict(study.document)  # each variation copies the tables it changes
+        factor = 1.0
+        for variation, value in zip(study.variations, inputs, strict=True):
+            variation.write(document, value)
+            if variation.field == STIFFNESS_SCALE:
+                factor = value
+        case = case_from_document(study.case_name, study.source, document)  # once: its checks, its chug
+        models = _models(study, document, case, factor)
+        values = case.chug | study.overrides
+        duration, step = values.pop("duration", Settings().duration), values.pop("step", Settings().step)
+        torque = Chug(**values).torque(np.arange(0.0, duration + 0.5 * step, step))
+        for assumption, model in models.items():
+            runner = model.exact if study.route == "exact" else model.reduced
+            peaks[assumption] = peaks_of(runner, torque, step)
+            states[assumption] = runner.states
+            if model.fell_back:
+                fell_back.append(assumption)
+        if index in study.checked:
+            exact = {a: peaks_of(m.exact, torque, step) for a, m in models.items()}
+    except (InputError, np.linalg.LinAlgError, ValueError, ArithmeticError) as exc:
+        peaks, states, exact, error, fell_back = {}, {}, None, str(exc), []
+    return Sample(index, inputs, peaks, error, clock.perf_counter() - start, states, exact, tuple(fell_back))
+
+
+def run_batch(study: Study, indices: Sequence[int]) -> list[Sample]:
+    """One task: the samples `indices` (seeds from the study, so any batch gives the same samples), with one
+    native thread whichever process runs it (:mod:`response.threads`)."""
+    with one_thread():
+        return [run_sample(study, k, study.seed_of(k)) for k in indices]
+
+
+def sample_record(sample: Sample) -> dict:
+    """A sample as JSON values (a saved batch, :mod:`response.study.study_parts`); exact for every float."""
+    return dataclasses.asdict(sample) | {"inputs": list(sample.inputs)}
+
+
+def sample_from_record(record: dict) -> Sample:
+    tuples = {"inputs": tuple(record["inputs"]), "fell_back": tuple(record.get("fell_back", ()))}
+    return Sample(**(record | tuples))
+
+
+@dataclass(frozen=True)
+class RouteCheck:
+    """The reduced route's measured error (result object): the largest relative peak difference from the
+    exact route over the checked samples, per assumption and output, and where the largest one is."""
+
+    samples: tuple[int, ...]
+    tolerance: float
+    difference: dict[str, dict[str, float]]
+    worst: tuple[float, int, str, str] | None  # (difference, sample, assumption, output)
+
+    @property
+    def within(self) -> bool:
+        return self.worst is None or self.worst[0] <= self.tolerance
+
+
+def _relative(reduced: float, exact: float) -> float:
+    return abs(reduced - exact) / exact if exact > 0 else abs(reduced - exact)
+
+
+@dataclass(frozen=True, eq=False)
+class DispersionResult:
+    """A finished study (result object): its samples in index order and how it ran (`resumed`: the samples
+    read back from an earlier run)."""
+
+    study: Study
+    samples: list[Sample]
+    engine: str
+    workers: int
+    seconds: float
+    resumed: int = 0
+
+    @property
+    def failed(self) -> list[Sample]:
+        return [s for s in self.samples if s.error is not None]
+
+    @property
+    def ran(self) -> int:
+        """The samples run in this run (not read back)."""
+        return self.study.samples - self.resumed
+
+    def outputs(self, assumption: str) -> list[str]:
+        good = next((s for s in self.samples if s.error is None), None)
+        return [] if good is None else list(good.peaks[assumption])
+
+    def values(self, assumption: str, output: str) -> np.ndarray:
+        """Peaks of `output` over the samples that ran (index order)."""
+        return np.array([s.peaks[assumption][output] for s in self.samples if s.error is None])
+
+    def inputs(self) -> np.ndarray:
+        """(samples that ran, variations) inputs."""
+        rows = [s.inputs for s in self.samples if s.error is None]
+        return np.array(rows, dtype=float).reshape(len(rows), len(self.study.variations))
+
+    def states(self, assumption: str) -> tuple[int, int] | None:
+        """The fewest and most states the assumption's models ran with."""
+        counts = [s.states[assumption] for s in self.samples if s.error is None]
+        return (min(counts), max(counts)) if counts else None
+
+    def check(self) -> RouteCheck | None:
+        """The reduced route's measured error; None on the exact route."""
+        if self.study.route != "reduced":
+            return None
+        checked = [s for s in self.samples if s.exact is not None]
+        difference: dict[str, dict[str, float]] = {}
+        worst = None
+        for s in checked:
+            for assumption, exact in s.exact.items():
+                entry = difference.setdefault(assumption, {})
+                for output, value in exact.items():
+                    d = _relative(s.peaks[assumption][output], value)
+                    entry[output] = max(entry.get(output, 0.0), d)
+                    if worst is None or d > worst[0]:
+                        worst = (d, s.index, assumption, output)
+        return RouteCheck(tuple(s.index for s in checked), self.study.tolerance, difference, worst)
+
+
+def _engine(scheduler: str, workers: int | None):
+    """(client, cluster, workers, description) of a Dask engine."""
+    import dask
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler == "local":
+        count = workers or os.cpu_count() or 1
+        # Dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which also turns off glibc's
+        # dynamic mmap threshold: every array above 128 kB is then mapped, faulted in and unmapped again,
+        # and a README-study sample took 85 ms in a worker against 62 ms in this process (the variable alone
+        # in a plain process, two alternated runs: 63 -> 75 ms). Unset here. The statistical profiler is
+        # off too: nothing here reads it (no measurable effect, repeated). Logs: CRITICAL only, since a
+        # task's failure reaches the study through its future; what the workers log at ERROR is shutdown
+        # races (a heartbeat to the closing scheduler, with a traceback).
+        worker_settings = {
+            "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+            "distributed.worker.profile.enabled": False,
+        }
+        with dask.config.set(worker_settings):
+            cluster = LocalCluster(
+                n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=50
+            )
+        return Client(cluster), cluster, count, f"dask LocalCluster ({count} worker processes)"
+    try:
+        client = Client(scheduler, timeout="5s")
+    except (OSError, TimeoutError) as exc:
+        raise InputError("--scheduler", f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    count = len(client.scheduler_info()["workers"])
+    return client, None, count, f"dask scheduler {scheduler} ({count} workers)"
+
+
+def run_study(
+    study: Study,
+    scheduler: str = "local",
+    workers: int | None = None,
+    on_done: Callable[[int, bool], None] | None = None,
+    store: PartStore | None = None,
+) -> DispersionResult:
+    """Run every sample of `study` on the engine asked for.
+
+    Parameters
+    ----------
+    scheduler : str
+        "synchronous" (in this process), "local" (an embedded LocalCluster) or a Dask scheduler address
+        (``tcp://HOST:PORT``).
+    workers : int, optional
+        Worker processes of the local cluster (default: one per core); for a remote scheduler, what it
+        has.
+    on_done : callable, optional
+        Called with the number of samples of each finished batch and False (progress), and first with
+        those of the batches read back from `store` and True.
+    store : PartStore, optional
+        Where each finished batch is saved as it completes, and the batches already saved are read from
+        (they are not run again).
+    """
+    if scheduler not in ("synchronous", "local") and not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler):
+        raise InputError("--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {scheduler!r}")
+    start = clock.perf_counter()
+    saved = store.saved() if store is not None else {}
+    samples = [sample_from_record(r) for records in saved.values() for r in records]
+    resumed = len(samples)
+    todo = [(k, batch) for k, batch in enumerate(batches(study.samples)) if k not in saved]
+    if on_done and samples:
+        on_done(len(samples), True)
+
+    def finished(k: int, done: list[Sample]) -> None:
+        if store is not None:
+            store.save(k, [sample_record(s) for s in done])
+        samples.extend(done)
+        if on_done:
+            on_done(len(done), False)
+
+    if scheduler == "synchronous":
+        if store is not None:
+            store.begin()
+        for k, batch in todo:
+            finished(k, run_batch(study, batch))
+        engine, count = "synchronous", 1
+    else:
+        from dask.distributed import as_completed
+
+        client, cluster, count, engine = _engine(scheduler, workers)
+        try:
+            if store is not None:
+                store.begin()
+            shared = client.scatter(study, broadcast=True)
+            futures = {client.submit(run_batch, shared, batch, retries=2, pure=False): k for k, batch in todo}
+            for future in as_completed(futures):
+                finished(futures[future], future.result())
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    samples.sort(key=lambda s: s.index)
+    return DispersionResult(study, samples, engine, count, clock.perf_counter() - start, resumed)
+
+
+def statistics(values: np.ndarray) -> dict[str, float]:
+    """Mean, SD (ddof 1), the percentiles of :data:`PERCENTILES` (numpy's linear interpolation), max."""
+    if values.size == 0:
+        return {}
+    out = {"mean": float(values.mean()), "sd": float(values.std(ddof=1)) if values.size > 1 else 0.0}
+    out |= {k: float(np.percentile(values, q)) for k, q in PERCENTILES.items()}
+    out["max"] = float(values.max())
+    return out
+
+
+def rank_correlations(result: DispersionResult, assumption: str, output: str) -> list[float | None]:
+    """Spearman rank correlation of each input with the output's peaks (None where an input or the output
+    does not vary)."""
+    from scipy.stats import spearmanr
+
+    y = result.values(assumption, output)
+    x = result.inputs()
+    out: list[float | None] = []
+    for j in range(x.shape[1]):
+        if y.size < 3 or np.ptp(x[:, j]) == 0 or np.ptp(y) == 0:
+            out.append(None)
+        else:
+            out.append(float(spearmanr(x[:, j], y).statistic))
+    return out
+
+
+def make_study(
+    case: Case,
+    vary: Sequence[str],
+    *,
+    samples: int | None,
+    seed: int | None,
+    assumptions: Sequence[str] | None = None,
+    options: ModelOptions | None = None,
+    overrides: dict | None = None,
+    route: str = "reduced",
+    check: int | None = None,
+    tolerance: float = DEFAULT_TOLERANCE,
+) -> Study:
+    """Check a study's request against its case and return it.
+
+    `vary`, `samples` and `seed` from the command line win over the case file's ``[dispersion]`` table
+    (``samples``, ``seed``, ``vary = ["FIELD=DIST(A, B)", ...]``), field by field for `vary`. `options`
+    must not reduce (the route does): their reduction is set to none. The reduced route's interpolation
+    points come from each law's nominal model.
+    """
+    if route not in ROUTES:
+        raise InputError("route", f"must be one of {', '.join(ROUTES)}; got {route!r}")
+    if check is not None and (isinstance(check, bool) or not isinstance(check, int) or check < 0):
+        raise InputError("--check", f"must be an integer >= 0; got {check!r}")
+    if not (isinstance(tolerance, float | int) and 0.0 < tolerance < 1.0):
+        raise InputError("--tolerance", f"must be a relative difference in (0, 1); got {tolerance!r}")
+    case.require_signals()
+    table = case.dispersion
+    document = case.to_document()
+    variations: dict[str, Variation] = {}
+    for text in [*table.vary, *vary]:  # the command line last: it wins
+        variation = parse_variation(text, document)
+        variations.pop(variation.field, None)
+        variations[variation.field] = variation
+    samples = (table.samples or 100) if samples is None else samples
+    seed = (table.seed or 0) if seed is None else seed
+    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
+        raise InputError("samples", f"must be an integer >= 1; got {samples!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError("seed", f"must be an integer >= 0; got {seed!r}")
+    available = case.assumptions()
+    chosen = tuple(assumptions or available)
+    for a in chosen:
+        if a not in available:
+            raise InputError(
+                "assumption", f"{a!r} is not available for {case.name}; allowed: {', '.join(available)}"
+            )
+    if len(set(chosen)) != len(chosen):
+        raise InputError("assumption", "each assumption once")
+    if route == "exact":
+        check = 0  # nothing to compare: every sample is exact
+    elif check is None:
+        check = min(DEFAULT_CHECK, samples)
+    elif check > samples:
+        raise InputError("--check", f"at most the number of samples ({samples}); got {check}")
+    options = dataclasses.replace(options or ModelOptions(), reduction=NONE)  # the route reduces
+    points = {}
+    if route == "reduced":
+        for assumption in chosen:
+            nominal = statespace(case, assumption, options)
+            if nominal.modal is not None:
+                points[assumption] = tuple(float(w) for w in interpolation_points(nominal, BAND_HZ))
+    return Study(
+        case_name=case.name,
+        source=case.source,
+        document=document,
+        variations=tuple(variations.values()),
+        assumptions=chosen,
+        options=options,
+        samples=samples,
+        seed=seed,
+        overrides=dict(overrides or {}),
+        route=route,
+        check=check,
+        tolerance=float(tolerance),
+        points=points,
+    )
+
+
+def output_units(case: Case, options: ModelOptions) -> dict[str, str]:
+    """Output name -> unit of every peak a sample records (the per-part quantities' worst part too)."""
+    system = case.require_system()
+    sections = vehicle_sections(case.vehicle, case.damping) if options.section_torques else ()
+    units = dict(units_of(options.signals(case), [a.station for a in system.attachments], sections))
+    for prefix in PART_PEAKS[: None if sections else -1]:
+        if prefix not in units:
+            units[prefix] = next(u for name, u in units.items() if name.startswith(f"{prefix}_"))
+    return units
