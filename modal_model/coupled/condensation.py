@@ -14,7 +14,7 @@ Which coordinates are condensed is read from the matrices' sparsity, so no model
 coordinate coupled to at most :data:`MAX_COUPLED` others, none of them condensed. Models without any (the
 continuum grain couples its modes to each other through the grain's branch stiffness; a free-free model has
 the bond constraint) are solved in the modal coordinates instead (:meth:`ModalPieces.elastic_resolvent
-<modal_model.statespace.model.ModalPieces.elastic_resolvent>`).
+<modal_model.statespace.modal_pieces.ModalPieces.elastic_resolvent>`).
 """
 
 from __future__ import annotations

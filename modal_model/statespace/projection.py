@@ -12,10 +12,11 @@ samples' were added). Each sample is reduced on its own instead, by moment match
    eigenproblem, 92 for Atlas; only the first-order eigendecomposition is expensive).
 2. Its elastic part's resolvent (s I − A_e)⁻¹ B_e at chosen points s_j = i ω_j is one solve of the
    second-order dynamic stiffness each, the Maxwell branches folded in as the complex stiffness
-   Σ E_iᵀ E_i sτ_i/(1+sτ_i) (:meth:`modal_model.statespace.model.ModalPieces.elastic_resolvent`): the branch
-   structure solved, not stored. In component coordinates the propellant's shear modes are condensed out
-   exactly (:mod:`modal_model.coupled.condensation`), leaving 40 × 40 solves over the vehicle's stations for
-   Atlas instead of 91 × 91 ones in the modal coordinates (the fallback for models without that structure).
+   Σ E_iᵀ E_i sτ_i/(1+sτ_i) (:meth:`modal_model.statespace.modal_pieces.ModalPieces.elastic_resolvent`): the
+   branch structure solved, not stored. In component coordinates the propellant's shear modes are condensed
+   out exactly (:mod:`modal_model.coupled.condensation`), leaving 40 × 40 solves over the vehicle's stations
+   for Atlas instead of 91 × 91 ones in the modal coordinates (the fallback for models without that
+   structure).
 3. V = an orthonormal basis of those vectors (real and imaginary parts, and s = 0); the sample's reduced
    model is the projection A_r = (WᵀV)⁻¹ Wᵀ A_e V (A_e V from the blocks too), B_r = (WᵀV)⁻¹ Wᵀ B_e,
    C_r = C_e V with W of point 5, with its exact feedthrough D and its rigid roll's exact double

@@ -30,7 +30,6 @@ Dask scheduler. One task per batch; a lost worker's batch is run again by Dask.
 
 from __future__ import annotations
 
-import collections
 import dataclasses
 import functools
 import json
@@ -44,22 +43,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError, tool_version
-from modal_model.case import case_from_document
 from modal_model.models import ModelOptions, statespace
-from modal_model.statespace.model import TorsionStateSpace
-from modal_model.statespace.outputs import names_of
 from modal_model.statespace.outputs import output_units as units_of
-from modal_model.statespace.projection import BAND_HZ, interpolation_points, krylov_reduce
+from modal_model.statespace.projection import BAND_HZ, interpolation_points
 from modal_model.statespace.reduction import NONE
 from modal_model.statespace.sections import vehicle_sections
 
-from ..compare import CAUSAL_OUTPUTS, Settings
-from ..lifted import LiftedTransient
-from ..signals import Chug
-from ..threads import one_thread
-from ..transient import modal_transient
+from .samples import PART_PEAKS, Sample, run_batch, sample_from_record, sample_record
 from .study_parts import PartStore
-from .variations import STIFFNESS_SCALE, Variation, parse_variation
+from .variations import Variation, parse_variation
 
 #: The routes a study's samples run on.
 ROUTES = {
@@ -155,180 +147,6 @@ class Study:
             "tolerance": self.tolerance,
             "batches": len(batches(self.samples)),
         }
-
-
-@dataclass(frozen=True)
-class Sample:
-    """One sample's inputs (in the variations' units) and peaks: assumption -> output -> peak |y| (SI);
-    `states`: the order each assumption's model ran with; `exact`: a checked sample's exact-route peaks;
-    `fell_back`: the assumptions whose reduced model its passivity certificate did not pass, which ran
-    their full model instead."""
-
-    index: int
-    inputs: tuple[float, ...]
-    peaks: dict[str, dict[str, float]]
-    error: str | None
-    seconds: float
-    states: dict[str, int] = field(default_factory=dict)
-    exact: dict[str, dict[str, float]] | None = None
-    fell_back: tuple[str, ...] = ()
-
-
-def _scaled_vehicle(case: Case, factor: float) -> Case:
-    """Every spring of the vehicle times `factor` (the vehicle and the coupled system both)."""
-    if factor <= 0:
-        raise InputError(STIFFNESS_SCALE, f"must be > 0; got {factor!r}")
-    section = case.sections["vehicle"]
-    springs = tuple(dataclasses.replace(s, stiffness=s.stiffness * factor) for s in section.springs)
-    shaft = section.shaft
-    if shaft is not None:
-        shaft = dataclasses.replace(shaft, shear_modulus=shaft.shear_modulus * factor)
-    return case.with_section("vehicle", dataclasses.replace(section, springs=springs, shaft=shaft))
-
-
-@dataclass(frozen=True, eq=False)
-class _Runner:
-    """A model ready to run: output names, its transient from rest, the slices of each per-slice quantity
-    and its number of states."""
-
-    outputs: tuple[str, ...]
-    transient: object  # simulate(u, h) -> (N, outputs)
-    slices: dict[str, list[str]]
-    states: int
-
-
-#: The per-part quantities whose worst part a sample records too (the worst slice, the worst section).
-PART_PEAKS = (*CAUSAL_OUTPUTS, "section_torque")
-
-
-def _runner(model: TorsionStateSpace, transient) -> _Runner:
-    slices = {}
-    for key in PART_PEAKS:
-        try:
-            names = names_of(model.outputs, key)
-        except KeyError:  # no section torques asked for
-            continue
-        if None not in names:
-            slices[key] = list(names.values())
-    return _Runner(tuple(model.output_units), transient, slices, model.nstates)
-
-
-class _Models:
-    """One assumption's models of one system: the full one, and its runners on each route (built when
-    first asked for)."""
-
-    def __init__(self, full: TorsionStateSpace, points: tuple[float, ...]):
-        self.full = full
-        self.points = points
-        self.fell_back = False  # whether `reduced` is the full model, its reduction not trusted
-
-    @functools.cached_property
-    def exact(self) -> _Runner:
-        try:
-            transient = modal_transient(self.full)
-        except np.linalg.LinAlgError:  # eigenvectors too ill conditioned: the stepper's matrix exponential
-            transient = self.full.stepper()
-        return _runner(self.full, transient)
-
-    @functools.cached_property
-    def reduced(self) -> _Runner:
-        if not self.points or self.full.modal is None:
-            return self.exact
-        try:
-            model = krylov_reduce(self.full, np.array(self.points))
-        except np.linalg.LinAlgError:  # its energy's Gram matrix not positive definite by round-off
-            model = None
-        if model is None or not model.settings["reduction"]["passive"]:
-            self.fell_back = True  # passive by construction: a growing energy is round-off, never seen
-            return self.exact
-        arrays = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
-        return _runner(model, LiftedTransient(*arrays))
-
-
-#: The models of the last few distinct systems, per worker process. A sample that changes only [chug]
-#: (frequency, amplitude, ...) reuses its system's models.
-_MODELS: collections.OrderedDict[str, dict[str, _Models]] = collections.OrderedDict()
-_CACHE_SIZE = 4
-
-
-def _models(study: Study, document: dict, case: Case, factor: float) -> dict[str, _Models]:
-    """The assumptions' models of the sample's system (`case`, read from `document`), from the cache when
-    a sample before had the same system."""
-    key = json.dumps(
-        [{k: v for k, v in document.items() if k != "chug"}, factor, study.assumptions, repr(study.options),
-         study.case_name, study.source, study.points],
-        sort_keys=True,
-        default=str,
-    )  # fmt: skip
-    if key in _MODELS:
-        _MODELS.move_to_end(key)
-        return _MODELS[key]
-    if factor != 1.0:
-        case = _scaled_vehicle(case, factor)
-    models = {
-        a: _Models(statespace(case, a, study.options), study.points.get(a, ())) for a in study.assumptions
-    }
-    _MODELS[key] = models
-    while len(_MODELS) > _CACHE_SIZE:
-        _MODELS.popitem(last=False)
-    return models
-
-
-def peaks_of(runner: _Runner, torque: np.ndarray, step: float) -> dict[str, float]:
-    """Peak |y| of every output, and for each per-slice quantity the worst slice's."""
-    y = runner.transient.simulate(torque, step)  # from rest: the transient is reusable
-    values = {name: float(v) for name, v in zip(runner.outputs, np.abs(y).max(axis=0), strict=True)}
-    for prefix, names in runner.slices.items():
-        values[prefix] = max(values[n] for n in names)
-    return values
-
-
-def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample:
-    """Draw sample `index`, build its case and run it; a failure is recorded, not raised."""
-    start = clock.perf_counter()
-    rng = np.random.default_rng(seed)
-    inputs = tuple(v.sample(rng) for v in study.variations)
-    peaks, states, exact, error, fell_back = {}, {}, None, None, []
-    try:
-        document = dict(study.document)  # each variation copies the tables it changes
-        factor = 1.0
-        for variation, value in zip(study.variations, inputs, strict=True):
-            variation.write(document, value)
-            if variation.field == STIFFNESS_SCALE:
-                factor = value
-        case = case_from_document(study.case_name, study.source, document)  # once: its checks, its chug
-        models = _models(study, document, case, factor)
-        values = case.chug | study.overrides
-        duration, step = values.pop("duration", Settings().duration), values.pop("step", Settings().step)
-        torque = Chug(**values).torque(np.arange(0.0, duration + 0.5 * step, step))
-        for assumption, model in models.items():
-            runner = model.exact if study.route == "exact" else model.reduced
-            peaks[assumption] = peaks_of(runner, torque, step)
-            states[assumption] = runner.states
-            if model.fell_back:
-                fell_back.append(assumption)
-        if index in study.checked:
-            exact = {a: peaks_of(m.exact, torque, step) for a, m in models.items()}
-    except (InputError, np.linalg.LinAlgError, ValueError, ArithmeticError) as exc:
-        peaks, states, exact, error, fell_back = {}, {}, None, str(exc), []
-    return Sample(index, inputs, peaks, error, clock.perf_counter() - start, states, exact, tuple(fell_back))
-
-
-def run_batch(study: Study, indices: Sequence[int]) -> list[Sample]:
-    """One task: the samples `indices` (seeds from the study, so any batch gives the same samples), with one
-    native thread whichever process runs it (:mod:`response.threads`)."""
-    with one_thread():
-        return [run_sample(study, k, study.seed_of(k)) for k in indices]
-
-
-def sample_record(sample: Sample) -> dict:
-    """A sample as JSON values (a saved batch, :mod:`response.study.study_parts`); exact for every float."""
-    return dataclasses.asdict(sample) | {"inputs": list(sample.inputs)}
-
-
-def sample_from_record(record: dict) -> Sample:
-    tuples = {"inputs": tuple(record["inputs"]), "fell_back": tuple(record.get("fell_back", ()))}
-    return Sample(**(record | tuples))
 
 
 @dataclass(frozen=True)

@@ -272,7 +272,8 @@ def test_samples_leave_the_study_s_document_as_it_was():
     none), not into the document every sample starts from."""
     import copy
 
-    from response.study.dispersion import make_study, run_sample
+    from response.study.dispersion import make_study
+    from response.study.samples import run_sample
 
     study = make_study(load_case(CHAIN), [v for v in VARY if "=" in v], samples=3, seed=2, check=0)
     before = copy.deepcopy(study.document)

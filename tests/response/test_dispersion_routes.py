@@ -113,13 +113,13 @@ def test_a_reduced_model_not_certified_passive_runs_exact(tmp_path, monkeypatch)
     import collections
 
     import modal_model.statespace.projection
-    import response.study.dispersion
+    import response.study.samples
 
     argv = ["dispersion", "atlas-fire", "--samples", "1", *SMALL_PRONY, "--scheduler", "synchronous"]
     assert main([*argv, "--out", str(tmp_path / "r"), "--check", "1"]) == 0
     monkeypatch.setattr(modal_model.statespace.projection, "certify_passive", lambda gram, h_r: False)
     # not the first run's models
-    monkeypatch.setattr(response.study.dispersion, "_MODELS", collections.OrderedDict())
+    monkeypatch.setattr(response.study.samples, "_MODELS", collections.OrderedDict())
     assert main([*argv, "--out", str(tmp_path / "f"), "--check", "1"]) == 0
     (reduced,), (fallback,) = _samples(tmp_path / "r"), _samples(tmp_path / "f")
     assert reduced["states"]["prony"] < 224 / 3 and fallback["states"]["prony"] == 224
