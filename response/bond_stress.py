@@ -3,7 +3,7 @@ frequency: where on the case the bond is loaded most (the state-space outputs gi
 
 The coupled model is solved at s = iω for the input torque's amplitude (its damping and, for a Prony law,
 its Maxwell branches as complex stiffness), its grain coordinates expanded to the FE unknowns, and the
-bond traction recovered from the bonded nodes' reactions (:func:`modal_model.grain.solid.bond_stress`).
+bond traction recovered from the bonded nodes' reactions (:func:`modal_model.grain.solid_fields.bond_stress`).
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import numpy as np
 from modal_model import Case, InputError
 from modal_model.coupled.assembly import assemble
 from modal_model.coupled.damping import UNDAMPED
-from modal_model.grain.solid import BondStress, bond_stress
+from modal_model.grain.solid_fields import BondStress, bond_stress
 from modal_model.models import ModelOptions
 
 #: The ends' zone left out of the peak [fraction of the grain's length]: where the bonded face meets a free

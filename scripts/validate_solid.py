@@ -30,7 +30,8 @@ from modal_model import load_case
 from modal_model.coupled.assembly import assemble
 from modal_model.grain.bore import Bore, CircularBore, StarBore
 from modal_model.grain.continuum import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
-from modal_model.grain.solid import SolidGrain, SolidSettings, bond_stress, solid_mesh
+from modal_model.grain.solid import SolidGrain, SolidSettings, solid_mesh
+from modal_model.grain.solid_fields import bond_stress
 from modal_model.models import FULL, statespace
 from response.bond_stress import bond_stress_at
 from response.report.plots import plot_bond_stress

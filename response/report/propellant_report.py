@@ -125,7 +125,8 @@ def grain_modes(case: Case, assumption: str, n_modes: int) -> GrainModes:
     (the continuum's or the solid's, as the case's coupling model says)."""
     from modal_model.grain.bore import CircularBore
     from modal_model.grain.continuum import fixed_face_modes, grain_mesh, mode_labels
-    from modal_model.grain.solid import mode_characters, solid_mesh
+    from modal_model.grain.solid import solid_mesh
+    from modal_model.grain.solid_fields import mode_characters
 
     law = _law(case, assumption)
     system = case.require_system()

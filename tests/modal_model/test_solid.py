@@ -14,7 +14,8 @@ import pytest
 from modal_model import InputError, load_case
 from modal_model.grain.bore import Bore, CircularBore, PolygonBore, StarBore
 from modal_model.grain.continuum import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
-from modal_model.grain.solid import SolidGrain, SolidSettings, mode_characters, solid_mesh
+from modal_model.grain.solid import SolidGrain, SolidSettings, solid_mesh
+from modal_model.grain.solid_fields import mode_characters
 from tests.helpers import CHAIN, full_model
 
 MINIMAL = Path(__file__).parents[2] / "examples" / "minimal_vehicle.toml"

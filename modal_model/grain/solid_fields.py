@@ -1,0 +1,118 @@
+"""What is read off a solution of the solid grain (:mod:`modal_model.grain.solid`): each mode's character
+(torsional, radial, axial) by where its kinetic energy is, and the bond shear stress over the bonded face
+from the bonded nodes' reactions."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .solid import SolidMesh
+
+#: A mode's character: the share of its kinetic energy in one displacement direction that names it.
+CHARACTER_SHARE = 0.8
+
+
+def mode_characters(fe: SolidMesh, shapes: np.ndarray) -> list[str]:
+    """ "torsional", "radial/breathing", "axial" or "other" for each mode (columns of `shapes`, over w):
+    the direction (e_θ, e_r, e_x) holding at least :data:`CHARACTER_SHARE` of its kinetic energy."""
+    index = fe.displacement.split_indices()
+    nodes = fe._nodes
+    theta = np.arctan2(nodes[2], nodes[1])
+    from . import fe_forms
+
+    m = fe_forms.inertia.assemble(fe.displacement, rho=fe.grain.density)  # each direction's part alone
+    out = []
+    for k in range(shapes.shape[1]):
+        u = fe.expand @ shapes[:, k]
+        uy, uz = u[index[1]], u[index[2]]
+        parts = {
+            "torsional": (-np.sin(theta) * uy + np.cos(theta) * uz, -np.sin(theta), np.cos(theta)),
+            "radial/breathing": (np.cos(theta) * uy + np.sin(theta) * uz, np.cos(theta), np.sin(theta)),
+        }
+        energy = {}
+        for name, (amplitude, cy, cz) in parts.items():
+            v = np.zeros_like(u)
+            v[index[1]], v[index[2]] = amplitude * cy, amplitude * cz
+            energy[name] = float(v @ (m @ v))
+        v = np.zeros_like(u)
+        v[index[0]] = u[index[0]]
+        energy["axial"] = float(v @ (m @ v))
+        total = sum(energy.values())
+        name = max(energy, key=energy.get)
+        out.append(name if total > 0 and energy[name] >= CHARACTER_SHARE * total else "other")
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class BondStress:
+    """The bond shear stress τ_rθ over the bonded face (result object): at the face's nodes, x [m] from the
+    grain's aft end, θ [rad], and the amplitude [Pa] (complex for a harmonic response)."""
+
+    x: np.ndarray
+    theta: np.ndarray
+    stress: np.ndarray
+    area: np.ndarray
+    radius: float
+
+    @property
+    def torque(self) -> complex:
+        """∫ τ_rθ R0 dA over the face [N·m] (each node's share of the area: the P1 face mass's row sums)."""
+        return complex(np.sum(self.area * self.stress) * self.radius)
+
+    def peak(self, away_from_ends: float = 0.0) -> tuple[float, float, float]:
+        """(|τ| [Pa], x [m], θ [rad]) where the amplitude is largest, leaving out `away_from_ends` [m] at
+        each end of the grain (where the bonded face meets a free end the stress is singular: its peak
+        there grows with every refinement)."""
+        keep = (self.x >= self.x.min() + away_from_ends) & (self.x <= self.x.max() - away_from_ends)
+        k = np.flatnonzero(keep)[int(np.argmax(np.abs(self.stress[keep])))]
+        return float(np.abs(self.stress[k])), float(self.x[k]), float(self.theta[k])
+
+
+def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0, modulus_ratio: complex = 1.0) -> BondStress:
+    """τ_rθ on the bonded face for the unknowns `w` (real or complex) of a harmonic response at ω [rad/s]
+    (0: static) of a propellant whose shear modulus is `modulus_ratio` times G (a Prony law's G*(iω)/G0;
+    the bulk part stays), recovered from the bonded nodes' reactions (K − ω²M) w, not from derivatives: the
+    traction t_θ whose work on every linear face field equals the reactions' (M₁ t = Iᵀ f_θ, M₁ the face's
+    P1 mass matrix, I the P1-in-P2 interpolation), so its integral over the face is exactly the bond
+    torque. (Derivatives of P2 at the face converge as h and miss the torque by per cent; the P2 traction
+    M₂⁻¹ f_θ oscillates between corner and edge nodes.) The half-sector's values are mirrored around the
+    circumference (τ_rθ of the antisymmetric field is even under the reflections). Values at the face's
+    corner nodes."""
+    from scipy.sparse.linalg import splu
+    from skfem import ElementTetP1, FacetBasis
+
+    from . import fe_forms
+
+    mesh = fe.mesh
+    n_vertices = int(mesh.t.max()) + 1
+    corners = mesh.doflocs[:, :n_vertices]
+    on = np.isclose(np.hypot(corners[1], corners[2]), fe.grain.outer_radius, rtol=1e-9)
+    facets = np.flatnonzero(on[mesh.facets].all(axis=0))
+    face = FacetBasis(mesh, ElementTetP1(), facets=facets, intorder=4)
+
+    vertices = np.unique(mesh.facets[:, facets])
+    m_face = fe_forms.face_mass.assemble(face).tocsc()[vertices][:, vertices]
+    stiffness = fe.stiffness + (modulus_ratio - 1.0) * fe.shear if modulus_ratio != 1.0 else fe.stiffness
+    reaction = ((stiffness - omega**2 * fe.mass) @ np.asarray(w)) / fe.sectors  # the mesh's own share
+    forces = fe.expand @ reaction  # on the full displacement dofs (e_θ for a cut-plane node)
+    index = fe.displacement.split_indices()
+    points = fe._nodes
+    theta_all = np.arctan2(points[2], points[1])
+    f_theta = -np.sin(theta_all) * forces[index[1]] + np.cos(theta_all) * forces[index[2]]  # per node
+    # onto the corners: an edge's middle node gives half its force to each end (Iᵀ)
+    f_corner = f_theta[:n_vertices].copy()
+    bonded_edges = np.flatnonzero(on[mesh.edges].all(axis=0))
+    for end in mesh.edges[:, bonded_edges]:
+        np.add.at(f_corner, end, 0.5 * f_theta[n_vertices + bonded_edges])
+    solve = splu(m_face).solve
+    rhs = f_corner[vertices]
+    stress = solve(rhs.real) + 1j * solve(rhs.imag) if np.iscomplexobj(rhs) else solve(rhs)
+    x, theta = corners[0, vertices], np.arctan2(corners[2, vertices], corners[1, vertices])
+    area = np.asarray(m_face.sum(axis=1)).ravel()
+    if fe.sectors > 1:  # mirror the half-sector around the circumference
+        copies = [(x, (k * fe.half_angle + (theta if k % 2 == 0 else fe.half_angle - theta)), stress, area)
+                  for k in range(fe.sectors)]  # fmt: skip
+        x, theta, stress, area = (np.concatenate(c) for c in zip(*copies, strict=True))
+    return BondStress(x, np.mod(theta, 2 * np.pi), stress, area, fe.grain.outer_radius)
