@@ -38,9 +38,19 @@ COUPLING_MODELS: tuple[str, ...] = get_args(CouplingModel)
 DEFAULT_GRAIN_MODES = 24
 
 
+#: Every coupling model a registered kind builds (:mod:`modal_model.coupled.kinds`): the built-in ones
+#: and any a script registers.
+_ACCEPTED: dict[str, None] = dict.fromkeys(COUPLING_MODELS)
+
+
+def accept_coupling_model(model: str) -> None:
+    """Let systems name `model` (a coupling kind registers its own)."""
+    _ACCEPTED[model] = None
+
+
 def check_coupling_model(model: str) -> CouplingModel:
-    if model not in COUPLING_MODELS:
-        raise InputError("coupling.model", f"must be one of {', '.join(COUPLING_MODELS)}; got {model!r}")
+    if model not in _ACCEPTED:
+        raise InputError("coupling.model", f"must be one of {', '.join(_ACCEPTED)}; got {model!r}")
     return model  # type: ignore[return-value]
 
 
