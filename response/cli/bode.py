@@ -9,7 +9,7 @@ from modal_model.models import statespace
 from ..files import atomic_path
 from ..frequency import default_band, frequency_range, frequency_response
 from ..report import statespace_report
-from . import options
+from . import modeling, options
 
 
 def register(p) -> None:
@@ -42,7 +42,7 @@ def register(p) -> None:
     )
     options.add_figure(p, what="the Bode figure")
     p.add_argument("--csv", metavar="FILE", help="write frequency, magnitude and phase per law")
-    options.add_model_options(p, statespace=True)
+    modeling.add_model_options(p, statespace=True)
     p.set_defaults(run=run)
 
 
@@ -50,9 +50,9 @@ def run(args) -> int:
     from ..report.plots import plot_bode
 
     options.check_figure(args.output)
-    case = options.load(args, args.assumption)
+    case = modeling.load(args, args.assumption)
     chosen = args.assumption or case.assumptions()
-    model_options = options.model_options(args)
+    model_options = modeling.model_options(args)
     models = {a: statespace(case, a, model_options) for a in chosen}
     if args.frequency_range is not None:
         low, high = (

@@ -10,7 +10,7 @@ from modal_model.units import parse_temperature
 from ..compare import Settings, run_comparison
 from ..report.comparison import check_output_dir, summary, write_outputs
 from ..signals import Chirp, Chug, SineDwell, read_trace
-from . import options
+from . import modeling, options
 
 
 def register(p) -> None:
@@ -75,7 +75,7 @@ def register(p) -> None:
         "LOW to HIGH, e.g. -40degC 60degC 11 (the case's WLF shift)",
     )
     options.add_backend(p, "which FMUs run")
-    options.add_model_options(p, statespace=True)
+    modeling.add_model_options(p, statespace=True)
     p.set_defaults(run=run)
 
 
@@ -96,7 +96,7 @@ def _signal(args, chug: Chug, run: dict):
 def run(args) -> int:
     if args.section_torques:
         options.refuse("--section-torques", "compare always has every section's torque (the torque diagram)")
-    case = options.load(args)
+    case = modeling.load(args)
     case.require_signals()
     out = check_output_dir(args.out or f"out/{case.name}", args.force)
     values = case.chug | options.chug_options(args)
@@ -132,7 +132,7 @@ def run(args) -> int:
         **run,
     )
     comparison = run_comparison(
-        case, signal, settings, sweep_chug=chug, backend=args.backend, options=options.model_options(args)
+        case, signal, settings, sweep_chug=chug, backend=args.backend, options=modeling.model_options(args)
     )
     write_outputs(comparison, out, force=args.force)
     print(_text(comparison, out))

@@ -18,7 +18,7 @@ from ..study.dispersion import (
 )
 from ..study.dispersion_report import write_dispersion
 from ..study.study_parts import open_store
-from . import options
+from . import modeling, options
 
 
 def register(p) -> None:
@@ -93,7 +93,7 @@ def register(p) -> None:
         "samples and options, checked; its saved batches are not run again",
     )
     options.add_chug(p)
-    options.add_model_options(p, statespace=True)
+    modeling.add_model_options(p, statespace=True)
     p.set_defaults(run=run)
 
 
@@ -102,7 +102,7 @@ _ROUTED = ("reduce", "states", "reduce_method")
 
 
 def run(args) -> int:
-    case = options.load(args, args.assumption)
+    case = modeling.load(args, args.assumption)
     if args.workers is not None and args.scheduler != "local":
         options.refuse(
             "--workers", "sets the embedded local cluster's size; the scheduler given has its own workers"
@@ -129,7 +129,7 @@ def run(args) -> int:
         samples=args.samples,
         seed=args.seed,
         assumptions=args.assumption,
-        options=options.model_options(args),
+        options=modeling.model_options(args),
         overrides=options.chug_options(args),
         route="exact" if args.exact else "reduced",
         check=args.check,

@@ -8,7 +8,7 @@ from fmu_build.builder import build_fmu, check_request, fmu_file_name, read_prov
 from modal_model.models import statespace
 
 from ..compare import Settings
-from . import options
+from . import modeling, options
 
 
 def register(p) -> None:
@@ -38,7 +38,7 @@ def register(p) -> None:
     )
     options.add_backend(p, "the FMU's run time")
     options.add_fmi_version(p)
-    options.add_model_options(p, statespace=True)
+    modeling.add_model_options(p, statespace=True)
     p.set_defaults(run=run)
 
 
@@ -48,8 +48,8 @@ def run(args) -> int:
     if args.case is None or args.assumption is None:
         options.refuse("--assumption" if args.case else "case", "building an FMU needs CASE and --assumption")
     check_request(args.backend, args.fmi_version)  # before any work
-    case = options.load(args, [args.assumption])
-    model = statespace(case, args.assumption, options.model_options(args))
+    case = modeling.load(args, [args.assumption])
+    model = statespace(case, args.assumption, modeling.model_options(args))
     target = args.output or fmu_file_name(model)
     run = case.chug
     default = Settings()

@@ -9,7 +9,7 @@ from modal_model.coupled.system import COUPLING_MODELS
 
 from ..files import atomic_path
 from ..report import propellant_report
-from . import options
+from . import modeling, options
 
 
 def register(p) -> None:
@@ -54,7 +54,7 @@ def register(p) -> None:
         "for the 3-D solid grain ([coupling.solid]), each mode's character labelled",
     )
     options.add_figure(p, what="prony: a figure of G', G'' and tan(delta)")
-    options.add_temperature(p)
+    modeling.add_temperature(p)
     p.set_defaults(run=run)
 
 
@@ -72,7 +72,7 @@ def run(args) -> int:
     _deprecated(args, "modes", "propellant_modes")
     assumption = args.assumption or "elastic"
     options.check_figure(args.output)
-    case = options.load(args, [assumption])
+    case = modeling.load(args, [assumption])
     grain = case.system is not None and case.system.coupling_model != "slices"
     if assumption == "prony":
         for flag, value in (

@@ -8,7 +8,7 @@ from modal_model.models import statespace
 
 from ..files import atomic_path
 from ..report import statespace_report
-from . import options
+from . import modeling, options
 
 
 def register(p) -> None:
@@ -27,13 +27,13 @@ def register(p) -> None:
     p.add_argument(
         "--json", action="store_true", help="print a JSON summary (sizes, poles, what produced it)"
     )
-    options.add_model_options(p, statespace=True)
+    modeling.add_model_options(p, statespace=True)
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
-    case = options.load(args, [args.assumption])
-    model = statespace(case, args.assumption, options.model_options(args))
+    case = modeling.load(args, [args.assumption])
+    model = statespace(case, args.assumption, modeling.model_options(args))
     arrays = model.arrays()
     if args.npz:
         with atomic_path(args.npz, "--npz") as tmp:

@@ -7,7 +7,7 @@ import sys
 from modal_model.coupled.coupling import METHODS
 
 from ..report import system_report
-from . import options
+from . import modeling, options
 
 
 def add_system_options(p) -> None:
@@ -22,7 +22,7 @@ def add_system_options(p) -> None:
         "default); lagrange: the report's multipliers with frequency shift (eqs 3-48..3-54, free-free "
         "basis); fe: radial FE propellant in the lumped vehicle, no modal truncation (elastic only)",
     )
-    options.add_model_options(p, statespace=False)
+    modeling.add_model_options(p, statespace=False)
     p.add_argument(
         "--stress-constraint",
         action="store_true",
@@ -47,11 +47,11 @@ def register(p) -> None:
 
 def answer_of(args):
     """The system answer a `system` or `modes` command's arguments ask for."""
-    case = options.load(args, [args.assumption])
+    case = modeling.load(args, [args.assumption])
     return system_report.system_answer(
         case,
         args.assumption,
-        options.model_options(args),
+        modeling.model_options(args),
         method=args.method,
         stress_constraint=args.stress_constraint,
     )
