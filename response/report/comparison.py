@@ -319,87 +319,11 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         *torque_lines(comparison),
         *_frequency_table(comparison),
     ]
-    if comparison.sweep is not None:
-        worst = data["sweep"]["worst_case"]
-        sweep = comparison.sweep
-        sweep_rows = [["worst case over the sweep", *names]]
-        for output in ("attach_accel", "propellant_interface_torque", "propellant_twist"):
-            sweep_rows.append(
-                [
-                    f"peak {output}" + (" (worst slice)" if output in SLICE_PEAKS else ""),
-                    *(_worst_text(worst[n][output]) for n in names),
-                ]
-            )
-        runs = ", ".join(f"{n} {sweep.frequency_hz[n].size}" for n in names)
-        lines += [
-            f"## Chug-frequency sweep ({sweep.band[0]:.1f} to {sweep.band[1]:.1f} Hz)",
-            "",
-            f"The transient at {sweep.even_hz.size} evenly spaced chug frequencies, at three across the "
-            "half-power width of every output's two highest resonances (found on its steady-state response), "
-            "then three times at the midpoints around every output's best one ("
-            f"{runs} chug frequencies in all). Estimated gap to the true worst case, largest over the "
-            "outputs: "
-            + ", ".join(f"{n} {sweep.tolerance[n]:.1e}" for n in names)
-            + " (absolute roll angles aside: their rigid drift is no resonance).",
-            "",
-            _table(sweep_rows),
-            "",
-            "![sweep](sweep.png)",
-            "",
-        ]
-    if comparison.causal is not None:
-        causal = comparison.causal
-        rows = [["viscoelastic (quasi-elastic, eq 2-39) / prony (causal)", "at the chug frequency"]]
-        if "ratio_over_sweep" in causal:
-            rows[0].append("over the sweep (min to max)")
-        for output, ratio in causal["ratio_at_chug"].items():
-            row = [output + (" (worst slice)" if output in SLICE_PEAKS else ""), f"{ratio:.3g}"]
-            if "ratio_over_sweep" in causal:
-                span = causal["ratio_over_sweep"][output]
-                row.append(f"{span['min']:.3g} to {span['max']:.3g}")
-            rows.append(row)
-        lines += [
-            "## Causal propellant",
-            "",
-            "`prony` is the causal law: a Prony-series (generalized Maxwell) propellant, damped by its "
-            "own loss. "
-            "`viscoelastic` is the report's quasi-elastic law, which freezes the storage modulus at each "
-            "shear "
-            "mode's own frequency and has no loss. How far apart they are, per unit torque at "
-            f"{causal['at_chug_frequency_hz']:g} Hz and over the sweep's peaks:",
-            "",
-            _table(rows),
-            "",
-        ]
-    if comparison.temperatures is not None:
-        ts = data["temperature_sweep"]
-        rows = [
-            [
-                "temperature [°C]",
-                "peak propellant twist [rad]",
-                "slice",
-                "peak bond shear stress [Pa]",
-                "slice",
-            ]
-        ]
-        for k, temp in enumerate(ts["temperature_c"]):
-            rows.append(
-                [
-                    f"{temp:.1f}",
-                    f"{ts['peak_propellant_twist'][k]:.4g}",
-                    ts["peak_propellant_twist_station"][k],
-                    f"{ts['peak_propellant_interface_shear_stress'][k]:.4g}",
-                    ts["peak_propellant_interface_shear_stress_station"][k],
-                ]
-            )
-        lines += [
-            f"## Launch temperature ({ts['assumption']} propellant, WLF shift)",
-            "",
-            _table(rows),
-            "",
-            "![temperature](temperature.png)",
-            "",
-        ]
+    lines += [
+        *_sweep_lines(comparison, data),
+        *_causal_lines(comparison),
+        *_temperature_lines(comparison, data),
+    ]
     lines += [
         "## Time histories",
         "",
@@ -434,6 +358,103 @@ def report_markdown(comparison: Comparison, data: dict) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _sweep_lines(comparison: Comparison, data: dict) -> list[str]:
+    """The sweep's section: how it ran, the estimated gap, the worst cases (none without a sweep)."""
+    if comparison.sweep is None:
+        return []
+    names = list(comparison.results)
+    worst = data["sweep"]["worst_case"]
+    sweep = comparison.sweep
+    sweep_rows = [["worst case over the sweep", *names]]
+    for output in ("attach_accel", "propellant_interface_torque", "propellant_twist"):
+        sweep_rows.append(
+            [
+                f"peak {output}" + (" (worst slice)" if output in SLICE_PEAKS else ""),
+                *(_worst_text(worst[n][output]) for n in names),
+            ]
+        )
+    runs = ", ".join(f"{n} {sweep.frequency_hz[n].size}" for n in names)
+    return [
+        f"## Chug-frequency sweep ({sweep.band[0]:.1f} to {sweep.band[1]:.1f} Hz)",
+        "",
+        f"The transient at {sweep.even_hz.size} evenly spaced chug frequencies, at three across the "
+        "half-power width of every output's two highest resonances (found on its steady-state response), "
+        "then three times at the midpoints around every output's best one ("
+        f"{runs} chug frequencies in all). Estimated gap to the true worst case, largest over the "
+        "outputs: "
+        + ", ".join(f"{n} {sweep.tolerance[n]:.1e}" for n in names)
+        + " (absolute roll angles aside: their rigid drift is no resonance).",
+        "",
+        _table(sweep_rows),
+        "",
+        "![sweep](sweep.png)",
+        "",
+    ]
+
+
+def _causal_lines(comparison: Comparison) -> list[str]:
+    """The causal law against the quasi-elastic one (none without both)."""
+    if comparison.causal is None:
+        return []
+    causal = comparison.causal
+    rows = [["viscoelastic (quasi-elastic, eq 2-39) / prony (causal)", "at the chug frequency"]]
+    if "ratio_over_sweep" in causal:
+        rows[0].append("over the sweep (min to max)")
+    for output, ratio in causal["ratio_at_chug"].items():
+        row = [output + (" (worst slice)" if output in SLICE_PEAKS else ""), f"{ratio:.3g}"]
+        if "ratio_over_sweep" in causal:
+            span = causal["ratio_over_sweep"][output]
+            row.append(f"{span['min']:.3g} to {span['max']:.3g}")
+        rows.append(row)
+    return [
+        "## Causal propellant",
+        "",
+        "`prony` is the causal law: a Prony-series (generalized Maxwell) propellant, damped by its "
+        "own loss. "
+        "`viscoelastic` is the report's quasi-elastic law, which freezes the storage modulus at each "
+        "shear "
+        "mode's own frequency and has no loss. How far apart they are, per unit torque at "
+        f"{causal['at_chug_frequency_hz']:g} Hz and over the sweep's peaks:",
+        "",
+        _table(rows),
+        "",
+    ]
+
+
+def _temperature_lines(comparison: Comparison, data: dict) -> list[str]:
+    """The temperature sweep's table (none without one)."""
+    if comparison.temperatures is None:
+        return []
+    ts = data["temperature_sweep"]
+    rows = [
+        [
+            "temperature [°C]",
+            "peak propellant twist [rad]",
+            "slice",
+            "peak bond shear stress [Pa]",
+            "slice",
+        ]
+    ]
+    for k, temp in enumerate(ts["temperature_c"]):
+        rows.append(
+            [
+                f"{temp:.1f}",
+                f"{ts['peak_propellant_twist'][k]:.4g}",
+                ts["peak_propellant_twist_station"][k],
+                f"{ts['peak_propellant_interface_shear_stress'][k]:.4g}",
+                ts["peak_propellant_interface_shear_stress_station"][k],
+            ]
+        )
+    return [
+        f"## Launch temperature ({ts['assumption']} propellant, WLF shift)",
+        "",
+        _table(rows),
+        "",
+        "![temperature](temperature.png)",
+        "",
+    ]
 
 
 def _bond_stress_lines(records: dict | None) -> list[str]:
