@@ -215,6 +215,8 @@ def model_description(
 ) -> bytes:
     """The modelDescription.xml of `model` (co-simulation, and Model Exchange), as UTF-8 bytes.
 
+    One function, long, because the XML's elements are written in the schema's order, top to bottom.
+
     Parameters
     ----------
     model : TorsionStateSpace

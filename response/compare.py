@@ -243,6 +243,9 @@ def run_comparison(
 ) -> Comparison:
     """Run the comparison for every propellant law the case has data for.
 
+    Long because it runs the job's steps in order, each timed (models, FMUs, verification, sweep, frequency
+    response, causal and temperature comparisons, bond stress); each step's work is in its own module.
+
     Parameters
     ----------
     case : Case

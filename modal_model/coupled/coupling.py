@@ -192,6 +192,9 @@ def couple(
 ) -> SystemModes:
     """Undamped system modes of the propellant–vehicle system for one propellant law.
 
+    Long because it checks the method against the law and the basis, then runs one of the three methods
+    (primal, Lagrange, FE), whose results share one record.
+
     Parameters
     ----------
     system : PropellantVehicle

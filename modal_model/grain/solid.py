@@ -305,6 +305,9 @@ def solid_mesh(
 ) -> SolidMesh:
     """Mesh and assemble the grain (module docstring).
 
+    Long because the mapped mesh, its boundary sets, the assembly of both fields and the condensation are one
+    sequence of arrays each step reuses.
+
     Parameters
     ----------
     radial_elements, angular_elements : int

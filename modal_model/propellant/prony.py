@@ -187,6 +187,9 @@ def fit_prony(
 ) -> PronyFit:
     """Fit G∞ >= 0 and g_i >= 0 on log-spaced τ_i to storage (and loss) data by bounded least squares.
 
+    Long because the data's checks, the relaxation times' grid and the bounded least squares with its error
+    report are one fit.
+
     Parameters
     ----------
     frequency_hz : numpy.ndarray

@@ -355,7 +355,11 @@ def modal_statespace(
     case: str = "",
     attach: str = "",
 ) -> TorsionStateSpace:
-    """Steps 2-4 of the module docstring: eliminate the bond, undamped system modes, A, B, C, D."""
+    """Steps 2-4 of the module docstring: eliminate the bond, undamped system modes, A, B, C, D.
+
+    Long because A, B, C and D come from the same modal blocks in one pass (an acceleration output needs the
+    rows of the dynamics).
+    """
     own = modal_basis(model)
     shapes = own.t  # every mode, the rigid roll's too: the condensed resolvent needs it
     rigid_accel = np.outer(own.t[:, 0], own.t[:, 0] @ model.force)  # the rigid roll's, (coordinates, inputs)

@@ -102,6 +102,8 @@ _ROUTED = ("reduce", "states", "reduce_method")
 
 
 def run(args) -> int:
+    """Refuse every option that would not act, before any work; then the study, saved batch by batch, and its
+    files. Long because of the refusals, each a line of its own."""
     case = modeling.load(args, args.assumption)
     if args.workers is not None and args.scheduler != "local":
         options.refuse(

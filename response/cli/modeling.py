@@ -18,7 +18,9 @@ from .options import positive_int, refuse
 
 
 def add_model_options(p: argparse.ArgumentParser, *, statespace: bool) -> None:
-    """The options of every model-building command (with the state-space ones where a command builds one)."""
+    """The options of every model-building command (with the state-space ones where a command builds one).
+
+    Long because it declares every model option (argparse only)."""
     p.add_argument(
         "--coupling-model",
         choices=COUPLING_MODELS,
