@@ -310,13 +310,17 @@ def case_from_document(name: str, source: str, document: dict[str, Any]) -> Case
     if not isinstance(description, str):
         raise InputError("description", f"must be a string; got {description!r}")
     folder = None if source.startswith("builtin:") else Path(source).parent
-    sections: dict[str, Any] = {"propellant": propellant.read(document["propellant"], folder)}
+    sections: dict[str, Any] = {}
     if "vehicle" in document:
         sections["vehicle"] = vehicle.read(document["vehicle"])
-    if "coupling" in document:
+    span = None
+    if "coupling" in document:  # first: its bore, where it gives one, is the grain's geometry
         if "vehicle" not in sections:
             raise InputError("coupling", "needs a [vehicle] section")
-        sections["coupling"] = coupling.read(document["coupling"], sections["propellant"].cylinder)
+        outer, length, inner = propellant.envelope(document["propellant"])
+        sections["coupling"] = coupling.read(document["coupling"], outer, length, inner)
+        span = sections["coupling"].bore_span(length)
+    sections["propellant"] = propellant.read(document["propellant"], folder, span)
     if "damping" in document:
         sections["damping"] = damping.read(document["damping"])
     if "ports" in document:

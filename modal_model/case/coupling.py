@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..coupled.system import (
     BASES,
     COUPLING_MODELS,
@@ -17,7 +19,6 @@ from ..errors import InputError, did_you_mean
 from ..grain.bore import Bore, CircularBore, PolygonBore, StarBore
 from ..grain.continuum import BoreProfile
 from ..grain.solid import ANGULAR_ELEMENTS, POISSON_RATIO, RADIAL_ELEMENTS, SolidSettings
-from ..propellant.shear_modes import HollowCylinder
 from ..vehicle import TorsionVehicle
 from .keys import Key, Table, quantity, si
 from .vehicle import VehicleSection
@@ -118,6 +119,19 @@ class CouplingSection:
     grain_start: float | None = None
     solid: SolidSettings | None = None
 
+    def bore_span(self, length: float) -> tuple[float, float] | None:
+        """The smallest and largest radius [m] of the bore this section gives (a continuum's profile, a
+        solid's section over the grain's `length`), or None where it gives none: the grain's one geometry,
+        which the [propellant] inner radius may not contradict."""
+        if self.bore is not None:
+            return min(self.bore.radius), max(self.bore.radius)
+        if self.solid is not None:
+            theta = np.linspace(0.0, 2 * np.pi, 4096, endpoint=False)
+            x = np.linspace(0.0, length, 41)
+            radii = self.solid.bore.radius_at(theta[:, None], x[None, :])
+            return float(radii.min()), float(radii.max())
+        return None
+
     def attachments(
         self, vehicle: TorsionVehicle, section: VehicleSection, propellant_inertia: float | None = None
     ) -> tuple[Attachment, ...]:
@@ -172,7 +186,7 @@ class CouplingSection:
 INERTIA_AGREEMENT = 0.1
 
 
-def _bore(points: object, cylinder: HollowCylinder) -> BoreProfile:
+def _bore(points: object, outer_radius: float, length: float) -> BoreProfile:
     where = "coupling.bore"
     if not isinstance(points, list) or len(points) < 2:
         raise InputError(where, "must be an array of at least two { x, radius } tables")
@@ -182,13 +196,12 @@ def _bore(points: object, cylinder: HollowCylinder) -> BoreProfile:
         xs.append(quantity(point, "x", "m", f"{where}[{k}]", positive=False))
         radii.append(quantity(point, "radius", "m", f"{where}[{k}]"))
     bore = BoreProfile(tuple(xs), tuple(radii))
-    if abs(bore.length - cylinder.length) > 1e-9 * cylinder.length:
+    if abs(bore.length - length) > 1e-9 * length:
         raise InputError(
-            where,
-            f"must run from x = 0 to the propellant length {cylinder.length:g} m; ends at {bore.length:g} m",
+            where, f"must run from x = 0 to the propellant length {length:g} m; ends at {bore.length:g} m"
         )
-    if max(radii) >= cylinder.outer_radius:
-        raise InputError(where, f"radii must stay inside (0, R0 = {cylinder.outer_radius:g} m)")
+    if max(radii) >= outer_radius:
+        raise InputError(where, f"radii must stay inside (0, R0 = {outer_radius:g} m)")
     return bore
 
 
@@ -205,12 +218,16 @@ def _number(table: dict, key: str, default, kind=float):
     return kind(value)
 
 
-def _solid(table: object, cylinder: HollowCylinder) -> SolidSettings:
+def _solid(table: object, inner_radius: float | None) -> SolidSettings:
     where = "coupling.solid"
     table = SOLID.check(table)
     shape = table.get("bore", "circle")
-    radius = quantity(table, "radius", "m", where) if "radius" in table else cylinder.inner_radius
+    radius = quantity(table, "radius", "m", where) if "radius" in table else inner_radius
     if shape == "circle":
+        if radius is None:
+            raise InputError(
+                f"{where}.radius", "missing: a circular bore needs its radius (or propellant.inner_radius)"
+            )
         section = CircularBore(radius)
     elif shape == "star":
         for key in ("points", "point_radius", "valley_radius"):
@@ -288,7 +305,9 @@ def _write_solid(settings: SolidSettings) -> dict:
     }
 
 
-def read(table: object, cylinder: HollowCylinder) -> CouplingSection:
+def read(table: object, outer_radius: float, length: float, inner_radius: float | None) -> CouplingSection:
+    """``[coupling]``, read before the propellant's cylinder is whole: its bore may give the cylinder's
+    inner radius (`inner_radius`: the [propellant] one, None where it leaves it out)."""
     table = COUPLING.check(table)
     names = table["stations"]
     if not (isinstance(names, list) and names and all(isinstance(n, str) for n in names)):
@@ -305,11 +324,11 @@ def read(table: object, cylinder: HollowCylinder) -> CouplingSection:
         attachment_radius=radius,
         basis=basis,
         model=check_coupling_model(table.get("model", "slices")),
-        bore=_bore(table["bore"], cylinder) if "bore" in table else None,
+        bore=_bore(table["bore"], outer_radius, length) if "bore" in table else None,
         grain_start=quantity(table, "grain_start", "m", "coupling", positive=False)
         if "grain_start" in table
         else None,
-        solid=_solid(table["solid"], cylinder) if "solid" in table else None,
+        solid=_solid(table["solid"], inner_radius) if "solid" in table else None,
     )
 
 

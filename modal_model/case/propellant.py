@@ -27,7 +27,13 @@ PROPELLANT = Table(
     "The propellant grain: a hollow cylinder of R0, Ri and length l, bonded to the case at R0.",
     (
         Key("outer_radius", "R0, the case-bonded radius", "m", required=True),
-        Key("inner_radius", "Ri, the bore (below R0)", "m", required=True),
+        Key(
+            "inner_radius",
+            "Ri, the bore (below R0); where [coupling] gives the bore (a profile, a solid's section) it "
+            "may be left out, and must lie within the radii that bore spans",
+            "m",
+            default="required, unless [coupling] gives the bore: then its smallest radius",
+        ),
         Key("length", "l, the grain's length", "m", required=True),
         Key("density", "mass density δ", "kg/m**3", required=True),
         Key("shear_modulus", "G0, the elastic (zero-frequency) shear modulus", "Pa", required=True),
@@ -121,6 +127,7 @@ class PropellantSection:
     temperature: float | None = None
     viscoelastic: ViscoelasticModulus | None = None
     prony: PronySpec | None = None
+    inner_from_bore: bool = False  # the file left inner_radius out: the cylinder's is the bore's smallest
 
     @property
     def materials(self) -> Materials:
@@ -231,30 +238,62 @@ def _prony(
     return PronySpec(**spec, material=material)
 
 
-def read(table: object, folder: Path | None) -> PropellantSection:
-    """``[propellant]`` and its sub-tables (`folder`: where relative file names are found)."""
+def envelope(table: object) -> tuple[float, float, float | None]:
+    """R0, l and Ri [m] of ``[propellant]`` (Ri None where the file leaves it out): what [coupling] is read
+    with, before the cylinder is whole."""
+    table = PROPELLANT.check(table)
+    where = PROPELLANT.path
+    inner = quantity(table, "inner_radius", "m", where) if "inner_radius" in table else None
+    return quantity(table, "outer_radius", "m", where), quantity(table, "length", "m", where), inner
+
+
+def read(
+    table: object, folder: Path | None, bore_span: tuple[float, float] | None = None
+) -> PropellantSection:
+    """``[propellant]`` and its sub-tables (`folder`: where relative file names are found; `bore_span`: the
+    smallest and largest radius of the bore [coupling] gives, which the inner radius must lie within, and
+    whose smallest is the inner radius where the file leaves it out)."""
     where = PROPELLANT.path
     table = PROPELLANT.check(table)
-    units = {
-        "outer_radius": "m",
-        "inner_radius": "m",
-        "length": "m",
-        "density": "kg/m**3",
-        "shear_modulus": "Pa",
-    }
+    units = {"outer_radius": "m", "length": "m", "density": "kg/m**3", "shear_modulus": "Pa"}
     values = {k: quantity(table, k, unit, where) for k, unit in units.items()}
+    if "inner_radius" in table:
+        values["inner_radius"] = quantity(table, "inner_radius", "m", where)
+        if bore_span is not None and not (
+            bore_span[0] * (1 - 1e-9) <= values["inner_radius"] <= bore_span[1] * (1 + 1e-9)
+        ):
+            raise InputError(
+                f"{where}.inner_radius",
+                f"{table['inner_radius']!r} contradicts the bore [coupling] gives ({bore_span[0]:.6g} to "
+                f"{bore_span[1]:.6g} m): leave it out (the bore is the grain's geometry) or give a radius it "
+                "spans",
+            )
+    elif bore_span is not None:
+        values["inner_radius"] = bore_span[0]
+    else:
+        raise InputError(
+            f"{where}.inner_radius",
+            "missing (required unless [coupling] bore or [coupling.solid] gives the bore)",
+        )
     if values["inner_radius"] >= values["outer_radius"]:
         raise InputError(
             f"{where}.inner_radius",
             f"must be smaller than outer_radius ({table['inner_radius']} >= {table['outer_radius']})",
         )
-    cylinder = HollowCylinder(**values)
+    cylinder = HollowCylinder(**{k: values[k] for k in ("outer_radius", "inner_radius", "length")},
+                              density=values["density"], shear_modulus=values["shear_modulus"])  # fmt: skip
     temperature = (
         parse_temperature(table["temperature"], f"{where}.temperature") if "temperature" in table else None
     )
     visco = _viscoelastic(table["viscoelastic"]) if "viscoelastic" in table else None
     prony = _prony(table["prony"], cylinder, visco, folder, temperature) if "prony" in table else None
-    return PropellantSection(cylinder=cylinder, temperature=temperature, viscoelastic=visco, prony=prony)
+    return PropellantSection(
+        cylinder=cylinder,
+        temperature=temperature,
+        viscoelastic=visco,
+        prony=prony,
+        inner_from_bore="inner_radius" not in table,
+    )
 
 
 def write(section: PropellantSection) -> dict:
@@ -262,11 +301,12 @@ def write(section: PropellantSection) -> dict:
     c = section.cylinder
     out = {
         "outer_radius": si(c.outer_radius, "m"),
-        "inner_radius": si(c.inner_radius, "m"),
         "length": si(c.length, "m"),
         "density": si(c.density, "kg/m^3"),
         "shear_modulus": si(c.shear_modulus, "Pa"),
     }
+    if not section.inner_from_bore:
+        out["inner_radius"] = si(c.inner_radius, "m")
     if section.temperature is not None:
         out["temperature"] = si(section.temperature, "K")
     v = section.viscoelastic

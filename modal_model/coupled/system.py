@@ -173,6 +173,15 @@ class PropellantVehicle:
         bore = self.bore if self.bore is not None else BoreProfile.uniform(c.inner_radius, c.length)
         return Grain(c.outer_radius, bore, c.density, c.shear_modulus, self.grain_axial_stiffness)
 
+    def grain_inertia(self) -> tuple[float, float, str]:
+        """The modelled propellant's mass [kg], polar inertia [kg·m²] and what they are of: the cylinder for
+        the slices, the grain with its bore for the continuum and the solid."""
+        if self.coupling_model in ("continuum", "solid"):
+            grain = self.grain()
+            what = "the solid grain's bore" if self.coupling_model == "solid" else "the continuum's bore"
+            return grain.mass(), grain.polar_inertia(), what
+        return self.propellant.mass, self.propellant.polar_inertia, "the [propellant] cylinder"
+
     def solid_settings(self) -> SolidSettings:
         """`solid`, else a circular bore of the inner radius with the defaults."""
         return self.solid or SolidSettings(Bore(CircularBore(self.propellant.inner_radius)))

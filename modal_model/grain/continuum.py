@@ -103,15 +103,22 @@ class Grain:
     def length(self) -> float:
         return self.bore.length
 
-    def polar_inertia(self) -> float:
-        """∫ δ r² dV = π δ ∫ (R0⁴ − Ri(x)⁴) / 2 dx [kg·m²] (exact for a linear Ri: Gauss–Legendre)."""
-        x = np.asarray(self.bore.x)
-        nodes, weights = np.polynomial.legendre.leggauss(4)  # Ri⁴ is quartic on each segment
+    def _integral(self, power: int) -> float:
+        """∫ (R0^p − Ri(x)^p) dx, exact for a linear Ri (Gauss–Legendre: Ri^p is of degree p per segment)."""
+        nodes, weights = np.polynomial.legendre.leggauss(power // 2 + 1)
         total = 0.0
-        for a, b in itertools.pairwise(x):
+        for a, b in itertools.pairwise(np.asarray(self.bore.x)):
             xs = a + 0.5 * (b - a) * (nodes + 1.0)
-            total += 0.5 * (b - a) * np.sum(weights * (self.outer_radius**4 - self.bore(xs) ** 4))
-        return float(0.5 * np.pi * self.density * total)
+            total += 0.5 * (b - a) * np.sum(weights * (self.outer_radius**power - self.bore(xs) ** power))
+        return float(total)
+
+    def polar_inertia(self) -> float:
+        """∫ δ r² dV = π δ ∫ (R0⁴ − Ri(x)⁴) / 2 dx [kg·m²]."""
+        return 0.5 * np.pi * self.density * self._integral(4)
+
+    def mass(self) -> float:
+        """∫ δ dV = π δ ∫ (R0² − Ri(x)²) dx [kg]."""
+        return np.pi * self.density * self._integral(2)
 
 
 @dataclass(frozen=True, eq=False)

@@ -27,9 +27,16 @@ def case_summary(case: Case) -> dict:
             "temperature_k": case.temperature,
             "mass_kg": c.mass,
             "polar_inertia_kg_m2": c.polar_inertia,
+            "inner_radius_from": "the bore's smallest radius"
+            if case.sections["propellant"].inner_from_bore
+            else "the file",
         },
         "laws": {name: law.describe() for name, law in case.laws().items()},
     }
+    system = case.system
+    if system is not None:  # the grain as modelled: its bore's, where [coupling] gives one
+        mass, polar, what = system.grain_inertia()
+        out["propellant"] |= {"mass_kg": mass, "polar_inertia_kg_m2": polar, "inertia_of": what}
     vehicle = case.vehicle
     if vehicle is not None:
         out["vehicle"] = {
@@ -39,10 +46,10 @@ def case_summary(case: Case) -> dict:
             "springs": len(vehicle.springs),
             "dampers": len(vehicle.dampers),
             "roll_inertia_without_propellant_kg_m2": vehicle.total_inertia,
-            "roll_inertia_with_propellant_kg_m2": vehicle.total_inertia + c.polar_inertia,
+            "roll_inertia_with_propellant_kg_m2": vehicle.total_inertia
+            + out["propellant"]["polar_inertia_kg_m2"],
             "input_station": None if case.signals is None else case.signals.input_station,
         }
-    system = case.system
     if system is not None:
         out["coupling"] = {
             "model": system.coupling_model,
@@ -102,7 +109,8 @@ def to_text(data: dict) -> str:
             p["shear_modulus_pa"],
             temperature,
         ),
-        f"  mass {p['mass_kg']:.5g} kg, polar inertia {p['polar_inertia_kg_m2']:.5g} kg·m²",
+        f"  mass {p['mass_kg']:.5g} kg, polar inertia {p['polar_inertia_kg_m2']:.5g} kg·m² (of "
+        f"{p.get('inertia_of', 'the [propellant] cylinder')}; Ri from {p['inner_radius_from']})",
         "  laws: " + ", ".join(data["laws"]),
     ]
     v = data.get("vehicle")
