@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from tests.helpers import full_model
 
 EXAMPLES = Path(__file__).parents[2] / "examples"
@@ -54,6 +56,7 @@ ROW = re.compile(
 )
 
 
+@pytest.mark.slow
 def test_roll_autopilot_margins_depend_on_the_propellant(tmp_path):
     """Every assumption's loop is stable with the rigid-body phase margin it was designed for; the gain
     margin, set by the first torsion modes between actuator and gyro, differs with the propellant."""

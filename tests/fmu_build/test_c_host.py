@@ -66,6 +66,7 @@ def test_fifty_cycles_in_one_process_exit_cleanly_with_the_same_outputs(chain_fm
     assert np.all(np.abs(last - expected) <= 1e-9 * scale)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", ["pythonfmu", "native"])
 def test_cycles_under_valgrind_touch_no_freed_or_foreign_memory(chain_fmus, backend):
     fmus, host = chain_fmus

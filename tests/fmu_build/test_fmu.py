@@ -126,6 +126,7 @@ def test_runner_raises_on_a_truncated_run(atlas_fmus):
         run_fmu(path, t, u, "booster_torque", OUTPUTS)
 
 
+@pytest.mark.slow
 def test_twenty_processes_load_and_run_three_fmus_and_exit_cleanly(atlas_fmus, tmp_path):
     paths = [str(p) for p, _ in atlas_fmus.values()]
     script = tmp_path / "run3.py"

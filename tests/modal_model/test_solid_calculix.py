@@ -8,6 +8,7 @@ the converged comparison."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from modal_model.grain.bore import Bore, StarBore
 from modal_model.grain.continuum import craig_bampton, fixed_face_modes
@@ -16,6 +17,8 @@ from tests.modal_model.calculix import fixed_interface_frequencies, station_stif
 
 NU = 0.49
 GRAIN = SolidGrain(0.377, 0.7, Bore(StarBore(6, 0.1564, 0.08, 0.01)), 1757.0, 1.379e6, NU)
+
+pytestmark = pytest.mark.slow  # CalculiX runs: independent FE on its own meshes
 
 
 def test_calculix_and_ours_converge_to_the_same_frequencies_and_stiffness(tmp_path):

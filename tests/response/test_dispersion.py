@@ -43,6 +43,7 @@ def read_samples(out: Path) -> tuple[list[str], np.ndarray]:
     return rows[0], np.array([[float(x) for x in row[:-1]] for row in rows[1:]])
 
 
+@pytest.mark.slow
 def test_every_engine_gives_the_same_samples_bit_for_bit(tmp_path, cluster, capsys):
     """synchronous (this process), local (an embedded LocalCluster) and a real cluster of separate processes,
     with different numbers of workers and so different batches: identical samples.csv."""

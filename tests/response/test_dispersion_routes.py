@@ -27,6 +27,7 @@ def _samples(out):
     return [s for part in sorted((out / "parts").glob("batch-*.json")) for s in json.loads(part.read_text())]
 
 
+@pytest.mark.slow
 def test_reduced_equals_exact_on_every_sample_of_a_200_sample_study(tmp_path, capsys):
     """Every sample of every law run on both routes (`--check 200`); each sample's every peak compared
     here, from the saved parts, not through the study's own summary."""
