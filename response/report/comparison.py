@@ -256,7 +256,10 @@ def _reduction_text(record: dict) -> str:
 
 
 def report_markdown(comparison: Comparison, data: dict) -> str:
-    """One page an engineer can paste into a review."""
+    """One page an engineer can paste into a review.
+
+    Long because it lays the page out in its order; each section with tables of its own is a function of its
+    own (the conclusions, the torque diagram, the sweep, the causal law, the temperatures, the settings)."""
     case = comparison.case
     signal = data["input"]
     names = list(comparison.results)
