@@ -64,11 +64,13 @@ class ModelOptions:
         """:meth:`describe` with what the case chose where these options leave it (None), read from a
         model's :meth:`~modal_model.statespace.model.TorsionStateSpace.record`: the values that acted."""
         out = self.describe()
-        for key in ("basis", "propellant_modes", "vehicle_modes"):
-            if out[key] is None:
-                out[key] = record.get(key, record.get("grain_modes") if key == "propellant_modes" else None)
-        out["attachment"] = out["attachment"] or record.get("attach_station")
-        return out
+        acted = {
+            "basis": record.get("basis"),
+            "propellant_modes": record.get("propellant_modes", record.get("grain_modes")),  # grain: its own
+            "vehicle_modes": record.get("vehicle_modes"),
+            "attachment": record.get("attach_station"),
+        }
+        return out | {key: value for key, value in acted.items() if out[key] is None}
 
     def signals(self, case: Case) -> Signals:
         """The case's signals with these options' attachment station and section torques."""

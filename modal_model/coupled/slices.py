@@ -200,15 +200,19 @@ def _rigid(
     )
 
 
-def _rigid_slices(system: PropellantVehicle, law: PropellantLaw, damping: Damping, options: AssemblyOptions):
-    return _rigid(system, law, damping, options.vehicle_modes, options.basis)
+class _Slices(CouplingKind):
+    """The slices in one basis; a rigid propellant's limit is the same in both (each J_p at its station)."""
+
+    coupling_model = "slices"
+
+    def rigid(self, system, law, damping, options: AssemblyOptions):
+        return _rigid(system, law, damping, options.vehicle_modes, options.basis)
 
 
 @register
-class FixedInterfaceSlices(CouplingKind):
+class FixedInterfaceSlices(_Slices):
     """The slices in their fixed-interface basis: the bond held, exact shear modes, one residual vector."""
 
-    coupling_model = "slices"
     basis = "fixed-interface"
     default_modes = DEFAULT_PROPELLANT_MODES["fixed-interface"]
 
@@ -217,15 +221,11 @@ class FixedInterfaceSlices(CouplingKind):
             system, law, damping, options.modes(self), options.vehicle_modes, options.residual
         )
 
-    def rigid(self, system, law, damping, options):
-        return _rigid_slices(system, law, damping, options)
-
 
 @register
-class FreeFreeSlices(CouplingKind):
+class FreeFreeSlices(_Slices):
     """The report's synthesis: each slice in its free-free modes, the bond a constraint."""
 
-    coupling_model = "slices"
     basis = "free-free"
     default_modes = DEFAULT_PROPELLANT_MODES["free-free"]
 
@@ -233,6 +233,3 @@ class FreeFreeSlices(CouplingKind):
         return _free_free(
             system, law, damping, options.modes(self), options.vehicle_modes, options.stress_constraint
         )
-
-    def rigid(self, system, law, damping, options):
-        return _rigid_slices(system, law, damping, options)

@@ -49,6 +49,7 @@ from modal_model.statespace.projection import BAND_HZ, interpolation_points
 from modal_model.statespace.reduction import NONE
 from modal_model.statespace.sections import vehicle_sections
 
+from ..compare import CAUSAL_OUTPUTS
 from .samples import PART_PEAKS, Sample, run_batch, sample_from_record, sample_record
 from .study_parts import PartStore
 from .variations import Variation, parse_variation
@@ -432,7 +433,7 @@ def output_units(case: Case, options: ModelOptions) -> dict[str, str]:
     system = case.require_system()
     sections = vehicle_sections(case.vehicle, case.damping) if options.section_torques else ()
     units = dict(units_of(options.signals(case), [a.station for a in system.attachments], sections))
-    for prefix in PART_PEAKS[: None if sections else -1]:
+    for prefix in PART_PEAKS if sections else CAUSAL_OUTPUTS:
         if prefix not in units:
             units[prefix] = next(u for name, u in units.items() if name.startswith(f"{prefix}_"))
     return units
