@@ -312,7 +312,7 @@ def case_from_document(name: str, source: str, document: dict[str, Any]) -> Case
     folder = None if source.startswith("builtin:") else Path(source).parent
     sections: dict[str, Any] = {}
     if "vehicle" in document:
-        sections["vehicle"] = vehicle.read(document["vehicle"])
+        sections["vehicle"] = vehicle.read(document["vehicle"], folder)
     span = None
     if "coupling" in document:  # first: its bore, where it gives one, is the grain's geometry
         if "vehicle" not in sections:

@@ -1,14 +1,17 @@
 """``[vehicle]``: the lumped torsion vehicle, given as a station table (``stations``, ``springs``,
-``dampers``) or as a uniform shaft (``[vehicle.shaft]``), or both, plus ``lumped`` inertias and where the
-input torque acts. Each format has its own reader."""
+``dampers``) or as a uniform shaft (``[vehicle.shaft]``), or both, or read from a NASTRAN deck (``bdf``:
+:mod:`modal_model.nastran.stick`), plus ``lumped`` inertias and where the input torque acts. Each format
+has its own reader."""
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
+from pathlib import Path
 
 from ..errors import InputError, did_you_mean
 from ..statespace.ports import Signals
-from ..units import parse_quantity
+from ..units import parse_quantity, registry
 from ..vehicle import Damper, Spring, Station, TorsionVehicle, uniform_shaft
 from .keys import Key, Table, check_keys, quantity, si
 
@@ -21,6 +24,28 @@ VEHICLE = Table(
         Key("dampers", "discrete dampers between stations", kind="array of tables"),
         Key("shaft", "a uniform shaft lumped on a mesh (instead of or besides the table)", kind="table"),
         Key("lumped", "inertias added at stations", kind="array of tables"),
+        Key(
+            "bdf",
+            "a NASTRAN bulk data deck with the vehicle's torsion stick (instead of stations, springs, "
+            "dampers and shaft), relative to the case file; its stations are named by grid or SPOINT id",
+            kind="string",
+            default="none",
+        ),
+        Key("axis", "the deck's roll axis (basic system)", kind="string", default="x", allowed="x, y, z"),
+        Key(
+            "length_unit",
+            "the deck's length unit (with bdf; force follows, time is seconds)",
+            kind="string",
+            default="required with bdf",
+            allowed='a pint length: "m", "mm", "in"',
+        ),
+        Key(
+            "mass_unit",
+            "the deck's mass unit (with bdf)",
+            kind="string",
+            default="required with bdf",
+            allowed='a pint mass: "kg", "Mg", "lbf*s**2/in"',
+        ),
         Key(
             "input_station",
             "where the input torque acts",
@@ -100,6 +125,29 @@ class ShaftSpec:
 
 
 @dataclass(frozen=True, kw_only=True)
+class DeckSpec:
+    """``bdf``, ``axis``, ``length_unit``, ``mass_unit``: where the stick comes from and in what units."""
+
+    path: str
+    axis: str
+    length_unit: str
+    mass_unit: str
+
+    def read(self):
+        """The :class:`~modal_model.nastran.stick.StickModel` (read once per file version)."""
+        return _read_stick(self, Path(self.path).stat().st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=8)
+def _read_stick(spec: DeckSpec, _version: int):
+    from ..nastran.stick import DeckUnits, read_stick
+
+    length = registry().Quantity(1.0, spec.length_unit).to("m").magnitude
+    mass = registry().Quantity(1.0, spec.mass_unit).to("kg").magnitude
+    return read_stick(spec.path, spec.axis, DeckUnits(length, mass * length**2))
+
+
+@dataclass(frozen=True, kw_only=True)
 class VehicleSection:
     """The parsed ``[vehicle]`` (SI); :meth:`build` gives the model."""
 
@@ -111,9 +159,12 @@ class VehicleSection:
     lumped: tuple[tuple[str, float], ...] = ()
     input_station: str | None = None
     input_name: str = "booster"
+    deck: DeckSpec | None = None
 
     def build(self) -> TorsionVehicle:
         """The vehicle model (without the propellant's inertia)."""
+        if self.deck is not None:
+            return self._with_lumped(self.deck.read().vehicle)
         stations, springs = list(self.stations), list(self.springs)
         if self.shaft is not None:
             s = self.shaft
@@ -122,7 +173,9 @@ class VehicleSection:
             )
             stations += more
             springs += links
-        vehicle = TorsionVehicle(tuple(stations), tuple(springs), self.dampers)
+        return self._with_lumped(TorsionVehicle(tuple(stations), tuple(springs), self.dampers))
+
+    def _with_lumped(self, vehicle: TorsionVehicle) -> TorsionVehicle:
         added: dict[str, float] = {}
         for station, inertia in self.lumped:
             added[station] = added.get(station, 0.0) + inertia
@@ -132,6 +185,12 @@ class VehicleSection:
         if self.input_station is None:
             return None
         if self.input_station not in vehicle.index:
+            if self.deck is not None and self.input_station in self.deck.read().condensed:
+                raise InputError(
+                    "vehicle.input_station",
+                    f"grid {self.input_station} has no roll inertia and was condensed out of the stick: "
+                    "give it an inertia (CONM2) or name a grid with one",
+                )
             raise InputError(
                 "vehicle.input_station",
                 f"unknown station {self.input_station!r}{did_you_mean(self.input_station, vehicle.index)}",
@@ -186,9 +245,61 @@ def _shaft(table: object) -> ShaftSpec:
     return ShaftSpec(**{k: quantity(shaft, k, u, w) for k, u in units.items()}, stations=positions)
 
 
-def read(table: object) -> VehicleSection:
-    """``[vehicle]``: the station table and the shaft each by their own reader, then what joins them."""
+def _unit(table: dict, key: str, dimension: str) -> str:
+    text = table.get(key)
+    if text is None:
+        raise InputError(f"vehicle.{key}", "is required with bdf: the deck's units (NASTRAN has none)")
+    try:
+        unit = registry().Unit(text) if isinstance(text, str) else None
+    except Exception:  # pint's parse errors have no common base
+        unit = None
+    if unit is None or unit.dimensionality != registry().get_dimensionality(dimension):
+        raise InputError(
+            f"vehicle.{key}", f"must be a unit of {dimension[1:-1]} such as {_EXAMPLE[key]}; got {text!r}"
+        )
+    return text
+
+
+_EXAMPLE = {"length_unit": '"m" or "in"', "mass_unit": '"kg" or "lbf*s**2/in"'}
+
+
+def _deck(table: dict, folder: Path | None) -> DeckSpec | None:
+    if "bdf" not in table:
+        for key in ("axis", "length_unit", "mass_unit"):
+            if key in table:
+                raise InputError(f"vehicle.{key}", "only with bdf (the deck's axis and units)")
+        return None
+    mixed = [k for k in ("stations", "springs", "dampers", "shaft") if k in table]
+    if mixed:
+        raise InputError(
+            f"vehicle.{mixed[0]}",
+            "the deck (bdf) gives the vehicle: leave out stations, springs, "
+            "dampers and shaft (lumped inertias may be added)",
+        )
+    name = table["bdf"]
+    if not isinstance(name, str) or not name:
+        raise InputError("vehicle.bdf", f"must be a file name; got {name!r}")
+    if folder is None:
+        raise InputError("vehicle.bdf", "a built-in case cannot name a deck")
+    path = (folder / name).resolve()
+    if not path.is_file():
+        raise InputError("vehicle.bdf", f"no file {name!r} next to the case file ({folder})")
+    axis = table.get("axis", "x")
+    if axis not in ("x", "y", "z"):
+        raise InputError("vehicle.axis", f"must be one of x, y, z; got {axis!r}")
+    return DeckSpec(
+        path=str(path),
+        axis=axis,
+        length_unit=_unit(table, "length_unit", "[length]"),
+        mass_unit=_unit(table, "mass_unit", "[mass]"),
+    )
+
+
+def read(table: object, folder: Path | None = None) -> VehicleSection:
+    """``[vehicle]``: the station table, the shaft or the deck each by their own reader, then what joins
+    them; `folder` is the case file's (a deck is named relative to it)."""
     table = VEHICLE.check(table)
+    deck = _deck(table, folder)
     stations, with_propellant = _station_table(table)
     springs = []
     for k, entry in enumerate(_entries(table, "springs")):
@@ -222,6 +333,7 @@ def read(table: object) -> VehicleSection:
         lumped=tuple(lumped),
         input_station=station,
         input_name=name,
+        deck=deck,
     )
     section.signals(section.build())  # every station named exists, the network is connected
     return section
@@ -233,6 +345,9 @@ def write(section: VehicleSection) -> dict:
     if section.input_station is not None:
         out["input_station"] = section.input_station
     out["input_name"] = section.input_name
+    if section.deck is not None:
+        d = section.deck
+        out |= {"bdf": d.path, "axis": d.axis, "length_unit": d.length_unit, "mass_unit": d.mass_unit}
     if section.stations:
         out["stations"] = [
             {"name": s.name, "x": si(s.position, "m"), "inertia": si(s.inertia, "kg*m^2")}

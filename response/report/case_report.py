@@ -50,6 +50,20 @@ def case_summary(case: Case) -> dict:
             + out["propellant"]["polar_inertia_kg_m2"],
             "input_station": None if case.signals is None else case.signals.input_station,
         }
+        deck = case.sections["vehicle"].deck
+        if deck is not None:
+            stick = deck.read()
+            out["vehicle"]["deck"] = {
+                "bdf": deck.path,
+                "axis": deck.axis,
+                "length_unit": deck.length_unit,
+                "mass_unit": deck.mass_unit,
+                "cards": stick.cards,
+                "ignored": stick.ignored,
+                "merged": stick.merged,
+                "condensed": list(stick.condensed),
+                "summary": stick.summary(),
+            }
     if system is not None:
         out["coupling"] = {
             "model": system.coupling_model,
@@ -126,8 +140,14 @@ def to_text(data: dict) -> str:
             f"  roll inertia J: {v['roll_inertia_without_propellant_kg_m2']:.6g} kg·m² without the "
             "propellant, "
             f"{v['roll_inertia_with_propellant_kg_m2']:.6g} kg·m² with it (the rigid roll's 1/(J s²))",
-            f"  {'station':>10} {'x [m]':>10} {'inertia [kg·m²]':>16}",
         ]
+        if "deck" in v:
+            d = v["deck"]
+            lines.append(
+                f"  read from {d['bdf']} (lengths in {d['length_unit']}, masses in {d['mass_unit']})"
+            )
+            lines += [f"  {line}" for line in d["summary"]]
+        lines.append(f"  {'station':>10} {'x [m]':>10} {'inertia [kg·m²]':>16}")
         lines += [f"  {s['name']:>10} {s['x_m']:>10.4g} {s['inertia_kg_m2']:>16.6g}" for s in v["stations"]]
     c = data.get("coupling")
     if c is not None:
