@@ -30,6 +30,7 @@ bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_reduction
 	$(BIN)/python -m benchmarks.bench_dispersion
 	$(BIN)/python -m benchmarks.bench_demo
+	$(BIN)/python -m benchmarks.bench_nastran
 
 clean:
 	rm -rf $(VENV) build *.egg-info

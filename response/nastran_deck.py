@@ -1,7 +1,7 @@
 """The coupled model written as a NASTRAN deck: SOL 103 (modes), 111 (modal frequency response to a unit
 torque at the input station) or 112 (the chug transient), for any NASTRAN-family solver.
 
-What goes in (SI throughout: kg, m, s, N; every card in large field, ten significant digits):
+What goes in (SI throughout: kg, m, s, N; every card in large field, twelve significant digits):
 
 * the vehicle as its torsion stick: one GRID per station on the axis (x) with every component but the roll
   fixed (PS 12356), CONM2 roll inertias, CELAS2 springs; a vehicle read from a deck keeps its grid ids. Its
@@ -52,7 +52,17 @@ def _field(value) -> str:
         return ""
     if isinstance(value, (int, np.integer)) or isinstance(value, str):
         return str(value)
-    return f"{float(value):16.9E}".strip()
+    return _real(float(value))
+
+
+def _real(value: float) -> str:
+    """The most digits a 16-character field holds: NASTRAN's exponent without the E (``1.23456789012+6``)."""
+    for decimals in range(11, 0, -1):
+        mantissa, exponent = f"{value:.{decimals}E}".split("E")
+        text = f"{mantissa}{int(exponent):+d}"
+        if len(text) <= 16:
+            return text
+    raise ValueError(value)
 
 
 @dataclass(frozen=True, eq=False)

@@ -206,7 +206,7 @@ class _Stick:
             if name not in READ:
                 raise card.error(
                     f"unknown card {name}{did_you_mean(name, READ | IGNORED)} "
-                    "(docs/CASE_FILE.md lists the cards read)"
+                    "(docs/NASTRAN.md lists the cards read)"
                 )
             if name == "GRDSET":
                 grdset = card

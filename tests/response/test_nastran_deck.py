@@ -31,7 +31,7 @@ def test_mystran_gives_the_system_frequencies(tmp_path, name, law):
     deck.write_text(nastran_deck(case, law).text)
     theirs, ours = mystran_frequencies(deck), system_hz(case, law)
     assert theirs.size == ours.size
-    assert abs(theirs[0]) < 1e-6 * ours[1]
+    assert (theirs[0] / ours[1]) ** 2 < 1e-8  # the rigid roll: an eigenvalue at round-off
     np.testing.assert_allclose(theirs[1:], ours[1:], rtol=1e-6)  # the F06 prints 7 digits
 
 
@@ -42,14 +42,14 @@ def test_round_trip_gives_the_same_vehicle(tmp_path):
     path.write_text(nastran_deck(case, "rigid").text)
     back = read_stick(path, "x", DeckUnits(1.0, 1.0)).vehicle
     loaded = case.system.rigid_vehicle()
-    np.testing.assert_allclose(back.inertias, loaded.inertias, rtol=1e-9)  # ten digits written
+    np.testing.assert_allclose(back.inertias, loaded.inertias, rtol=1e-11)  # twelve digits written
     from scipy import linalg
 
     def hz(v):
         omega2 = linalg.eigh(v.stiffness_matrix(), v.mass_matrix(), eigvals_only=True)
         return np.sqrt(np.clip(omega2, 0, None))
 
-    np.testing.assert_allclose(hz(back)[1:], hz(loaded)[1:], rtol=1e-9)
+    np.testing.assert_allclose(hz(back)[1:], hz(loaded)[1:], rtol=1e-11)
 
 
 def test_the_continuum_superelement_in_dmig(tmp_path):
