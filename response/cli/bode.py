@@ -29,17 +29,7 @@ def register(p) -> None:
     )
     p.add_argument("--input", default=None, help="input signal: the case's default torque, or a port input")
     options.add_assumption(p, required=False, repeat=True)
-    p.add_argument(
-        "--frequency-range",
-        nargs=2,
-        metavar=("LOW", "HIGH"),
-        default=None,
-        help="frequency band, e.g. 1 300 (Hz) or '0.5 Hz' '2 kHz' or '10 rad/s' '1000 rad/s' (read by kind; "
-        "default: half the lowest to 1.5 times the eighth system frequency)",
-    )
-    p.add_argument(
-        "--points", type=options.positive_int, default=400, help="number of frequencies (default 400)"
-    )
+    options.add_frequency_band(p)
     options.add_figure(p, what="the Bode figure")
     p.add_argument("--csv", metavar="FILE", help="write frequency, magnitude and phase per law")
     modeling.add_model_options(p, statespace=True)

@@ -35,17 +35,7 @@ def register(p) -> None:
     p.add_argument(
         "--propellant-modes", type=options.positive_int, default=None, help="modes per slice or of the grain"
     )
-    p.add_argument(
-        "--frequency-range",
-        nargs=2,
-        metavar=("LOW", "HIGH"),
-        default=None,
-        help="SOL 111's band, e.g. 1 300 (Hz) or '10 rad/s' '1000 rad/s' (default: half the lowest to 1.5 "
-        "times the eighth system frequency)",
-    )
-    p.add_argument(
-        "--points", type=options.positive_int, default=400, help="SOL 111 frequencies (default 400)"
-    )
+    options.add_frequency_band(p, "SOL 111's band")
     options.add_chug(p)
     modeling.add_temperature(p)
     p.set_defaults(run=run)
@@ -62,16 +52,18 @@ def run(args) -> int:
             "--chug-frequency" if key == "frequency" else f"--{key.replace('_', '-')}",
             "sets the chug of SOL 112 only",
         )
-    if args.sol != 111 and args.frequency_range is not None:
-        options.refuse("--frequency-range", "sets the band of SOL 111 only")
+    for flag, given_here in (
+        ("--frequency-range", args.frequency_range is not None),
+        ("--points", args.points != 400),
+    ):
+        if args.sol != 111 and given_here:
+            options.refuse(flag, "sets the band of SOL 111 only")
     band = None
     if args.frequency_range is not None:
         low, high = (
             options.quantity(v, "Hz", "--frequency-range", positive=True) for v in args.frequency_range
         )
-        band = (low, high, args.points)
-    elif args.points != 400:
-        band = None if args.sol != 111 else (None, None, args.points)
+        band = (low, high)
     values = case.chug | given
     run_keys = {k: values.pop(k) for k in ("duration", "step") if k in values}
     deck = nastran_deck(

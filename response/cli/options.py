@@ -148,6 +148,19 @@ def chug_options(args: argparse.Namespace) -> dict[str, float]:
     return values
 
 
+def add_frequency_band(p: argparse.ArgumentParser, what: str = "frequency band") -> None:
+    """``--frequency-range LOW HIGH`` (read by kind) and ``--points`` (Bode plots and SOL 111 decks)."""
+    p.add_argument(
+        "--frequency-range",
+        nargs=2,
+        metavar=("LOW", "HIGH"),
+        default=None,
+        help=f"{what}, e.g. 1 300 (Hz) or '0.5 Hz' '2 kHz' or '10 rad/s' '1000 rad/s' (read by kind; "
+        "default: half the lowest to 1.5 times the eighth system frequency)",
+    )
+    p.add_argument("--points", type=positive_int, default=400, help="number of frequencies (default 400)")
+
+
 def add_out(p: argparse.ArgumentParser, default: str) -> None:
     p.add_argument("-o", "--out", metavar="DIR", help=f"output folder (default {default})")
     p.add_argument("--force", action="store_true", help="replace a non-empty folder not created by lvtorsion")

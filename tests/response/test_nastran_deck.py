@@ -98,10 +98,18 @@ def test_command_writes_the_deck_and_refuses_what_it_cannot(tmp_path, capsys):
     out = tmp_path / "deck.bdf"
     code, _, err = run(capsys, "nastran", MINIMAL, "--assumption", "rigid", "-o", str(out))
     assert code == 0 and "SOL 103" in out.read_text() and "wrote" in err
+    band = ["--sol", "111", "--frequency-range", "10 Hz", "300 rad/s", "--points", "50"]
+    code, _, err = run(capsys, "nastran", MINIMAL, "--assumption", "elastic", *band, "-o", str(out))
+    from modal_model.nastran.bulk import read_deck
+
+    freq = next(c for c in read_deck(out).cards if c.name == "FREQ2")
+    assert code == 0 and freq.real(2, "F2") == pytest.approx(300 / (2 * np.pi), rel=1e-11)
+    assert freq.integer(3, "NF") == 49
     for argv, message in [
         (["--assumption", "prony", "--sol", "103"], "no real modes"),
         (["--assumption", "elastic", "--chug-frequency", "40 Hz"], "--chug-frequency: sets the chug"),
         (["--assumption", "elastic", "--frequency-range", "1", "10"], "SOL 111 only"),
+        (["--assumption", "elastic", "--points", "50"], "--points: sets the band of SOL 111 only"),
     ]:
         bad = tmp_path / "bad.bdf"
         code, _, err = run(capsys, "nastran", "atlas-fire", *argv, "-o", str(bad))
