@@ -124,12 +124,43 @@ class CoupledModel:
         return self.momentum if self.momentum is not None else sum(s.momentum for s in self.slices)
 
 
-def vehicle_coordinates(vehicle: TorsionVehicle, count: int | None) -> np.ndarray:
-    """T_v (n_stations, n_v): the identity for all stations, else the lowest `count` free-free modes."""
+@dataclass(frozen=True)
+class VehicleBasis:
+    """The vehicle's lowest `modes` free-free modes and, for each station of `static_at`, the static shape
+    of a unit torque there balanced by the rigid roll's inertia relief, M-orthogonal to the modes: the
+    residual flexibility the truncated modes had where forces enter (modal truncation augmentation), so
+    the quasi-static response at those stations stays exact.
+    """
+
+    modes: int
+    static_at: tuple[str, ...] = ()
+
+
+def vehicle_coordinates(vehicle: TorsionVehicle, count: int | VehicleBasis | None) -> np.ndarray:
+    """T_v (n_stations, n_v): the identity for all stations, else the lowest `count` free-free modes (with
+    a :class:`VehicleBasis`, its static shapes too)."""
     n = len(vehicle.stations)
     if count is None:
         return np.eye(n)
-    return vehicle_modes(vehicle, count).shapes.T  # validates count
+    if not isinstance(count, VehicleBasis):
+        return vehicle_modes(vehicle, count).shapes.T  # validates count
+    shapes = vehicle_modes(vehicle, count.modes).shapes.T
+    m, k = vehicle.inertias, vehicle.stiffness_matrix()
+    total = m.sum()
+    index = vehicle.index
+    # K + m mᵀ / J is positive definite; for a self-equilibrated f its solution is K⁺ f with mᵀu = 0.
+    regular = k + np.outer(m, m) / total * (np.abs(k).max() / m.max())
+    columns = [shapes]
+    for station in dict.fromkeys(count.static_at):
+        force = -m / total
+        force[index[station]] += 1.0
+        u = linalg.solve(regular, force, assume_a="pos")
+        before = np.sqrt(u @ (m * u))
+        basis = np.hstack(columns)
+        u -= basis @ np.linalg.solve(basis.T @ (m[:, None] * basis), basis.T @ (m * u))
+        if np.sqrt(u @ (m * u)) > 1e-8 * before:  # else the modes already hold it
+            columns.append((u / np.abs(u).max())[:, None])
+    return np.hstack(columns)
 
 
 def place_block(rows: int, columns: int, offset: int, block: np.ndarray) -> np.ndarray:

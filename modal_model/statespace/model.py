@@ -29,6 +29,7 @@ exactly zero where no input acts at the output's station.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -85,6 +86,30 @@ class SecondOrderModel:
         return self.coupled.relaxation
 
 
+#: Above this many stations a vehicle given with all its stations enters the state space as its modes below
+#: ten times its eighth elastic frequency (at least 40) plus static shapes where forces enter: the balanced
+#: reduction's cost grows with the cube of the states (a 2,000-grid stick: 534 s, against 12 s).
+MANY_STATIONS = 300
+
+
+def vehicle_basis(system: PropellantVehicle, signals: Signals, count: int | None):
+    """The vehicle coordinates of the state space: `count` as given, or for a vehicle of more than
+    :data:`MANY_STATIONS` stations given without one, a
+    :class:`~modal_model.coupled.coupled_model.VehicleBasis`: its lowest modes up to ten times its eighth
+    elastic frequency (at least 40) and the static shapes of a torque at each input and attachment station,
+    which keep the quasi-static response there exact (docs/VALIDATION.md, section 14)."""
+    from ..coupled.coupled_model import VehicleBasis
+
+    loaded = system.rigid_vehicle()
+    n = len(loaded.stations)
+    if count is not None or n <= MANY_STATIONS:
+        return count
+    omega2 = linalg.eigh(loaded.stiffness_matrix(), loaded.mass_matrix(), eigvals_only=True)
+    modes = min(n, max(40, int(np.sum(omega2 <= 100.0 * omega2[min(8, n - 1)]))))
+    stations = (*signals.inputs.values(), *(a.station for a in system.attachments))
+    return VehicleBasis(modes, tuple(stations))
+
+
 def second_order_model(
     system: PropellantVehicle,
     assumption: str,
@@ -105,9 +130,15 @@ def second_order_model(
         assumption,
         basis,
         propellant_modes=propellant_modes,
-        vehicle_modes_count=vehicle_modes_count,
+        vehicle_modes_count=(chosen := vehicle_basis(system, signals, vehicle_modes_count)),
         damping=damping,
     )
+    if chosen is not vehicle_modes_count:  # said in every record: the model is not the one asked for
+        note = (
+            f"{chosen.modes} vehicle modes + static shapes at {', '.join(dict.fromkeys(chosen.static_at))} "
+            f"(automatic above {MANY_STATIONS} stations; --vehicle-modes to choose)"
+        )
+        model = dataclasses.replace(model, settings=model.settings | {"vehicle_basis": note})
     force = np.stack([model.vehicle[index[s]] for s in signals.inputs.values()], axis=1)
     sections = vehicle_sections(system.vehicle, damping) if signals.section_torques else ()
     outputs = tuple(model_outputs(signals, [a.station for a in system.attachments], sections))

@@ -47,7 +47,9 @@ def add_model_options(p: argparse.ArgumentParser, *, statespace: bool) -> None:
         "--vehicle-modes",
         type=positive_int,
         default=None,
-        help="vehicle modes (default: all, which represents the lumped vehicle exactly; the report used 12)",
+        help="vehicle modes (default: all, which represents the lumped vehicle exactly; the report used 12); "
+        "a state space of a vehicle above 300 stations takes by default its modes below ten times its eighth "
+        "elastic frequency plus static shapes where forces enter (within 1e-6 over the band)",
     )
     add_temperature(p)
     if not statespace:
