@@ -1,7 +1,7 @@
 """The coupled model written as a NASTRAN deck: SOL 103 (modes), 111 (modal frequency response to a unit
 torque at the input station) or 112 (the chug transient), for any NASTRAN-family solver.
 
-What goes in (SI throughout: kg, m, s, N; every card in large field, twelve significant digits):
+What goes in (SI throughout: kg, m, s, N; every card in large field, thirteen significant digits):
 
 * the vehicle as its torsion stick: one GRID per station on the axis (x) with every component but the roll
   fixed (PS 12356), CONM2 roll inertias, CELAS2 springs; a vehicle read from a deck keeps its grid ids. Its
@@ -38,13 +38,28 @@ _ROLL, _FIXED = "4", "12356"
 
 
 def large(name: str, fields: list) -> list[str]:
-    """One card in large field: ``NAME*`` and four 16-character fields a line, ``*`` continuations."""
+    """One card in large field: ``NAME*`` and four 16-character fields a line, ``*`` continuations (their
+    markers matched by :func:`with_markers`)."""
     text = [_field(v) for v in fields]
     lines = []
     for start in range(0, max(len(text), 1), 4):
         head = f"{name}*" if start == 0 else "*"
         lines.append(head.ljust(8) + "".join(t.rjust(16) for t in text[start : start + 4]))
     return lines
+
+
+def with_markers(lines: list[str]) -> list[str]:
+    """Every continuation named: field 10 of a line and field 1 of the next carry the same ``*<n>`` (the
+    solvers that sort the bulk data, NASTRAN-95 among them, need them; the others accept them)."""
+    out = list(lines)
+    count = 0
+    for k in range(len(out) - 1):
+        if out[k + 1].startswith("*") and not out[k].startswith("$"):
+            count += 1
+            marker = f"*{count:X}"
+            out[k] = out[k].ljust(72) + marker
+            out[k + 1] = marker.ljust(8) + out[k + 1][8:]
+    return out
 
 
 def _field(value) -> str:
@@ -56,8 +71,8 @@ def _field(value) -> str:
 
 
 def _real(value: float) -> str:
-    """The most digits a 16-character field holds: NASTRAN's exponent without the E (``1.23456789012+6``)."""
-    for decimals in range(11, 0, -1):
+    """The most digits a 16-character field holds: NASTRAN's exponent without the E (``1.234567890123+6``)."""
+    for decimals in range(12, 0, -1):
         mantissa, exponent = f"{value:.{decimals}E}".split("E")
         text = f"{mantissa}{int(exponent):+d}"
         if len(text) <= 16:
@@ -335,7 +350,7 @@ def _assemble_text(case, settings, grids, sol, control, matrices, bulk) -> str:
         *control,
         *(f"{key} = {', '.join(names)}" for key, names in matrices.items() if key != "grids"),
         "BEGIN BULK",
-        *bulk,
+        *with_markers(bulk),
         "ENDDATA",
     ]
     return "\n".join(lines) + "\n"

@@ -23,7 +23,13 @@ def system_hz(case, law):
 
 @pytest.mark.parametrize(
     ("name", "law"),
-    [("atlas-fire", "elastic"), ("atlas-fire", "viscoelastic"), ("atlas-fire", "rigid"), (MINIMAL, "rigid")],
+    [
+        ("atlas-fire", "elastic"),
+        ("atlas-fire", "viscoelastic"),
+        ("atlas-fire", "rigid"),
+        (MINIMAL, "elastic"),
+        (MINIMAL, "rigid"),
+    ],
 )
 def test_mystran_gives_the_system_frequencies(tmp_path, name, law):
     case = load_case(name)
@@ -42,14 +48,14 @@ def test_round_trip_gives_the_same_vehicle(tmp_path):
     path.write_text(nastran_deck(case, "rigid").text)
     back = read_stick(path, "x", DeckUnits(1.0, 1.0)).vehicle
     loaded = case.system.rigid_vehicle()
-    np.testing.assert_allclose(back.inertias, loaded.inertias, rtol=1e-11)  # twelve digits written
+    np.testing.assert_allclose(back.inertias, loaded.inertias, rtol=1e-12)  # thirteen digits written
     from scipy import linalg
 
     def hz(v):
         omega2 = linalg.eigh(v.stiffness_matrix(), v.mass_matrix(), eigvals_only=True)
         return np.sqrt(np.clip(omega2, 0, None))
 
-    np.testing.assert_allclose(hz(back)[1:], hz(loaded)[1:], rtol=1e-11)
+    np.testing.assert_allclose(hz(back)[1:], hz(loaded)[1:], rtol=1e-12)
 
 
 def test_the_continuum_superelement_in_dmig(tmp_path):

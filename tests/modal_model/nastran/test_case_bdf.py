@@ -70,3 +70,27 @@ def test_a_bad_card_stops_the_command_with_one_line(tmp_path, capsys):
     code, out, err = run(capsys, "case", str(path))
     assert code == 2 and out == ""
     assert err.strip().count("\n") == 0 and "CBUSH 77 (stick_vehicle.bdf:44)" in err, err
+
+
+def test_a_rigid_propellant_on_a_grid_equals_mystran_with_its_inertia_added(tmp_path):
+    """A hand-written deck as a case's vehicle, the propellant rigid at grid 3: the system's frequencies
+    equal MYSTRAN's on the same deck with the propellant's polar inertia added to grid 3's CONM2."""
+    import numpy as np
+
+    from modal_model.coupled.assembly import assemble, undamped_modes
+    from tests.modal_model.nastran.test_stick import BASE, ELEMENTS
+    from tests.nastran_tools import mystran_frequencies, write_deck
+
+    bulk = BASE + ELEMENTS["CBAR/PBAR"]
+    write_deck(tmp_path / "stick.bdf", bulk, 4)
+    case_text = EXAMPLE.read_text()
+    case_text = case_text.replace('"stick_vehicle.bdf"', '"stick.bdf"').replace('"in"', '"m"')
+    case_text = case_text.replace('"lbf*s**2/in"', '"kg"').replace('"40"', '"3"').replace('"10"', '"1"')
+    (tmp_path / "case.toml").write_text(case_text)
+    case = load_case(tmp_path / "case.toml")
+    j_p = case.propellant.polar_inertia
+    omega, _ = undamped_modes(assemble(case.system, "rigid", "fixed-interface"))
+    loaded = bulk.replace("CONM2,13,3,,1.,,,,,\n,20.", f"CONM2,13,3,,1.,,,,,\n,{20.0 + j_p:.12g}")
+    assert loaded != bulk
+    theirs = mystran_frequencies(write_deck(tmp_path / "loaded.bdf", loaded, 4))
+    np.testing.assert_allclose(theirs[1:], omega[1:] / (2 * np.pi), rtol=1e-6)
