@@ -58,8 +58,9 @@ def test_round_trip_gives_the_same_vehicle(tmp_path):
     np.testing.assert_allclose(hz(back)[1:], hz(loaded)[1:], rtol=1e-12)
 
 
-def test_the_continuum_superelement_in_dmig(tmp_path):
-    case = load_case("atlas-fire").with_coupling_model("continuum")
+@pytest.mark.parametrize(("name", "grain"), [("atlas-fire", "continuum"), ("atlas-fire-star", "solid")])
+def test_the_grain_superelement_in_dmig(tmp_path, name, grain):
+    case = load_case(name).with_coupling_model(grain)
     path = tmp_path / "grain.bdf"
     path.write_text(nastran_deck(case, "elastic").text)
     assert "K2GG = KPROP" in path.read_text()
