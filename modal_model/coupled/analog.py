@@ -10,8 +10,8 @@ any number of modes (the residual vector is one more such mode). Damping per mod
 the Prony law map the same way, as dampers and springs between y_n and θ scaled by (L_n / μ_n)².
 
 This is what a NASTRAN deck, a multibody code or a GN&C simulation takes: inertias, springs and dampers.
-The continuum and solid grains' modes couple several stations and have no such analog (their
-superelement goes as matrices).
+The continuum and solid grains' modes couple several stations and have no such analog: their form is the
+Craig–Bampton one at the attachment stations (:class:`GrainAnalog`), said as such.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy import linalg
 
 from ..errors import InputError
 from .assembly import assemble
@@ -64,6 +65,31 @@ class ModeAnalog:
         )
 
 
+@dataclass(frozen=True)
+class SliceAnalog:
+    """One slice's analog: the residual inertia rigidly on its station and one oscillator per mode; the
+    residual and the oscillators' inertias sum to the slice's polar inertia."""
+
+    station: str
+    slice_inertia: float
+    residual_inertia: float
+    oscillators: tuple[ModeAnalog, ...]
+
+    def dynamic_stiffness(self, omega: np.ndarray, *, dashpots: bool = True) -> np.ndarray:
+        """Z(ω) [N·m/rad]: the torque that turns the station by a unit harmonic rotation against the slice,
+        −ω² J_res − Σ ω² m_n k_n(ω) / (k_n(ω) − ω² m_n) (the sign of
+        :func:`modal_model.statespace.dynamic_stiffness.bonded_slice`); `dashpots` False leaves the modes'
+        ratio damping out (the material's own loss, the Prony branches, stays)."""
+        omega = np.asarray(omega, dtype=float)
+        total = -(omega**2) * self.residual_inertia + 0j
+        for mode in self.oscillators:
+            if not dashpots:
+                mode = ModeAnalog(mode.station, mode.inertia, mode.stiffness, 0.0, mode.branches)
+            k = mode.dynamic_stiffness(omega)
+            total -= omega**2 * mode.inertia * k / (k - omega**2 * mode.inertia)
+        return total
+
+
 @dataclass(frozen=True, eq=False)
 class MechanicalAnalog:
     """The coupled system as inertias, springs and dampers (result object).
@@ -78,6 +104,8 @@ class MechanicalAnalog:
     vehicle_stiffness, vehicle_damping : numpy.ndarray
         The vehicle's matrices on its stations (its springs; its dampers and modal damping).
     modes : tuple of ModeAnalog
+    slice_inertia : dict
+        Station -> the polar inertia of the propellant bonded there [kg·m²].
     settings : dict
         What produced it.
     """
@@ -88,7 +116,17 @@ class MechanicalAnalog:
     vehicle_stiffness: np.ndarray
     vehicle_damping: np.ndarray
     modes: tuple[ModeAnalog, ...] = ()
+    slice_inertia: dict[str, float] = field(default_factory=dict)
     settings: dict = field(default_factory=dict)
+
+    def slices(self) -> list[SliceAnalog]:
+        """The table a GN&C model is sized from: per station with propellant, its residual and oscillators."""
+        out = []
+        for station, inertia in self.slice_inertia.items():
+            modes = tuple(m for m in self.modes if m.station == station)
+            residual = inertia - sum(m.inertia for m in modes)
+            out.append(SliceAnalog(station, inertia, residual, modes))
+        return out
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, K, C in coordinates [station rotations; each mode's y_n] (the branches left out)."""
@@ -108,30 +146,66 @@ class MechanicalAnalog:
         return m, k, c
 
 
+@dataclass(frozen=True, eq=False)
+class GrainAnalog:
+    """A continuum or solid grain's multi-station form (result object): it has no inertias on springs,
+    because each of its fixed-interface modes couples several stations. Kinetic energy
+    ½ θ̇ᵀ M_s θ̇ + Σ_n θ̇ᵀ l_n q̇_n + ½ Σ q̇_n², strain energy ½ θᵀ K_s θ + ½ Σ ω_n² q_n² (q_n mass-normalized).
+
+    Attributes
+    ----------
+    law : str
+    stations : tuple of str
+        The attachment stations (the grain's interface).
+    static_inertia, static_stiffness : numpy.ndarray
+        M_s, K_s: the grain moving with its stations (constraint modes) [kg·m², N·m/rad].
+    frequency : numpy.ndarray
+        ω_n [rad/s] of the grain's modes with its interface held.
+    participation : numpy.ndarray
+        l_n, shape (modes, stations) [kg^½·m]: each mode's effective inertia matrix is l_n l_nᵀ.
+    settings : dict
+    """
+
+    law: str
+    stations: tuple[str, ...]
+    static_inertia: np.ndarray
+    static_stiffness: np.ndarray
+    frequency: np.ndarray
+    participation: np.ndarray
+    settings: dict = field(default_factory=dict)
+
+    def effective_inertia(self, mode: int) -> np.ndarray:
+        return np.outer(self.participation[mode], self.participation[mode])
+
+    def dynamic_stiffness(self, omega: float) -> np.ndarray:
+        """Z(ω) (stations × stations): K_s − ω² M_s − ω⁴ Σ l_n l_nᵀ / (ω_n² − ω²)."""
+        w2 = float(omega) ** 2
+        z = self.static_stiffness - w2 * self.static_inertia
+        weights = w2**2 / (self.frequency**2 - w2)
+        return z - np.einsum("n,ni,nj->ij", weights, self.participation, self.participation)
+
+
 def mechanical_analog(
     system: PropellantVehicle,
     assumption: str,
     *,
     propellant_modes: int | None = None,
     damping: Damping | None = None,
-) -> MechanicalAnalog:
-    """The equivalent mechanical model of `system` under one law (slices in the fixed-interface basis, the
-    vehicle at all its stations).
-
-    Raises
-    ------
-    InputError
-        For a continuum or solid grain (its modes couple several stations: no one-station analog).
-    """
-    if system.coupling_model != "slices":
-        raise InputError(
-            "coupling.model",
-            f"the {system.coupling_model} grain's modes couple several stations: it has no mechanical analog "
-            "of inertias on springs (write it as its superelement matrices instead)",
-        )
+    residual: bool = False,
+) -> MechanicalAnalog | GrainAnalog:
+    """The equivalent mechanical model of `system` under one law: slices in the fixed-interface basis (their
+    exact modes; with `residual`, the basis's residual vector as one more oscillator), the vehicle at all
+    its stations; a continuum or solid grain as its multi-station form (:class:`GrainAnalog`)."""
     model = assemble(
-        system, assumption, "fixed-interface", propellant_modes=propellant_modes, damping=damping
+        system,
+        assumption,
+        "fixed-interface",
+        propellant_modes=propellant_modes,
+        damping=damping,
+        residual=residual,
     )
+    if system.coupling_model != "slices":
+        return grain_analog(model, system)
     return analog_of(model, system)
 
 
@@ -158,6 +232,9 @@ def analog_of(model: CoupledModel, system: PropellantVehicle) -> MechanicalAnalo
                 branches=branches,
             )
         )
+    shares: dict[str, float] = {}
+    for attachment, cylinder in zip(system.attachments, system.slices, strict=True):
+        shares[attachment.station] = shares.get(attachment.station, 0.0) + cylinder.polar_inertia
     return MechanicalAnalog(
         law=model.assumption,
         stations=names,
@@ -165,5 +242,30 @@ def analog_of(model: CoupledModel, system: PropellantVehicle) -> MechanicalAnalo
         vehicle_stiffness=stiffness[:n, :n].copy(),
         vehicle_damping=damping[:n, :n].copy(),
         modes=tuple(modes),
+        slice_inertia=shares,
+        settings=dict(model.settings) | {"assumption": model.assumption},
+    )
+
+
+def grain_analog(model: CoupledModel, system: PropellantVehicle) -> GrainAnalog:
+    """The grain's Craig–Bampton form at its attachment stations, its modal block diagonalized."""
+    names = system.vehicle.names
+    n = len(names)
+    if not np.allclose(model.vehicle, np.eye(n, model.size)):
+        raise InputError("--vehicle-modes", "the grain's form needs the vehicle at all its stations")
+    bare = system.vehicle
+    stations = tuple(dict.fromkeys(a.station for a in system.attachments))
+    at = [names.index(s) for s in stations]
+    grain_mass = model.mass[:n, :n] - bare.mass_matrix()
+    grain_stiffness = model.stiffness[:n, :n] - bare.stiffness_matrix()
+    omega2, shapes = linalg.eigh(model.stiffness[n:, n:], model.mass[n:, n:])
+    participation = shapes.T @ model.mass[n:, :n][:, at]
+    return GrainAnalog(
+        law=model.assumption,
+        stations=stations,
+        static_inertia=grain_mass[np.ix_(at, at)],
+        static_stiffness=grain_stiffness[np.ix_(at, at)],
+        frequency=np.sqrt(np.clip(omega2, 0.0, None)),
+        participation=participation,
         settings=dict(model.settings) | {"assumption": model.assumption},
     )

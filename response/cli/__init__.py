@@ -30,6 +30,7 @@ COMMANDS = {
     "fmu": "export the state-space model as an FMU (FMI 2.0 or 3.0)",
     "compare": "the main job: booster-chug response compared across propellant laws",
     "dispersion": "Monte Carlo study of the chug response (Dask): percentiles, worst case, sensitivities",
+    "analog": "the propellant's equivalent mechanical model: residual inertia and one oscillator per mode",
     "nastran": "write the coupled model as a NASTRAN deck (SOL 103 modes, 111 frequency response, 112 chug)",
 }
 

@@ -406,3 +406,31 @@ def plot_torque_diagram(diagrams: list, path: str | Path, title: str = "") -> Pa
     axes[-1, 0].set_xlabel("vehicle station x [m]  (each bar spans its section's two stations)")
     fig.suptitle(_title(title or "Torque diagram"), fontsize=10)
     return _save(fig, path, 110)
+
+
+def plot_analog(answer, frequency_hz: np.ndarray, path: str | Path) -> Path:
+    """Each slice's driving-point dynamic stiffness as an apparent inertia, |Z(ω)| / (ω² J_p) (1: the slice
+    turning rigidly with its station), the analog's against the exact bonded annulus."""
+    curves = answer.driving_point(frequency_hz)
+    inertia = {s.station: s.slice_inertia for s in answer.analog.slices()}
+    omega2 = (2 * np.pi * np.asarray(frequency_hz)) ** 2
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    law_color = color(answer.assumption)
+    for k, (station, analog, exact) in enumerate(curves):
+        scale = omega2 * inertia[station]
+        if exact is not None:
+            ax.semilogx(frequency_hz, np.abs(exact) / scale, color="0.6", lw=3.5,
+                        label="exact bonded annulus (Bessel)" if k == 0 else None)  # fmt: skip
+        ax.semilogx(frequency_hz, np.abs(analog) / scale, lw=1.2, color=law_color, alpha=1.0 - 0.2 * k,
+                    label=f"analog, station {station}")  # fmt: skip
+    ax.set_yscale("log")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("|Z| / (ω² J_p): apparent inertia of the slice [-]")
+    modes = len(answer.analog.slices()[0].oscillators) if curves else 0
+    ax.set_title(
+        _title(f"Mechanical analog, {answer.assumption}: {modes} modes a slice (dashpots left out)", 70)
+    )
+    ax.legend(fontsize=8)
+    _plain_log_axis(ax.xaxis)
+    ax.grid(True, which="both", alpha=0.3)
+    return _save(fig, path, 130)
