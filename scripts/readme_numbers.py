@@ -13,7 +13,7 @@ from pathlib import Path
 from modal_model import load_case
 from response.compare import Settings, run_comparison
 from response.report.comparison import summary, write_outputs
-from response.report.demo_numbers import demo_block, orders_block, replace_block
+from response.report.demo_numbers import analog_block, demo_block, orders_block, replace_block
 from response.signals import Chug
 from response.threads import limit_native_threads
 
@@ -25,7 +25,8 @@ if __name__ == "__main__":
     text = replace_block(
         readme.read_text(encoding="utf-8"), "demo-numbers", demo_block(comparison, summary(comparison))
     )
-    readme.write_text(replace_block(text, "model-orders", orders_block(case)), encoding="utf-8")
+    text = replace_block(text, "model-orders", orders_block(case))
+    readme.write_text(replace_block(text, "analog-table", analog_block(case)), encoding="utf-8")
     figures = readme.parent / "docs" / "figures"
     with tempfile.TemporaryDirectory() as folder:
         out = write_outputs(comparison, Path(folder) / "demo")

@@ -11,7 +11,7 @@ import pytest
 from modal_model import load_case
 from response.compare import Settings, run_comparison
 from response.report.comparison import summary
-from response.report.demo_numbers import block, demo_block, orders_block
+from response.report.demo_numbers import analog_block, block, demo_block, orders_block
 from response.signals import Chug
 
 README = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
@@ -28,7 +28,11 @@ def test_the_generated_blocks_are_a_fresh_run_s():
     (scripts/readme_numbers.py writes them)."""
     case = load_case("atlas-fire")
     comparison = run_comparison(case, Chug(), Settings())
-    fresh = {"demo-numbers": demo_block(comparison, summary(comparison)), "model-orders": orders_block(case)}
+    fresh = {
+        "demo-numbers": demo_block(comparison, summary(comparison)),
+        "model-orders": orders_block(case),
+        "analog-table": analog_block(case),
+    }
     for name, text in fresh.items():
         assert block(README, name) == text, f"README's {name} is out of date: run scripts/readme_numbers.py"
 
