@@ -49,26 +49,28 @@ class Card:
         return InputError(f"{self.label} ({self.where})", message)
 
     def integer(self, k: int, meaning: str, default: int | None = None) -> int:
-        text = self.field(k)
-        if not text:
-            if default is None:
-                raise self.error(f"field {k + 2} ({meaning}) is blank; an integer is required")
-            return default
-        try:
-            return int(text)
-        except ValueError:
-            raise self.error(f"field {k + 2} ({meaning}) must be an integer; got {text!r}") from None
+        return self._value(k, meaning, default, _integer, "an integer")
 
     def real(self, k: int, meaning: str, default: float | None = None) -> float:
+        return self._value(k, meaning, default, read_real, "a number")
+
+    def _value(self, k: int, meaning: str, default, parse, kind: str):
         text = self.field(k)
         if not text:
             if default is None:
-                raise self.error(f"field {k + 2} ({meaning}) is blank; a number is required")
+                raise self.error(f"field {k + 2} ({meaning}) is blank; {kind} is required")
             return default
-        value = read_real(text)
+        value = parse(text)
         if value is None:
-            raise self.error(f"field {k + 2} ({meaning}) must be a number; got {text!r}")
+            raise self.error(f"field {k + 2} ({meaning}) must be {kind}; got {text!r}")
         return value
+
+
+def _integer(text: str) -> int | None:
+    try:
+        return int(text)
+    except ValueError:
+        return None
 
 
 def read_real(text: str) -> float | None:
