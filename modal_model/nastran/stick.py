@@ -505,6 +505,7 @@ def _assemble(stick: _Stick, units: DeckUnits, source: str, axis: str) -> StickM
         for card in by.get(name, {}).values():
             ends = stick.pair(card, 2, 3, 4, 5)
             if ends is None:
+                stick.ignored[f"{name} (not on the roll)"] += 1
                 continue
             if name.endswith("2"):
                 value = card.real(1, "K" if name == "CELAS2" else "B")
@@ -521,6 +522,8 @@ def _assemble(stick: _Stick, units: DeckUnits, source: str, axis: str) -> StickM
             ga, gb, value = stick.torsion(card)
             if value:
                 (dampers if name == "CVISC" else springs).append((ga, gb, value, card))
+            else:
+                stick.ignored[f"{name} (no torsion constant or CR)"] += 1
     station_of, merged = _rigid_groups(stick)
     return _vehicle(stick, units, source, axis, inertia, springs, dampers, station_of, merged)
 
