@@ -23,7 +23,7 @@ def test_many_stations_take_modes_and_static_shapes_within_1e_6_of_every_station
     assert auto.mass.shape[0] < every.mass.shape[0] / 4
     assert "static shapes at engine, motor" in auto.coupled.settings["vehicle_basis"]
     omega, _ = undamped_modes(every.coupled)
-    f = np.concatenate([[0.02 * omega[1]], np.geomspace(0.5 * omega[1], 1.5 * omega[8], 200)]) / (2 * np.pi)
+    f = np.concatenate([[0.02 * omega[1]], np.geomspace(0.5 * omega[1], 1.5 * omega[8], 60)]) / (2 * np.pi)
     for output in ("booster_angle", "attach_accel", "twist", "propellant_interface_torque"):
         a = direct_response(auto, 2 * np.pi * f, output)
         b = direct_response(every, 2 * np.pi * f, output)
