@@ -226,3 +226,23 @@ def test_excluding_the_rigid_roll_leaves_loads_and_removes_exactly_the_rigid_bod
 def test_bad_rigid_roll_option():
     with pytest.raises(InputError, match="rigid_roll"):
         full_model(ATLAS, "elastic", rigid_roll="drop")
+
+
+def test_the_prony_state_space_is_affine_in_the_inverse_shift_factor():
+    """Temperature moves only the Maxwell branches' relaxation times (τ_i a_T): the full state space is
+    A0 + A_p / a_T with B, C, D unchanged, exactly (what a model tunable in temperature can rely on)."""
+    from modal_model import load_case
+    from modal_model.models import full_statespace
+
+    case = load_case("atlas-fire")
+    wlf = case.materials.prony.wlf
+    temperatures = (233.15, 333.15, 271.0)
+    systems = [full_statespace(case.with_temperature(t), "prony").ss for t in temperatures]
+    p = [1.0 / wlf.shift(t) for t in temperatures]
+    a = [np.asarray(s.A) for s in systems]
+    slope = (a[0] - a[1]) / (p[0] - p[1])
+    predicted = a[0] + (p[2] - p[0]) * slope
+    assert np.abs(predicted - a[2]).max() <= 1e-12 * np.abs(a[2]).max()
+    assert np.abs(slope).max() > 0
+    for name in ("B", "C", "D"):
+        assert np.array_equal(np.asarray(getattr(systems[0], name)), np.asarray(getattr(systems[2], name)))
