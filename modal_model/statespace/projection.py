@@ -87,36 +87,69 @@ def certify_passive(gram: np.ndarray, h_r: np.ndarray, rate: float = GROWTH_LIMI
     return True
 
 
-def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSpace:
-    """The sample's reduced model (module docstring, points 2, 3 and 5).
-
-    `full`: the sample's full modal model (:func:`modal_model.statespace.model.to_statespace`, whose modal
-    blocks give the structured solves); `points`: ω_j [rad/s]. Stable by construction (the energy metric)
-    up to round-off, which its record's certificate checks without an eigendecomposition (``passive``:
-    its energy grows no faster than :data:`GROWTH_LIMIT`, :func:`certify_passive`); a study's runner falls
-    back to the full model where it does not hold."""
-    import control
-
-    pieces = full.modal  # the blocks only: the full model's first-order matrix is never built
-    b, c, d = pieces.input_matrix(), pieces.c, pieces.d
-    n, n_u = pieces.scale.size, b.shape[1]
-    rigid = [0, n] if pieces.rigid else []
-    elastic = np.setdiff1d(np.arange(b.shape[0]), rigid)
-    points_s = np.concatenate([[0.0], 1j * np.asarray(points, dtype=float)])
-    x = pieces.elastic_resolvent(points_s)  # (points, states, inputs)
+def resolvent_columns(pieces, points: np.ndarray) -> list[np.ndarray]:
+    """The real columns the basis spans: the elastic resolvent at s = 0 and at s = iω_j (`points`)."""
+    n_u = pieces.force.shape[1]
+    x = pieces.elastic_resolvent(np.concatenate([[0.0], 1j * np.asarray(points, dtype=float)]))
     x = np.moveaxis(x, 1, 0).reshape(x.shape[1], -1)
-    columns = [x[:, :n_u].real, x[:, n_u:].real, x[:, n_u:].imag]
-    # an orthonormal basis of their span: QR with column pivoting, |R_jj| revealing the rank (half the
-    # cost of an SVD here; the low log points repeat the static vector, so some columns drop)
+    return [x[:, :n_u].real, x[:, n_u:].real, x[:, n_u:].imag]
+
+
+def orthonormal_basis(columns: list[np.ndarray]) -> np.ndarray:
+    """An orthonormal basis of the columns' span: QR with column pivoting, |R_jj| revealing the rank (half
+    the cost of an SVD here; the low log points repeat the static vector, so some columns drop)."""
     q, r, _ = linalg.qr(np.hstack(columns), mode="economic", pivoting=True, check_finite=False)
     size = np.abs(np.diag(r))
-    v = q[:, size > 1e-11 * size[0]]
-    w = energy_metric(pieces, v)
-    gram = 0.5 * (w.T @ v + v.T @ w)  # Vᵀ Π V, positive definite
-    h_r = w.T @ pieces.elastic_times(v)  # Vᵀ Π A V
-    lower = np.linalg.cholesky(gram)
-    a_r = linalg.cho_solve((lower, True), h_r, check_finite=False)
-    k, r = len(rigid), v.shape[1]
+    return q[:, size > 1e-11 * size[0]]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Projection:
+    """The elastic part projected on V in the energy metric: G = Vᵀ Π V (its Cholesky factor), Vᵀ Π B_e,
+    and C_e V; :meth:`reduced` applies G⁻¹ to Vᵀ Π A_e V for any model of the same metric."""
+
+    v: np.ndarray
+    w: np.ndarray
+    lower: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+
+    @classmethod
+    def of(cls, pieces, v: np.ndarray) -> Projection:
+        w = energy_metric(pieces, v)
+        lower = np.linalg.cholesky(0.5 * (w.T @ v + v.T @ w))  # Vᵀ Π V, positive definite
+        elastic = elastic_states(pieces)
+        b = linalg.cho_solve((lower, True), w.T @ pieces.input_matrix()[elastic], check_finite=False)
+        return cls(v, w, lower, b, pieces.c[:, elastic] @ v)
+
+    def h(self, pieces) -> np.ndarray:
+        """Vᵀ Π A_e V of `pieces` (a model with the same energy metric: the same modes and branches)."""
+        return self.w.T @ pieces.elastic_times(self.v)
+
+    def reduced(self, h: np.ndarray) -> np.ndarray:
+        return linalg.cho_solve((self.lower, True), h, check_finite=False)
+
+    def gram(self) -> np.ndarray:
+        return self.lower @ self.lower.T
+
+
+def elastic_states(pieces) -> np.ndarray:
+    """The indices of the elastic states (all but the rigid roll's pair)."""
+    n = pieces.scale.size
+    rigid = [0, n] if pieces.rigid else []
+    return np.setdiff1d(np.arange(pieces.input_matrix().shape[0]), rigid)
+
+
+def with_elastic_part(full: TorsionStateSpace, projection: Projection, a_r: np.ndarray, record: dict):
+    """`full` with its elastic part replaced by the projected one (the rigid roll's exact double integrator
+    and the feedthrough kept)."""
+    import control
+
+    pieces = full.modal
+    b, c, d = pieces.input_matrix(), pieces.c, pieces.d
+    n = pieces.scale.size
+    rigid = [0, n] if pieces.rigid else []
+    k, r = len(rigid), a_r.shape[0]
     a_new = np.zeros((k + r, k + r))
     if k:
         a_new[0, 1] = pieces.scale[0]  # the rigid roll's exact double integrator (its scale is 1)
@@ -127,24 +160,37 @@ def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSp
     }
     ss = control.ss(
         a_new,
-        np.vstack([b[rigid], linalg.cho_solve((lower, True), w.T @ b[elastic], check_finite=False)]),
-        np.hstack([c[:, rigid], c[:, elastic] @ v]),
+        np.vstack([b[rigid], projection.b]),
+        np.hstack([c[:, rigid], projection.c]),
         d,
         inputs=list(full.input_units),
         outputs=list(full.output_units),
         states=list(state_units),
     )
-    record = {
-        "method": "rational Krylov (structured solves)",
-        "points": int(points.size),
-        "states": k + r,
-        "passive": certify_passive(gram, h_r),
-    }
     return dataclasses.replace(
         full,
         system=ss,
         state_units=state_units,
-        settings=full.settings | {"reduction": record | {"full_states": b.shape[0]}},
+        settings=full.settings | {"reduction": record | {"states": k + r, "full_states": b.shape[0]}},
         coordinates=None,
         modal=None,
     )
+
+
+def krylov_reduce(full: TorsionStateSpace, points: np.ndarray) -> TorsionStateSpace:
+    """The sample's reduced model (module docstring, points 2, 3 and 5).
+
+    `full`: the sample's full modal model (:func:`modal_model.statespace.model.to_statespace`, whose modal
+    blocks give the structured solves); `points`: ω_j [rad/s]. Stable by construction (the energy metric)
+    up to round-off, which its record's certificate checks without an eigendecomposition (``passive``:
+    its energy grows no faster than :data:`GROWTH_LIMIT`, :func:`certify_passive`); a study's runner falls
+    back to the full model where it does not hold."""
+    pieces = full.modal  # the blocks only: the full model's first-order matrix is never built
+    projection = Projection.of(pieces, orthonormal_basis(resolvent_columns(pieces, points)))
+    h_r = projection.h(pieces)
+    record = {
+        "method": "rational Krylov (structured solves)",
+        "points": int(points.size),
+        "passive": certify_passive(projection.gram(), h_r),
+    }
+    return with_elastic_part(full, projection, projection.reduced(h_r), record)

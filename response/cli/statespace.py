@@ -27,11 +27,33 @@ def register(p) -> None:
     p.add_argument(
         "--json", action="store_true", help="print a JSON summary (sizes, poles, what produced it)"
     )
+    p.add_argument(
+        "--tunable",
+        metavar="temperature=LOW..HIGH",
+        help="one reduced model right over a temperature range, e.g. 'temperature=-40 degC..60 degC' "
+        "(prony): its elastic part A0 + A_p / a_T(T), the error measured at held-out temperatures; --npz "
+        "writes A0 and A_p",
+    )
     modeling.add_model_options(p, statespace=True)
     p.set_defaults(run=run)
 
 
+def tunable_range(text: str) -> tuple[float, float]:
+    """``temperature=LOW..HIGH`` -> (low, high) [K]."""
+    from modal_model.units import parse_temperature
+
+    name, _, span = text.partition("=")
+    if name.strip() != "temperature":
+        options.refuse("--tunable", f"only temperature can be tunable here; got {name.strip()!r}")
+    low, sep, high = span.partition("..")
+    if not sep:
+        options.refuse("--tunable", f"give the range as temperature=LOW..HIGH; got {text!r}")
+    return parse_temperature(low.strip(), "--tunable"), parse_temperature(high.strip(), "--tunable")
+
+
 def run(args) -> int:
+    if args.tunable is not None:
+        return run_tunable(args)
     case = modeling.load(args, [args.assumption])
     model = statespace(case, args.assumption, modeling.model_options(args))
     arrays = model.arrays()
@@ -47,3 +69,56 @@ def run(args) -> int:
     summary = statespace_report.summary(case, model)
     print(statespace_report.to_json(summary) if args.json else statespace_report.to_text(summary))
     return 0
+
+
+def run_tunable(args) -> int:
+    """The temperature model (:mod:`modal_model.statespace.parametric`): its size, its measured error, and
+    with --npz its matrices."""
+    import json
+
+    from modal_model.statespace.parametric import temperature_model
+
+    for flag, given in (
+        ("--temperature", args.temperature is not None),
+        ("--reduce", args.reduce is not None),
+        ("--states", args.states is not None),
+        ("--reduce-method", args.reduce_method is not None),
+        ("--mat", args.mat is not None),
+    ):
+        if given:
+            options.refuse(
+                flag, "does not apply with --tunable (the model covers the range; --npz writes it)"
+            )
+    low, high = tunable_range(args.tunable)
+    case = modeling.load(args, [args.assumption])
+    model = temperature_model(case, args.assumption, low, high, options=modeling.model_options(args))
+    reference = model.at(model.reference_temperature)
+    if args.npz:
+        arrays = reference.arrays()
+        with atomic_path(args.npz, "--npz") as tmp:
+            with open(tmp, "wb") as handle:
+                np.savez(
+                    handle,
+                    **arrays,
+                    A0=model.a0,
+                    A_p=model.a_p,
+                    # A is the model at the middle training temperature; at any T its block after the
+                    # rigid roll's states is A0 + A_p / a_T(T), a_T from the WLF constants
+                    rigid_states=np.array(model.states - model.a0.shape[0]),
+                    wlf=np.array([model.wlf.c1, model.wlf.c2, model.wlf.reference_temperature]),
+                    range_K=np.array([low, high]),
+                )
+    data = {"case": case.name, "assumption": args.assumption, "states": model.states} | model.record()
+    if args.json:
+        print(json.dumps(data, indent=2))
+    else:
+        print(
+            f"{case.name}, {args.assumption}: one model of {model.states} states from "
+            f"{low - 273.15:g} to {high - 273.15:g} degC (A = A0 + A_p / a_T); largest error at "
+            f"{len(model.held_out)} held-out temperatures {data['largest_error']:.2e} of each output's peak "
+            f"({CHECK_TEXT})"
+        )
+    return 0
+
+
+CHECK_TEXT = "2-300 Hz, against the full model built at each temperature"

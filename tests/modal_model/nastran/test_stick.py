@@ -180,7 +180,9 @@ def test_other_axes_and_ignored_cards(tmp_path):
     bulk += "CONM2   5       1               1.\n+       2.      0.      2.      0.      0.      5.\n"
     bulk += "CONM2   6       2               1.\n+       2.      0.      2.      0.      0.      5.\n"
     bulk += "FORCE   7       1               1.      1.      0.      0.\nCQUAD4  8       9       20      21      22      23\n"
-    bulk += "CROD    10      11      1       2\nPROD    11      12      .01\nMAT1    12      7.e10           .3\n"
+    bulk += (
+        "CROD    10      11      1       2\nPROD    11      12      .01\nMAT1    12      7.e10           .3\n"
+    )
     stick = read_stick(write_deck(tmp_path / "s.bdf", bulk, 2), "z", SI)
     assert stick.ignored["CROD (no torsion constant or CR)"] == 1  # an axial rod: no roll stiffness
     assert stick.vehicle.inertias.tolist() == [5.0, 5.0]

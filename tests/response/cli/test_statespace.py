@@ -170,3 +170,27 @@ def test_json_into_a_closed_pipe_ends_quietly(tmp_path):
     command = f"{sys.executable} -m response.cli statespace atlas-fire --assumption elastic --json | head -1"
     done = subprocess.run(command, shell=True, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0 and done.stdout.strip() == "{" and "Traceback" not in done.stderr
+
+
+def test_tunable_temperature_model_writes_its_affine_matrices(tmp_path, capsys):
+    out = tmp_path / "tm.npz"
+    code, text, _ = run(
+        capsys,
+        "statespace", "atlas-fire", "--assumption", "prony",
+        "--tunable", "temperature=-40 degC..60 degC", "--npz", str(out), "--json",
+    )  # fmt: skip
+    data = json.loads(text)
+    assert code == 0 and data["range_K"] == pytest.approx([233.15, 333.15]) and data["largest_error"] < 1e-3
+    with np.load(out) as arrays:
+        assert arrays["A0"].shape == arrays["A_p"].shape == (data["states"] - 2,) * 2
+        assert int(arrays["rigid_states"]) == 2 and arrays["wlf"].size == 3
+
+
+def test_tunable_refusals(capsys):
+    for argv, message in [
+        (["--tunable", "damping=0.01..0.05"], "only temperature can be tunable"),
+        (["--tunable", "temperature=-40 degC"], "temperature=LOW..HIGH"),
+        (["--tunable", "temperature=-40 degC..60 degC", "--reduce", "1e-4"], "--reduce: does not apply"),
+    ]:
+        code, _, err = run(capsys, "statespace", "atlas-fire", "--assumption", "prony", *argv)
+        assert code == 2 and message in err, err

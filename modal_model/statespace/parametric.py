@@ -1,0 +1,183 @@
+"""A reduced model right over a temperature range: linear in the inverse WLF shift factor p = 1/a_T.
+
+Temperature moves only the Prony branches' relaxation times, τ_i(T) = a_T τ_i: the full state space is
+exactly A0 + p A_p with B, C, D unchanged (tested). One projection basis serves the whole range: the
+structured resolvents of the full models at training temperatures spread evenly over it, each at its own
+interpolation points (:mod:`modal_model.statespace.projection`), projected in the elastic part's energy
+metric Π. Π holds the modes' and the branches' stored energy and no τ, so W = ΠV is one matrix, the
+reduced H(p) = Wᵀ A(p) V = H0 + p H_p is linear in p like the full model, and the reduced model is passive
+(stable) at every temperature, not only at the training ones. Its error is measured, not assumed: against
+the full model built at held-out temperatures between the training ones (docs/VALIDATION.md, section 15).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..case import Case
+from ..errors import InputError
+from .projection import (
+    Projection,
+    elastic_states,
+    interpolation_points,
+    orthonormal_basis,
+    resolvent_columns,
+    with_elastic_part,
+)
+
+#: Training temperatures (even in T) and held-out ones (between them): 9 gave 226 states within 6.4e-5 of
+#: every output's peak over -40..60 degC on atlas-fire (5: 177 states, 3e-3; 17: 255, 5e-5; even in
+#: log a_T was worse; a looser rank cut on the basis loses accuracy fast: 192 states, 6e-3).
+TRAINING = 9
+HELD_OUT = 20
+#: The band the error is measured over [Hz] (the chug and its harmonics) and its points.
+CHECK_BAND_HZ = (2.0, 300.0)
+CHECK_POINTS = 120
+
+
+@dataclass(frozen=True, eq=False)
+class TemperatureModel:
+    """The reduced model of one law over [low, high] K (result object): the elastic part's
+    A_r(T) = A0 + A_p / a_T(T), with the rigid roll, B, C and D fixed.
+
+    Attributes
+    ----------
+    low, high : float
+        The range [K] (inside the WLF constants' valid range).
+    a0, a_p : numpy.ndarray
+        The reduced elastic matrices (the energy metric's Gram matrix already applied).
+    reference : TorsionStateSpace
+        The model at the training temperature nearest the middle (its B, C, D, names and units; its elastic
+        part is replaced by :meth:`at`).
+    training, held_out : numpy.ndarray
+        The temperatures [K] the basis was built from and the error measured at.
+    errors : numpy.ndarray
+        The largest error at each held-out temperature over the band, relative to each output's peak.
+    settings : dict
+    """
+
+    low: float
+    high: float
+    a0: np.ndarray
+    a_p: np.ndarray
+    reference: object = field(repr=False)
+    projection: Projection = field(repr=False)
+    wlf: object = field(repr=False)
+    training: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    held_out: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    errors: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    settings: dict = field(default_factory=dict)
+
+    @property
+    def states(self) -> int:
+        return int(self.a0.shape[0]) + (2 if self.reference.modal.rigid else 0)
+
+    @property
+    def reference_temperature(self) -> float:
+        """The training temperature [K] of :attr:`reference`."""
+        return float(self.training[self.training.size // 2])
+
+    def inverse_shift(self, temperature: float) -> float:
+        """p = 1 / a_T [-] at `temperature` [K] (refused outside the range)."""
+        if not self.low <= temperature <= self.high:
+            raise InputError(
+                "temperature",
+                f"{temperature - 273.15:.2f} degC lies outside the model's range "
+                f"{self.low - 273.15:.2f}..{self.high - 273.15:.2f} degC",
+            )
+        return 1.0 / self.wlf.shift(temperature)
+
+    def at(self, temperature: float):
+        """The reduced :class:`~modal_model.statespace.model.TorsionStateSpace` at `temperature` [K]."""
+        p = self.inverse_shift(temperature)
+        record = self.record() | {"temperature_K": temperature}
+        return with_elastic_part(self.reference, self.projection, self.a0 + p * self.a_p, record)
+
+    def record(self) -> dict:
+        return {
+            "method": "rational Krylov over a temperature range (energy metric, linear in 1/a_T)",
+            "range_K": [self.low, self.high],
+            "training_K": self.training.tolist(),
+            "held_out_K": self.held_out.tolist(),
+            "largest_error": float(self.errors.max()),
+        } | self.settings
+
+
+def temperature_model(
+    case: Case,
+    assumption: str,
+    low: float,
+    high: float,
+    *,
+    training: int = TRAINING,
+    held_out: int = HELD_OUT,
+    options=None,
+) -> TemperatureModel:
+    """The reduced model of `case` under a temperature-dependent law, right over [low, high] K (module
+    docstring), its error measured at `held_out` temperatures.
+
+    Raises
+    ------
+    InputError
+        For a law that does not depend on temperature, a range outside the WLF data or with low >= high.
+    """
+    from ..models import FULL, full_statespace
+
+    law = case.laws().get(assumption)
+    if law is None or not law.temperature_dependent:
+        raise InputError(
+            "--tunable", f"temperature is not a parameter of the {assumption} law (only prony's)"
+        )
+    if not low < high:
+        raise InputError(
+            "--tunable", f"the range needs min < max; got {low - 273.15:g}..{high - 273.15:g} degC"
+        )
+    wlf = case.materials.prony.wlf
+    for value in (low, high):
+        wlf.shift(value)  # refuses a temperature outside the data
+    options = FULL if options is None else options
+    temperatures = np.linspace(low, high, training)
+    models = [full_statespace(case.with_temperature(t), assumption, options) for t in temperatures]
+    middle = models[training // 2]
+    columns = [c for m in models for c in resolvent_columns(m.modal, interpolation_points(m))]
+    projection = Projection.of(middle.modal, orthonormal_basis(columns))
+    p = np.array([1.0 / wlf.shift(t) for t in temperatures])
+    first, last = projection.h(models[0].modal), projection.h(models[-1].modal)
+    h_p = (first - last) / (p[0] - p[-1])
+    a_p = projection.reduced(h_p)
+    a0 = projection.reduced(first - p[0] * h_p)
+    model = TemperatureModel(
+        low=low,
+        high=high,
+        a0=a0,
+        a_p=a_p,
+        reference=middle,
+        projection=projection,
+        wlf=wlf,
+        training=temperatures,
+        settings={"training": training, "held_out": held_out},
+    )
+    checks = np.linspace(low, high, held_out + 2)[1:-1]
+    errors = np.array([_error(model, case, assumption, t, options) for t in checks])
+    return TemperatureModel(**{**model.__dict__, "held_out": checks, "errors": errors})
+
+
+def _error(model: TemperatureModel, case: Case, assumption: str, temperature: float, options) -> float:
+    """The largest difference over the band between the model at `temperature` and the full model built
+    there, relative to each output's peak (the elastic part: the rigid roll and D are the same in both)."""
+    from ..models import full_statespace
+
+    full = full_statespace(case.with_temperature(temperature), assumption, options).modal
+    omega = 2 * np.pi * np.geomspace(*CHECK_BAND_HZ, CHECK_POINTS)
+    x = full.elastic_resolvent(1j * omega)  # (points, states, inputs)
+    elastic = full.c[:, elastic_states(full)]
+    exact = np.einsum("os,fsi->foi", elastic, x)
+    a_r = model.a0 + model.inverse_shift(temperature) * model.a_p
+    eye = np.eye(a_r.shape[0])
+    reduced = np.stack(
+        [model.projection.c @ np.linalg.solve(1j * w * eye - a_r, model.projection.b) for w in omega]
+    )
+    peak = np.abs(exact + full.d[None]).max(axis=(0, 2))
+    return float((np.abs(exact - reduced).max(axis=(0, 2)) / peak).max())
