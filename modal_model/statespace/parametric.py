@@ -111,12 +111,13 @@ def temperature_model(
     low: float,
     high: float,
     *,
-    training: int = TRAINING,
-    held_out: int = HELD_OUT,
+    training: int | None = None,
+    held_out: int | None = None,
     options=None,
 ) -> TemperatureModel:
     """The reduced model of `case` under a temperature-dependent law, right over [low, high] K (module
-    docstring), its error measured at `held_out` temperatures.
+    docstring) from `training` temperatures (default :data:`TRAINING`), its error measured at `held_out`
+    ones (default :data:`HELD_OUT`).
 
     Raises
     ------
@@ -125,6 +126,8 @@ def temperature_model(
     """
     from ..models import FULL, full_statespace
 
+    training = TRAINING if training is None else training
+    held_out = HELD_OUT if held_out is None else held_out
     law = case.laws().get(assumption)
     if law is None or not law.temperature_dependent:
         raise InputError(

@@ -172,7 +172,11 @@ def test_json_into_a_closed_pipe_ends_quietly(tmp_path):
     assert done.returncode == 0 and done.stdout.strip() == "{" and "Traceback" not in done.stderr
 
 
-def test_tunable_temperature_model_writes_its_affine_matrices(tmp_path, capsys):
+def test_tunable_temperature_model_writes_its_affine_matrices(tmp_path, capsys, monkeypatch):
+    from modal_model.statespace import parametric
+
+    monkeypatch.setattr(parametric, "TRAINING", 5)  # the contract, not the accuracy (test_parametric)
+    monkeypatch.setattr(parametric, "HELD_OUT", 2)
     out = tmp_path / "tm.npz"
     code, text, _ = run(
         capsys,
@@ -180,7 +184,8 @@ def test_tunable_temperature_model_writes_its_affine_matrices(tmp_path, capsys):
         "--tunable", "temperature=-40 degC..60 degC", "--npz", str(out), "--json",
     )  # fmt: skip
     data = json.loads(text)
-    assert code == 0 and data["range_K"] == pytest.approx([233.15, 333.15]) and data["largest_error"] < 1e-3
+    assert code == 0 and data["range_K"] == pytest.approx([233.15, 333.15]) and data["largest_error"] < 1e-2
+    assert data["training"] == 5 and len(data["held_out_K"]) == 2
     with np.load(out) as arrays:
         assert arrays["A0"].shape == arrays["A_p"].shape == (data["states"] - 2,) * 2
         assert int(arrays["rigid_states"]) == 2 and arrays["wlf"].size == 3
