@@ -12,6 +12,7 @@ the full model built at held-out temperatures between the training ones (docs/VA
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,11 +28,17 @@ from .projection import (
     with_elastic_part,
 )
 
-#: Training temperatures (even in T) and held-out ones (between them): 9 gave 226 states within 6.4e-5 of
-#: every output's peak over -40..60 degC on atlas-fire (5: 177 states, 3e-3; 17: 255, 5e-5; even in
-#: log a_T was worse; a looser rank cut on the basis loses accuracy fast: 192 states, 6e-3).
-TRAINING = 9
+#: The greedy training: FIRST_TRAINING temperatures even in T, then the worst of CANDIDATES until the
+#: error is within TOLERANCE or TRAINING temperatures are in; HELD_OUT others measure it. On atlas-fire over
+#: -40..60 degC it stops at 7 temperatures, 241 states, 9.5e-6 (nine even temperatures without the column
+#: scaling and the extra points: 226 states, 6.4e-5; a looser rank cut loses accuracy fast).
+FIRST_TRAINING = 5
+CANDIDATES = 40
+TOLERANCE = 1e-5
+TRAINING = 12
 HELD_OUT = 20
+#: Points of the log grid over the check band added to each training temperature's interpolation points.
+EXTRA_POINTS = 16
 #: The band the error is measured over [Hz] (the chug and its harmonics) and its points.
 CHECK_BAND_HZ = (2.0, 300.0)
 CHECK_POINTS = 120
@@ -100,6 +107,7 @@ class TemperatureModel:
             "method": "rational Krylov over a temperature range (energy metric, linear in 1/a_T)",
             "range_K": [self.low, self.high],
             "training_K": self.training.tolist(),
+            "states": self.states,
             "held_out_K": self.held_out.tolist(),
             "largest_error": float(self.errors.max()),
         } | self.settings
@@ -111,13 +119,16 @@ def temperature_model(
     low: float,
     high: float,
     *,
+    tolerance: float | None = None,
     training: int | None = None,
     held_out: int | None = None,
     options=None,
 ) -> TemperatureModel:
     """The reduced model of `case` under a temperature-dependent law, right over [low, high] K (module
-    docstring) from `training` temperatures (default :data:`TRAINING`), its error measured at `held_out`
-    ones (default :data:`HELD_OUT`).
+    docstring): trained on :data:`FIRST_TRAINING` temperatures even in T, then greedily on the candidate
+    temperature where it is worst until that is within `tolerance` (default :data:`TOLERANCE`) or it has
+    `training` temperatures (default :data:`TRAINING`); its error then measured at `held_out` other ones
+    (default :data:`HELD_OUT`).
 
     Raises
     ------
@@ -126,6 +137,7 @@ def temperature_model(
     """
     from ..models import FULL, full_statespace
 
+    tolerance = TOLERANCE if tolerance is None else tolerance
     training = TRAINING if training is None else training
     held_out = HELD_OUT if held_out is None else held_out
     law = case.laws().get(assumption)
@@ -141,42 +153,71 @@ def temperature_model(
     for value in (low, high):
         wlf.shift(value)  # refuses a temperature outside the data
     options = FULL if options is None else options
-    temperatures = np.linspace(low, high, training)
-    models = [full_statespace(case.with_temperature(t), assumption, options) for t in temperatures]
-    middle = models[training // 2]
-    columns = [c for m in models for c in resolvent_columns(m.modal, interpolation_points(m))]
+    models: dict[float, object] = {}
+
+    def full(t: float):
+        if t not in models:
+            models[t] = full_statespace(case.with_temperature(t), assumption, options)
+        return models[t]
+
+    chosen = list(np.linspace(low, high, min(FIRST_TRAINING, training)))
+    candidates = np.linspace(low, high, CANDIDATES + 2)[1:-1]
+    while True:
+        model = _fit(chosen, full, wlf, low, high)
+        if len(chosen) >= training:
+            break
+        errors = np.array([_error(model, full(t).modal, t) for t in candidates])
+        worst = int(np.argmax(errors))
+        if errors[worst] <= tolerance:
+            break
+        chosen.append(float(candidates[worst]))
+    checks = np.linspace(low, high, held_out + 1)[:-1] + (high - low) / (2 * held_out)  # between candidates
+    errors = np.array(
+        [
+            _error(model, full_statespace(case.with_temperature(t), assumption, options).modal, t)
+            for t in checks
+        ]
+    )
+    settings = {"tolerance": tolerance, "training": len(chosen), "held_out": held_out}
+    return dataclasses.replace(model, held_out=checks, errors=errors, settings=settings)
+
+
+def _fit(chosen: list[float], full, wlf, low: float, high: float) -> TemperatureModel:
+    """The model on the basis of the chosen temperatures' resolvents (each column scaled to unit length,
+    so that the rank cut keeps a cold temperature's small resolvents), at their interpolation points and a
+    log grid over the check band."""
+    temperatures = np.array(sorted(chosen))
+    grid = 2 * np.pi * np.geomspace(*CHECK_BAND_HZ, EXTRA_POINTS)
+    columns = [
+        c / np.maximum(np.linalg.norm(c, axis=0), 1e-300)
+        for t in temperatures
+        for c in resolvent_columns(full(t).modal, np.union1d(interpolation_points(full(t)), grid))
+    ]
+    middle = full(temperatures[temperatures.size // 2])
     projection = Projection.of(middle.modal, orthonormal_basis(columns))
-    p = np.array([1.0 / wlf.shift(t) for t in temperatures])
-    first, last = projection.h(models[0].modal), projection.h(models[-1].modal)
-    h_p = (first - last) / (p[0] - p[-1])
-    a_p = projection.reduced(h_p)
-    a0 = projection.reduced(first - p[0] * h_p)
-    model = TemperatureModel(
+    cold, hot = temperatures[0], temperatures[-1]
+    p_cold, p_hot = 1.0 / wlf.shift(cold), 1.0 / wlf.shift(hot)
+    first, last = projection.h(full(cold).modal), projection.h(full(hot).modal)
+    h_p = (first - last) / (p_cold - p_hot)
+    return TemperatureModel(
         low=low,
         high=high,
-        a0=a0,
-        a_p=a_p,
+        a0=projection.reduced(first - p_cold * h_p),
+        a_p=projection.reduced(h_p),
         reference=middle,
         projection=projection,
         wlf=wlf,
         training=temperatures,
-        settings={"training": training, "held_out": held_out},
     )
-    checks = np.linspace(low, high, held_out + 2)[1:-1]
-    errors = np.array([_error(model, case, assumption, t, options) for t in checks])
-    return TemperatureModel(**{**model.__dict__, "held_out": checks, "errors": errors})
 
 
-def _error(model: TemperatureModel, case: Case, assumption: str, temperature: float, options) -> float:
-    """The largest difference over the band between the model at `temperature` and the full model built
-    there, relative to each output's peak (the elastic part: the rigid roll and D are the same in both)."""
-    from ..models import full_statespace
-
-    full = full_statespace(case.with_temperature(temperature), assumption, options).modal
+def _error(model: TemperatureModel, full, temperature: float) -> float:
+    """The largest difference over the band between the model at `temperature` and the full model's modal
+    pieces `full` built there, relative to each output's peak (the elastic part: the rigid roll and D are
+    the same in both)."""
     omega = 2 * np.pi * np.geomspace(*CHECK_BAND_HZ, CHECK_POINTS)
     x = full.elastic_resolvent(1j * omega)  # (points, states, inputs)
-    elastic = full.c[:, elastic_states(full)]
-    exact = np.einsum("os,fsi->foi", elastic, x)
+    exact = np.einsum("os,fsi->foi", full.c[:, elastic_states(full)], x)
     a_r = model.a0 + model.inverse_shift(temperature) * model.a_p
     eye = np.eye(a_r.shape[0])
     reduced = np.stack(

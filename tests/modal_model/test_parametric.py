@@ -64,3 +64,15 @@ def test_refusals(law, low, high, message):
 def test_outside_its_range_it_is_refused(model):
     with pytest.raises(InputError, match="outside the model's range"):
         model.at(HIGH + 1.0)
+
+
+def test_greedy_training_adds_the_worst_candidate(monkeypatch):
+    from modal_model.statespace import parametric
+
+    monkeypatch.setattr(parametric, "CANDIDATES", 4)
+    case = load_case("atlas-fire")
+    grown = temperature_model(case, "prony", LOW, HIGH, training=6, tolerance=1e-12, held_out=2)
+    candidates = np.linspace(LOW, HIGH, 6)[1:-1]
+    added = sorted(set(grown.training) - set(np.linspace(LOW, HIGH, 5)))
+    assert len(grown.training) == 6 and len(added) == 1 and np.min(np.abs(candidates - added[0])) < 1e-9
+    assert grown.settings["training"] == 6
