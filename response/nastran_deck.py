@@ -183,6 +183,7 @@ def nastran_deck(
         w.grid(grids[name], x)
     first = 10 ** (len(str(max(grids.values()))))  # propellant grids: the next power of ten on
     bare = system.vehicle
+    vehicle_damping = vehicle_damping_matrix(bare, damping)
     if system.coupling_model == "slices":
         analog = analog_of(model, system)
         inertia = analog.station_inertia
@@ -195,16 +196,14 @@ def nastran_deck(
                 "frequency: DMIG cannot hold them",
             )
         inertia = bare.inertias
-        extra = _superelement(
-            w, model, bare, vehicle_damping_matrix(bare, damping), names, grids, first, positions, sol
-        )
+        extra = _superelement(w, model, bare, vehicle_damping, names, grids, first, positions, sol)
     for name, value in zip(names, inertia, strict=True):
         if value > 0.0:
             w.inertia(grids[name], value)
     for s in bare.springs:
         w.scalar("CELAS2", s.stiffness, grids[s.a], grids[s.b])
     station_ids = [grids[n] for n in names]
-    has_vehicle_damping = sol != 103 and w.dmig("BVEH", vehicle_damping_matrix(bare, damping), station_ids)
+    has_vehicle_damping = sol != 103 and w.dmig("BVEH", vehicle_damping, station_ids)
     matrices = extra | ({"B2GG": ["BVEH"]} if has_vehicle_damping else {})
     dof = len(station_ids) + len(extra.get("grids", ()))
     control, solution = ["METHOD = 1"], large("EIGR", [1, "GIV", "", "", "", dof, "", "", "MASS"])
