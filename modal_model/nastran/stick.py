@@ -177,7 +177,7 @@ def to_basic(point: np.ndarray, cid: int, systems: dict[int, tuple[np.ndarray, n
 
 
 class _Stick:
-    """The deck's cards sorted into what the stick needs; :meth:`vehicle` assembles it."""
+    """The deck's cards sorted into what the stick needs (:func:`_assemble` makes the vehicle of them)."""
 
     def __init__(self, deck: Deck, axis: str) -> None:
         if axis not in AXES:
