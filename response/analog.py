@@ -145,5 +145,8 @@ def analog_answer(case: Case, assumption: str, *, propellant_modes: int | None =
     their exact fixed-interface modes (no residual vector: every oscillator is a mode)."""
     system = case.require_system()
     analog = mechanical_analog(system, assumption, propellant_modes=propellant_modes, damping=case.damping)
-    settings = dict(analog.settings) | {"damping": case.damping.describe()}
+    settings = dict(analog.settings) | {
+        "coupling_model": system.coupling_model,
+        "damping": case.damping.describe(),
+    }
     return AnalogAnswer(case, assumption, analog, settings)

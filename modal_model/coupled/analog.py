@@ -16,6 +16,7 @@ Craig–Bampton one at the attachment stations (:class:`GrainAnalog`), said as s
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -84,7 +85,7 @@ class SliceAnalog:
         total = -(omega**2) * self.residual_inertia + 0j
         for mode in self.oscillators:
             if not dashpots:
-                mode = ModeAnalog(mode.station, mode.inertia, mode.stiffness, 0.0, mode.branches)
+                mode = dataclasses.replace(mode, damping=0.0)
             k = mode.dynamic_stiffness(omega)
             total -= omega**2 * mode.inertia * k / (k - omega**2 * mode.inertia)
         return total

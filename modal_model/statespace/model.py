@@ -88,8 +88,17 @@ class SecondOrderModel:
 
 #: Above this many stations a vehicle given with all its stations enters the state space as its modes below
 #: ten times its eighth elastic frequency (at least 40) plus static shapes where forces enter: the balanced
-#: reduction's cost grows with the cube of the states (a 2,000-grid stick: 534 s, against 12 s).
+#: reduction's cost grows with the cube of the states (a 2,000-grid stick to an FMU: 534 s, against 10 s).
 MANY_STATIONS = 300
+
+
+@functools.lru_cache(maxsize=4)
+def _vehicle_mode_count(vehicle) -> int:
+    """The modes of `vehicle` below ten times its eighth elastic frequency, at least 40 (one dense
+    eigenvalue solve, kept: every law of a case asks for the same vehicle's)."""
+    n = len(vehicle.stations)
+    omega2 = linalg.eigh(vehicle.stiffness_matrix(), vehicle.mass_matrix(), eigvals_only=True)
+    return min(n, max(40, int(np.sum(omega2 <= 100.0 * omega2[min(8, n - 1)]))))
 
 
 def vehicle_basis(system: PropellantVehicle, signals: Signals, count: int | None):
@@ -104,10 +113,8 @@ def vehicle_basis(system: PropellantVehicle, signals: Signals, count: int | None
     n = len(loaded.stations)
     if count is not None or n <= MANY_STATIONS:
         return count
-    omega2 = linalg.eigh(loaded.stiffness_matrix(), loaded.mass_matrix(), eigvals_only=True)
-    modes = min(n, max(40, int(np.sum(omega2 <= 100.0 * omega2[min(8, n - 1)]))))
     stations = (*signals.inputs.values(), *(a.station for a in system.attachments))
-    return VehicleBasis(modes, tuple(stations))
+    return VehicleBasis(_vehicle_mode_count(loaded), tuple(stations))
 
 
 def second_order_model(

@@ -172,13 +172,9 @@ def temperature_model(
             break
         chosen.append(float(candidates[worst]))
     checks = np.linspace(low, high, held_out + 1)[:-1] + (high - low) / (2 * held_out)  # between candidates
-    errors = np.array(
-        [
-            _error(model, full_statespace(case.with_temperature(t), assumption, options).modal, t)
-            for t in checks
-        ]
-    )
-    settings = {"tolerance": tolerance, "training": len(chosen), "held_out": held_out}
+    errors = np.array([_error(model, full(t).modal, t) for t in checks])
+    produced = {k: v for k, v in model.reference.settings.items() if k != "reduction"}
+    settings = {"tolerance": tolerance, "training": len(chosen), "held_out": held_out, "model": produced}
     return dataclasses.replace(model, held_out=checks, errors=errors, settings=settings)
 
 

@@ -76,7 +76,7 @@ def run_tunable(args) -> int:
     with --npz its matrices."""
     import json
 
-    from modal_model.statespace.parametric import temperature_model
+    from modal_model.statespace.parametric import CHECK_BAND_HZ, temperature_model
 
     for flag, given in (
         ("--temperature", args.temperature is not None),
@@ -109,6 +109,7 @@ def run_tunable(args) -> int:
                     range_K=np.array([low, high]),
                 )
     data = {"case": case.name, "assumption": args.assumption, "states": model.states} | model.record()
+    low_hz, high_hz = CHECK_BAND_HZ
     if args.json:
         print(json.dumps(data, indent=2))
     else:
@@ -116,9 +117,6 @@ def run_tunable(args) -> int:
             f"{case.name}, {args.assumption}: one model of {model.states} states from "
             f"{low - 273.15:g} to {high - 273.15:g} degC (A = A0 + A_p / a_T); largest error at "
             f"{len(model.held_out)} held-out temperatures {data['largest_error']:.2e} of each output's peak "
-            f"({CHECK_TEXT})"
+            f"({low_hz:g}-{high_hz:g} Hz, against the full model built at each temperature)"
         )
     return 0
-
-
-CHECK_TEXT = "2-300 Hz, against the full model built at each temperature"
