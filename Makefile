@@ -31,6 +31,7 @@ bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_dispersion
 	$(BIN)/python -m benchmarks.bench_demo
 	$(BIN)/python -m benchmarks.bench_nastran
+	$(BIN)/python -m benchmarks.bench_tunable
 
 clean:
 	rm -rf $(VENV) build *.egg-info

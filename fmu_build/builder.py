@@ -15,6 +15,7 @@ from pathlib import Path
 
 from modal_model import InputError
 from modal_model.statespace.model import TorsionStateSpace
+from modal_model.statespace.parametric import TunableStateSpace
 
 from .model_description import (
     PROVENANCE_FILE,
@@ -68,7 +69,7 @@ def fmu_file_name(model: TorsionStateSpace) -> str:
 
 
 def build_fmu(
-    model: TorsionStateSpace,
+    model: TorsionStateSpace | TunableStateSpace,
     path: str | Path,
     *,
     backend: str = "pythonfmu",
@@ -79,8 +80,11 @@ def build_fmu(
 
     Parameters
     ----------
-    model : TorsionStateSpace
-        From :func:`modal_model.models.statespace`; it names its case and attachment station.
+    model : TorsionStateSpace or TunableStateSpace
+        From :func:`modal_model.models.statespace`; it names its case and attachment station. A
+        :class:`~modal_model.statespace.parametric.TunableStateSpace` (e.g.
+        :meth:`~modal_model.statespace.parametric.TemperatureModel.tunable`) gives an FMU whose parameters
+        (FMI ``causality="parameter"``, ``variability="fixed"``) are set before initialization ends.
     path : str or Path
         Target ``.fmu`` file; its folder must exist.
     backend : {"pythonfmu", "native"}
@@ -103,13 +107,19 @@ def build_fmu(
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise InputError("output", f"folder {str(folder)!r} does not exist")
-    identifier = model_identifier(model.case, model.assumption)
+    fixed, parameters, terms = model, (), {}
+    if isinstance(model, TunableStateSpace):
+        fixed, parameters = model.model, model.parameters
+        terms = {"A_constant": model.a_constant} | {
+            f"A_{p.name}": a for p, a in zip(parameters, model.a_terms, strict=True)
+        }
+    identifier = model_identifier(fixed.case, fixed.assumption)
     record = provenance(model, backend)
     identity = Identity(
         identifier,
-        model_guid(model, identifier, record, f"{backend}-fmi{fmi_version}"),
-        summary_sentence(model, backend),
-        variable_descriptions(model),
+        model_guid(fixed, identifier, record, f"{backend}-fmi{fmi_version}", terms),
+        summary_sentence(fixed, backend, parameters),
+        variable_descriptions(fixed),
         experiment,
     )
     with tempfile.TemporaryDirectory(prefix="lvtorsion_fmu_") as tmp:

@@ -21,7 +21,8 @@ import numpy as np
 
 from modal_model import tool_version
 from modal_model.statespace.model import TorsionStateSpace
-from modal_model.statespace.outputs import UNITS
+from modal_model.statespace.outputs import DISPLAY_UNITS, UNITS
+from modal_model.statespace.parametric import TunableParameter
 from modal_model.statespace.ports import Signals
 
 #: The log categories of every backend: each one logs its refusals (status fmi2Error) under this one.
@@ -69,9 +70,11 @@ def provenance(model: TorsionStateSpace, backend: str) -> str:
     return json.dumps(meta, sort_keys=True, indent=1, default=_plain)
 
 
-def summary_sentence(model: TorsionStateSpace, backend: str) -> str:
+def summary_sentence(
+    model: TorsionStateSpace, backend: str, parameters: Sequence[TunableParameter] = ()
+) -> str:
     """The description attribute, one sentence for the people a simulator shows it to: case, law (with its
-    temperature), states and the reduction's measured error, backend and tool."""
+    temperature), states and the reduction's measured error, the tunable parameters, backend and tool."""
     reduction = model.settings.get("reduction", {})
     if reduction.get("method", "none") == "none":
         order = f"{model.nstates} states (full model)"
@@ -81,6 +84,13 @@ def summary_sentence(model: TorsionStateSpace, backend: str) -> str:
             f"{model.nstates} of {reduction['full_states']} states (measured error {error:.2g} of each "
             "output's peak)"
         )
+    for p in parameters:
+        shown = (
+            f"{p.low - 273.15:g} to {p.high - 273.15:g} degC"
+            if p.unit == "K"
+            else f"{p.low:g} to {p.high:g} {p.unit}"
+        )
+        order += f", {p.name} a parameter from {shown}"
     return (
         f"lvtorsion torsion model of {model.case}, propellant {model.law.text()}, {order}, {backend} "
         f"backend, lvtorsion {tool_version()}; the full provenance is in {PROVENANCE_FILE} (lvtorsion fmu "
@@ -93,12 +103,14 @@ def _plain(value):
     return value.tolist() if isinstance(value, np.ndarray | np.generic) else str(value)
 
 
-def model_guid(model: TorsionStateSpace, identifier: str, metadata: str, backend: str) -> str:
-    """A GUID that is a hash of the model (matrices, names, units), its provenance (`metadata`), the backend
-    and the tool version: the same inputs always build the same FMU, a different model never shares a
-    GUID."""
+def model_guid(
+    model: TorsionStateSpace, identifier: str, metadata: str, backend: str, extra: Mapping | None = None
+) -> str:
+    """A GUID that is a hash of the model (matrices, names, units, `extra` arrays such as a tunable model's
+    terms), its provenance (`metadata`), the backend and the tool version: the same inputs always build the
+    same FMU, a different model never shares a GUID."""
     digest = hashlib.sha256(f"{identifier}|{backend}|{tool_version()}|{metadata}".encode())
-    for name, array in sorted(model.arrays().items()):
+    for name, array in sorted((model.arrays() | dict(extra or {})).items()):
         digest.update(name.encode())
         digest.update(np.ascontiguousarray(array).tobytes())
     return str(uuid.UUID(digest.hexdigest()[:32]))
@@ -157,12 +169,37 @@ class Variable:
     start: str | None = None
     initial: str | None = None
     derivative_of: int | None = None  # value reference of the state
+    variability: str = "continuous"
+    bounds: tuple[str, str] | None = None  # (min, max)
+    display_unit: str | None = None
+
+
+def parameter_variables(parameters: Sequence[TunableParameter]) -> list[Variable]:
+    """A tunable model's parameters: fixed (set before initialization ends), with start, min and max."""
+    return [
+        Variable(
+            p.name,
+            "parameter",
+            f"{p.description}; the model is right from {p.low:g} to {p.high:g} {p.unit}",
+            p.unit,
+            repr(p.start),
+            "exact",
+            variability="fixed",
+            bounds=(repr(p.low), repr(p.high)),
+            display_unit=p.display_unit,
+        )
+        for p in parameters
+    ]
 
 
 def variables(
-    model: TorsionStateSpace, identity: Identity, states: ContinuousStates | None
+    model: TorsionStateSpace,
+    identity: Identity,
+    states: ContinuousStates | None,
+    parameters: Sequence[TunableParameter] = (),
 ) -> list[Variable]:
-    """Inputs (start 0), outputs, then the states (start 0: at rest) and their derivatives."""
+    """Inputs (start 0), outputs, then the states (start 0: at rest) and their derivatives, then the
+    parameters."""
     units = {**model.input_units, **model.output_units}
     out = [
         Variable(
@@ -184,7 +221,7 @@ def variables(
             Variable(f"der({n})", "local", f"time derivative of {n}", derivative_of=first + k)
             for k, n in enumerate(states.names)
         ]
-    return out
+    return out + parameter_variables(parameters)
 
 
 def unknowns(model: TorsionStateSpace, states: ContinuousStates | None) -> list[tuple[str, int, list[int]]]:
@@ -212,6 +249,7 @@ def model_description(
     model_exchange: Mapping[str, str] | None = None,
     states: ContinuousStates | None = None,
     fmi_version: int = 2,
+    parameters: Sequence[TunableParameter] = (),
 ) -> bytes:
     """The modelDescription.xml of `model` (co-simulation, and Model Exchange), as UTF-8 bytes.
 
@@ -238,6 +276,9 @@ def model_description(
     fmi_version : {2, 3}
         FMI 3.0 has the same variables and value references (``Float64``), the GUID as the instantiation
         token, dependencies by value reference, and the independent variable ``time`` last.
+    parameters : sequence of TunableParameter
+        A tunable model's parameters, after everything else (before FMI 3.0's ``time``): the state
+        derivatives' initial values depend on them.
     """
     identifier = identity.identifier
     three = fmi_version == 3
@@ -261,13 +302,15 @@ def model_description(
             files = ElementTree.SubElement(interface, "SourceFiles")
             for name in source_files:
                 ElementTree.SubElement(files, "File", name=name)
-    listed = variables(model, identity, states)
+    listed = variables(model, identity, states, parameters)
     used = [v.unit for v in listed if v.unit] + (["s"] if three else [])
     definitions = ElementTree.SubElement(root, "UnitDefinitions")
     for ours in dict.fromkeys(used):
         name, exponents = UNITS[ours]
         unit = ElementTree.SubElement(definitions, "Unit", name=name)
         ElementTree.SubElement(unit, "BaseUnit", {k: str(v) for k, v in exponents.items()})
+        for shown, (factor, offset) in DISPLAY_UNITS.get(ours, {}).items():
+            ElementTree.SubElement(unit, "DisplayUnit", name=shown, factor=repr(factor), offset=repr(offset))
     categories = ElementTree.SubElement(root, "LogCategories")
     for name, text in LOG_CATEGORIES.items():
         ElementTree.SubElement(categories, "Category", name=name, description=text)
@@ -279,12 +322,16 @@ def model_description(
     elements = ElementTree.SubElement(root, "ModelVariables")
     for vr, v in enumerate(listed):
         attributes = {"name": v.name, "valueReference": str(vr), "description": v.description}
-        attributes |= {"causality": v.causality, "variability": "continuous"}
+        attributes |= {"causality": v.causality, "variability": v.variability}
         if v.initial:
             attributes["initial"] = v.initial
         real = {}
         if v.unit:
             real["unit"] = UNITS[v.unit][0]
+        if v.display_unit:
+            real["displayUnit"] = v.display_unit
+        if v.bounds:
+            real["min"], real["max"] = v.bounds
         if v.start is not None:
             real["start"] = v.start
         if v.derivative_of is not None:  # FMI 2.0: the 1-based index of the state; 3.0: its value reference
@@ -311,6 +358,9 @@ def model_description(
     ref = (lambda vr: str(vr)) if three else (lambda vr: str(vr + 1))
     structure = ElementTree.SubElement(root, "ModelStructure")
     found = unknowns(model, states)
+    # Initially the derivatives depend on the parameters too (A does); afterwards they are fixed.
+    tuned = list(range(len(listed) - len(parameters), len(listed)))
+    initial_found = [(kind, vr, deps + tuned if kind == "derivative" else deps) for kind, vr, deps in found]
 
     def add(parent, tag, vr, deps):
         key = "valueReference" if three else "index"
@@ -319,7 +369,7 @@ def model_description(
     if three:
         for kind, vr, deps in found:
             add(structure, "Output" if kind == "output" else "ContinuousStateDerivative", vr, deps)
-        for _, vr, deps in found:
+        for _, vr, deps in initial_found:
             add(structure, "InitialUnknown", vr, deps)
     else:
         outputs = ElementTree.SubElement(structure, "Outputs")
@@ -327,7 +377,7 @@ def model_description(
         initial = ElementTree.SubElement(structure, "InitialUnknowns")
         for kind, vr, deps in found:
             add(outputs if kind == "output" else derivatives, "Unknown", vr, deps)
-        for _, vr, deps in found:
+        for _, vr, deps in initial_found:
             add(initial, "Unknown", vr, deps)
     ElementTree.indent(root)
     return ElementTree.tostring(root, encoding="UTF-8", xml_declaration=True)

@@ -18,6 +18,7 @@ import numpy as np
 from modal_model import tool_version
 from modal_model.statespace import zoh
 from modal_model.statespace.model import TorsionStateSpace
+from modal_model.statespace.parametric import TunableStateSpace
 
 from .model_description import Identity, model_description
 from .slave_template import MODEL_FILE
@@ -49,8 +50,24 @@ def slave_source(identifier: str) -> str:
     return re.sub(pattern, f"class {identifier}(Fmi2Slave):", source, flags=re.M)
 
 
+def parameter_arrays(model: TunableStateSpace) -> dict[str, np.ndarray]:
+    """What the slave needs of a tunable model's parameters (the template's ``_inverse_wlf_shift`` and
+    :meth:`~modal_model.statespace.parametric.TunableParameter.coefficient` say how A depends on them)."""
+    parameters = model.parameters
+    return {
+        "A_constant": model.a_constant,
+        "A_terms": np.stack(model.a_terms),
+        "parameter_names": np.array([p.name for p in parameters], dtype=str),
+        "parameter_units": np.array([p.unit for p in parameters], dtype=str),
+        "parameter_kinds": np.array([p.kind for p in parameters], dtype=str),
+        "parameter_start": np.array([p.start for p in parameters]),
+        "parameter_range": np.array([(p.low, p.high) for p in parameters]),
+        "parameter_constants": np.array([p.constants for p in parameters]),
+    }
+
+
 def build_pythonfmu(
-    model: TorsionStateSpace,
+    model: TorsionStateSpace | TunableStateSpace,
     tmp: Path,
     identity: Identity,
 ) -> Path:
@@ -63,15 +80,19 @@ def build_pythonfmu(
     script.write_text(slave_source(identifier))
     stepper = tmp / f"{identifier}_zoh.py"
     stepper.write_text(Path(zoh.__file__).read_text())
-    np.savez(tmp / MODEL_FILE, **model.arrays(), guid=np.array(identity.guid))
+    fixed, parameters, extra = model, (), {}
+    if isinstance(model, TunableStateSpace):
+        fixed, parameters, extra = model.model, model.parameters, parameter_arrays(model)
+    np.savez(tmp / MODEL_FILE, **fixed.arrays(), **extra, guid=np.array(identity.guid))
     built = FmuBuilder.build_FMU(
         script, dest=tmp / "build" / f"{identifier}.fmu", project_files=[tmp / MODEL_FILE, stepper]
     )
     xml = model_description(
-        model,
+        fixed,
         identity,
         generation_tool=f"lvtorsion {tool_version()} (pythonfmu backend, PythonFMU {pythonfmu_version})",
         cosimulation=COSIMULATION,
+        parameters=parameters,
     )
     final = tmp / "final.fmu"
     with zipfile.ZipFile(built) as source, zipfile.ZipFile(final, "w", zipfile.ZIP_DEFLATED) as target:

@@ -40,7 +40,8 @@ from modal_model.statespace.zoh import ZohStepper  # the builder points this at 
 
 MODEL_FILE = "lvtorsion_model.npz"
 STATE_MAGIC = "LVTSTATE"
-STATE_VERSION = 2  # 2: the inputs as a list (ports)
+STATE_VERSION = 3  # 2: the inputs as a list (ports); 3: the parameters' values
+RANGE_SLACK = 1e-12  # relative: modal_model.statespace.parametric.RANGE_SLACK (-40 degC in K)
 
 INSTANTIATED = "instantiated"
 INITIALIZATION = "initialization mode"
@@ -84,6 +85,32 @@ def guard_wrapper_teardown(identifier: str) -> None:
             _GUARDED.add(path)
 
 
+def coefficient(kind: str, constants, value: float) -> float:
+    """The weight of a parameter's term of A (modal_model.statespace.parametric.TunableParameter): the
+    value, or for a temperature 1/a_T = 10^(C1 (T - Tref) / (C2 + T - Tref))."""
+    if kind == "inverse_wlf_shift":
+        c1, c2, reference = constants
+        dt = value - reference
+        return 10.0 ** (c1 * dt / (c2 + dt))
+    return value
+
+
+def admits(low: float, high: float, value: float) -> bool:
+    """Whether `value` lies in [low, high] to RANGE_SLACK."""
+    slack = RANGE_SLACK * max(abs(low), abs(high))
+    return low - slack <= value <= high + slack
+
+
+def range_refusal(unit: str, low: float, high: float) -> str:
+    """Why a value outside [low, high] is refused, in the native FMU's words."""
+    if unit == "K":
+        return (
+            f"outside the model's range {low:.6g} to {high:.6g} K ({low - 273.15:.6g} to "
+            f"{high - 273.15:.6g} degC)"
+        )
+    return f"outside the model's range {low:.6g} to {high:.6g} {unit}"
+
+
 class TorsionSlave(Fmi2Slave):
     """Co-simulation slave of an lvtorsion state-space model (named inputs and outputs)."""
 
@@ -93,12 +120,25 @@ class TorsionSlave(Fmi2Slave):
         super().__init__(**kwargs)
         guard_wrapper_teardown(type(self).__name__)
         with np.load(f"{self.resources}/{MODEL_FILE}", allow_pickle=False) as data:
-            matrices = [np.array(data[k], dtype=float) for k in ("A", "B", "C", "D")]
+            self._matrices = [np.array(data[k], dtype=float) for k in ("A", "B", "C", "D")]
             self._guid = str(data["guid"])
             self._inputs = [str(x) for x in data["input_names"]]
             self._outputs = [str(x) for x in data["output_names"]]
-        self._stepper = ZohStepper(*matrices)
+            tunable = "parameter_names" in data.files  # A = A_constant + sum_k f_k(p_k) A_terms[k]
+            self._parameters = [str(x) for x in data["parameter_names"]] if tunable else []
+            self._values: list[float] = []
+            self._range = np.zeros((0, 2))
+            if tunable:
+                self._a_constant = np.array(data["A_constant"], dtype=float)
+                self._a_terms = np.array(data["A_terms"], dtype=float)
+                self._units = [str(x) for x in data["parameter_units"]]
+                self._kinds = [str(x) for x in data["parameter_kinds"]]
+                self._range = np.array(data["parameter_range"], dtype=float)
+                self._constants = np.array(data["parameter_constants"], dtype=float)
+                self._values = [float(x) for x in data["parameter_start"]]
+        self._stepper: ZohStepper | None = None  # built for the parameters' values when first needed
         self._n_inputs, self._n_outputs = len(self._inputs), len(self._outputs)
+        self._first_parameter = self._n_inputs + self._n_outputs
         self._output_vrs = list(range(self._n_inputs, self._n_inputs + self._n_outputs))
         self._machine = INSTANTIATED
         self._time = 0.0
@@ -126,6 +166,17 @@ class TorsionSlave(Fmi2Slave):
                     getter=lambda k=k: self._current_outputs()[k],
                 )
             )
+
+    def _model(self) -> ZohStepper:
+        """The stepper, for the parameters' current values (A formed from them)."""
+        if self._stepper is None:
+            a, b, c, d = self._matrices
+            if self._parameters:
+                a = self._a_constant.copy()
+                for k, value in enumerate(self._values):
+                    a += coefficient(self._kinds[k], self._constants[k], value) * self._a_terms[k]
+            self._stepper = ZohStepper(a, b, c, d)
+        return self._stepper
 
     def to_xml(self, model_options=None):
         # pythonfmu's builder reads start values from a fresh instance: not an FMI call, no state check.
@@ -175,7 +226,7 @@ class TorsionSlave(Fmi2Slave):
 
     def _current_outputs(self) -> list[float]:
         if self._y is None:
-            self._y = self._stepper.outputs(self._u).tolist()
+            self._y = self._model().outputs(self._u).tolist()
         return self._y
 
     def get_real(self, vrs):
@@ -185,7 +236,8 @@ class TorsionSlave(Fmi2Slave):
             return [math.nan] * len(vrs)
         if self._machine == ERROR:
             return [math.nan] * len(vrs)
-        values = [*self._u.tolist(), *self._current_outputs()]  # by value reference: any order (libcosim's)
+        # by value reference: any order (libcosim's)
+        values = [*self._u.tolist(), *self._current_outputs(), *self._values]
         try:
             return [values[vr] for vr in vrs]
         except IndexError:
@@ -201,6 +253,11 @@ class TorsionSlave(Fmi2Slave):
         if not self._allowed("fmi2SetReal", INSTANTIATED, INITIALIZATION, STEP_COMPLETE):
             return
         for vr, value in zip(vrs, values, strict=True):  # all or nothing: check every value first
+            k = vr - self._first_parameter
+            if 0 <= k < len(self._parameters):
+                if self._parameter_refused(k, value):
+                    return
+                continue
             if vr >= m:
                 self._refuse(
                     "fmi2SetReal",
@@ -211,9 +268,28 @@ class TorsionSlave(Fmi2Slave):
                 self._refuse("fmi2SetReal", f"input {self._inputs[vr]} = {value} is not finite")
                 return
         for vr, value in zip(vrs, values, strict=True):
-            self._u[vr] = value
+            if vr < m:
+                self._u[vr] = value
+            else:
+                self._values[vr - self._first_parameter] = float(value)
+                self._stepper = None  # at rest still: parameters are set before initialization ends
         if vrs:
             self._y = None
+
+    def _parameter_refused(self, k: int, value: float) -> bool:
+        """Refuse (and say so) a parameter value set after initialization or outside its range."""
+        name = self._parameters[k]
+        if self._machine not in (INSTANTIATED, INITIALIZATION):
+            detail = f"parameter {name} has variability fixed: set it before initialization mode ends"
+        elif not math.isfinite(value):
+            detail = f"parameter {name} = {value:.15g} refused: not finite"
+        elif not admits(*self._range[k], value):
+            why = range_refusal(self._units[k], *self._range[k])
+            detail = f"parameter {name} = {value:.15g} refused: {why}"
+        else:
+            return False
+        self._refuse("fmi2SetReal", detail)
+        return True
 
     def _no_such_variables(self, call: str, vrs) -> None:
         if vrs:
@@ -252,7 +328,7 @@ class TorsionSlave(Fmi2Slave):
                 f"communication step {step_size} s at t = {current_time} s must be finite and > 0",
             )
             return False
-        self._stepper.step(self._u, step_size)
+        self._model().step(self._u, step_size)
         self._time = current_time + step_size
         self._y = None
         return True
@@ -267,7 +343,8 @@ class TorsionSlave(Fmi2Slave):
             "machine": self._machine,
             "time": self._time,
             "input": self._u.tolist(),
-            "stepper": self._stepper.state(),
+            "parameters": list(self._values),
+            "stepper": self._model().state(),
         }
 
     def _set_fmu_state(self, state: dict) -> None:
@@ -277,19 +354,26 @@ class TorsionSlave(Fmi2Slave):
             return
         # The native FMU's check of a deserialized state: one known machine state, finite values of the
         # right count (a state edited after serialization, or cut short).
-        values, inputs = state.get("stepper"), state.get("input")
-        lists = isinstance(values, list) and isinstance(inputs, list)
-        numbers = [state.get("time"), *(values + inputs if lists else [None])]
+        values, inputs, tuned = state.get("stepper"), state.get("input"), state.get("parameters")
+        lists = all(isinstance(v, list) for v in (values, inputs, tuned))
+        numbers = [state.get("time"), *(values + inputs + tuned if lists else [None])]
         if (
             state.get("machine") not in (INSTANTIATED, *DIAGNOSIS)
             or not lists
-            or len(values) != len(self._stepper.state())
             or len(inputs) != self._n_inputs
+            or len(tuned) != len(self._parameters)
             or not all(isinstance(v, int | float) and math.isfinite(v) for v in numbers)
+            or any(not admits(lo, hi, v) for v, (lo, hi) in zip(tuned, self._range, strict=True))
         ):
             self._refuse("fmi2SetFMUstate", "the state is corrupt (machine state or values)")
             return
-        self._stepper.set_state(values)
+        if tuned != self._values:
+            self._values = [float(v) for v in tuned]
+            self._stepper = None  # the state's coordinates are those of its parameters' model
+        if len(values) != len(self._model().state()):
+            self._refuse("fmi2SetFMUstate", "the state is corrupt (machine state or values)")
+            return
+        self._model().set_state(values)
         self._machine = state["machine"]
         self._time = float(state["time"])
         self._u = np.array(inputs, dtype=float)

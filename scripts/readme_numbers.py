@@ -1,11 +1,13 @@
-"""Write README's generated blocks (the demo's conclusions and state counts, the default models' orders)
-and its demo figures (the sweep, the torque diagram) from a fresh run of the demo's comparison.
+"""Write README's generated blocks (the demo's conclusions and state counts, the default models' orders,
+the analog table, the tunable FMU's run, examples/tunable_temperature.py) and its demo figures (the sweep,
+the torque diagram) from a fresh run of the demo's comparison.
 
 .venv/bin/python scripts/readme_numbers.py
 """
 
 from __future__ import annotations
 
+import runpy
 import shutil
 import tempfile
 from pathlib import Path
@@ -26,7 +28,9 @@ if __name__ == "__main__":
         readme.read_text(encoding="utf-8"), "demo-numbers", demo_block(comparison, summary(comparison))
     )
     text = replace_block(text, "model-orders", orders_block(case))
-    readme.write_text(replace_block(text, "analog-table", analog_block(case)), encoding="utf-8")
+    text = replace_block(text, "analog-table", analog_block(case))
+    tunable = runpy.run_path(str(readme.parent / "examples" / "tunable_temperature.py"))
+    readme.write_text(replace_block(text, "tunable-run", tunable["table"]()), encoding="utf-8")
     figures = readme.parent / "docs" / "figures"
     with tempfile.TemporaryDirectory() as folder:
         out = write_outputs(comparison, Path(folder) / "demo")

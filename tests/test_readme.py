@@ -41,3 +41,25 @@ def test_the_generated_blocks_are_a_fresh_run_s():
 def test_make_demo_is_the_command_readme_describes(command):
     makefile = (Path(__file__).parents[1] / "Makefile").read_text()
     assert command.split(" ", 1)[1] in makefile and command in README
+
+
+def test_the_tunable_run_quotes_the_full_models_and_agrees_with_them():
+    """The tunable FMU's table (examples/tunable_temperature.py; its 25 s build is
+    scripts/readme_numbers.py's, not the tests'): its `full` columns are a fresh run of the unreduced
+    model built at each temperature, and the FMU's peaks agree with them within the model's stated
+    error."""
+    import runpy
+
+    example = runpy.run_path(str(Path(__file__).parents[1] / "examples" / "tunable_temperature.py"))
+    content = block(README, "tunable-run")
+    stated = float(re.search(r"within ([0-9.e+-]+) of each output's peak", content).group(1))
+    rows = [line.strip("|").split("|") for line in content.splitlines() if re.match(r"\| -?\d", line)]
+    assert [float(r[0]) for r in rows] == list(example["TEMPERATURES_C"])
+    case = load_case("atlas-fire")
+    _, torque, step = example["chug_history"](case)
+    for celsius, accel, accel_full, bond, bond_full in ([float(x) for x in r] for r in rows):
+        fresh = example["full_peaks"](case, celsius + 273.15, torque, step)
+        assert f"{fresh['attach_accel']:.6g}" == f"{accel_full:.6g}"
+        assert f"{fresh['propellant_interface_torque']:.6g}" == f"{bond_full:.6g}"
+        for ours, full in ((accel, accel_full), (bond, bond_full)):
+            assert abs(ours - full) <= stated * full + 5e-6 * full  # + the table's six digits

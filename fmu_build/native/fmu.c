@@ -69,7 +69,8 @@ Instance *fmu_instantiate(int version, Interface interface, const char *name, co
     m->model = (ModelState *)allocate(1, model_state_size());
     m->y = (double *)allocate(MODEL_N_OUTPUTS + 1, sizeof(double));
     m->dx = (double *)allocate(MODEL_N_STATES + 1, sizeof(double));
-    if (!m->model || !m->y || !m->dx) {
+    m->work = allocate(1, model_workspace_size() + 1);
+    if (!m->model || !m->y || !m->dx || !m->work) {
         fmu_free(m);
         return NULL;
     }
@@ -84,6 +85,7 @@ void fmu_free(Instance *m) {
     if (m->model) m->release(m->model);
     if (m->y) m->release(m->y);
     if (m->dx) m->release(m->dx);
+    if (m->work) m->release(m->work);
     m->release(m);
 }
 
@@ -148,7 +150,8 @@ int fmu_get_real(Instance *m, const char *call, const unsigned vr[], size_t n, d
         if (r < FIRST_OUTPUT) values[i] = model_input(m->model, r);
         else if (r < FIRST_STATE) values[i] = outputs_of(m)[r - FIRST_OUTPUT];
         else if (r < FIRST_DERIVATIVE) values[i] = model_states(m->model)[r - FIRST_STATE];
-        else if (r < N_VARIABLES) values[i] = derivatives_of(m)[r - FIRST_DERIVATIVE];
+        else if (r < FIRST_PARAMETER) values[i] = derivatives_of(m)[r - FIRST_DERIVATIVE];
+        else if (r < N_VARIABLES) values[i] = model_parameter(m->model, r - FIRST_PARAMETER);
         else values[i] = model_time(m->model);
     }
     return FMU_OK;
@@ -156,10 +159,26 @@ int fmu_get_real(Instance *m, const char *call, const unsigned vr[], size_t n, d
 
 int fmu_set_real(Instance *m, const char *call, const unsigned vr[], size_t n, const double values[]) {
     size_t i;
-    char detail[200];
+    char detail[400];
     if (n > 0 && (!vr || !values)) return fmu_fail(m, call, "NULL array");
     for (i = 0; i < n; i++) { /* all or nothing: check every value before taking any */
         int state = vr[i] >= FIRST_STATE && vr[i] < FIRST_DERIVATIVE;
+        if (vr[i] >= FIRST_PARAMETER && vr[i] < N_VARIABLES) {
+            unsigned k = vr[i] - FIRST_PARAMETER;
+            char why[160];
+            if (!(m->state & (INSTANTIATED | INITIALIZATION))) {
+                snprintf(detail, sizeof detail,
+                         "parameter %.64s has variability fixed: set it before initialization mode ends",
+                         model_parameter_name(k));
+                return fmu_fail(m, call, detail);
+            }
+            if (!model_check_parameter(k, values[i], why, sizeof why)) {
+                snprintf(detail, sizeof detail, "parameter %.64s = %.15g refused: %.160s", model_parameter_name(k),
+                         values[i], why);
+                return fmu_fail(m, call, detail);
+            }
+            continue;
+        }
         if (state && !(m->state & (INSTANTIATED | INITIALIZATION))) {
             snprintf(detail, sizeof detail,
                      "state value reference %u: initial states are set before or during initialization "
@@ -179,6 +198,7 @@ int fmu_set_real(Instance *m, const char *call, const unsigned vr[], size_t n, c
     }
     for (i = 0; i < n; i++) {
         if (vr[i] < MODEL_N_INPUTS) model_set_input(m->model, vr[i], values[i]);
+        else if (vr[i] >= FIRST_PARAMETER) model_set_parameter(m->model, vr[i] - FIRST_PARAMETER, values[i]);
         else model_states(m->model)[vr[i] - FIRST_STATE] = values[i];
     }
     if (n > 0) changed(m);
@@ -225,7 +245,7 @@ int fmu_directional_derivative(Instance *m, const char *call, const unsigned unk
     }
     for (i = 0; i < n_unknowns; i++)
         if (unknowns[i] < FIRST_OUTPUT || (unknowns[i] >= FIRST_STATE && unknowns[i] < FIRST_DERIVATIVE) ||
-            unknowns[i] >= N_VARIABLES)
+            unknowns[i] >= FIRST_PARAMETER)
             return fmu_fail(m, call, "an unknown must be an output or a state derivative");
     /* one block: the seed [x; u], then x' and y */
     x = (double *)m->allocate(2 * MODEL_N_STATES + MODEL_N_INPUTS + MODEL_N_OUTPUTS + 1, sizeof(double));
@@ -234,7 +254,7 @@ int fmu_directional_derivative(Instance *m, const char *call, const unsigned unk
     dy = dx + MODEL_N_STATES;
     for (i = 0; i < n_knowns; i++)
         x[knowns[i] < FIRST_OUTPUT ? MODEL_N_STATES + knowns[i] : knowns[i] - FIRST_STATE] += seed[i];
-    model_linear(x, x + MODEL_N_STATES, dx, dy);
+    model_linear(m->model, x, x + MODEL_N_STATES, dx, dy);
     for (i = 0; i < n_unknowns; i++)
         sensitivity[i] = unknowns[i] < FIRST_STATE ? dy[unknowns[i] - FIRST_OUTPUT] : dx[unknowns[i] - FIRST_DERIVATIVE];
     m->release(x);
@@ -247,7 +267,8 @@ int fmu_do_step(Instance *m, const char *call, double t, double h) {
         snprintf(detail, sizeof detail, "communication step %g s at t = %g s must be finite and > 0", h, t);
         return fmu_fail(m, call, detail);
     }
-    model_step(m->model, h);
+    if (!model_step(m->model, h, m->work))
+        return fmu_fail(m, call, "the step's discretization failed (singular Pade denominator)");
     model_set_time(m->model, t + h);
     changed(m);
     return FMU_OK;

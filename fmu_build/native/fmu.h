@@ -39,11 +39,12 @@ typedef enum {
 #define ME_EVALUATION (EVENT_MODE | CONTINUOUS_TIME | TERMINATED | ERROR_STATE)
 
 /* Value references: inputs 0..NI-1, outputs NI..NI+NO-1, states NI+NO..NI+NO+NX-1, their derivatives after
- * them; FMI 3.0 adds the independent variable time last. */
+ * them, then the parameters; FMI 3.0 adds the independent variable time last. */
 #define FIRST_OUTPUT MODEL_N_INPUTS
 #define FIRST_STATE (MODEL_N_INPUTS + MODEL_N_OUTPUTS)
 #define FIRST_DERIVATIVE (FIRST_STATE + MODEL_N_STATES)
-#define N_VARIABLES (FIRST_DERIVATIVE + MODEL_N_STATES)
+#define FIRST_PARAMETER (FIRST_DERIVATIVE + MODEL_N_STATES)
+#define N_VARIABLES (FIRST_PARAMETER + MODEL_N_PARAMETERS)
 #define TIME_REFERENCE N_VARIABLES
 
 #define LOG_CATEGORY "logStatusError" /* the one category of the modelDescription */
@@ -67,6 +68,7 @@ struct Instance {
     void (*release)(void *p);
     int dirty_y, dirty_dx; /* outputs, derivatives must be recomputed (input or state changed since) */
     ModelState *model;
+    void *work; /* model_step's scratch */
     double *y, *dx;
 };
 

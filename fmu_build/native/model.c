@@ -33,9 +33,12 @@ const char *const MODEL_GUID_TEXT = MODEL_GUID;
 const unsigned MODEL_N_INPUTS = N_INPUTS;
 const unsigned MODEL_N_OUTPUTS = N_OUTPUTS;
 const unsigned MODEL_N_STATES = N_STATES;
+const unsigned MODEL_N_PARAMETERS = 0;
 
 const char *model_input_name(unsigned j) { return INPUT_NAMES[j]; }
+const char *model_parameter_name(unsigned k) { (void)k; return ""; }
 size_t model_state_size(void) { return sizeof(ModelState); }
+size_t model_workspace_size(void) { return 0; }
 void model_reset(ModelState *s) { memset(s, 0, sizeof(ModelState)); }
 double model_time(const ModelState *s) { return s->time; }
 void model_set_time(ModelState *s, double t) { s->time = t; }
@@ -46,6 +49,13 @@ void model_set_input(ModelState *s, unsigned j, double u) {
 }
 void model_set_input_derivative(ModelState *s, unsigned j, double du) { s->du[j] = du; }
 double *model_states(ModelState *s) { return s->x; }
+double model_parameter(const ModelState *s, unsigned k) { (void)s; (void)k; return 0.0; }
+int model_check_parameter(unsigned k, double value, char *why, size_t size) {
+    (void)k; (void)value;
+    if (size) why[0] = '\0';
+    return 0; /* no parameters: the skeleton never asks */
+}
+void model_set_parameter(ModelState *s, unsigned k, double value) { (void)s; (void)k; (void)value; }
 
 /* g_k . v for mode k: the mode's complex input weight times the inputs (or their derivatives). */
 static void weighted(int k, const double *v, double *re, double *im) {
@@ -70,8 +80,9 @@ static void set_mode(double *x, int k, double re, double im) {
     }
 }
 
-void model_linear(const double *x, const double *u, double *dx, double *y) {
+void model_linear(const ModelState *s, const double *x, const double *u, double *dx, double *y) {
     int i, k, j;
+    (void)s; /* fixed: no parameters */
     if (dx) {
         for (k = 0; k < N_MODAL; k++) {
             double re = mode_re(x, k), im = mode_im(x, k), g_re, g_im;
@@ -95,8 +106,8 @@ void model_linear(const double *x, const double *u, double *dx, double *y) {
     }
 }
 
-void model_outputs(const ModelState *s, double *y) { model_linear(s->x, s->u, NULL, y); }
-void model_derivatives(const ModelState *s, double *dx) { model_linear(s->x, s->u, dx, NULL); }
+void model_outputs(const ModelState *s, double *y) { model_linear(s, s->x, s->u, NULL, y); }
+void model_derivatives(const ModelState *s, double *dx) { model_linear(s, s->x, s->u, dx, NULL); }
 
 static void step_factors(ModelState *s, double h) {
     int k;
@@ -123,8 +134,9 @@ static void step_factors(ModelState *s, double h) {
     s->cached_h = h;
 }
 
-void model_step(ModelState *s, double h) {
+int model_step(ModelState *s, double h, void *workspace) {
     int k, j;
+    (void)workspace;
     step_factors(s, h);
     for (k = 0; k < N_MODAL; k++) {
         double re = mode_re(s->x, k), im = mode_im(s->x, k), gu_re, gu_im, gd_re, gd_im;
@@ -146,4 +158,5 @@ void model_step(ModelState *s, double h) {
         x[1] += h * (force + 0.5 * slope * h);
     }
     for (j = 0; j < N_INPUTS; j++) s->u[j] += s->du[j] * h; /* the input at the end of the step, on its line */
+    return 1;
 }

@@ -34,7 +34,10 @@ UNITS = {
     "rad/s²": ("rad/s2", {"rad": 1, "s": -2}),
     "Pa": ("Pa", {"kg": 1, "m": -1, "s": -2}),
     "s": ("s", {"s": 1}),
+    "K": ("K", {"K": 1}),
 }
+#: Display units of a unit: name -> (factor, offset), display = factor · value + offset (FMI's DisplayUnit).
+DISPLAY_UNITS = {"K": {"degC": (1.0, -273.15)}}
 
 #: A state-space output row over z: (kind, row), or ("sum", ((kind, row), ...), gains per input).
 OutputRow = tuple

@@ -44,6 +44,108 @@ CHECK_BAND_HZ = (2.0, 300.0)
 CHECK_POINTS = 120
 
 
+#: A value this close to a range's end (relative) is inside: -40 degC converted to K is 233.14999999999998,
+#: and a host converting a display unit must not be refused for the last bit. The FMUs use the same.
+RANGE_SLACK = 1e-12
+
+
+@dataclass(frozen=True)
+class TunableParameter:
+    """A parameter a tunable model's A depends on (an FMU parameter, set before initialization).
+
+    Attributes
+    ----------
+    name, description : str
+    unit : str
+        SI, ours (a key of :data:`modal_model.statespace.outputs.UNITS`), e.g. ``"K"``.
+    display_unit : str or None
+        What simulators show it in (``"degC"`` for a temperature).
+    start, low, high : float
+        The start value and the range the model is right over [unit].
+    kind : {"linear", "inverse_wlf_shift"}
+        How A depends on it (:meth:`coefficient`).
+    constants : tuple of 3 float
+        For ``inverse_wlf_shift``: (C1, C2 [K], T_ref [K]); unused otherwise.
+    """
+
+    name: str
+    description: str
+    unit: str
+    display_unit: str | None
+    start: float
+    low: float
+    high: float
+    kind: str
+    constants: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def admits(self, value: float) -> bool:
+        """Whether `value` lies in [low, high] (to :data:`RANGE_SLACK`)."""
+        slack = RANGE_SLACK * max(abs(self.low), abs(self.high))
+        return self.low - slack <= value <= self.high + slack
+
+    def coefficient(self, value: float) -> float:
+        """f(value), the weight of this parameter's term of A: the value, or 1/a_T =
+        10^(C1 (T − T_ref) / (C2 + T − T_ref)) for a temperature (the WLF shift, written as the C does)."""
+        if self.kind == "inverse_wlf_shift":
+            c1, c2, reference = self.constants
+            dt = value - reference
+            return 10.0 ** (c1 * dt / (c2 + dt))
+        return value
+
+
+@dataclass(frozen=True, eq=False)
+class TunableStateSpace:
+    """A reduced model whose A = A0 + Σ_k f_k(p_k) A_k depends on tunable parameters, with B, C, D, names
+    and units those of `model`, the model at the parameters' start values (what an FMU with parameters is
+    built from; result object).
+
+    Attributes
+    ----------
+    model : TorsionStateSpace
+        At the start values: its A equals :meth:`a_matrix` of them.
+    a_constant : numpy.ndarray
+    a_terms : tuple of numpy.ndarray
+        One per parameter, in the order of `parameters`.
+    parameters : tuple of TunableParameter
+    """
+
+    model: object
+    a_constant: np.ndarray = field(repr=False)
+    a_terms: tuple[np.ndarray, ...] = field(repr=False)
+    parameters: tuple[TunableParameter, ...]
+
+    def a_matrix(self, values: dict[str, float] | None = None) -> np.ndarray:
+        """A at `values` (name -> value [unit]; the start value for any not given), refused outside the
+        range."""
+        values = values or {}
+        unknown = set(values) - {p.name for p in self.parameters}
+        if unknown:
+            raise InputError(
+                "parameter",
+                f"no parameter {sorted(unknown)[0]!r}; this model has "
+                f"{', '.join(p.name for p in self.parameters)}",
+            )
+        a = self.a_constant.copy()
+        for parameter, term in zip(self.parameters, self.a_terms, strict=True):
+            value = values.get(parameter.name, parameter.start)
+            if not parameter.admits(value):
+                raise InputError(
+                    parameter.name,
+                    f"{value:g} {parameter.unit} lies outside the model's range "
+                    f"{parameter.low:g}..{parameter.high:g}",
+                )
+            a += parameter.coefficient(value) * term
+        return a
+
+    def record(self) -> dict:
+        return self.model.record() | {
+            "tunable": [
+                {"name": p.name, "unit": p.unit, "start": p.start, "min": p.low, "max": p.high}
+                for p in self.parameters
+            ]
+        }
+
+
 @dataclass(frozen=True, eq=False)
 class TemperatureModel:
     """The reduced model of one law over [low, high] K (result object): the elastic part's
@@ -87,20 +189,44 @@ class TemperatureModel:
         return float(self.training[self.training.size // 2])
 
     def inverse_shift(self, temperature: float) -> float:
-        """p = 1 / a_T [-] at `temperature` [K] (refused outside the range)."""
-        if not self.low <= temperature <= self.high:
+        """p = 1 / a_T [-] at `temperature` [K] (refused outside the range, to :data:`RANGE_SLACK`)."""
+        slack = RANGE_SLACK * self.high
+        if not self.low - slack <= temperature <= self.high + slack:
             raise InputError(
                 "temperature",
                 f"{temperature - 273.15:.2f} degC lies outside the model's range "
                 f"{self.low - 273.15:.2f}..{self.high - 273.15:.2f} degC",
             )
-        return 1.0 / self.wlf.shift(temperature)
+        return 1.0 / self.wlf.shift(min(max(temperature, self.low), self.high))
 
     def at(self, temperature: float):
         """The reduced :class:`~modal_model.statespace.model.TorsionStateSpace` at `temperature` [K]."""
         p = self.inverse_shift(temperature)
         record = self.record() | {"temperature_K": temperature}
         return with_elastic_part(self.reference, self.projection, self.a0 + p * self.a_p, record)
+
+    def tunable(self, start: float) -> TunableStateSpace:
+        """The model with temperature as a parameter starting at `start` [K] (e.g. the case's), for an
+        FMU: A = A0 + (1/a_T) A_p over all the model's states (the rigid roll's block in A0)."""
+        model = self.at(start)
+        k = self.states - self.a0.shape[0]
+        a_constant = np.array(model.ss.A, dtype=float)
+        a_constant[k:, k:] = self.a0
+        a_term = np.zeros_like(a_constant)
+        a_term[k:, k:] = self.a_p
+        wlf = self.wlf
+        parameter = TunableParameter(
+            name="temperature",
+            description="propellant temperature (shifts the Prony relaxation times by the WLF factor a_T)",
+            unit="K",
+            display_unit="degC",
+            start=float(start),
+            low=self.low,
+            high=self.high,
+            kind="inverse_wlf_shift",
+            constants=(wlf.c1, wlf.c2, wlf.reference_temperature),
+        )
+        return TunableStateSpace(model, a_constant, (a_term,), (parameter,))
 
     def record(self) -> dict:
         return {
@@ -109,7 +235,7 @@ class TemperatureModel:
             "training_K": self.training.tolist(),
             "states": self.states,
             "held_out_K": self.held_out.tolist(),
-            "largest_error": float(self.errors.max()),
+            "max_measured_error_relative": float(self.errors.max()),
         } | self.settings
 
 
@@ -151,7 +277,10 @@ def temperature_model(
         )
     wlf = case.materials.prony.wlf
     for value in (low, high):
-        wlf.shift(value)  # refuses a temperature outside the data
+        try:
+            wlf.shift(value)  # refuses a temperature outside the data
+        except InputError as exc:
+            raise InputError("--tunable", exc.message) from None
     options = FULL if options is None else options
     models: dict[float, object] = {}
 

@@ -6,6 +6,7 @@ import json
 
 from fmu_build.builder import build_fmu, check_request, fmu_file_name, read_provenance
 from modal_model.models import statespace
+from modal_model.statespace.parametric import temperature_model
 
 from ..compare import Settings
 from . import modeling, options
@@ -36,6 +37,11 @@ def register(p) -> None:
         help="default: lvtorsion_<case>_<assumption>[_<settings>].fmu here, a tag per setting that changes "
         "the answer",
     )
+    options.add_tunable(
+        p,
+        "temperature becomes an FMU parameter (fixed: set before initialization ends, in K, shown in degC) "
+        "starting at the case's temperature or --temperature",
+    )
     options.add_backend(p, "the FMU's run time")
     options.add_fmi_version(p)
     modeling.add_model_options(p, statespace=True)
@@ -48,9 +54,23 @@ def run(args) -> int:
     if args.case is None or args.assumption is None:
         options.refuse("--assumption" if args.case else "case", "building an FMU needs CASE and --assumption")
     check_request(args.backend, args.fmi_version)  # before any work
+    if args.tunable is not None:
+        options.refuse_with_tunable(args)
+        low, high = options.tunable_range(args.tunable)
     case = modeling.load(args, [args.assumption])
-    model = statespace(case, args.assumption, modeling.model_options(args))
-    target = args.output or fmu_file_name(model)
+    if args.tunable is None:
+        model = built = statespace(case, args.assumption, modeling.model_options(args))
+        target = args.output or fmu_file_name(model)
+    else:
+        start = case.temperature
+        if start is not None and low < high and not low <= start <= high:  # (others refused below)
+            options.refuse(
+                "--temperature", f"the start value {start - 273.15:g} degC lies outside the tunable range"
+            )
+        tuned = temperature_model(case, args.assumption, low, high, options=modeling.model_options(args))
+        model = tuned.tunable(start)
+        built = model.model
+        target = args.output or fmu_file_name(built).replace(".fmu", "_tunable.fmu")
     run = case.chug
     default = Settings()
     path = build_fmu(
@@ -62,9 +82,15 @@ def run(args) -> int:
     )
     interfaces = "Model Exchange and Co-Simulation" if args.backend == "native" else "Co-Simulation"
     print(
-        f"wrote {path} (FMI {args.fmi_version}.0 {interfaces}, {args.backend} backend, {model.nstates} "
+        f"wrote {path} (FMI {args.fmi_version}.0 {interfaces}, {args.backend} backend, {built.nstates} "
         "states)"
     )
+    if args.tunable is not None:
+        print(
+            f"parameter temperature: start {case.temperature - 273.15:g} degC, {low - 273.15:g} to "
+            f"{high - 273.15:g} degC; largest error at {tuned.held_out.size} held-out temperatures "
+            f"{tuned.errors.max():.2e} of each output's peak (against the full model built at each)"
+        )
     return 0
 
 

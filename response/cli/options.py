@@ -199,3 +199,38 @@ FLAGS = {
     "attachment": "--attachment",
     "fmu": "--info",
 }
+
+
+def add_tunable(p: argparse.ArgumentParser, what: str) -> None:
+    """``--tunable temperature=LOW..HIGH``: one reduced model right over a temperature range."""
+    p.add_argument(
+        "--tunable",
+        metavar="temperature=LOW..HIGH",
+        help="one reduced model right over a temperature range, e.g. 'temperature=-40 degC..60 degC' "
+        "(prony): its elastic part A0 + A_p / a_T(T), the error measured against the full model at "
+        f"held-out temperatures; {what}",
+    )
+
+
+def tunable_range(text: str) -> tuple[float, float]:
+    """``temperature=LOW..HIGH`` -> (low, high) [K] (the only tunable parameter so far)."""
+    from modal_model.units import parse_temperature
+
+    name, _, span = text.partition("=")
+    if name.strip() != "temperature":
+        refuse(
+            "--tunable",
+            f"only temperature can be tunable (prony); got {name.strip()!r} (damping ratios are not "
+            "parameters yet: build one FMU per value with --undamped or the case's [damping])",
+        )
+    low, sep, high = span.partition("..")
+    if not sep:
+        refuse("--tunable", f"give the range as temperature=LOW..HIGH; got {text!r}")
+    return parse_temperature(low.strip(), "--tunable"), parse_temperature(high.strip(), "--tunable")
+
+
+def refuse_with_tunable(args: argparse.Namespace, flags: tuple[str, ...] = ()) -> None:
+    """Refuse the reduction's options (and `flags`) given with --tunable: the model covers the range."""
+    for flag in ("--reduce", "--states", "--reduce-method", *flags):
+        if getattr(args, flag.removeprefix("--").replace("-", "_"), None) is not None:
+            refuse(flag, "does not apply with --tunable (one reduced model covers the range)")

@@ -27,28 +27,9 @@ def register(p) -> None:
     p.add_argument(
         "--json", action="store_true", help="print a JSON summary (sizes, poles, what produced it)"
     )
-    p.add_argument(
-        "--tunable",
-        metavar="temperature=LOW..HIGH",
-        help="one reduced model right over a temperature range, e.g. 'temperature=-40 degC..60 degC' "
-        "(prony): its elastic part A0 + A_p / a_T(T), the error measured at held-out temperatures; --npz "
-        "writes A0 and A_p",
-    )
+    options.add_tunable(p, "--npz writes A0 and A_p")
     modeling.add_model_options(p, statespace=True)
     p.set_defaults(run=run)
-
-
-def tunable_range(text: str) -> tuple[float, float]:
-    """``temperature=LOW..HIGH`` -> (low, high) [K]."""
-    from modal_model.units import parse_temperature
-
-    name, _, span = text.partition("=")
-    if name.strip() != "temperature":
-        options.refuse("--tunable", f"only temperature can be tunable here; got {name.strip()!r}")
-    low, sep, high = span.partition("..")
-    if not sep:
-        options.refuse("--tunable", f"give the range as temperature=LOW..HIGH; got {text!r}")
-    return parse_temperature(low.strip(), "--tunable"), parse_temperature(high.strip(), "--tunable")
 
 
 def run(args) -> int:
@@ -78,18 +59,8 @@ def run_tunable(args) -> int:
 
     from modal_model.statespace.parametric import CHECK_BAND_HZ, temperature_model
 
-    for flag, given in (
-        ("--temperature", args.temperature is not None),
-        ("--reduce", args.reduce is not None),
-        ("--states", args.states is not None),
-        ("--reduce-method", args.reduce_method is not None),
-        ("--mat", args.mat is not None),
-    ):
-        if given:
-            options.refuse(
-                flag, "does not apply with --tunable (the model covers the range; --npz writes it)"
-            )
-    low, high = tunable_range(args.tunable)
+    options.refuse_with_tunable(args, ("--temperature", "--mat"))
+    low, high = options.tunable_range(args.tunable)
     case = modeling.load(args, [args.assumption])
     model = temperature_model(case, args.assumption, low, high, options=modeling.model_options(args))
     reference = model.at(model.reference_temperature)
@@ -116,7 +87,7 @@ def run_tunable(args) -> int:
         print(
             f"{case.name}, {args.assumption}: one model of {model.states} states from "
             f"{low - 273.15:g} to {high - 273.15:g} degC (A = A0 + A_p / a_T); largest error at "
-            f"{len(model.held_out)} held-out temperatures {data['largest_error']:.2e} of each output's peak "
+            f"{len(model.held_out)} held-out temperatures {model.errors.max():.2e} of each output's peak "
             f"({low_hz:g}-{high_hz:g} Hz, against the full model built at each temperature)"
         )
     return 0

@@ -184,7 +184,8 @@ def test_tunable_temperature_model_writes_its_affine_matrices(tmp_path, capsys, 
         "--tunable", "temperature=-40 degC..60 degC", "--npz", str(out), "--json",
     )  # fmt: skip
     data = json.loads(text)
-    assert code == 0 and data["range_K"] == pytest.approx([233.15, 333.15]) and data["largest_error"] < 1e-2
+    assert code == 0 and data["range_K"] == pytest.approx([233.15, 333.15])
+    assert data["max_measured_error_relative"] < 1e-2
     assert data["training"] == 5 and len(data["held_out_K"]) == 2
     with np.load(out) as arrays:
         assert arrays["A0"].shape == arrays["A_p"].shape == (data["states"] - 2,) * 2
