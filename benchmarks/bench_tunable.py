@@ -17,7 +17,7 @@ from benchmarks.bench_fmu import c_host_cost
 from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from modal_model.statespace.parametric import temperature_model
+from modal_model.statespace.parametric import parametric_model
 from response.threads import one_thread
 from tests.helpers import Slave
 
@@ -46,12 +46,12 @@ def main() -> None:
     with one_thread(), tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         start = time.perf_counter()
-        model = temperature_model(case, "prony", 233.15, 333.15)
+        model = parametric_model(case, "prony", {"temperature": (233.15, 333.15)})
         print(
-            f"temperature model: {model.states} states, {model.errors.max():.2e} at {model.held_out.size} "
+            f"temperature model: {model.states} states, {model.errors.max():.2e} at {len(model.held_out)} "
             f"held-out temperatures, trained in {time.perf_counter() - start:.1f} s"
         )
-        tunable = build_fmu(model.tunable(case.temperature), folder / "tunable.fmu", backend="native")
+        tunable = build_fmu(model.tunable, folder / "tunable.fmu", backend="native")
         fixed = build_fmu(model.at(case.temperature), folder / "fixed.fmu", backend="native")
         init = [_initialization(tunable) for _ in range(REPEATS)]
         first = [c_host_cost(tunable, folder / f"first{k}", steps=1) for k in range(REPEATS)]

@@ -17,7 +17,7 @@ import numpy as np
 from fmu_build.builder import build_fmu
 from modal_model import load_case
 from modal_model.models import full_statespace
-from modal_model.statespace.parametric import temperature_model
+from modal_model.statespace.parametric import parametric_model
 from response.signals import Chug
 
 RANGE_K = (233.15, 333.15)
@@ -58,12 +58,12 @@ def fmu_peaks(path: Path, temperature_k: float, t: np.ndarray, torque: np.ndarra
 
 def table(backend: str = "native") -> str:
     case = load_case("atlas-fire")
-    model = temperature_model(case, "prony", *RANGE_K)
+    model = parametric_model(case, "prony", {"temperature": RANGE_K})
     t, torque, step = chug_history(case)
     rows = [
         f"One {backend} FMU, {model.states} states, temperature a parameter from -40 to 60 degC (trained at "
-        f"{model.training.size} temperatures; within {model.errors.max():.1e} of each output's peak at "
-        f"{model.held_out.size} held-out ones), run in fmpy against the chug; `full` is the unreduced model "
+        f"{len(model.training)} temperatures; within {model.errors.max():.1e} of each output's peak at "
+        f"{len(model.held_out)} held-out ones), run in fmpy against the chug; `full` is the unreduced model "
         "built at that temperature:",
         "",
         "| temperature [degC] | attach_accel peak [rad/s²] | full "
@@ -71,7 +71,7 @@ def table(backend: str = "native") -> str:
         "|---|---|---|---|---|",
     ]
     with tempfile.TemporaryDirectory() as tmp:
-        path = build_fmu(model.tunable(case.temperature), Path(tmp) / "tunable.fmu", backend=backend)
+        path = build_fmu(model.tunable, Path(tmp) / "tunable.fmu", backend=backend)
         for celsius in TEMPERATURES_C:
             kelvin = celsius + 273.15
             ours, full = fmu_peaks(path, kelvin, t, torque, step), full_peaks(case, kelvin, torque, step)

@@ -109,10 +109,7 @@ def build_fmu(
         raise InputError("output", f"folder {str(folder)!r} does not exist")
     fixed, parameters, terms = model, (), {}
     if isinstance(model, TunableStateSpace):
-        fixed, parameters = model.model, model.parameters
-        terms = {"A_constant": model.a_constant} | {
-            f"A_{p.name}": a for p, a in zip(parameters, model.a_terms, strict=True)
-        }
+        fixed, parameters, terms = model.model, model.parameters, model.arrays()
     identifier = model_identifier(fixed.case, fixed.assumption)
     record = provenance(model, backend)
     identity = Identity(

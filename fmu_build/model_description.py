@@ -85,12 +85,7 @@ def summary_sentence(
             "output's peak)"
         )
     for p in parameters:
-        shown = (
-            f"{p.low - 273.15:g} to {p.high - 273.15:g} degC"
-            if p.unit == "K"
-            else f"{p.low:g} to {p.high:g} {p.unit}"
-        )
-        order += f", {p.name} a parameter from {shown}"
+        order += f", {p.name} a parameter from {p.shown(p.low)} to {p.shown(p.high)}"
     return (
         f"lvtorsion torsion model of {model.case}, propellant {model.law.text()}, {order}, {backend} "
         f"backend, lvtorsion {tool_version()}; the full provenance is in {PROVENANCE_FILE} (lvtorsion fmu "
@@ -180,7 +175,7 @@ def parameter_variables(parameters: Sequence[TunableParameter]) -> list[Variable
         Variable(
             p.name,
             "parameter",
-            f"{p.description}; the model is right from {p.low:g} to {p.high:g} {p.unit}",
+            f"{p.description}; the model is right from {p.shown(p.low)} to {p.shown(p.high)}",
             p.unit,
             repr(p.start),
             "exact",

@@ -111,8 +111,9 @@ def _strings(name: str, values: list[str]) -> str:
 
 
 def tunable_header(model: TunableStateSpace, guid: str) -> str:
-    """The generated C header of a tunable model (tunable_model.c says what each is): A0, one term per
-    parameter, B, C, D, and the parameters' names, units, ranges and how A depends on them."""
+    """The generated C header of a tunable model (tunable_model.c says what each is): A and C, constant
+    and one term per parameter, B, D, and the parameters' names, units, ranges and how the model depends
+    on them."""
     fixed, parameters = model.model, model.parameters
     n = model.a_constant.shape[0]
     kinds = ", ".join("1" if p.kind == "inverse_wlf_shift" else "0" for p in parameters)
@@ -137,7 +138,8 @@ def tunable_header(model: TunableStateSpace, guid: str) -> str:
         _array("A_CONSTANT", model.a_constant),
         _array("A_TERMS", np.vstack(model.a_terms)),
         _array("B_INPUT", np.asarray(fixed.ss.B)),
-        _array("C_STATES", np.asarray(fixed.ss.C)),
+        _array("C_CONSTANT", model.c_constant),
+        _array("C_TERMS", np.vstack(model.c_terms)),
         _array("D_FEEDTHROUGH", np.asarray(fixed.ss.D)),
         "#endif",
         "",
@@ -232,7 +234,8 @@ def dense_states(model: TunableStateSpace) -> ContinuousStates:
     on every state with a nonzero column in A0 or a term)."""
     fixed = model.model
     pattern = (model.a_constant != 0) | np.any([a != 0 for a in model.a_terms], axis=0)
-    b, c = np.asarray(fixed.ss.B), np.asarray(fixed.ss.C)
+    b = np.asarray(fixed.ss.B)
+    c = (model.c_constant != 0) | np.any([c != 0 for c in model.c_terms], axis=0)
     names = tuple(f"reduced.{name}" for name in fixed.state_units)
     texts = tuple(f"state {name} of the reduced model [{unit}]" for name, unit in fixed.state_units.items())
     rows = lambda m: tuple(tuple(int(j) for j in np.flatnonzero(r)) for r in m)  # noqa: E731

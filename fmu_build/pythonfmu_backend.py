@@ -50,22 +50,6 @@ def slave_source(identifier: str) -> str:
     return re.sub(pattern, f"class {identifier}(Fmi2Slave):", source, flags=re.M)
 
 
-def parameter_arrays(model: TunableStateSpace) -> dict[str, np.ndarray]:
-    """What the slave needs of a tunable model's parameters (the template's ``_inverse_wlf_shift`` and
-    :meth:`~modal_model.statespace.parametric.TunableParameter.coefficient` say how A depends on them)."""
-    parameters = model.parameters
-    return {
-        "A_constant": model.a_constant,
-        "A_terms": np.stack(model.a_terms),
-        "parameter_names": np.array([p.name for p in parameters], dtype=str),
-        "parameter_units": np.array([p.unit for p in parameters], dtype=str),
-        "parameter_kinds": np.array([p.kind for p in parameters], dtype=str),
-        "parameter_start": np.array([p.start for p in parameters]),
-        "parameter_range": np.array([(p.low, p.high) for p in parameters]),
-        "parameter_constants": np.array([p.constants for p in parameters]),
-    }
-
-
 def build_pythonfmu(
     model: TorsionStateSpace | TunableStateSpace,
     tmp: Path,
@@ -80,10 +64,10 @@ def build_pythonfmu(
     script.write_text(slave_source(identifier))
     stepper = tmp / f"{identifier}_zoh.py"
     stepper.write_text(Path(zoh.__file__).read_text())
-    fixed, parameters, extra = model, (), {}
+    fixed, parameters = model, ()
     if isinstance(model, TunableStateSpace):
-        fixed, parameters, extra = model.model, model.parameters, parameter_arrays(model)
-    np.savez(tmp / MODEL_FILE, **fixed.arrays(), **extra, guid=np.array(identity.guid))
+        fixed, parameters = model.model, model.parameters
+    np.savez(tmp / MODEL_FILE, **model.arrays(), guid=np.array(identity.guid))
     built = FmuBuilder.build_FMU(
         script, dest=tmp / "build" / f"{identifier}.fmu", project_files=[tmp / MODEL_FILE, stepper]
     )

@@ -108,7 +108,7 @@ def range_refusal(unit: str, low: float, high: float) -> str:
             f"outside the model's range {low:.6g} to {high:.6g} K ({low - 273.15:.6g} to "
             f"{high - 273.15:.6g} degC)"
         )
-    return f"outside the model's range {low:.6g} to {high:.6g} {unit}"
+    return f"outside the model's range {low:.6g} to {high:.6g}{' ' if unit else ''}{unit}"
 
 
 class TorsionSlave(Fmi2Slave):
@@ -124,13 +124,15 @@ class TorsionSlave(Fmi2Slave):
             self._guid = str(data["guid"])
             self._inputs = [str(x) for x in data["input_names"]]
             self._outputs = [str(x) for x in data["output_names"]]
-            tunable = "parameter_names" in data.files  # A = A_constant + sum_k f_k(p_k) A_terms[k]
+            tunable = "parameter_names" in data.files  # A = A_constant + sum_k f_k(p_k) A_terms[k], C too
             self._parameters = [str(x) for x in data["parameter_names"]] if tunable else []
             self._values: list[float] = []
             self._range = np.zeros((0, 2))
             if tunable:
-                self._a_constant = np.array(data["A_constant"], dtype=float)
-                self._a_terms = np.array(data["A_terms"], dtype=float)
+                self._terms = {
+                    k: np.array(data[k], dtype=float)
+                    for k in ("A_constant", "A_terms", "C_constant", "C_terms")
+                }
                 self._units = [str(x) for x in data["parameter_units"]]
                 self._kinds = [str(x) for x in data["parameter_kinds"]]
                 self._range = np.array(data["parameter_range"], dtype=float)
@@ -168,13 +170,16 @@ class TorsionSlave(Fmi2Slave):
             )
 
     def _model(self) -> ZohStepper:
-        """The stepper, for the parameters' current values (A formed from them)."""
+        """The stepper, for the parameters' current values (A and C formed from them)."""
         if self._stepper is None:
             a, b, c, d = self._matrices
             if self._parameters:
-                a = self._a_constant.copy()
+                terms = self._terms
+                a, c = terms["A_constant"].copy(), terms["C_constant"].copy()
                 for k, value in enumerate(self._values):
-                    a += coefficient(self._kinds[k], self._constants[k], value) * self._a_terms[k]
+                    f = coefficient(self._kinds[k], self._constants[k], value)
+                    a += f * terms["A_terms"][k]
+                    c += f * terms["C_terms"][k]
             self._stepper = ZohStepper(a, b, c, d)
         return self._stepper
 

@@ -1,9 +1,10 @@
-/* The equations of the tunable lvtorsion native FMU: a linear state-space model whose A depends on its
- * parameters, A = A0 + sum_k f_k(p_k) A_k, with B, C, D fixed (modal_model.statespace.parametric).
+/* The equations of the tunable lvtorsion native FMU: a linear state-space model whose A and C depend on its
+ * parameters, A = A0 + sum_k f_k(p_k) A_k and C = C0 + sum_k f_k(p_k) C_k, with B and D fixed
+ * (modal_model.statespace.parametric).
  *
  * The data is in the generated header lvtorsion_model.h. f_k is the value itself (PARAMETER_KIND 0) or, for
  * a temperature, the inverse WLF shift 1 / a_T = 10^(C1 (T - Tref) / (C2 + T - Tref)) (kind 1; constants
- * C1, C2, Tref). A is formed whenever a parameter is set (before initialization ends: they are fixed). The
+ * C1, C2, Tref). A and C are formed whenever a parameter is set (before initialization ends: they are fixed). The
  * states are the reduced model's coordinates, dense, so a co-simulation step needs the discretization of
  * the step it is given: with u(t) = u + du t over the step, x <- Phi x + G0 u + G1 du, where Phi, G0 and G1
  * are the top blocks of exp([A B 0; 0 0 I; 0 0 0] h) (expm.c), cached for the last step size.
@@ -31,6 +32,7 @@ struct ModelState {
     double x[N_STATES];
     double parameter[N_PARAMETERS];
     double a[N_STATES * N_STATES]; /* A at the parameters */
+    double c[N_OUTPUTS * N_STATES]; /* C at the parameters */
     double cached_h;               /* 0: no factors for this A yet */
     double phi[N_STATES * N_STATES], g0[N_STATES * N_INPUTS], g1[N_STATES * N_INPUTS];
 };
@@ -66,13 +68,15 @@ static double coefficient(unsigned k, double value) {
     return value;
 }
 
-static void form_a(ModelState *s) {
+static void form_matrices(ModelState *s) {
     unsigned i, k;
     memcpy(s->a, A_CONSTANT, sizeof s->a);
+    memcpy(s->c, C_CONSTANT, sizeof s->c);
     for (k = 0; k < N_PARAMETERS; k++) {
         double f = coefficient(k, s->parameter[k]);
-        const double *term = &A_TERMS[k * N_STATES][0];
-        for (i = 0; i < N_STATES * N_STATES; i++) s->a[i] += f * term[i];
+        const double *a_term = &A_TERMS[k * N_STATES][0], *c_term = &C_TERMS[k * N_OUTPUTS][0];
+        for (i = 0; i < N_STATES * N_STATES; i++) s->a[i] += f * a_term[i];
+        for (i = 0; i < N_OUTPUTS * N_STATES; i++) s->c[i] += f * c_term[i];
     }
     s->cached_h = 0.0;
 }
@@ -88,8 +92,8 @@ int model_check_parameter(unsigned k, double value, char *why, size_t size) {
             snprintf(why, size, "outside the model's range %.6g to %.6g K (%.6g to %.6g degC)", PARAMETER_MIN[k],
                      PARAMETER_MAX[k], PARAMETER_MIN[k] - 273.15, PARAMETER_MAX[k] - 273.15);
         else
-            snprintf(why, size, "outside the model's range %.6g to %.6g %s", PARAMETER_MIN[k], PARAMETER_MAX[k],
-                     PARAMETER_UNITS[k]);
+            snprintf(why, size, "outside the model's range %.6g to %.6g%s%s", PARAMETER_MIN[k], PARAMETER_MAX[k],
+                     PARAMETER_UNITS[k][0] ? " " : "", PARAMETER_UNITS[k]);
         return 0;
     }
     return 1;
@@ -97,13 +101,13 @@ int model_check_parameter(unsigned k, double value, char *why, size_t size) {
 
 void model_set_parameter(ModelState *s, unsigned k, double value) {
     s->parameter[k] = value;
-    form_a(s);
+    form_matrices(s);
 }
 
 void model_reset(ModelState *s) {
     memset(s, 0, sizeof(ModelState));
     memcpy(s->parameter, PARAMETER_START, sizeof s->parameter);
-    form_a(s);
+    form_matrices(s);
 }
 
 void model_linear(const ModelState *s, const double *x, const double *u, double *dx, double *y) {
@@ -121,7 +125,7 @@ void model_linear(const ModelState *s, const double *x, const double *u, double 
         for (i = 0; i < N_OUTPUTS; i++) {
             double v = 0.0;
             for (j = 0; j < N_INPUTS; j++) v += D_FEEDTHROUGH[i][j] * u[j];
-            for (k = 0; k < N_STATES; k++) v += C_STATES[i][k] * x[k];
+            for (k = 0; k < N_STATES; k++) v += s->c[(size_t)i * N_STATES + k] * x[k];
             y[i] = v;
         }
     }

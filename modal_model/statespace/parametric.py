@@ -1,49 +1,47 @@
-"""A reduced model right over a temperature range: linear in the inverse WLF shift factor p = 1/a_T.
+"""A reduced model right over ranges of parameters: the temperature and the damping ratios, each entering
+the model linearly.
 
-Temperature moves only the Prony branches' relaxation times, τ_i(T) = a_T τ_i: the full state space is
-exactly A0 + p A_p with B, C, D unchanged (tested). One projection basis serves the whole range: the
-structured resolvents of the full models at training temperatures spread evenly over it, each at its own
-interpolation points (:mod:`modal_model.statespace.projection`), projected in the elastic part's energy
-metric Π. Π holds the modes' and the branches' stored energy and no τ, so W = ΠV is one matrix, the
-reduced H(p) = Wᵀ A(p) V = H0 + p H_p is linear in p like the full model, and the reduced model is passive
-(stable) at every temperature, not only at the training ones. Its error is measured, not assumed: against
-the full model built at held-out temperatures between the training ones (docs/VALIDATION.md, section 15).
+Temperature moves only the Prony branches' relaxation times, τ_i(T) = a_T τ_i, so the full state space is
+exactly A0 + p A_p in p = 1/a_T; a damping ratio (the vehicle's modal ratio, the propellant's ratio on every
+shear mode) enters the damping matrix, and with it A and the acceleration and torque rows of C, linearly;
+B and D are fixed, and there are no cross terms (all tested). One projection basis serves the whole box: the
+structured resolvents of the full models at training points, each at its own interpolation points
+(:mod:`modal_model.statespace.projection`), projected in the elastic part's energy metric Π. Π holds the
+modes' and the branches' stored energy, no τ and no damping, so W = ΠV is one matrix, the reduced
+H(θ) = Wᵀ A(θ) V and C(θ) V are affine in the parameters like the full model, and the reduced model is
+passive (stable) everywhere in the box, not only at the training points. Its error is measured, not
+assumed: against the full model built at held-out points between the training ones (docs/VALIDATION.md,
+section 15).
 """
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..case import Case
+from ..coupled.damping import ModalRatio
 from ..errors import InputError
-from .projection import (
-    Projection,
-    elastic_states,
-    interpolation_points,
-    orthonormal_basis,
-    resolvent_columns,
-    with_elastic_part,
-)
+from .projection import Projection, elastic_states, interpolation_points, orthonormal_basis, resolvent_columns
 
-#: The greedy training: FIRST_TRAINING temperatures even in T, then the worst of CANDIDATES until the
-#: error is within TOLERANCE or TRAINING temperatures are in; HELD_OUT others measure it. On atlas-fire over
-#: -40..60 degC it stops at 7 temperatures, 241 states, 9.5e-6 (nine even temperatures without the column
-#: scaling and the extra points: 226 states, 6.4e-5; a looser rank cut loses accuracy fast).
+#: The greedy training: FIRST_TRAINING levels of the temperature (even in T) times both ends of each other
+#: parameter, then the worst of CANDIDATES points until the error is within TOLERANCE or TRAINING points are
+#: in; HELD_OUT others measure it. On atlas-fire over -40..60 degC it stops at 7 temperatures, 241 states,
+#: 9.6e-6 (nine even temperatures without the column scaling and the extra points: 226 states, 6.4e-5; a
+#: looser rank cut loses accuracy fast).
 FIRST_TRAINING = 5
 CANDIDATES = 40
 TOLERANCE = 1e-5
 TRAINING = 12
 HELD_OUT = 20
-#: Points of the log grid over the check band added to each training temperature's interpolation points.
+#: Points of the log grid over the check band added to each training point's interpolation points.
 EXTRA_POINTS = 16
 #: The band the error is measured over [Hz] (the chug and its harmonics) and its points.
 CHECK_BAND_HZ = (2.0, 300.0)
 CHECK_POINTS = 120
-
-
 #: A value this close to a range's end (relative) is inside: -40 degC converted to K is 233.14999999999998,
 #: and a host converting a display unit must not be refused for the last bit. The FMUs use the same.
 RANGE_SLACK = 1e-12
@@ -51,19 +49,20 @@ RANGE_SLACK = 1e-12
 
 @dataclass(frozen=True)
 class TunableParameter:
-    """A parameter a tunable model's A depends on (an FMU parameter, set before initialization).
+    """A parameter a tunable model depends on (an FMU parameter, set before initialization).
 
     Attributes
     ----------
     name, description : str
     unit : str
-        SI, ours (a key of :data:`modal_model.statespace.outputs.UNITS`), e.g. ``"K"``.
+        SI, ours (a key of :data:`modal_model.statespace.outputs.UNITS`), e.g. ``"K"``; ``""``:
+        dimensionless.
     display_unit : str or None
         What simulators show it in (``"degC"`` for a temperature).
     start, low, high : float
         The start value and the range the model is right over [unit].
     kind : {"linear", "inverse_wlf_shift"}
-        How A depends on it (:meth:`coefficient`).
+        How the model depends on it (:meth:`coefficient`).
     constants : tuple of 3 float
         For ``inverse_wlf_shift``: (C1, C2 [K], T_ref [K]); unused otherwise.
     """
@@ -84,7 +83,7 @@ class TunableParameter:
         return self.low - slack <= value <= self.high + slack
 
     def coefficient(self, value: float) -> float:
-        """f(value), the weight of this parameter's term of A: the value, or 1/a_T =
+        """f(value), the weight of this parameter's terms: the value, or 1/a_T =
         10^(C1 (T − T_ref) / (C2 + T − T_ref)) for a temperature (the WLF shift, written as the C does)."""
         if self.kind == "inverse_wlf_shift":
             c1, c2, reference = self.constants
@@ -92,19 +91,110 @@ class TunableParameter:
             return 10.0 ** (c1 * dt / (c2 + dt))
         return value
 
+    def shown(self, value: float) -> str:
+        """`value` as people read it (a temperature in degC)."""
+        return f"{value - 273.15:g} degC" if self.unit == "K" else f"{value:g}"
+
+
+@dataclass(frozen=True)
+class Knob:
+    """A case value that can be a parameter: what it is called, how it acts and where it is allowed."""
+
+    name: str
+    description: str
+    unit: str
+    display_unit: str | None
+    kind: str
+
+    def refusal(self, case: Case, law) -> str | None:
+        """Why `case` under `law` does not have this parameter (None: it has)."""
+        if self.name == "temperature":
+            return (
+                None if law.temperature_dependent else f"not a parameter of the {law.name} law (only prony's)"
+            )
+        if self.name == "propellant_damping_ratio":
+            damping = case.damping
+            if law.own_loss or not law.deformable:
+                return f"the {law.name} law takes no propellant damping ({damping.for_law(law).text()})"
+            if damping.propellant.kind not in ("none", "ratio"):
+                return f"the case damps the propellant by {damping.propellant.kind!r}, not by a ratio"
+        return None
+
+    def start(self, case: Case) -> float:
+        """The case's value (a temperature not given: the Prony terms' reference; no Prony data: NaN)."""
+        if self.name == "temperature":
+            if case.temperature is not None:
+                return float(case.temperature)
+            prony = getattr(case.materials, "prony", None)
+            return float(prony.wlf.reference_temperature) if prony is not None and prony.wlf else float("nan")
+        if self.name == "vehicle_damping_ratio":
+            return case.damping.vehicle_ratio
+        return getattr(case.damping.propellant, "ratio", 0.0)
+
+    def bounds(self, case: Case) -> tuple[float, float]:
+        """The values the case allows (the WLF data's range; a ratio in [0, 1))."""
+        if self.name == "temperature":
+            return case.materials.prony.wlf.valid_range
+        return 0.0, np.nextafter(1.0, 0.0)
+
+    def apply(self, case: Case, value: float) -> Case:
+        """`case` with this value."""
+        if self.name == "temperature":
+            return case.with_temperature(value)
+        damping = case.damping
+        if self.name == "vehicle_damping_ratio":
+            return case.with_section("damping", dataclasses.replace(damping, vehicle_ratio=value))
+        return case.with_section("damping", dataclasses.replace(damping, propellant=ModalRatio(value)))
+
+    def parameter(self, case: Case, low: float, high: float, start: float) -> TunableParameter:
+        constants = (0.0, 0.0, 0.0)
+        if self.kind == "inverse_wlf_shift":
+            wlf = case.materials.prony.wlf
+            constants = (wlf.c1, wlf.c2, wlf.reference_temperature)
+        return TunableParameter(
+            self.name,
+            self.description,
+            self.unit,
+            self.display_unit,
+            float(start),
+            float(low),
+            float(high),
+            self.kind,
+            constants,
+        )
+
+
+#: The parameters a model can take (``--tunable NAME=LOW..HIGH``).
+KNOBS = {
+    k.name: k
+    for k in (
+        Knob(
+            "temperature",
+            "propellant temperature (shifts the Prony relaxation times by the WLF factor a_T)",
+            "K",
+            "degC",
+            "inverse_wlf_shift",
+        ),
+        Knob(
+            "vehicle_damping_ratio", "modal damping ratio of every elastic vehicle mode", "", None, "linear"
+        ),
+        Knob("propellant_damping_ratio", "damping ratio of every propellant shear mode", "", None, "linear"),
+    )
+}
+
 
 @dataclass(frozen=True, eq=False)
 class TunableStateSpace:
-    """A reduced model whose A = A0 + Σ_k f_k(p_k) A_k depends on tunable parameters, with B, C, D, names
-    and units those of `model`, the model at the parameters' start values (what an FMU with parameters is
-    built from; result object).
+    """A reduced model whose A and C depend on tunable parameters, A = A0 + Σ_k f_k(p_k) A_k and
+    C = C0 + Σ_k f_k(p_k) C_k, with B, D, names and units those of `model`, the model at the parameters'
+    start values (what an FMU with parameters is built from; result object).
 
     Attributes
     ----------
     model : TorsionStateSpace
-        At the start values: its A equals :meth:`a_matrix` of them.
-    a_constant : numpy.ndarray
-    a_terms : tuple of numpy.ndarray
+        At the start values: its A and C equal :meth:`matrices` of them.
+    a_constant, c_constant : numpy.ndarray
+    a_terms, c_terms : tuple of numpy.ndarray
         One per parameter, in the order of `parameters`.
     parameters : tuple of TunableParameter
     """
@@ -112,30 +202,70 @@ class TunableStateSpace:
     model: object
     a_constant: np.ndarray = field(repr=False)
     a_terms: tuple[np.ndarray, ...] = field(repr=False)
+    c_constant: np.ndarray = field(repr=False)
+    c_terms: tuple[np.ndarray, ...] = field(repr=False)
     parameters: tuple[TunableParameter, ...]
 
-    def a_matrix(self, values: dict[str, float] | None = None) -> np.ndarray:
-        """A at `values` (name -> value [unit]; the start value for any not given), refused outside the
-        range."""
-        values = values or {}
-        unknown = set(values) - {p.name for p in self.parameters}
+    def matrices(self, values: Mapping[str, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(A, C) at `values` (name -> value [unit]; the start value for any not given), refused outside
+        the range or for a name the model does not have."""
+        values = dict(values or {})
+        names = [p.name for p in self.parameters]
+        unknown = sorted(set(values) - set(names))
         if unknown:
-            raise InputError(
-                "parameter",
-                f"no parameter {sorted(unknown)[0]!r}; this model has "
-                f"{', '.join(p.name for p in self.parameters)}",
-            )
-        a = self.a_constant.copy()
-        for parameter, term in zip(self.parameters, self.a_terms, strict=True):
+            raise InputError("parameter", f"no parameter {unknown[0]!r}; this model has {', '.join(names)}")
+        a, c = self.a_constant.copy(), self.c_constant.copy()
+        for parameter, a_k, c_k in zip(self.parameters, self.a_terms, self.c_terms, strict=True):
             value = values.get(parameter.name, parameter.start)
             if not parameter.admits(value):
                 raise InputError(
                     parameter.name,
-                    f"{value:g} {parameter.unit} lies outside the model's range "
-                    f"{parameter.low:g}..{parameter.high:g}",
+                    f"{parameter.shown(value)} lies outside the model's range "
+                    f"{parameter.shown(parameter.low)}..{parameter.shown(parameter.high)}",
                 )
-            a += parameter.coefficient(value) * term
-        return a
+            f = parameter.coefficient(value)
+            a += f * a_k
+            c += f * c_k
+        return a, c
+
+    def at(self, values: Mapping[str, float] | None = None, record: dict | None = None):
+        """The :class:`~modal_model.statespace.model.TorsionStateSpace` at `values`."""
+        import control
+
+        a, c = self.matrices(values)
+        model = self.model
+        ss = control.ss(
+            a,
+            np.asarray(model.ss.B),
+            c,
+            np.asarray(model.ss.D),
+            inputs=list(model.input_units),
+            outputs=list(model.output_units),
+            states=list(model.state_units),
+        )
+        settings = model.settings
+        if record is not None:
+            settings = settings | {"reduction": settings["reduction"] | record}
+        return dataclasses.replace(model, system=ss, settings=settings)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The model's arrays at the start values (:meth:`TorsionStateSpace.arrays`), the constant and each
+        parameter's terms (``A_constant``, ``C_constant``, ``A_terms``, ``C_terms``, stacked in the
+        parameters' order), and the parameters: names, units, kinds, start values, ranges and constants
+        (what an FMU or a simulation of one's own needs: A = A_constant + Σ_k f_k A_terms[k])."""
+        parameters = self.parameters
+        return self.model.arrays() | {
+            "A_constant": self.a_constant,
+            "A_terms": np.stack(self.a_terms),
+            "C_constant": self.c_constant,
+            "C_terms": np.stack(self.c_terms),
+            "parameter_names": np.array([p.name for p in parameters], dtype=str),
+            "parameter_units": np.array([p.unit for p in parameters], dtype=str),
+            "parameter_kinds": np.array([p.kind for p in parameters], dtype=str),
+            "parameter_start": np.array([p.start for p in parameters]),
+            "parameter_range": np.array([(p.low, p.high) for p in parameters]),
+            "parameter_constants": np.array([p.constants for p in parameters]),
+        }
 
     def record(self) -> dict:
         return self.model.record() | {
@@ -147,206 +277,303 @@ class TunableStateSpace:
 
 
 @dataclass(frozen=True, eq=False)
-class TemperatureModel:
-    """The reduced model of one law over [low, high] K (result object): the elastic part's
-    A_r(T) = A0 + A_p / a_T(T), with the rigid roll, B, C and D fixed.
+class ParametricModel:
+    """The reduced model of one law over a box of parameters (result object), affine in each parameter's
+    coefficient (:meth:`TunableParameter.coefficient`).
 
     Attributes
     ----------
-    low, high : float
-        The range [K] (inside the WLF constants' valid range).
-    a0, a_p : numpy.ndarray
-        The reduced elastic matrices (the energy metric's Gram matrix already applied).
-    reference : TorsionStateSpace
-        The model at the training temperature nearest the middle (its B, C, D, names and units; its elastic
-        part is replaced by :meth:`at`).
+    tunable : TunableStateSpace
+        The matrices, at the case's values of the parameters as start values.
+    projection : Projection
+        The basis and the energy metric (its B).
     training, held_out : numpy.ndarray
-        The temperatures [K] the basis was built from and the error measured at.
+        The points (rows; a column per parameter, in the parameters' units) the basis was built from and
+        the error measured at.
     errors : numpy.ndarray
-        The largest error at each held-out temperature over the band, relative to each output's peak.
+        The largest error at each held-out point over the band, relative to each output's peak.
     settings : dict
     """
 
-    low: float
-    high: float
-    a0: np.ndarray
-    a_p: np.ndarray
-    reference: object = field(repr=False)
+    tunable: TunableStateSpace
     projection: Projection = field(repr=False)
-    wlf: object = field(repr=False)
-    training: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    held_out: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    training: np.ndarray = field(default_factory=lambda: np.zeros((0, 1)))
+    held_out: np.ndarray = field(default_factory=lambda: np.zeros((0, 1)))
     errors: np.ndarray = field(default_factory=lambda: np.zeros(0))
     settings: dict = field(default_factory=dict)
 
     @property
-    def states(self) -> int:
-        return int(self.a0.shape[0]) + (2 if self.reference.modal.rigid else 0)
+    def parameters(self) -> tuple[TunableParameter, ...]:
+        return self.tunable.parameters
 
     @property
-    def reference_temperature(self) -> float:
-        """The training temperature [K] of :attr:`reference`."""
-        return float(self.training[self.training.size // 2])
+    def states(self) -> int:
+        return int(self.tunable.a_constant.shape[0])
 
-    def inverse_shift(self, temperature: float) -> float:
-        """p = 1 / a_T [-] at `temperature` [K] (refused outside the range, to :data:`RANGE_SLACK`)."""
-        slack = RANGE_SLACK * self.high
-        if not self.low - slack <= temperature <= self.high + slack:
-            raise InputError(
-                "temperature",
-                f"{temperature - 273.15:.2f} degC lies outside the model's range "
-                f"{self.low - 273.15:.2f}..{self.high - 273.15:.2f} degC",
-            )
-        return 1.0 / self.wlf.shift(min(max(temperature, self.low), self.high))
+    def at(self, values: Mapping[str, float] | float):
+        """The reduced :class:`~modal_model.statespace.model.TorsionStateSpace` at `values` (name ->
+        value; a number: the one parameter's value)."""
+        values = self._values(values)
+        return self.tunable.at(values, self.record() | {"at": values})
 
-    def at(self, temperature: float):
-        """The reduced :class:`~modal_model.statespace.model.TorsionStateSpace` at `temperature` [K]."""
-        p = self.inverse_shift(temperature)
-        record = self.record() | {"temperature_K": temperature}
-        return with_elastic_part(self.reference, self.projection, self.a0 + p * self.a_p, record)
-
-    def tunable(self, start: float) -> TunableStateSpace:
-        """The model with temperature as a parameter starting at `start` [K] (e.g. the case's), for an
-        FMU: A = A0 + (1/a_T) A_p over all the model's states (the rigid roll's block in A0)."""
-        model = self.at(start)
-        k = self.states - self.a0.shape[0]
-        a_constant = np.array(model.ss.A, dtype=float)
-        a_constant[k:, k:] = self.a0
-        a_term = np.zeros_like(a_constant)
-        a_term[k:, k:] = self.a_p
-        wlf = self.wlf
-        parameter = TunableParameter(
-            name="temperature",
-            description="propellant temperature (shifts the Prony relaxation times by the WLF factor a_T)",
-            unit="K",
-            display_unit="degC",
-            start=float(start),
-            low=self.low,
-            high=self.high,
-            kind="inverse_wlf_shift",
-            constants=(wlf.c1, wlf.c2, wlf.reference_temperature),
+    def with_start(self, values: Mapping[str, float] | float) -> TunableStateSpace:
+        """The tunable model with other start values (e.g. an FMU's): refused outside the ranges."""
+        values = self._values(values)
+        self.tunable.matrices(values)  # refuses a value outside its range
+        parameters = tuple(
+            dataclasses.replace(p, start=float(values.get(p.name, p.start))) for p in self.parameters
         )
-        return TunableStateSpace(model, a_constant, (a_term,), (parameter,))
+        tunable = dataclasses.replace(self.tunable, parameters=parameters)
+        return dataclasses.replace(tunable, model=tunable.at(values, self.record() | {"at": values}))
+
+    def _values(self, values: Mapping[str, float] | float) -> dict[str, float]:
+        if isinstance(values, Mapping):
+            return dict(values)
+        if len(self.parameters) != 1:
+            raise InputError("parameter", "give a value for each parameter by name")
+        return {self.parameters[0].name: float(values)}
 
     def record(self) -> dict:
+        names = [p.name for p in self.parameters]
         return {
-            "method": "rational Krylov over a temperature range (energy metric, linear in 1/a_T)",
-            "range_K": [self.low, self.high],
-            "training_K": self.training.tolist(),
+            "method": "rational Krylov over a parameter box (energy metric, affine in each parameter)",
+            "parameters": {p.name: {"unit": p.unit, "min": p.low, "max": p.high} for p in self.parameters},
+            "training": [dict(zip(names, row, strict=True)) for row in self.training.tolist()],
             "states": self.states,
-            "held_out_K": self.held_out.tolist(),
+            "held_out": len(self.held_out),
             "max_measured_error_relative": float(self.errors.max()),
         } | self.settings
 
 
-def temperature_model(
+def parametric_model(
     case: Case,
     assumption: str,
-    low: float,
-    high: float,
+    ranges: Mapping[str, tuple[float, float]],
     *,
     tolerance: float | None = None,
     training: int | None = None,
     held_out: int | None = None,
     options=None,
-) -> TemperatureModel:
-    """The reduced model of `case` under a temperature-dependent law, right over [low, high] K (module
-    docstring): trained on :data:`FIRST_TRAINING` temperatures even in T, then greedily on the candidate
-    temperature where it is worst until that is within `tolerance` (default :data:`TOLERANCE`) or it has
-    `training` temperatures (default :data:`TRAINING`); its error then measured at `held_out` other ones
-    (default :data:`HELD_OUT`).
+) -> ParametricModel:
+    """The reduced model of `case` under `assumption`, right over the box `ranges` (name -> (low, high) in
+    the parameter's unit; names of :data:`KNOBS`; module docstring): trained on :data:`FIRST_TRAINING`
+    temperatures even in T times both ends of every other range, then greedily on the candidate point where
+    it is worst until that is within `tolerance` (default :data:`TOLERANCE`) or it has `training` points
+    (default :data:`TRAINING`, at least the first ones); its error then measured at `held_out` other
+    points (default :data:`HELD_OUT`).
 
     Raises
     ------
     InputError
-        For a law that does not depend on temperature, a range outside the WLF data or with low >= high.
+        For a parameter the law or case does not have, a range with low >= high or outside the values the
+        case allows (the WLF data, a ratio in [0, 1)), or an undamped model with a damping parameter.
     """
     from ..models import FULL, full_statespace
 
     tolerance = TOLERANCE if tolerance is None else tolerance
     training = TRAINING if training is None else training
     held_out = HELD_OUT if held_out is None else held_out
-    law = case.laws().get(assumption)
-    if law is None or not law.temperature_dependent:
-        raise InputError(
-            "--tunable", f"temperature is not a parameter of the {assumption} law (only prony's)"
-        )
-    if not low < high:
-        raise InputError(
-            "--tunable", f"the range needs min < max; got {low - 273.15:g}..{high - 273.15:g} degC"
-        )
-    wlf = case.materials.prony.wlf
-    for value in (low, high):
-        try:
-            wlf.shift(value)  # refuses a temperature outside the data
-        except InputError as exc:
-            raise InputError("--tunable", exc.message) from None
     options = FULL if options is None else options
-    models: dict[float, object] = {}
+    law = case.laws().get(assumption)
+    if law is None:
+        raise InputError("--assumption", f"the case has no {assumption} law")
+    if not ranges:
+        raise InputError("--tunable", "give at least one parameter")
+    knobs = []
+    for name, (low, high) in ranges.items():
+        knob = KNOBS.get(name)
+        if knob is None:
+            raise InputError("--tunable", f"unknown parameter {name!r}; allowed: {', '.join(KNOBS)}")
+        why = knob.refusal(case, law)
+        if why is None and options.undamped and knob.kind == "linear":
+            why = "the model is undamped (--undamped)"
+        if why is not None:
+            raise InputError("--tunable", f"{name}: {why}")
+        if not low < high:
+            raise InputError(
+                "--tunable", f"{name}: the range needs min < max; got {_range_text(knob, low, high)}"
+            )
+        allowed = knob.bounds(case)
+        if low < allowed[0] - RANGE_SLACK * abs(allowed[0]) or high > allowed[1] + RANGE_SLACK * abs(
+            allowed[1]
+        ):
+            what = "the WLF data range" if knob.name == "temperature" else "[0, 1)"
+            raise InputError(
+                "--tunable",
+                f"{name}: {_range_text(knob, low, high)} lies outside {what} {_range_text(knob, *allowed)}",
+            )
+        knobs.append(knob)
+    box = np.array([ranges[k.name] for k in knobs], dtype=float)  # (parameters, 2)
+    models: dict[tuple[float, ...], object] = {}
 
-    def full(t: float):
-        if t not in models:
-            models[t] = full_statespace(case.with_temperature(t), assumption, options)
-        return models[t]
+    def full(point) -> object:
+        key = tuple(float(v) for v in point)
+        if key not in models:
+            sample = case
+            for knob, value in zip(knobs, key, strict=True):
+                sample = knob.apply(sample, value)
+            models[key] = full_statespace(sample, assumption, options)
+        return models[key]
 
-    chosen = list(np.linspace(low, high, min(FIRST_TRAINING, training)))
-    candidates = np.linspace(low, high, CANDIDATES + 2)[1:-1]
+    chosen = [tuple(p) for p in _first_points(knobs, box, min(FIRST_TRAINING, training))]
+    candidates = _points(knobs, box, CANDIDATES, 0)
+    parameters = [
+        k.parameter(case, low, high, k.start(case)) for k, (low, high) in zip(knobs, box, strict=True)
+    ]
     while True:
-        model = _fit(chosen, full, wlf, low, high)
+        model = _fit(chosen, full, parameters, box)
         if len(chosen) >= training:
             break
-        errors = np.array([_error(model, full(t).modal, t) for t in candidates])
+        errors = np.array([_error(model, full(p), p) for p in candidates])
         worst = int(np.argmax(errors))
         if errors[worst] <= tolerance:
             break
-        chosen.append(float(candidates[worst]))
-    checks = np.linspace(low, high, held_out + 1)[:-1] + (high - low) / (2 * held_out)  # between candidates
-    errors = np.array([_error(model, full(t).modal, t) for t in checks])
-    produced = {k: v for k, v in model.reference.settings.items() if k != "reduction"}
-    settings = {"tolerance": tolerance, "training": len(chosen), "held_out": held_out, "model": produced}
-    return dataclasses.replace(model, held_out=checks, errors=errors, settings=settings)
+        chosen.append(tuple(candidates[worst]))
+    checks = _points(knobs, box, held_out, CANDIDATES)  # between the candidates
+    errors = np.array([_error(model, full(p), p) for p in checks])
+    produced = {k: v for k, v in full(chosen[0]).settings.items() if k != "reduction"}
+    settings = {"tolerance": tolerance, "training_points": len(chosen), "model": produced}
+    start = {p.name: p.start for p in parameters}
+    model = dataclasses.replace(
+        model, training=np.array(chosen), held_out=checks, errors=errors, settings=settings
+    )
+    inside = all(p.admits(p.start) for p in parameters)
+    tunable = model.tunable
+    if inside:  # the case's values as start values (outside the box: the box's middle, until given)
+        tunable = model.with_start(start)
+    return dataclasses.replace(model, tunable=tunable)
 
 
-def _fit(chosen: list[float], full, wlf, low: float, high: float) -> TemperatureModel:
-    """The model on the basis of the chosen temperatures' resolvents (each column scaled to unit length,
-    so that the rank cut keeps a cold temperature's small resolvents), at their interpolation points and a
-    log grid over the check band."""
-    temperatures = np.array(sorted(chosen))
+def _range_text(knob: Knob, low: float, high: float) -> str:
+    if knob.unit == "K":
+        return f"{low - 273.15:.1f} to {high - 273.15:.1f} degC"
+    return f"{low:g} to {high:g}"
+
+
+def _first_points(knobs: list[Knob], box: np.ndarray, count: int) -> np.ndarray:
+    """`count` temperatures even in T (or both ends of any other range), in every combination."""
+    levels = [
+        np.linspace(low, high, max(count, 2)) if k.name == "temperature" else np.array([low, high])
+        for k, (low, high) in zip(knobs, box, strict=True)
+    ]
+    grid = np.meshgrid(*levels, indexing="ij")
+    return np.stack([g.ravel() for g in grid], axis=1)
+
+
+def _points(knobs: list[Knob], box: np.ndarray, count: int, skip: int) -> np.ndarray:
+    """`count` points inside the box: for one parameter even and between the ends (and between the
+    candidates' for the held-out ones, `skip` > 0), for several a Halton sequence from its `skip`-th."""
+    low, high = box[:, 0], box[:, 1]
+    if len(knobs) == 1:
+        if skip:  # midway between the even candidates' grid
+            t = np.linspace(low[0], high[0], count + 1)[:-1] + (high[0] - low[0]) / (2 * count)
+        else:
+            t = np.linspace(low[0], high[0], count + 2)[1:-1]
+        return t[:, None]
+    from scipy.stats import qmc
+
+    sequence = qmc.Halton(d=len(knobs), scramble=False)
+    sequence.fast_forward(1 + skip)  # the first Halton point is the box's corner
+    return low + sequence.random(count) * (high - low)
+
+
+def _fit(chosen: list[tuple], full, parameters: list[TunableParameter], box: np.ndarray) -> ParametricModel:
+    """The model on the basis of the chosen points' resolvents (each column scaled to unit length, so that
+    the rank cut keeps a cold temperature's small resolvents), at their interpolation points and a log grid
+    over the check band; its affine terms from the model at the box's low corner and one step to each
+    parameter's high end (exact: the full model is affine)."""
     grid = 2 * np.pi * np.geomspace(*CHECK_BAND_HZ, EXTRA_POINTS)
     columns = [
         c / np.maximum(np.linalg.norm(c, axis=0), 1e-300)
-        for t in temperatures
-        for c in resolvent_columns(full(t).modal, np.union1d(interpolation_points(full(t)), grid))
+        for p in sorted(chosen)
+        for c in resolvent_columns(full(p).modal, np.union1d(interpolation_points(full(p)), grid))
     ]
-    middle = full(temperatures[temperatures.size // 2])
-    projection = Projection.of(middle.modal, orthonormal_basis(columns))
-    cold, hot = temperatures[0], temperatures[-1]
-    p_cold, p_hot = 1.0 / wlf.shift(cold), 1.0 / wlf.shift(hot)
-    first, last = projection.h(full(cold).modal), projection.h(full(hot).modal)
-    h_p = (first - last) / (p_cold - p_hot)
-    return TemperatureModel(
-        low=low,
-        high=high,
-        a0=projection.reduced(first - p_cold * h_p),
-        a_p=projection.reduced(h_p),
-        reference=middle,
-        projection=projection,
-        wlf=wlf,
-        training=temperatures,
+    reference = full(sorted(chosen)[len(chosen) // 2])
+    projection = Projection.of(reference.modal, orthonormal_basis(columns))
+    corner = box[:, 0]
+
+    def matrices(point) -> tuple[np.ndarray, np.ndarray]:
+        pieces = full(point).modal
+        return _whole(pieces, projection)
+
+    a_corner, c_corner = matrices(corner)
+    a_terms, c_terms = [], []
+    for k, parameter in enumerate(parameters):
+        step = corner.copy()
+        step[k] = box[k, 1]
+        a_k, c_k = matrices(step)
+        span = parameter.coefficient(box[k, 1]) - parameter.coefficient(box[k, 0])
+        a_terms.append((a_k - a_corner) / span)
+        c_terms.append((c_k - c_corner) / span)
+    weights = [p.coefficient(v) for p, v in zip(parameters, corner, strict=True)]
+    a0 = a_corner - sum(w * a for w, a in zip(weights, a_terms, strict=True))
+    c0 = c_corner - sum(w * c for w, c in zip(weights, c_terms, strict=True))
+    middle = {p.name: float(v) for p, v in zip(parameters, box.mean(axis=1), strict=True)}
+    parameters = [dataclasses.replace(p, start=middle[p.name]) for p in parameters]
+    model = _with_matrices(reference, projection, a_corner, c_corner)
+    tunable = TunableStateSpace(model, a0, tuple(a_terms), c0, tuple(c_terms), tuple(parameters))
+    return ParametricModel(dataclasses.replace(tunable, model=tunable.at(middle)), projection)
+
+
+def _whole(pieces, projection: Projection) -> tuple[np.ndarray, np.ndarray]:
+    """The reduced model's A and C over all its states: the rigid roll's exact double integrator first
+    (states 0 and 1, if any), then the projected elastic part."""
+    n = pieces.scale.size
+    rigid = [0, n] if pieces.rigid else []
+    k = len(rigid)
+    r = projection.v.shape[1]
+    a = np.zeros((k + r, k + r))
+    if k:
+        a[0, 1] = pieces.scale[0]  # the rigid roll's exact double integrator (its scale is 1)
+    a[k:, k:] = projection.reduced(projection.h(pieces))
+    c = np.hstack([pieces.c[:, rigid], pieces.c[:, elastic_states(pieces)] @ projection.v])
+    return a, c
+
+
+def _with_matrices(full, projection: Projection, a: np.ndarray, c: np.ndarray):
+    """`full` (a full modal model) as the reduced model of these matrices (its names, B and D)."""
+    import control
+
+    pieces = full.modal
+    n = pieces.scale.size
+    rigid = [0, n] if pieces.rigid else []
+    names = list(full.state_units)
+    state_units = {names[i]: full.state_units[names[i]] for i in rigid} | {
+        f"krylov{j}": "kg^0.5·m·rad/s" for j in range(projection.v.shape[1])
+    }
+    b = np.vstack([pieces.input_matrix()[rigid], projection.b])
+    ss = control.ss(
+        a,
+        b,
+        c,
+        pieces.d,
+        inputs=list(full.input_units),
+        outputs=list(full.output_units),
+        states=list(state_units),
+    )
+    reduction = {"states": a.shape[0], "full_states": pieces.input_matrix().shape[0]}
+    return dataclasses.replace(
+        full,
+        system=ss,
+        state_units=state_units,
+        settings=full.settings | {"reduction": reduction},
+        coordinates=None,
+        modal=None,
     )
 
 
-def _error(model: TemperatureModel, full, temperature: float) -> float:
-    """The largest difference over the band between the model at `temperature` and the full model's modal
-    pieces `full` built there, relative to each output's peak (the elastic part: the rigid roll and D are
-    the same in both)."""
+def _error(model: ParametricModel, full, point) -> float:
+    """The largest difference over the band between the model at `point` and the full model `full` built
+    there, relative to each output's peak (the elastic part: the rigid roll and D are the same in both)."""
+    pieces = full.modal
     omega = 2 * np.pi * np.geomspace(*CHECK_BAND_HZ, CHECK_POINTS)
-    x = full.elastic_resolvent(1j * omega)  # (points, states, inputs)
-    exact = np.einsum("os,fsi->foi", full.c[:, elastic_states(full)], x)
-    a_r = model.a0 + model.inverse_shift(temperature) * model.a_p
+    x = pieces.elastic_resolvent(1j * omega)  # (points, states, inputs)
+    exact = np.einsum("os,fsi->foi", pieces.c[:, elastic_states(pieces)], x)
+    values = {p.name: float(v) for p, v in zip(model.parameters, point, strict=True)}
+    a, c = model.tunable.matrices(values)
+    k = 2 if pieces.rigid else 0
+    a_r, c_r = a[k:, k:], c[:, k:]
     eye = np.eye(a_r.shape[0])
-    reduced = np.stack(
-        [model.projection.c @ np.linalg.solve(1j * w * eye - a_r, model.projection.b) for w in omega]
-    )
-    peak = np.abs(exact + full.d[None]).max(axis=(0, 2))
+    reduced = np.stack([c_r @ np.linalg.solve(1j * w * eye - a_r, model.projection.b) for w in omega])
+    peak = np.abs(exact + pieces.d[None]).max(axis=(0, 2))
     return float((np.abs(exact - reduced).max(axis=(0, 2)) / peak).max())

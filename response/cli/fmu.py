@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import json
+import math
 
 from fmu_build.builder import build_fmu, check_request, fmu_file_name, read_provenance
 from modal_model.models import statespace
-from modal_model.statespace.parametric import temperature_model
+from modal_model.statespace.parametric import KNOBS, TunableParameter, parametric_model
 
 from ..compare import Settings
 from . import modeling, options
@@ -39,8 +40,8 @@ def register(p) -> None:
     )
     options.add_tunable(
         p,
-        "temperature becomes an FMU parameter (fixed: set before initialization ends, in K, shown in degC) "
-        "starting at the case's temperature or --temperature",
+        "each becomes an FMU parameter (fixed: set before initialization ends; a temperature in K, shown "
+        "in degC) starting at the case's value (the temperature: or --temperature)",
     )
     options.add_backend(p, "the FMU's run time")
     options.add_fmi_version(p)
@@ -56,19 +57,23 @@ def run(args) -> int:
     check_request(args.backend, args.fmi_version)  # before any work
     if args.tunable is not None:
         options.refuse_with_tunable(args)
-        low, high = options.tunable_range(args.tunable)
+        ranges = options.tunable_ranges(args.tunable)
     case = modeling.load(args, [args.assumption])
     if args.tunable is None:
         model = built = statespace(case, args.assumption, modeling.model_options(args))
         target = args.output or fmu_file_name(model)
     else:
-        start = case.temperature
-        if start is not None and low < high and not low <= start <= high:  # (others refused below)
-            options.refuse(
-                "--temperature", f"the start value {start - 273.15:g} degC lies outside the tunable range"
-            )
-        tuned = temperature_model(case, args.assumption, low, high, options=modeling.model_options(args))
-        model = tuned.tunable(start)
+        for name, (low, high) in ranges.items():  # before the work; what else is wrong, the model says
+            start = KNOBS[name].start(case)
+            probe = TunableParameter(name, "", KNOBS[name].unit, None, start, low, high, "linear")
+            if low < high and not math.isnan(start) and not probe.admits(start):
+                options.refuse(
+                    "--temperature" if name == "temperature" else "--tunable",
+                    f"the start value of {name}, the case's {probe.shown(start)}, lies outside its range "
+                    f"{probe.shown(low)}..{probe.shown(high)}",
+                )
+        tuned = parametric_model(case, args.assumption, ranges, options=modeling.model_options(args))
+        model = tuned.tunable
         built = model.model
         target = args.output or fmu_file_name(built).replace(".fmu", "_tunable.fmu")
     run = case.chug
@@ -86,10 +91,11 @@ def run(args) -> int:
         "states)"
     )
     if args.tunable is not None:
+        for p in model.parameters:
+            print(f"parameter {p.name}: start {p.shown(p.start)}, {p.shown(p.low)} to {p.shown(p.high)}")
         print(
-            f"parameter temperature: start {case.temperature - 273.15:g} degC, {low - 273.15:g} to "
-            f"{high - 273.15:g} degC; largest error at {tuned.held_out.size} held-out temperatures "
-            f"{tuned.errors.max():.2e} of each output's peak (against the full model built at each)"
+            f"largest error at {len(tuned.held_out)} held-out points {tuned.errors.max():.2e} of each "
+            "output's peak (2-300 Hz, against the full model built at each)"
         )
     return 0
 

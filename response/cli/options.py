@@ -202,31 +202,46 @@ FLAGS = {
 
 
 def add_tunable(p: argparse.ArgumentParser, what: str) -> None:
-    """``--tunable temperature=LOW..HIGH``: one reduced model right over a temperature range."""
+    """``--tunable NAME=LOW..HIGH`` (repeatable): one reduced model right over the parameters' box."""
     p.add_argument(
         "--tunable",
-        metavar="temperature=LOW..HIGH",
-        help="one reduced model right over a temperature range, e.g. 'temperature=-40 degC..60 degC' "
-        "(prony): its elastic part A0 + A_p / a_T(T), the error measured against the full model at "
-        f"held-out temperatures; {what}",
+        action="append",
+        metavar="NAME=LOW..HIGH",
+        help="one reduced model right over a range of a parameter: 'temperature=-40 degC..60 degC' (prony), "
+        "'vehicle_damping_ratio=0.005..0.05', 'propellant_damping_ratio=0.01..0.1' (a law damped by a "
+        "ratio); repeat for several; the error measured against the full model at held-out points; "
+        f"{what}",
     )
 
 
-def tunable_range(text: str) -> tuple[float, float]:
-    """``temperature=LOW..HIGH`` -> (low, high) [K] (the only tunable parameter so far)."""
+def tunable_ranges(texts: list[str]) -> dict[str, tuple[float, float]]:
+    """``NAME=LOW..HIGH`` each -> {name: (low, high)} in the parameter's unit (a temperature in K, with
+    units; a ratio a number or a percentage)."""
+    from modal_model.statespace.parametric import KNOBS
     from modal_model.units import parse_temperature
 
-    name, _, span = text.partition("=")
-    if name.strip() != "temperature":
-        refuse(
-            "--tunable",
-            f"only temperature can be tunable (prony); got {name.strip()!r} (damping ratios are not "
-            "parameters yet: build one FMU per value with --undamped or the case's [damping])",
-        )
-    low, sep, high = span.partition("..")
-    if not sep:
-        refuse("--tunable", f"give the range as temperature=LOW..HIGH; got {text!r}")
-    return parse_temperature(low.strip(), "--tunable"), parse_temperature(high.strip(), "--tunable")
+    out = {}
+    for text in texts:
+        name, _, span = (part.strip() for part in text.partition("="))
+        if name not in KNOBS:
+            refuse("--tunable", f"unknown parameter {name!r}; allowed: {', '.join(KNOBS)}")
+        if name in out:
+            refuse("--tunable", f"{name} given twice")
+        low, sep, high = (part.strip() for part in span.partition(".."))
+        if not sep or not low or not high:
+            refuse("--tunable", f"give the range as {name}=LOW..HIGH; got {text!r}")
+        if KNOBS[name].unit == "K":
+            out[name] = (parse_temperature(low, "--tunable"), parse_temperature(high, "--tunable"))
+        else:
+            out[name] = (_ratio(low, name), _ratio(high, name))
+    return out
+
+
+def _ratio(text: str, name: str) -> float:
+    """A damping ratio: a number (0.02) or with units (2 %)."""
+    value = quantity(text, "dimensionless", f"--tunable {name}")
+    assert value is not None
+    return value
 
 
 def refuse_with_tunable(args: argparse.Namespace, flags: tuple[str, ...] = ()) -> None:

@@ -53,41 +53,29 @@ def run(args) -> int:
 
 
 def run_tunable(args) -> int:
-    """The temperature model (:mod:`modal_model.statespace.parametric`): its size, its measured error, and
-    with --npz its matrices."""
+    """The parametric model (:mod:`modal_model.statespace.parametric`): its size, its measured error, and
+    with --npz its matrices (:meth:`~modal_model.statespace.parametric.TunableStateSpace.arrays`)."""
     import json
 
-    from modal_model.statespace.parametric import CHECK_BAND_HZ, temperature_model
+    from modal_model.statespace.parametric import CHECK_BAND_HZ, parametric_model
 
-    options.refuse_with_tunable(args, ("--temperature", "--mat"))
-    low, high = options.tunable_range(args.tunable)
+    options.refuse_with_tunable(args, ("--mat",))
+    ranges = options.tunable_ranges(args.tunable)
     case = modeling.load(args, [args.assumption])
-    model = temperature_model(case, args.assumption, low, high, options=modeling.model_options(args))
-    reference = model.at(model.reference_temperature)
+    model = parametric_model(case, args.assumption, ranges, options=modeling.model_options(args))
     if args.npz:
-        arrays = reference.arrays()
         with atomic_path(args.npz, "--npz") as tmp:
             with open(tmp, "wb") as handle:
-                np.savez(
-                    handle,
-                    **arrays,
-                    A0=model.a0,
-                    A_p=model.a_p,
-                    # A is the model at the middle training temperature; at any T its block after the
-                    # rigid roll's states is A0 + A_p / a_T(T), a_T from the WLF constants
-                    rigid_states=np.array(model.states - model.a0.shape[0]),
-                    wlf=np.array([model.wlf.c1, model.wlf.c2, model.wlf.reference_temperature]),
-                    range_K=np.array([low, high]),
-                )
-    data = {"case": case.name, "assumption": args.assumption, "states": model.states} | model.record()
+                np.savez(handle, **model.tunable.arrays())
+    data = {"case": case.name, "assumption": args.assumption} | model.record()
     low_hz, high_hz = CHECK_BAND_HZ
     if args.json:
         print(json.dumps(data, indent=2))
     else:
+        box = ", ".join(f"{p.name} {p.shown(p.low)}..{p.shown(p.high)}" for p in model.parameters)
         print(
-            f"{case.name}, {args.assumption}: one model of {model.states} states from "
-            f"{low - 273.15:g} to {high - 273.15:g} degC (A = A0 + A_p / a_T); largest error at "
-            f"{len(model.held_out)} held-out temperatures {model.errors.max():.2e} of each output's peak "
-            f"({low_hz:g}-{high_hz:g} Hz, against the full model built at each temperature)"
+            f"{case.name}, {args.assumption}: one model of {model.states} states over {box} (A and C affine "
+            f"in each); largest error at {len(model.held_out)} held-out points {model.errors.max():.2e} of "
+            f"each output's peak ({low_hz:g}-{high_hz:g} Hz, against the full model built at each)"
         )
     return 0

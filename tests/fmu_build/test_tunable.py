@@ -14,7 +14,7 @@ from fmpy.validation import validate_fmu
 from fmu_build.builder import build_fmu, read_provenance
 from modal_model import load_case
 from modal_model.models import full_statespace, statespace
-from modal_model.statespace.parametric import temperature_model
+from modal_model.statespace.parametric import parametric_model
 from tests.helpers import Slave
 
 LOW, HIGH = 273.15, 313.15  # 0..40 degC: a small model, quick to train
@@ -32,8 +32,8 @@ def _chug(t: np.ndarray) -> np.ndarray:
 def tunable(tmp_path_factory):
     """(case, temperature model, its tunable form at 25 degC, {name: FMU path})."""
     case = load_case("atlas-fire")
-    model = temperature_model(case, "prony", LOW, HIGH, training=4, held_out=4)
-    tuned = model.tunable(case.temperature)
+    model = parametric_model(case, "prony", {"temperature": (LOW, HIGH)}, training=4, held_out=4)
+    tuned = model.tunable  # its start value the case's 25 degC
     folder = tmp_path_factory.mktemp("tunable")
     fmus = {
         "native2": build_fmu(tuned, folder / "n2.fmu", backend="native"),
@@ -110,7 +110,7 @@ def test_the_parameter_in_the_model_description(tunable):
         assert last is parameter and parameter.valueReference == len(variables) - (
             2 if name == "native3" else 1
         )
-        assert "temperature a parameter from 0 to 40 degC" in md.description
+        assert "temperature a parameter from 0 degC to 40 degC" in md.description
 
 
 def test_held_out_temperatures_against_the_full_model(tunable):
@@ -122,7 +122,7 @@ def test_held_out_temperatures_against_the_full_model(tunable):
     t = np.arange(0.0, 0.3, H)
     u = _chug(t)
     responses = {}
-    for temperature, bound in zip(model.held_out[[0, -1]], model.errors[[0, -1]], strict=True):
+    for temperature, bound in zip(model.held_out[[0, -1], 0], model.errors[[0, -1]], strict=True):
         exact = _full_response(case, temperature, u)
         peak = np.abs(exact).max(axis=0)
         runs = {name: _run(path, temperature, u)[0] for name, path in fmus.items()}
@@ -213,7 +213,7 @@ def test_model_exchange_derivatives_are_a_at_the_temperature(tunable):
     fmu.setReal([vr["booster_torque"]], [250.0])
     dx = np.zeros(n)
     fmu.getDerivatives(_pointer(dx), n)
-    a = tuned.a_matrix({"temperature": temperature})
+    a, _ = tuned.matrices({"temperature": temperature})
     b = np.asarray(tuned.model.ss.B)[:, 0]
     expected = a @ x + b * 250.0
     assert np.abs(dx - expected).max() <= 1e-12 * np.abs(expected).max()
@@ -252,4 +252,47 @@ def test_the_provenance_says_what_is_tunable(tunable):
     assert record["tunable"] == [
         {"name": "temperature", "unit": "K", "start": 298.15, "min": LOW, "max": HIGH}
     ]
-    assert record["reduction"]["range_K"] == [LOW, HIGH]
+    assert record["reduction"]["parameters"] == {"temperature": {"unit": "K", "min": LOW, "max": HIGH}}
+
+
+def test_a_damping_ratio_as_a_parameter(tmp_path):
+    """The elastic law with the vehicle's damping ratio an FMU parameter (dimensionless, no display unit):
+    at 0.009, neither trained nor a start value, each backend against the full model built with that
+    ratio from the case (its accelerations' rows of C depend on the ratio too): the angle and the bond
+    torque to the model's measured error (2-300 Hz), the acceleration to 1e-4 (the held input's steps drive
+    it above 300 Hz, where the model is not checked: 1e-5 observed, docs/FMU.md); and the ratio matters
+    (more than 1 % against the case's 0.02)."""
+    import dataclasses
+
+    case = load_case("atlas-fire")
+    model = parametric_model(
+        case, "elastic", {"vehicle_damping_ratio": (0.005, 0.05)}, training=2, held_out=3
+    )
+    u = _chug(np.arange(0.0, 0.3, H))
+    damped = case.with_section("damping", dataclasses.replace(case.damping, vehicle_ratio=0.009))
+    full = full_statespace(damped, "elastic")
+    names = list(full.output_units)
+    exact = full.stepper().simulate(np.append(u, 0.0), H)[1:][:, [names.index(n) for n in OUTPUTS]]
+    peak = np.abs(exact).max(axis=0)
+    nominal = None
+    for backend in ("native", "pythonfmu"):
+        path = build_fmu(model.tunable, tmp_path / f"{backend}.fmu", backend=backend)
+        parameter = next(
+            v for v in read_model_description(str(path)).modelVariables if v.causality == "parameter"
+        )
+        assert (parameter.name, parameter.unit, float(parameter.start)) == (
+            "vehicle_damping_ratio",
+            None,
+            0.02,
+        )
+        slave = Slave(path, start=False, outputs=OUTPUTS)
+        slave.fmu.setReal([slave.vr["vehicle_damping_ratio"]], [0.009])
+        slave.start()
+        y = slave.run(0.0, u, H)
+        slave.close()
+        error = np.abs(y - exact).max(axis=0) / peak
+        accel = OUTPUTS.index("attach_accel")
+        assert np.delete(error, accel).max() <= model.errors.max(), (backend, error, model.errors)
+        assert error[accel] <= 1e-4, (backend, error)
+        nominal = _run(path, None, u)[0]
+    assert (np.abs(nominal - exact).max(axis=0) / peak).max() > 0.01

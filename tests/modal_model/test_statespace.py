@@ -246,3 +246,44 @@ def test_the_prony_state_space_is_affine_in_the_inverse_shift_factor():
     assert np.abs(slope).max() > 0
     for name in ("B", "C", "D"):
         assert np.array_equal(np.asarray(getattr(systems[0], name)), np.asarray(getattr(systems[2], name)))
+
+
+def test_the_state_space_is_affine_in_the_damping_ratios_with_no_cross_terms():
+    """A damping ratio (the vehicle's, the propellant's) enters the damping matrix, hence A and the rows
+    of C that hold accelerations and damper torques, linearly; B and D not at all; and with the
+    temperature or the other ratio there is no cross term (what a model tunable in several parameters can
+    rely on)."""
+    import dataclasses
+
+    from modal_model import load_case
+    from modal_model.coupled.damping import ModalRatio
+    from modal_model.models import full_statespace
+
+    case = load_case("atlas-fire")
+
+    def matrices(law, temperature=None, vehicle=0.02, propellant=0.05):
+        damping = dataclasses.replace(case.damping, vehicle_ratio=vehicle, propellant=ModalRatio(propellant))
+        sample = case.with_section("damping", damping)
+        if temperature is not None:
+            sample = sample.with_temperature(temperature)
+        ss = full_statespace(sample, law).ss
+        return {k: np.asarray(getattr(ss, k)) for k in "ABCD"}
+
+    def second_difference(corners):
+        (m00, m01), (m10, m11) = corners
+        return {k: np.abs(m11[k] - m10[k] - m01[k] + m00[k]).max() / np.abs(m00[k]).max() for k in "AC"}
+
+    for law, first, second in (
+        ("elastic", {"vehicle": 0.01}, {"vehicle": 0.04}),
+        ("elastic", {"propellant": 0.01}, {"propellant": 0.1}),
+    ):  # linear: the midpoint is the mean
+        low, high = matrices(law, **first), matrices(law, **second)
+        middle = matrices(law, **{k: 0.5 * (first[k] + second[k]) for k in first})
+        for k in "ABCD":
+            assert np.abs(middle[k] - 0.5 * (low[k] + high[k])).max() <= 1e-12 * np.abs(middle[k]).max()
+        assert np.abs(high["A"] - low["A"]).max() > 0 and np.abs(high["C"] - low["C"]).max() > 0
+        assert np.array_equal(high["B"], low["B"]) and np.array_equal(high["D"], low["D"])
+    corners = [[matrices("elastic", vehicle=v, propellant=p) for p in (0.01, 0.1)] for v in (0.01, 0.04)]
+    assert max(second_difference(corners).values()) <= 1e-12
+    corners = [[matrices("prony", temperature=t, vehicle=v) for v in (0.01, 0.04)] for t in (250.0, 320.0)]
+    assert max(second_difference(corners).values()) <= 1e-12

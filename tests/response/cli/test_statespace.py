@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from scipy import io
 
+from modal_model import load_case
 from response.cli import main
 from tests.helpers import run
 
@@ -184,17 +185,25 @@ def test_tunable_temperature_model_writes_its_affine_matrices(tmp_path, capsys, 
         "--tunable", "temperature=-40 degC..60 degC", "--npz", str(out), "--json",
     )  # fmt: skip
     data = json.loads(text)
-    assert code == 0 and data["range_K"] == pytest.approx([233.15, 333.15])
+    temperature = data["parameters"]["temperature"]
+    assert code == 0 and [temperature["min"], temperature["max"]] == pytest.approx([233.15, 333.15])
     assert data["max_measured_error_relative"] < 1e-2
-    assert data["training"] == 5 and len(data["held_out_K"]) == 2
+    assert data["training_points"] == 5 and data["held_out"] == 2
     with np.load(out) as arrays:
-        assert arrays["A0"].shape == arrays["A_p"].shape == (data["states"] - 2,) * 2
-        assert int(arrays["rigid_states"]) == 2 and arrays["wlf"].size == 3
+        n, outputs = data["states"], arrays["C"].shape[0]
+        assert arrays["A_constant"].shape == (n, n) and arrays["A_terms"].shape == (1, n, n)
+        assert arrays["C_terms"].shape == (1, outputs, n) and list(arrays["parameter_names"]) == [
+            "temperature"
+        ]
+        # A at the start value (the case's 25 degC) is the constant plus the term times 1/a_T there
+        shift = 1.0 / load_case("atlas-fire").materials.prony.wlf.shift(298.15)
+        a = arrays["A_constant"] + shift * arrays["A_terms"][0]
+        assert np.abs(a - arrays["A"]).max() <= 1e-12 * np.abs(arrays["A"]).max()
 
 
 def test_tunable_refusals(capsys):
     for argv, message in [
-        (["--tunable", "damping=0.01..0.05"], "only temperature can be tunable"),
+        (["--tunable", "damping=0.01..0.05"], "unknown parameter 'damping'"),
         (["--tunable", "temperature=-40 degC"], "temperature=LOW..HIGH"),
         (["--tunable", "temperature=-40 degC..60 degC", "--reduce", "1e-4"], "--reduce: does not apply"),
     ]:
