@@ -96,11 +96,19 @@ def route_record(result: DispersionResult) -> dict:
     for assumption in study.assumptions:
         states = result.states(assumption)
         reduced = assumption in study.points and study.route == "reduced"
+        parametric = study.parametric.get(assumption)
+        method = "rational Krylov (structured solves)" if reduced else "exact (full modal model)"
+        if parametric is not None:
+            method = "one parametric model at every sample's values (response.study.parametric_route)"
         record["models"][assumption] = {
-            "method": "rational Krylov (structured solves)" if reduced else "exact (full modal model)",
+            "method": method,
             "states_min": states[0] if states else None,
             "states_max": states[1] if states else None,
         } | (_reduced_record(result, assumption) if reduced else {"transient": EXACT_TRANSIENT})
+        if parametric is not None:
+            record["models"][assumption] |= {"transient": REDUCED_TRANSIENT, "parametric": parametric.record}
+        if study.ignored.get(assumption):
+            record["models"][assumption]["independent_of"] = list(study.ignored[assumption])
     check = result.check()
     if check is not None:
         record["check"] = {
@@ -155,6 +163,22 @@ def _route_lines(route: dict) -> list[str]:
         if m.get("fell_back_to_exact"):
             fell_back[assumption] = m["fell_back_to_exact"]
     lines.append("")
+    for assumption, m in route["models"].items():
+        if "parametric" in m:
+            p = m["parametric"]
+            box = ", ".join(f"{name} {r['min']:.6g}..{r['max']:.6g}" for name, r in p["parameters"].items())
+            lines += [
+                f"{assumption}: one model over the sampled box ({box}, SI), built once in "
+                f"{p['build_seconds']:g} s, passive everywhere in it; largest error at {p['held_out']} "
+                f"held-out points {p['max_measured_error_relative']:.2g} of each output's peak (2-300 Hz, "
+                "against the full model built there).",
+                "",
+            ]
+        if m.get("independent_of"):
+            lines += [
+                f"{assumption}: its model does not depend on {', '.join(m['independent_of'])}: one model.",
+                "",
+            ]
     passivity = next((m["passivity"] for m in route["models"].values() if "passivity" in m), None)
     if passivity is not None:
         lines += [f"Passivity of the reduced models: {passivity} (a Cholesky factorization).", ""]

@@ -27,6 +27,7 @@ from ..lifted import LiftedTransient
 from ..signals import Chug
 from ..threads import one_thread
 from ..transient import modal_transient
+from .parametric_route import ParametricRoute
 from .variations import STIFFNESS_SCALE
 
 if TYPE_CHECKING:
@@ -78,15 +79,24 @@ PART_PEAKS = (*CAUSAL_OUTPUTS, "section_torque")
 
 
 def _runner(model: TorsionStateSpace, transient) -> _Runner:
+    return _runner_of(model.outputs, tuple(model.output_units), model.nstates, transient)
+
+
+def _runner_of(outputs: tuple, names: tuple[str, ...], states: int, transient) -> _Runner:
     slices = {}
     for key in PART_PEAKS:
         try:
-            names = names_of(model.outputs, key)
+            parts = names_of(outputs, key)
         except KeyError:  # no section torques asked for
             continue
-        if None not in names:
-            slices[key] = list(names.values())
-    return _Runner(tuple(model.output_units), transient, slices, model.nstates)
+        if None not in parts:
+            slices[key] = list(parts.values())
+    return _Runner(names, transient, slices, states)
+
+
+def _parametric_runner(route: ParametricRoute, inputs: tuple[float, ...]) -> _Runner:
+    """The law's parametric model at the sample's inputs (:mod:`response.study.parametric_route`)."""
+    return _runner_of(route.outputs, route.names, route.states, LiftedTransient(*route.matrices(inputs)))
 
 
 class _Models:
@@ -121,18 +131,33 @@ class _Models:
         return _runner(model, LiftedTransient(*arrays))
 
 
-#: The models of the last few distinct systems, per worker process. A sample that changes only [chug]
-#: (frequency, amplitude, ...) reuses its system's models.
-_MODELS: collections.OrderedDict[str, dict[str, _Models]] = collections.OrderedDict()
-_CACHE_SIZE = 4
+#: The models of the last few distinct systems, per law, per worker process. A sample that changes only
+#: [chug] (frequency, amplitude, ...), or only fields the law's model does not depend on (the temperature
+#: of the elastic law), reuses its system's models.
+_MODELS: collections.OrderedDict[str, _Models] = collections.OrderedDict()
+_CACHE_SIZE = 16
 
 
-def _models(study: Study, document: dict, case: Case, factor: float) -> dict[str, _Models]:
-    """The assumptions' models of the sample's system (`case`, read from `document`), from the cache when
-    a sample before had the same system."""
+def _without(document: dict, fields: tuple[str, ...]) -> dict:
+    """`document` without the dotted `fields` (copies of the tables on the way)."""
+    document = dict(document)
+    for dotted in fields:
+        *parents, leaf = dotted.split(".")
+        table = document
+        for key in parents:
+            table[key] = dict(table.get(key, {}))
+            table = table[key]
+        table.pop(leaf, None)
+    return document
+
+
+def _model(study: Study, document: dict, case: Case, factor: float, assumption: str) -> _Models:
+    """`assumption`'s models of the sample's system (`case`, read from `document`), from the cache when a
+    sample before had the same system, as far as this law's model can tell."""
+    ignored = ("chug", *study.ignored.get(assumption, ()))
     key = json.dumps(
-        [{k: v for k, v in document.items() if k != "chug"}, factor, study.assumptions, repr(study.options),
-         study.case_name, study.source, study.points],
+        [_without(document, ignored), factor, assumption, repr(study.options), study.case_name, study.source,
+         study.points.get(assumption)],
         sort_keys=True,
         default=str,
     )  # fmt: skip
@@ -141,13 +166,11 @@ def _models(study: Study, document: dict, case: Case, factor: float) -> dict[str
         return _MODELS[key]
     if factor != 1.0:
         case = _scaled_vehicle(case, factor)
-    models = {
-        a: _Models(statespace(case, a, study.options), study.points.get(a, ())) for a in study.assumptions
-    }
-    _MODELS[key] = models
+    full = statespace(case, assumption, study.options)
+    model = _MODELS[key] = _Models(full, study.points.get(assumption, ()))
     while len(_MODELS) > _CACHE_SIZE:
         _MODELS.popitem(last=False)
-    return models
+    return model
 
 
 def peaks_of(runner: _Runner, torque: np.ndarray, step: float) -> dict[str, float]:
@@ -159,11 +182,16 @@ def peaks_of(runner: _Runner, torque: np.ndarray, step: float) -> dict[str, floa
     return values
 
 
+def draw(variations, seed: np.random.SeedSequence) -> tuple[float, ...]:
+    """A sample's inputs: each variation's value from the sample's own generator, in their order."""
+    rng = np.random.default_rng(seed)
+    return tuple(v.sample(rng) for v in variations)
+
+
 def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample:
     """Draw sample `index`, build its case and run it; a failure is recorded, not raised."""
     start = clock.perf_counter()
-    rng = np.random.default_rng(seed)
-    inputs = tuple(v.sample(rng) for v in study.variations)
+    inputs = draw(study.variations, seed)
     peaks, states, exact, error, fell_back = {}, {}, None, None, []
     try:
         document = dict(study.document)  # each variation copies the tables it changes
@@ -173,18 +201,25 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
             if variation.field == STIFFNESS_SCALE:
                 factor = value
         case = case_from_document(study.case_name, study.source, document)  # once: its checks, its chug
-        models = _models(study, document, case, factor)
         values = case.chug | study.overrides
         duration, step = values.pop("duration", Settings().duration), values.pop("step", Settings().step)
         torque = Chug(**values).torque(np.arange(0.0, duration + 0.5 * step, step))
-        for assumption, model in models.items():
-            runner = model.exact if study.route == "exact" else model.reduced
+        for assumption in study.assumptions:
+            route = study.parametric.get(assumption)
+            if route is not None:  # no model built for this sample (unless it is checked)
+                runner = _parametric_runner(route, inputs)
+            else:
+                model = _model(study, document, case, factor, assumption)
+                runner = model.exact if study.route == "exact" else model.reduced
+                if model.fell_back:
+                    fell_back.append(assumption)
             peaks[assumption] = peaks_of(runner, torque, step)
             states[assumption] = runner.states
-            if model.fell_back:
-                fell_back.append(assumption)
         if index in study.checked:
-            exact = {a: peaks_of(m.exact, torque, step) for a, m in models.items()}
+            exact = {
+                a: peaks_of(_model(study, document, case, factor, a).exact, torque, step)
+                for a in study.assumptions
+            }
     except (InputError, np.linalg.LinAlgError, ValueError, ArithmeticError) as exc:
         peaks, states, exact, error, fell_back = {}, {}, None, str(exc), []
     return Sample(index, inputs, peaks, error, clock.perf_counter() - start, states, exact, tuple(fell_back))
