@@ -93,34 +93,6 @@ def main() -> None:
                 f"{n / result.seconds:5.1f}/s{steady}{error} (first batch after {stamps[0] - start:.1f} s)"
             )
     print(f"(cores: {os.cpu_count()}; one native thread per sample on every engine)")
-    print(temperature_study(case, 400))
-
-
-def temperature_study(case, samples: int) -> str:
-    """A temperature-only study of the prony law (synchronous, one thread): each sample's model rebuilt
-    against one parametric model for all (its build counted), same samples, and their peaks' difference."""
-    from response.study import parametric_route
-
-    vary = ["propellant.temperature=uniform(-40 degC, 60 degC)"]
-    runs = {}
-    for name, threshold in (("rebuilt per sample", samples + 1), ("one parametric model", 1)):
-        parametric_route.PARAMETRIC_SAMPLES = threshold
-        with one_thread():
-            start = time.perf_counter()
-            study = make_study(case, vary, samples=samples, seed=1, assumptions=["prony"])
-            built = time.perf_counter() - start
-            result = run_study(study, "synchronous")
-        runs[name] = (built, result)
-    parametric_route.PARAMETRIC_SAMPLES = 200
-    lines = [f"temperature study, prony, {samples} samples (-40..60 degC), synchronous:"]
-    for name, (built, result) in runs.items():
-        total = built + result.seconds
-        lines.append(
-            f"  {name:22s}: set-up {built:5.1f} s + samples {result.seconds:6.1f} s = {total:6.1f} s"
-        )
-    peaks = [r.values("prony", "propellant_interface_shear_stress") for _, r in runs.values()]
-    lines.append(f"  largest relative difference of the peaks: {np.max(np.abs(peaks[1] / peaks[0] - 1)):.1e}")
-    return "\n".join(lines)
 
 
 if __name__ == "__main__":

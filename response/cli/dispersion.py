@@ -136,9 +136,6 @@ def run(args) -> int:
         route="exact" if args.exact else "reduced",
         check=args.check,
         tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance,
-        progress=lambda text: print(
-            f"lvtorsion: {text} (once for every sample)", file=sys.stderr, flush=True
-        ),
     )
     count = len(batches(study.samples))
     store = open_store(out, study.fingerprint(), count, resume=args.resume, force=args.force)
@@ -171,12 +168,6 @@ def run(args) -> int:
         f"({rate})" + (f", {len(result.failed)} failed (see report.md)" if result.failed else ""),
         "P99.87 / max of the worst slice's bond shear stress [Pa]:",
     ]
-    for assumption, route in study.parametric.items():
-        lines.insert(
-            1,
-            f"  {assumption}: one parametric model of {route.states} states for every sample, built first in "
-            f"{route.record['build_seconds']:g} s",
-        )
     for assumption in study.assumptions:
         stats = statistics(result.values(assumption, "propellant_interface_shear_stress"))
         if stats:

@@ -50,10 +50,9 @@ from modal_model.statespace.reduction import NONE
 from modal_model.statespace.sections import vehicle_sections
 
 from ..compare import CAUSAL_OUTPUTS
-from .parametric_route import ParametricRoute, ignored_fields, parametric_routes
-from .samples import PART_PEAKS, Sample, draw, run_batch, sample_from_record, sample_record
+from .samples import PART_PEAKS, Sample, run_batch, sample_from_record, sample_record
 from .study_parts import PartStore
-from .variations import Variation, parse_variation
+from .variations import Variation, ignored_fields, parse_variation
 
 #: The routes a study's samples run on.
 ROUTES = {
@@ -75,11 +74,6 @@ def batches(samples: int) -> list[list[int]]:
     """The study's batches of sample indices (:data:`BATCHES`)."""
     size = max(1, min(BATCH_LIMIT, math.ceil(samples / BATCHES)))
     return [list(range(k, min(k + size, samples))) for k in range(0, samples, size)]
-
-
-def sample_seed(seed: int, index: int) -> np.random.SeedSequence:
-    """Sample `index`'s seed: ``SeedSequence(seed).spawn(N)[index]``, made directly (spawn key)."""
-    return np.random.SeedSequence(seed, spawn_key=(index,))
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -110,10 +104,8 @@ class Study:
         Assumption -> the Krylov interpolation points [rad/s] of the reduced route (laws with internal
         states only), from the nominal model.
     ignored : dict
-        Assumption -> the varied fields its model does not depend on (one model for all their values).
-    parametric : dict
-        Assumption -> its parametric route (:mod:`response.study.parametric_route`): a study over
-        tunable parameters only runs one model per law at every sample's values.
+        Assumption -> the varied fields its model does not depend on (one model for all their values,
+        :func:`~response.study.variations.ignored_fields`).
     """
 
     case_name: str
@@ -130,10 +122,10 @@ class Study:
     tolerance: float = DEFAULT_TOLERANCE
     points: dict[str, tuple[float, ...]] = field(default_factory=dict)
     ignored: dict[str, tuple[str, ...]] = field(default_factory=dict)
-    parametric: dict[str, ParametricRoute] = field(default_factory=dict)
 
     def seed_of(self, index: int) -> np.random.SeedSequence:
-        return sample_seed(self.seed, index)
+        """Sample `index`'s seed: ``SeedSequence(seed).spawn(N)[index]``, made directly (spawn key)."""
+        return np.random.SeedSequence(self.seed, spawn_key=(index,))
 
     @functools.cached_property
     def checked(self) -> frozenset[int]:
@@ -158,7 +150,6 @@ class Study:
             "route": self.route,
             "check": sorted(self.checked),
             "tolerance": self.tolerance,
-            "parametric": {a: r.states for a, r in self.parametric.items()},
             "batches": len(batches(self.samples)),
         }
 
@@ -374,7 +365,6 @@ def make_study(
     route: str = "reduced",
     check: int | None = None,
     tolerance: float = DEFAULT_TOLERANCE,
-    progress: Callable[[str], None] | None = None,
 ) -> Study:
     """Check a study's request against its case and return it.
 
@@ -420,18 +410,11 @@ def make_study(
         raise InputError("--check", f"at most the number of samples ({samples}); got {check}")
     options = dataclasses.replace(options or ModelOptions(), reduction=NONE)  # the route reduces
     varied = tuple(variations.values())
-    parametric = {}
-    if route == "reduced":
-
-        def draws() -> np.ndarray:
-            return np.array([draw(varied, sample_seed(seed, k)) for k in range(samples)])
-
-        parametric = parametric_routes(case, varied, chosen, options, draws, samples, tolerance, progress)
     points = {}
     if route == "reduced":
         for assumption in chosen:
             nominal = statespace(case, assumption, options)
-            if nominal.modal is not None and assumption not in parametric:
+            if nominal.modal is not None:
                 points[assumption] = tuple(float(w) for w in interpolation_points(nominal, BAND_HZ))
     return Study(
         case_name=case.name,
@@ -448,7 +431,6 @@ def make_study(
         tolerance=float(tolerance),
         points=points,
         ignored={a: ignored_fields(case, varied, a) for a in chosen},
-        parametric=parametric,
     )
 
 

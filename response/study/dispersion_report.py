@@ -96,17 +96,11 @@ def route_record(result: DispersionResult) -> dict:
     for assumption in study.assumptions:
         states = result.states(assumption)
         reduced = assumption in study.points and study.route == "reduced"
-        parametric = study.parametric.get(assumption)
-        method = "rational Krylov (structured solves)" if reduced else "exact (full modal model)"
-        if parametric is not None:
-            method = "one parametric model at every sample's values (response.study.parametric_route)"
         record["models"][assumption] = {
-            "method": method,
+            "method": "rational Krylov (structured solves)" if reduced else "exact (full modal model)",
             "states_min": states[0] if states else None,
             "states_max": states[1] if states else None,
         } | (_reduced_record(result, assumption) if reduced else {"transient": EXACT_TRANSIENT})
-        if parametric is not None:
-            record["models"][assumption] |= {"transient": REDUCED_TRANSIENT, "parametric": parametric.record}
         if study.ignored.get(assumption):
             record["models"][assumption]["independent_of"] = list(study.ignored[assumption])
     check = result.check()
@@ -164,16 +158,6 @@ def _route_lines(route: dict) -> list[str]:
             fell_back[assumption] = m["fell_back_to_exact"]
     lines.append("")
     for assumption, m in route["models"].items():
-        if "parametric" in m:
-            p = m["parametric"]
-            box = ", ".join(f"{name} {r['min']:.6g}..{r['max']:.6g}" for name, r in p["parameters"].items())
-            lines += [
-                f"{assumption}: one model over the sampled box ({box}, SI), built once in "
-                f"{p['build_seconds']:g} s, passive everywhere in it; largest error at {p['held_out']} "
-                f"held-out points {p['max_measured_error_relative']:.2g} of each output's peak (2-300 Hz, "
-                "against the full model built there).",
-                "",
-            ]
         if m.get("independent_of"):
             lines += [
                 f"{assumption}: its model does not depend on {', '.join(m['independent_of'])}: one model.",

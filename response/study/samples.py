@@ -27,7 +27,6 @@ from ..lifted import LiftedTransient
 from ..signals import Chug
 from ..threads import one_thread
 from ..transient import modal_transient
-from .parametric_route import ParametricRoute
 from .variations import STIFFNESS_SCALE
 
 if TYPE_CHECKING:
@@ -79,24 +78,15 @@ PART_PEAKS = (*CAUSAL_OUTPUTS, "section_torque")
 
 
 def _runner(model: TorsionStateSpace, transient) -> _Runner:
-    return _runner_of(model.outputs, tuple(model.output_units), model.nstates, transient)
-
-
-def _runner_of(outputs: tuple, names: tuple[str, ...], states: int, transient) -> _Runner:
     slices = {}
     for key in PART_PEAKS:
         try:
-            parts = names_of(outputs, key)
+            names = names_of(model.outputs, key)
         except KeyError:  # no section torques asked for
             continue
-        if None not in parts:
-            slices[key] = list(parts.values())
-    return _Runner(names, transient, slices, states)
-
-
-def _parametric_runner(route: ParametricRoute, inputs: tuple[float, ...]) -> _Runner:
-    """The law's parametric model at the sample's inputs (:mod:`response.study.parametric_route`)."""
-    return _runner_of(route.outputs, route.names, route.states, LiftedTransient(*route.matrices(inputs)))
+        if None not in names:
+            slices[key] = list(names.values())
+    return _Runner(tuple(model.output_units), transient, slices, model.nstates)
 
 
 class _Models:
@@ -182,16 +172,11 @@ def peaks_of(runner: _Runner, torque: np.ndarray, step: float) -> dict[str, floa
     return values
 
 
-def draw(variations, seed: np.random.SeedSequence) -> tuple[float, ...]:
-    """A sample's inputs: each variation's value from the sample's own generator, in their order."""
-    rng = np.random.default_rng(seed)
-    return tuple(v.sample(rng) for v in variations)
-
-
 def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample:
     """Draw sample `index`, build its case and run it; a failure is recorded, not raised."""
     start = clock.perf_counter()
-    inputs = draw(study.variations, seed)
+    rng = np.random.default_rng(seed)
+    inputs = tuple(v.sample(rng) for v in study.variations)
     peaks, states, exact, error, fell_back = {}, {}, None, None, []
     try:
         document = dict(study.document)  # each variation copies the tables it changes
@@ -205,14 +190,10 @@ def run_sample(study: Study, index: int, seed: np.random.SeedSequence) -> Sample
         duration, step = values.pop("duration", Settings().duration), values.pop("step", Settings().step)
         torque = Chug(**values).torque(np.arange(0.0, duration + 0.5 * step, step))
         for assumption in study.assumptions:
-            route = study.parametric.get(assumption)
-            if route is not None:  # no model built for this sample (unless it is checked)
-                runner = _parametric_runner(route, inputs)
-            else:
-                model = _model(study, document, case, factor, assumption)
-                runner = model.exact if study.route == "exact" else model.reduced
-                if model.fell_back:
-                    fell_back.append(assumption)
+            model = _model(study, document, case, factor, assumption)
+            runner = model.exact if study.route == "exact" else model.reduced
+            if model.fell_back:
+                fell_back.append(assumption)
             peaks[assumption] = peaks_of(runner, torque, step)
             states[assumption] = runner.states
         if index in study.checked:

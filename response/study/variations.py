@@ -13,6 +13,7 @@ import pint
 
 from modal_model import InputError
 from modal_model.case.chug import CHUG_UNITS
+from modal_model.statespace.parametric import KNOBS
 from modal_model.units import frequency_in, hz_per, is_frequency, number_and_unit, registry
 
 from ..compare import Settings
@@ -226,3 +227,24 @@ def parse_variation(text: str, document: dict) -> Variation:
         if b < a:
             raise InputError(where, f"uniform needs LOW <= HIGH; got {parts[0]!r}, {parts[1]!r}")
     return Variation(name, kind, a, b, "" if first.dimensionless else str(unit))
+
+
+#: Case fields only some laws' models depend on -> the model parameter they are
+#: (:data:`modal_model.statespace.parametric.KNOBS`).
+MODEL_PARAMETERS = {
+    "propellant.temperature": "temperature",
+    "damping.vehicle_ratio": "vehicle_damping_ratio",
+    "damping.propellant_ratio": "propellant_damping_ratio",
+}
+
+
+def ignored_fields(case, variations, assumption: str) -> tuple[str, ...]:
+    """The varied fields `assumption`'s model does not depend on (the temperature of a law without one, a
+    propellant damping ratio a law does not take): its model is the same whatever their values, and a
+    study builds it once."""
+    law = case.laws()[assumption]
+    return tuple(
+        v.field
+        for v in variations
+        if v.field in MODEL_PARAMETERS and KNOBS[MODEL_PARAMETERS[v.field]].refusal(case, law) is not None
+    )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import os
 from pathlib import Path
@@ -281,3 +282,38 @@ def test_samples_leave_the_study_s_document_as_it_was():
     samples = [run_sample(study, k, study.seed_of(k)) for k in range(3)]
     assert study.document == before
     assert all(s.error is None for s in samples) and len({s.inputs for s in samples}) == 3
+
+
+def test_a_law_without_a_temperature_builds_its_model_once_in_a_temperature_study(monkeypatch):
+    """Only the temperature varies: the prony law's model is built for each sample, the elastic and rigid
+    laws' once (their models do not depend on it); the elastic peaks are then the same in every sample and
+    equal to a study that rebuilt them (the reuse is exact)."""
+    from response.study import dispersion, samples
+
+    built = []
+    original = samples.statespace
+
+    def counting(case, assumption, options):
+        built.append(assumption)
+        return original(case, assumption, options)
+
+    monkeypatch.setattr(samples, "statespace", counting)
+    samples._MODELS.clear()
+    case = load_case("atlas-fire")
+    vary = ["propellant.temperature=uniform(-30 degC, 50 degC)"]
+    study = dispersion.make_study(
+        case, vary, samples=4, seed=3, assumptions=["elastic", "prony", "rigid"], check=0
+    )
+    assert study.ignored == {
+        "elastic": ("propellant.temperature",),
+        "prony": (),
+        "rigid": ("propellant.temperature",),
+    }
+    result = dispersion.run_study(study, "synchronous")
+    assert built.count("prony") == 4 and built.count("elastic") == 1 and built.count("rigid") == 1
+    elastic = result.values("elastic", "propellant_interface_shear_stress")
+    assert np.unique(elastic).size == 1
+    assert np.unique(result.values("prony", "propellant_interface_shear_stress")).size == 4
+    samples._MODELS.clear()
+    rebuilt = dispersion.run_study(dataclasses.replace(study, ignored={}), "synchronous")
+    assert np.array_equal(rebuilt.values("elastic", "propellant_interface_shear_stress"), elastic)
