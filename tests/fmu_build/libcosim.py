@@ -11,8 +11,16 @@ from pathlib import Path
 import numpy as np
 
 
-def run_libcosim(fmu: str | Path, time: np.ndarray, torque: np.ndarray, input_name: str, outputs: list[str]):
-    """Output name -> values after each step (at times time[1:]), the input held over each step."""
+def run_libcosim(
+    fmu: str | Path,
+    time: np.ndarray,
+    torque: np.ndarray,
+    input_name: str,
+    outputs: list[str],
+    initial: dict[str, float] | None = None,
+):
+    """Output name -> values after each step (at times time[1:]), the input held over each step; `initial`:
+    variables set before initialization (a tunable FMU's parameters)."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimManipulator import CosimManipulator
@@ -29,6 +37,9 @@ def run_libcosim(fmu: str | Path, time: np.ndarray, torque: np.ndarray, input_na
     execution.add_observer(observer)
     refs = {v.name.decode(): v.reference for v in execution.slave_variables(slave)}
     vr_in, vr_out = refs[input_name], [refs[name] for name in outputs]
+    for name, value in (initial or {}).items():
+        if not execution.real_initial_value(slave, refs[name], float(value)):
+            raise RuntimeError(f"libcosim refused the initial value of {name}")
     values = np.zeros((len(time) - 1, len(outputs)))
     for k in range(len(time) - 1):
         manipulator.slave_real_values(slave, [vr_in], [float(torque[k])])

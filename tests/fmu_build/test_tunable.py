@@ -296,3 +296,88 @@ def test_a_damping_ratio_as_a_parameter(tmp_path):
         assert error[accel] <= 1e-4, (backend, error)
         nominal = _run(path, None, u)[0]
     assert (np.abs(nominal - exact).max(axis=0) / peak).max() > 0.01
+
+
+def test_libcosim_and_a_plain_c_host_run_it(tunable, tmp_path):
+    """libcosimpy with the temperature set as an initial value gives fmpy's outputs (both backends, 1e-12 of
+    peak); a plain C host (no Python), five instantiate-to-free cycles in one process, each the same last
+    step as fmpy's run at the start value."""
+    import subprocess
+
+    from tests.fmu_build.libcosim import compile_c_host, run_libcosim, unpack_for_c_host
+
+    _, _, _, fmus = tunable
+    t = np.arange(0.0, 0.1 + H / 2, H)
+    u = _chug(t)
+    for name in ("native2", "pythonfmu"):
+        cosim = run_libcosim(fmus[name], t, u, "booster_torque", list(OUTPUTS), {"temperature": 280.0})
+        ours, _ = _run(fmus[name], 280.0, u[:-1])
+        for i, output in enumerate(OUTPUTS):
+            scale = np.abs(ours[:, i]).max()
+            assert np.abs(cosim[output] - ours[:, i]).max() <= 1e-12 * scale, (name, output)
+    fmu = unpack_for_c_host(fmus["native2"], tmp_path)
+    host = compile_c_host(tmp_path)
+    run = subprocess.run(
+        fmu.command(host, "cycles", repr(H), str(fmu.n_outputs), "5"),
+        input="\n".join(repr(float(v)) for v in u[:200]),
+        capture_output=True,
+        text=True,
+        env=fmu.environment,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr[-400:]
+    lines = run.stdout.splitlines()
+    assert len(lines) == 5 and len(set(lines)) == 1
+    md = read_model_description(str(fmus["native2"]))
+    names = [v.name for v in md.modelVariables if v.causality == "output"][: fmu.n_outputs]
+    last = dict(zip(names, (float(x) for x in lines[0].split()), strict=True))
+    slave = Slave(fmus["native2"], outputs=OUTPUTS)
+    expected = slave.run(0.0, u[:200], H)[-1]
+    slave.close()
+    for i, output in enumerate(OUTPUTS):
+        assert abs(last[output] - expected[i]) <= 1e-12 * abs(expected[i]), output
+
+
+def test_ports_and_fmi3_with_a_parameter(tmp_path):
+    """A ported case (a roll-control torque, a gyro) with the vehicle's damping ratio a parameter, as a native
+    FMI 3.0 FMU: valid; with the ratio set, both inputs driven differently, every output equals the
+    parametric model at that ratio stepped exactly (1e-10 of peak)."""
+    from fmpy import extract
+    from fmpy.fmi3 import FMU3Slave
+
+    from .conftest import PORT_OPTIONS
+
+    case = load_case("atlas-fire").with_ports(*PORT_OPTIONS)
+    model = parametric_model(
+        case, "elastic", {"vehicle_damping_ratio": (0.005, 0.05)}, training=2, held_out=1
+    )
+    path = build_fmu(model.tunable, tmp_path / "ported3.fmu", backend="native", fmi_version=3)
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    inputs, outputs = list(model.tunable.model.input_units), list(model.tunable.model.output_units)
+    t = np.arange(0.0, 0.2, H)
+    u = np.stack([_chug(t), 2e3 * np.sin(2 * np.pi * 7 * t)], axis=1)
+    fmu = FMU3Slave(
+        guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=md.coSimulation.modelIdentifier
+    )
+    fmu.instantiate()
+    fmu.setFloat64([vr["vehicle_damping_ratio"]], [0.03])
+    fmu.enterInitializationMode(startTime=0.0)
+    fmu.exitInitializationMode()
+    y = []
+    for k in range(t.size):
+        fmu.setFloat64([vr[n] for n in inputs], list(u[k]))
+        fmu.doStep(k * H, H)
+        y.append(fmu.getFloat64([vr[n] for n in outputs]))
+    fmu.terminate()
+    fmu.freeInstance()
+    reference = model.at({"vehicle_damping_ratio": 0.03})
+    stepper, d = reference.stepper(), np.asarray(reference.ss.D)
+    expected = 0.0
+    for j in range(len(inputs)):  # after the step y = C x + D u with the step's input (the next one not set)
+        held = np.append(u[:, j], 0.0)
+        expected = expected + stepper.simulate(held, H, input=j)[1:] + np.outer(held[:-1] - held[1:], d[:, j])
+    scale = np.abs(expected).max(axis=0)
+    assert (np.abs(np.array(y) - expected).max(axis=0) <= 1e-10 * scale).all()
+    assert "gyro_rate" in outputs and "roll_control_torque" in inputs
