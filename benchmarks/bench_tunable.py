@@ -1,7 +1,9 @@
 """The tunable-temperature FMU (atlas-fire prony, -40..60 degC): the temperature model's training time, the
 native FMU's initialization (temperature set, A formed) and first step (the matrix exponential of that
 step), and its per-step cost against a fixed native FMU of the very same reduced model (the same states, in
-modal form), both alone in a plain C loop; three repeats, min and median.
+modal form), both alone in a plain C loop; three repeats, min and median. Then its accuracy: the chug's
+peaks from the FMU in fmpy at the model's 20 held-out temperatures against the full model built at each
+(examples/tunable_temperature.py's runs).
 
     .venv/bin/python -m benchmarks.bench_tunable
 """
@@ -68,6 +70,31 @@ def main() -> None:
             )
         ratios = [t / f for t, f in zip(step["tunable"], step["fixed"], strict=True)]
         print(f"tunable / fixed per step: {_spread(ratios, 1, 'x')}")
+        print(held_out_peaks(case, model, tunable))
+
+
+def held_out_peaks(case, model, path: Path) -> str:
+    """The FMU's chug peaks at each held-out temperature against the full model's, relative."""
+    import runpy
+
+    example = runpy.run_path(str(Path(__file__).parents[1] / "examples" / "tunable_temperature.py"))
+    t, torque, step = example["chug_history"](case)
+    worst = {name: (0.0, None) for name in example["OUTPUTS"]}
+    for temperature in model.held_out[:, 0]:
+        ours = example["fmu_peaks"](path, temperature, t, torque, step)
+        full = example["full_peaks"](case, temperature, torque, step)
+        for name in worst:
+            error = abs(ours[name] / full[name] - 1.0)
+            if error > worst[name][0]:
+                worst[name] = (error, temperature)
+    lines = [
+        f"chug peaks at {len(model.held_out)} held-out temperatures, FMU in fmpy against the full model:"
+    ]
+    for name, (error, temperature) in worst.items():
+        lines.append(
+            f"  {name}: largest relative difference {error:.1e} (at {temperature - 273.15:.1f} degC)"
+        )
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":
