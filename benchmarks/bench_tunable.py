@@ -19,7 +19,7 @@ from benchmarks.bench_fmu import c_host_cost
 from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from modal_model.statespace.parametric import parametric_model
+from modal_model.tunable import parametric_model
 from response.threads import one_thread
 from tests.helpers import Slave
 

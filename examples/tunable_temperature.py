@@ -17,7 +17,7 @@ import numpy as np
 from fmu_build.builder import build_fmu
 from modal_model import load_case
 from modal_model.models import full_statespace
-from modal_model.statespace.parametric import parametric_model
+from modal_model.tunable import parametric_model
 from response.signals import Chug
 
 RANGE_K = (233.15, 333.15)

@@ -1,5 +1,6 @@
-"""A reduced model right over ranges of parameters: the temperature and the damping ratios, each entering
-the model linearly.
+"""A reduced model right over ranges of parameters (the temperature and the damping ratios, each entering
+the model linearly), from full models built at the points it asks for (:mod:`modal_model.tunable` builds
+them from a case).
 
 Temperature moves only the Prony branches' relaxation times, τ_i(T) = a_T τ_i, so the full state space is
 exactly A0 + p A_p in p = 1/a_T; a damping ratio (the vehicle's modal ratio, the propellant's ratio on every
@@ -17,13 +18,11 @@ section 15).
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..case import Case
-from ..coupled.damping import ModalRatio
 from ..errors import InputError
 from .projection import Projection, elastic_states, interpolation_points, orthonormal_basis, resolvent_columns
 
@@ -94,93 +93,6 @@ class TunableParameter:
     def shown(self, value: float) -> str:
         """`value` as people read it (a temperature in degC)."""
         return f"{value - 273.15:g} degC" if self.unit == "K" else f"{value:g}"
-
-
-@dataclass(frozen=True)
-class Knob:
-    """A case value that can be a parameter: what it is called, how it acts and where it is allowed."""
-
-    name: str
-    description: str
-    unit: str
-    display_unit: str | None
-    kind: str
-
-    def refusal(self, case: Case, law) -> str | None:
-        """Why `case` under `law` does not have this parameter (None: it has)."""
-        if self.name == "temperature":
-            return (
-                None if law.temperature_dependent else f"not a parameter of the {law.name} law (only prony's)"
-            )
-        if self.name == "propellant_damping_ratio":
-            damping = case.damping
-            if law.own_loss or not law.deformable:
-                return f"the {law.name} law takes no propellant damping ({damping.for_law(law).text()})"
-            if damping.propellant.kind not in ("none", "ratio"):
-                return f"the case damps the propellant by {damping.propellant.kind!r}, not by a ratio"
-        return None
-
-    def start(self, case: Case) -> float:
-        """The case's value (a temperature not given: the Prony terms' reference; no Prony data: NaN)."""
-        if self.name == "temperature":
-            if case.temperature is not None:
-                return float(case.temperature)
-            prony = getattr(case.materials, "prony", None)
-            return float(prony.wlf.reference_temperature) if prony is not None and prony.wlf else float("nan")
-        if self.name == "vehicle_damping_ratio":
-            return case.damping.vehicle_ratio
-        return getattr(case.damping.propellant, "ratio", 0.0)
-
-    def bounds(self, case: Case) -> tuple[float, float]:
-        """The values the case allows (the WLF data's range; a ratio in [0, 1))."""
-        if self.name == "temperature":
-            return case.materials.prony.wlf.valid_range
-        return 0.0, np.nextafter(1.0, 0.0)
-
-    def apply(self, case: Case, value: float) -> Case:
-        """`case` with this value."""
-        if self.name == "temperature":
-            return case.with_temperature(value)
-        damping = case.damping
-        if self.name == "vehicle_damping_ratio":
-            return case.with_section("damping", dataclasses.replace(damping, vehicle_ratio=value))
-        return case.with_section("damping", dataclasses.replace(damping, propellant=ModalRatio(value)))
-
-    def parameter(self, case: Case, low: float, high: float, start: float) -> TunableParameter:
-        constants = (0.0, 0.0, 0.0)
-        if self.kind == "inverse_wlf_shift":
-            wlf = case.materials.prony.wlf
-            constants = (wlf.c1, wlf.c2, wlf.reference_temperature)
-        return TunableParameter(
-            self.name,
-            self.description,
-            self.unit,
-            self.display_unit,
-            float(start),
-            float(low),
-            float(high),
-            self.kind,
-            constants,
-        )
-
-
-#: The parameters a model can take (``--tunable NAME=LOW..HIGH``).
-KNOBS = {
-    k.name: k
-    for k in (
-        Knob(
-            "temperature",
-            "propellant temperature (shifts the Prony relaxation times by the WLF factor a_T)",
-            "K",
-            "degC",
-            "inverse_wlf_shift",
-        ),
-        Knob(
-            "vehicle_damping_ratio", "modal damping ratio of every elastic vehicle mode", "", None, "linear"
-        ),
-        Knob("propellant_damping_ratio", "damping ratio of every propellant shear mode", "", None, "linear"),
-    )
-}
 
 
 @dataclass(frozen=True, eq=False)
@@ -345,126 +257,79 @@ class ParametricModel:
         } | self.settings
 
 
-def parametric_model(
-    case: Case,
-    assumption: str,
-    ranges: Mapping[str, tuple[float, float]],
+def train(
+    full: Callable[[tuple[float, ...]], object],
+    parameters: Sequence[TunableParameter],
     *,
     tolerance: float | None = None,
     training: int | None = None,
     held_out: int | None = None,
-    options=None,
 ) -> ParametricModel:
-    """The reduced model of `case` under `assumption`, right over the box `ranges` (name -> (low, high) in
-    the parameter's unit; names of :data:`KNOBS`; module docstring): trained on :data:`FIRST_TRAINING`
-    temperatures even in T times both ends of every other range, then greedily on the candidate point where
-    it is worst until that is within `tolerance` (default :data:`TOLERANCE`) or it has `training` points
-    (default :data:`TRAINING`, at least the first ones); its error then measured at `held_out` other
-    points (default :data:`HELD_OUT`).
+    """The reduced model over the box of `parameters` (their low..high; module docstring): trained on
+    :data:`FIRST_TRAINING` levels of each temperature-like parameter (even in it) times both ends of every
+    other, then greedily on the candidate point where it is worst until that is within `tolerance`
+    (default :data:`TOLERANCE`) or it has `training` points (default :data:`TRAINING`, at least the first
+    ones); its error then measured at `held_out` other points (default :data:`HELD_OUT`).
 
-    Raises
-    ------
-    InputError
-        For a parameter the law or case does not have, a range with low >= high or outside the values the
-        case allows (the WLF data, a ratio in [0, 1)), or an undamped model with a damping parameter.
+    Parameters
+    ----------
+    full : callable
+        A point (one value per parameter, in their units) -> the full modal model built there
+        (:func:`modal_model.models.full_statespace`); called once per point.
+    parameters : sequence of TunableParameter
+        Their start values become the model's (inside the box; otherwise the box's middle).
     """
-    from ..models import FULL, full_statespace
-
     tolerance = TOLERANCE if tolerance is None else tolerance
     training = TRAINING if training is None else training
     held_out = HELD_OUT if held_out is None else held_out
-    options = FULL if options is None else options
-    law = case.laws().get(assumption)
-    if law is None:
-        raise InputError("--assumption", f"the case has no {assumption} law")
-    if not ranges:
-        raise InputError("--tunable", "give at least one parameter")
-    knobs = []
-    for name, (low, high) in ranges.items():
-        knob = KNOBS.get(name)
-        if knob is None:
-            raise InputError("--tunable", f"unknown parameter {name!r}; allowed: {', '.join(KNOBS)}")
-        why = knob.refusal(case, law)
-        if why is None and options.undamped and knob.kind == "linear":
-            why = "the model is undamped (--undamped)"
-        if why is not None:
-            raise InputError("--tunable", f"{name}: {why}")
-        if not low < high:
-            raise InputError(
-                "--tunable", f"{name}: the range needs min < max; got {_range_text(knob, low, high)}"
-            )
-        allowed = knob.bounds(case)
-        if low < allowed[0] - RANGE_SLACK * abs(allowed[0]) or high > allowed[1] + RANGE_SLACK * abs(
-            allowed[1]
-        ):
-            what = "the WLF data range" if knob.name == "temperature" else "[0, 1)"
-            raise InputError(
-                "--tunable",
-                f"{name}: {_range_text(knob, low, high)} lies outside {what} {_range_text(knob, *allowed)}",
-            )
-        knobs.append(knob)
-    box = np.array([ranges[k.name] for k in knobs], dtype=float)  # (parameters, 2)
+    parameters = list(parameters)
+    box = np.array([(p.low, p.high) for p in parameters], dtype=float)  # (parameters, 2)
     models: dict[tuple[float, ...], object] = {}
 
-    def full(point) -> object:
+    def built(point) -> object:
         key = tuple(float(v) for v in point)
         if key not in models:
-            sample = case
-            for knob, value in zip(knobs, key, strict=True):
-                sample = knob.apply(sample, value)
-            models[key] = full_statespace(sample, assumption, options)
+            models[key] = full(key)
         return models[key]
 
-    chosen = [tuple(p) for p in _first_points(knobs, box, min(FIRST_TRAINING, training))]
-    candidates = _points(knobs, box, CANDIDATES, 0)
-    parameters = [
-        k.parameter(case, low, high, k.start(case)) for k, (low, high) in zip(knobs, box, strict=True)
-    ]
+    chosen = [tuple(p) for p in _first_points(parameters, box, min(FIRST_TRAINING, training))]
+    candidates = _points(box, CANDIDATES, 0)
     while True:
-        model = _fit(chosen, full, parameters, box)
+        model = _fit(chosen, built, parameters, box)
         if len(chosen) >= training:
             break
-        errors = np.array([_error(model, full(p), p) for p in candidates])
+        errors = np.array([_error(model, built(p), p) for p in candidates])
         worst = int(np.argmax(errors))
         if errors[worst] <= tolerance:
             break
         chosen.append(tuple(candidates[worst]))
-    checks = _points(knobs, box, held_out, CANDIDATES)  # between the candidates
-    errors = np.array([_error(model, full(p), p) for p in checks])
-    produced = {k: v for k, v in full(chosen[0]).settings.items() if k != "reduction"}
+    checks = _points(box, held_out, CANDIDATES)  # between the candidates
+    errors = np.array([_error(model, built(p), p) for p in checks])
+    produced = {k: v for k, v in built(chosen[0]).settings.items() if k != "reduction"}
     settings = {"tolerance": tolerance, "training_points": len(chosen), "model": produced}
-    start = {p.name: p.start for p in parameters}
     model = dataclasses.replace(
         model, training=np.array(chosen), held_out=checks, errors=errors, settings=settings
     )
-    inside = all(p.admits(p.start) for p in parameters)
-    tunable = model.tunable
-    if inside:  # the case's values as start values (outside the box: the box's middle, until given)
-        tunable = model.with_start(start)
-    return dataclasses.replace(model, tunable=tunable)
+    if all(p.admits(p.start) for p in parameters):  # the given start values (else the box's middle)
+        model = dataclasses.replace(model, tunable=model.with_start({p.name: p.start for p in parameters}))
+    return model
 
 
-def _range_text(knob: Knob, low: float, high: float) -> str:
-    if knob.unit == "K":
-        return f"{low - 273.15:.1f} to {high - 273.15:.1f} degC"
-    return f"{low:g} to {high:g}"
-
-
-def _first_points(knobs: list[Knob], box: np.ndarray, count: int) -> np.ndarray:
-    """`count` temperatures even in T (or both ends of any other range), in every combination."""
+def _first_points(parameters: list[TunableParameter], box: np.ndarray, count: int) -> np.ndarray:
+    """`count` temperatures even in T (both ends of any linear parameter's range), in every combination."""
     levels = [
-        np.linspace(low, high, max(count, 2)) if k.name == "temperature" else np.array([low, high])
-        for k, (low, high) in zip(knobs, box, strict=True)
+        np.linspace(low, high, max(count, 2)) if p.kind == "inverse_wlf_shift" else np.array([low, high])
+        for p, (low, high) in zip(parameters, box, strict=True)
     ]
     grid = np.meshgrid(*levels, indexing="ij")
     return np.stack([g.ravel() for g in grid], axis=1)
 
 
-def _points(knobs: list[Knob], box: np.ndarray, count: int, skip: int) -> np.ndarray:
+def _points(box: np.ndarray, count: int, skip: int) -> np.ndarray:
     """`count` points inside the box: for one parameter even and between the ends (and between the
     candidates' for the held-out ones, `skip` > 0), for several a Halton sequence from its `skip`-th."""
     low, high = box[:, 0], box[:, 1]
-    if len(knobs) == 1:
+    if len(box) == 1:
         if skip:  # midway between the even candidates' grid
             t = np.linspace(low[0], high[0], count + 1)[:-1] + (high[0] - low[0]) / (2 * count)
         else:
@@ -472,7 +337,7 @@ def _points(knobs: list[Knob], box: np.ndarray, count: int, skip: int) -> np.nda
         return t[:, None]
     from scipy.stats import qmc
 
-    sequence = qmc.Halton(d=len(knobs), scramble=False)
+    sequence = qmc.Halton(d=len(box), scramble=False)
     sequence.fast_forward(1 + skip)  # the first Halton point is the box's corner
     return low + sequence.random(count) * (high - low)
 

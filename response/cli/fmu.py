@@ -7,7 +7,8 @@ import math
 
 from fmu_build.builder import build_fmu, check_request, fmu_file_name, read_provenance
 from modal_model.models import statespace
-from modal_model.statespace.parametric import KNOBS, TunableParameter, parametric_model
+from modal_model.statespace.parametric import TunableParameter
+from modal_model.tunable import KNOBS, parametric_model
 
 from ..compare import Settings
 from . import modeling, options

@@ -217,7 +217,7 @@ def add_tunable(p: argparse.ArgumentParser, what: str) -> None:
 def tunable_ranges(texts: list[str]) -> dict[str, tuple[float, float]]:
     """``NAME=LOW..HIGH`` each -> {name: (low, high)} in the parameter's unit (a temperature in K, with
     units; a ratio a number or a percentage)."""
-    from modal_model.statespace.parametric import KNOBS
+    from modal_model.tunable import KNOBS
     from modal_model.units import parse_temperature
 
     out = {}

@@ -57,7 +57,8 @@ def run_tunable(args) -> int:
     with --npz its matrices (:meth:`~modal_model.statespace.parametric.TunableStateSpace.arrays`)."""
     import json
 
-    from modal_model.statespace.parametric import CHECK_BAND_HZ, parametric_model
+    from modal_model.statespace.parametric import CHECK_BAND_HZ
+    from modal_model.tunable import parametric_model
 
     options.refuse_with_tunable(args, ("--mat",))
     ranges = options.tunable_ranges(args.tunable)

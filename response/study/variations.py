@@ -13,7 +13,7 @@ import pint
 
 from modal_model import InputError
 from modal_model.case.chug import CHUG_UNITS
-from modal_model.statespace.parametric import KNOBS
+from modal_model.tunable import KNOBS
 from modal_model.units import frequency_in, hz_per, is_frequency, number_and_unit, registry
 
 from ..compare import Settings
@@ -230,7 +230,7 @@ def parse_variation(text: str, document: dict) -> Variation:
 
 
 #: Case fields only some laws' models depend on -> the model parameter they are
-#: (:data:`modal_model.statespace.parametric.KNOBS`).
+#: (:data:`modal_model.tunable.KNOBS`).
 MODEL_PARAMETERS = {
     "propellant.temperature": "temperature",
     "damping.vehicle_ratio": "vehicle_damping_ratio",

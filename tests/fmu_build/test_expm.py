@@ -73,7 +73,7 @@ def test_against_scipy_on_badly_scaled_non_normal_matrices(expm_c, seed, size, s
 def test_a_tunable_model_s_step_against_scipy(expm_c):
     """The augmented matrix of a prony model's step at 60 degC (1-norm 5e4 before balancing)."""
     from modal_model import load_case
-    from modal_model.statespace.parametric import parametric_model
+    from modal_model.tunable import parametric_model
 
     model = parametric_model(
         load_case("atlas-fire"), "prony", {"temperature": (293.15, 333.15)}, training=2, held_out=1

@@ -14,7 +14,7 @@ from fmpy.validation import validate_fmu
 from fmu_build.builder import build_fmu, read_provenance
 from modal_model import load_case
 from modal_model.models import full_statespace, statespace
-from modal_model.statespace.parametric import parametric_model
+from modal_model.tunable import parametric_model
 from tests.helpers import Slave
 
 LOW, HIGH = 273.15, 313.15  # 0..40 degC: a small model, quick to train
@@ -381,3 +381,27 @@ def test_ports_and_fmi3_with_a_parameter(tmp_path):
     scale = np.abs(expected).max(axis=0)
     assert (np.abs(np.array(y) - expected).max(axis=0) <= 1e-10 * scale).all()
     assert "gyro_rate" in outputs and "roll_control_torque" in inputs
+
+
+def test_fmi3_refuses_a_value_outside_the_range_with_fmi3error(tunable):
+    from fmpy import extract
+    from fmpy.fmi3 import FMU3Slave
+
+    _, _, _, fmus = tunable
+    md = read_model_description(str(fmus["native3"]))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    messages = []
+    fmu = FMU3Slave(
+        guid=md.guid,
+        unzipDirectory=extract(str(fmus["native3"])),
+        modelIdentifier=md.coSimulation.modelIdentifier,
+    )
+    fmu.instantiate(
+        loggingOn=True, logMessage=lambda env, status, category, message: messages.append(message.decode())
+    )
+    with pytest.raises(FMICallException, match="error"):
+        fmu.setFloat64([vr["temperature"]], [LOW - 5.0])
+    assert any("parameter temperature = 268.15 refused: outside the model's range" in m for m in messages), (
+        messages
+    )
+    fmu.freeInstance()

@@ -8,7 +8,7 @@ import pytest
 
 from modal_model import InputError, load_case
 from modal_model.models import ModelOptions, full_statespace
-from modal_model.statespace.parametric import parametric_model
+from modal_model.tunable import parametric_model
 
 LOW, HIGH = 233.15, 333.15
 CASE = load_case("atlas-fire")
