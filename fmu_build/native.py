@@ -46,7 +46,7 @@ SKELETON = {2: ("fmi2.c", "fmu.c"), 3: ("fmi3.c", "fmu.c")}
 MODEL_SOURCES = {False: ("model.c",), True: ("tunable_model.c", "expm.c")}
 FMI_VERSIONS = (2, 3)
 #: The skeleton's and the model's interfaces (fmu.h: what both FMI versions' entry points call).
-HEADERS = ("fmu.h", "model.h", "expm.h")
+HEADERS = ("fmu.h", "model.h", "model_signals.h", "expm.h")
 HEADER = "lvtorsion_model.h"
 
 

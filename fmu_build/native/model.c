@@ -40,15 +40,7 @@ const char *model_parameter_name(unsigned k) { (void)k; return ""; }
 size_t model_state_size(void) { return sizeof(ModelState); }
 size_t model_workspace_size(void) { return 0; }
 void model_reset(ModelState *s) { memset(s, 0, sizeof(ModelState)); }
-double model_time(const ModelState *s) { return s->time; }
-void model_set_time(ModelState *s, double t) { s->time = t; }
-double model_input(const ModelState *s, unsigned j) { return s->u[j]; }
-void model_set_input(ModelState *s, unsigned j, double u) {
-    s->u[j] = u;
-    s->du[j] = 0.0;
-}
-void model_set_input_derivative(ModelState *s, unsigned j, double du) { s->du[j] = du; }
-double *model_states(ModelState *s) { return s->x; }
+#include "model_signals.h"
 double model_parameter(const ModelState *s, unsigned k) { (void)s; (void)k; return 0.0; }
 int model_check_parameter(unsigned k, double value, char *why, size_t size) {
     (void)k; (void)value;

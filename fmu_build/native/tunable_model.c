@@ -49,15 +49,7 @@ size_t model_state_size(void) { return sizeof(ModelState); }
 size_t model_workspace_size(void) {
     return sizeof(double) * (2 * (size_t)N_AUGMENTED * N_AUGMENTED + expm_workspace(N_AUGMENTED));
 }
-double model_time(const ModelState *s) { return s->time; }
-void model_set_time(ModelState *s, double t) { s->time = t; }
-double model_input(const ModelState *s, unsigned j) { return s->u[j]; }
-void model_set_input(ModelState *s, unsigned j, double u) {
-    s->u[j] = u;
-    s->du[j] = 0.0;
-}
-void model_set_input_derivative(ModelState *s, unsigned j, double du) { s->du[j] = du; }
-double *model_states(ModelState *s) { return s->x; }
+#include "model_signals.h"
 double model_parameter(const ModelState *s, unsigned k) { return s->parameter[k]; }
 
 static double coefficient(unsigned k, double value) {

@@ -24,7 +24,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
-from .projection import Projection, elastic_states, interpolation_points, orthonormal_basis, resolvent_columns
+from .projection import (
+    Projection,
+    elastic_states,
+    interpolation_points,
+    orthonormal_basis,
+    resolvent_columns,
+    with_elastic_part,
+)
 
 #: The greedy training: FIRST_TRAINING levels of the temperature (even in T) times both ends of each other
 #: parameter, then the worst of CANDIDATES points until the error is within TOLERANCE or TRAINING points are
@@ -375,7 +382,8 @@ def _fit(chosen: list[tuple], full, parameters: list[TunableParameter], box: np.
     c0 = c_corner - sum(w * c for w, c in zip(weights, c_terms, strict=True))
     middle = {p.name: float(v) for p, v in zip(parameters, box.mean(axis=1), strict=True)}
     parameters = [dataclasses.replace(p, start=middle[p.name]) for p in parameters]
-    model = _with_matrices(reference, projection, a_corner, c_corner)
+    k = a_corner.shape[0] - projection.v.shape[1]  # the rigid roll's states
+    model = with_elastic_part(reference, projection, a_corner[k:, k:], {}, c=c_corner)
     tunable = TunableStateSpace(model, a0, tuple(a_terms), c0, tuple(c_terms), tuple(parameters))
     return ParametricModel(dataclasses.replace(tunable, model=tunable.at(middle)), projection)
 
@@ -393,38 +401,6 @@ def _whole(pieces, projection: Projection) -> tuple[np.ndarray, np.ndarray]:
     a[k:, k:] = projection.reduced(projection.h(pieces))
     c = np.hstack([pieces.c[:, rigid], pieces.c[:, elastic_states(pieces)] @ projection.v])
     return a, c
-
-
-def _with_matrices(full, projection: Projection, a: np.ndarray, c: np.ndarray):
-    """`full` (a full modal model) as the reduced model of these matrices (its names, B and D)."""
-    import control
-
-    pieces = full.modal
-    n = pieces.scale.size
-    rigid = [0, n] if pieces.rigid else []
-    names = list(full.state_units)
-    state_units = {names[i]: full.state_units[names[i]] for i in rigid} | {
-        f"krylov{j}": "kg^0.5·m·rad/s" for j in range(projection.v.shape[1])
-    }
-    b = np.vstack([pieces.input_matrix()[rigid], projection.b])
-    ss = control.ss(
-        a,
-        b,
-        c,
-        pieces.d,
-        inputs=list(full.input_units),
-        outputs=list(full.output_units),
-        states=list(state_units),
-    )
-    reduction = {"states": a.shape[0], "full_states": pieces.input_matrix().shape[0]}
-    return dataclasses.replace(
-        full,
-        system=ss,
-        state_units=state_units,
-        settings=full.settings | {"reduction": reduction},
-        coordinates=None,
-        modal=None,
-    )
 
 
 def _error(model: ParametricModel, full, point) -> float:

@@ -140,13 +140,20 @@ def elastic_states(pieces) -> np.ndarray:
     return np.setdiff1d(np.arange(pieces.input_matrix().shape[0]), rigid)
 
 
-def with_elastic_part(full: TorsionStateSpace, projection: Projection, a_r: np.ndarray, record: dict):
+def with_elastic_part(
+    full: TorsionStateSpace,
+    projection: Projection,
+    a_r: np.ndarray,
+    record: dict,
+    c: np.ndarray | None = None,
+):
     """`full` with its elastic part replaced by the projected one (the rigid roll's exact double integrator
-    and the feedthrough kept)."""
+    and the feedthrough kept); `c`: the whole output matrix if not the projection's (a model whose C
+    depends on a parameter)."""
     import control
 
     pieces = full.modal
-    b, c, d = pieces.input_matrix(), pieces.c, pieces.d
+    b, d = pieces.input_matrix(), pieces.d
     n = pieces.scale.size
     rigid = [0, n] if pieces.rigid else []
     k, r = len(rigid), a_r.shape[0]
@@ -161,7 +168,7 @@ def with_elastic_part(full: TorsionStateSpace, projection: Projection, a_r: np.n
     ss = control.ss(
         a_new,
         np.vstack([b[rigid], projection.b]),
-        np.hstack([c[:, rigid], projection.c]),
+        np.hstack([pieces.c[:, rigid], projection.c]) if c is None else c,
         d,
         inputs=list(full.input_units),
         outputs=list(full.output_units),
