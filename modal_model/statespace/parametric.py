@@ -260,7 +260,7 @@ class ParametricModel:
             "training": [dict(zip(names, row, strict=True)) for row in self.training.tolist()],
             "states": self.states,
             "held_out": len(self.held_out),
-            "max_measured_error_relative": float(self.errors.max()),
+            "max_measured_error_relative": float(self.errors.max()) if self.errors.size else None,
         } | self.settings
 
 
