@@ -417,4 +417,5 @@ def _error(model: ParametricModel, full, point) -> float:
     eye = np.eye(a_r.shape[0])
     reduced = np.stack([c_r @ np.linalg.solve(1j * w * eye - a_r, model.projection.b) for w in omega])
     peak = np.abs(exact + pieces.d[None]).max(axis=(0, 2))
+    peak = np.where(peak > 0, peak, 1.0)  # an output zero under this law (a rigid slice's twist): absolute
     return float((np.abs(exact - reduced).max(axis=(0, 2)) / peak).max())

@@ -114,3 +114,9 @@ def test_greedy_training_adds_the_worst_candidate(monkeypatch):
     added = sorted(set(grown.training.ravel()) - set(np.linspace(LOW, HIGH, 5)))
     assert len(grown.training) == 6 and len(added) == 1 and np.min(np.abs(candidates - added[0])) < 1e-9
     assert grown.settings["training_points"] == 6
+
+
+def test_a_law_with_outputs_that_are_zero_still_measures_its_error():
+    """The rigid law's propellant twists are zero rows: the measure stays finite (and small)."""
+    model = parametric_model(CASE, "rigid", {"vehicle_damping_ratio": (0.01, 0.05)}, training=2, held_out=2)
+    assert np.all(np.isfinite(model.errors)) and model.errors.max() < 1e-6
