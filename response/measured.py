@@ -137,6 +137,8 @@ def _scale(unit: str, quantity: str, where: str) -> float:
     except Exception as exc:  # pint raises several kinds for a string it cannot read
         raise InputError(where, f"cannot read the unit {unit!r} ({exc})") from None
     target = ureg.Unit(QUANTITIES[quantity])
+    if "hertz" in str(given.units):  # pint's Hz is 1/s: a rate in Hz would be taken 2π too small
+        raise InputError(where, f"{unit!r}: Hz is cycles, not radians; give the rate in rad/s, deg/s or rpm")
     if given.dimensionality != (1.0 * target).dimensionality:
         raise InputError(
             where, f"{unit!r} is not a {quantity} per torque; give e.g. [{QUANTITIES[quantity]}]"
@@ -234,7 +236,14 @@ def _read_uff(path: Path) -> MeasuredFRF:
     frfs = [(k, s) for k, s in enumerate(sets) if s.get("type") == 58 and s.get("func_type") == UFF_FRF]
     if not frfs:
         raise InputError(where, "no data set 58 with a frequency response function (function type 4)")
-    frequency, channels, references, notes = None, [], set(), []
+    skipped = [
+        f"{k + 1} (type {s.get('type')}"
+        + (f", function type {s.get('func_type')})" if s.get("type") == 58 else ")")
+        for k, s in enumerate(sets)
+        if not (s.get("type") == 58 and s.get("func_type") == UFF_FRF)
+    ]
+    notes = [f"not FRFs, not read: data sets {', '.join(skipped)}"] if skipped else []
+    frequency, channels, references = None, [], set()
     for k, s in frfs:
         here = f"{where} data set {k + 1}"
         quantity = UFF_TYPES.get(int(s.get("ordinate_spec_data_type", 0)))

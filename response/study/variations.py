@@ -13,7 +13,6 @@ import pint
 
 from modal_model import InputError
 from modal_model.case.chug import CHUG_UNITS
-from modal_model.tunable import KNOBS
 from modal_model.units import frequency_in, hz_per, is_frequency, number_and_unit, registry
 
 from ..compare import Settings
@@ -242,6 +241,8 @@ def ignored_fields(case, variations, assumption: str) -> tuple[str, ...]:
     """The varied fields `assumption`'s model does not depend on (the temperature of a law without one, a
     propellant damping ratio a law does not take): its model is the same whatever their values, and a
     study builds it once."""
+    from modal_model.tunable import KNOBS  # the models' modules: only when a study is made
+
     law = case.laws()[assumption]
     return tuple(
         v.field

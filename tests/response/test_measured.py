@@ -44,6 +44,7 @@ def test_csv_in_any_units_reads_to_si(tmp_path):
             "is not a accel per torque",
         ),
         (["frequency [Hz]", "twist:29 re [rad/(N*m)]", "twist:29 im [rad/(N*m)]"], None, "quantity one of"),
+        (["frequency [Hz]", "rate:29 re [Hz/(N*m)]", "rate:29 im [Hz/(N*m)]"], None, "Hz is cycles"),
         (["frequency [Hz]", "angle:29 re [rad/(N*m)]"], [[1, 0], [2, 0]], "give re and im, or mag and phase"),
         (["frequency [1/s]", "angle:29 re [rad/(N*m)]", "angle:29 im [rad/(N*m)]"], None, "column 1"),
         (["freq", "angle:29 re [rad/(N*m)]", "angle:29 im [rad/(N*m)]"], None, r"'frequency \[unit\]'"),
@@ -95,8 +96,10 @@ def test_uff_without_unit_labels_is_si_and_says_so_and_a_translation_is_refused(
     common = dict(binary=0, func_type=4, rsp_node=29, ref_node=24, ref_dir=4, ordinate_spec_data_type=12,
                   orddenom_spec_data_type=13, data=np.ones(10, dtype=complex), x=f)  # fmt: skip
     pyuff.UFF(str(path)).write_sets(pyuff.prepare_58(rsp_dir=-4, **common), mode="add")
+    pyuff.UFF(str(path)).write_sets(pyuff.prepare_58(rsp_dir=4, **{**common, "func_type": 6}), mode="add")
     measured = read_measured(path)
-    assert np.array_equal(measured.channels[0].values, -np.ones(10)) and "read as SI" in measured.notes[0]
+    assert np.array_equal(measured.channels[0].values, -np.ones(10)) and "read as SI" in measured.notes[1]
+    assert measured.notes[0] == "not FRFs, not read: data sets 2 (type 58, function type 6)"
     translated = tmp_path / "translation.uff"
     pyuff.UFF(str(translated)).write_sets(pyuff.prepare_58(rsp_dir=1, **common), mode="add")
     with pytest.raises(InputError, match="must be rotations"):
