@@ -72,3 +72,29 @@ def test_too_few_frequencies_are_refused():
     measured, _, _ = _chain()
     with pytest.raises(InputError, match="too few"):
         identify_modes(measured, 3, band_hz=(50.0, 52.0))
+
+
+def test_the_atlas_survey_with_one_mode_above_the_band():
+    """The synthetic atlas-fire survey (exact bonded-annulus reference, four channels, 5-100 Hz): fitted
+    with one mode more than the band holds, which settles above it and stands for the modes there, the
+    three in-band modes are the full modal model's poles (its eigenvalues: another computation) within
+    1e-4 in frequency and 2 % in damping; with the band's three only, a constant residual cannot hold the
+    111 Hz mode next to the edge and the fit is far worse."""
+    from modal_model import load_case
+    from modal_model.models import full_statespace
+    from response.survey import synthetic_survey
+
+    case = load_case("atlas-fire")
+    survey = synthetic_survey(
+        case, "prony", ["accel:29", "accel:19", "accel:1", "angle:36"], band_hz=(5, 100)
+    )
+    poles = np.linalg.eigvals(np.asarray(full_statespace(case, "prony").ss.A))
+    poles = poles[
+        (poles.imag > 2 * np.pi * 5) & (poles.imag < 2 * np.pi * 100) & (-poles.real < 0.3 * np.abs(poles))
+    ]
+    poles = poles[np.argsort(np.abs(poles))]
+    modes = identify_modes(survey, poles.size + 1)
+    assert modes.frequency_hz[-1] > 100.0 and modes.fit_error < 1e-2
+    assert np.abs(modes.frequency_hz[:-1] / (np.abs(poles) / (2 * np.pi)) - 1).max() < 1e-4
+    assert np.abs(modes.damping_ratio[:-1] / (-poles.real / np.abs(poles)) - 1).max() < 0.02
+    assert identify_modes(survey, poles.size).fit_error > 10 * modes.fit_error
