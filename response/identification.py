@@ -96,10 +96,12 @@ def _solve(
     return np.array(coefficients), np.array(misfit)
 
 
-def _starting_poles(omega: np.ndarray, data: np.ndarray, modes: int) -> np.ndarray:
-    """(log ω, ζ) of the `modes` highest peaks of the mode indicator of `data` (fewer if it has fewer)."""
+def _starting_poles(omega: np.ndarray, data: np.ndarray, modes: int, margin: int = 0) -> np.ndarray:
+    """(log ω, ζ) of the `modes` highest peaks of the mode indicator of `data` (fewer if it has fewer),
+    none within `margin` points of the band's ends."""
     indicator = (np.abs(data) ** 2).sum(axis=0)
     peaks, _ = signal.find_peaks(indicator)
+    peaks = peaks[(peaks >= margin) & (peaks < omega.size - margin)]
     peaks = np.sort(peaks[np.argsort(indicator[peaks])[-modes:]])
     theta = []
     for p in peaks:
@@ -159,7 +161,8 @@ def identify_modes(
     theta = _fit(omega, data, powers, _starting_poles(omega, data, modes))
     while theta.size // 2 < modes:  # a mode the indicator hides (a node, a neighbour): where the misfit peaks
         found = theta.size // 2
-        extra = _starting_poles(omega, _solve(omega, data, powers, _poles(theta))[1], 1)
+        # not at the band's ends, where a misfit peaks for the modes outside it
+        extra = _starting_poles(omega, _solve(omega, data, powers, _poles(theta))[1], 1, omega.size // 20)
         if extra.size == 0:
             raise InputError("--modes", f"the data shows {found} modes in the band; asked for {modes}")
         theta = _fit(
