@@ -1,0 +1,110 @@
+"""Test against model: the measured modes (:mod:`response.identification`) paired with the model's by MAC
+over the measured channels, with their frequency and damping errors (the compute side of ``lvtorsion
+correlate``; its command is still to come).
+
+The model's modes at the channels are its full modal model's poles in the band with their residues in
+receptance (an angle port at each measured station: the residue of its angle per torque at the input
+station), so that both sides compare the same quantity: the mode shape at the channel times its
+participation at the input.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from modal_model import Case, InputError
+from modal_model.models import full_statespace
+
+from .identification import IdentifiedModes, identify_modes, mac
+from .measured import MeasuredFRF
+
+#: The model's poles a correlation counts: oscillatory, damping ratio below this.
+OSCILLATORY = 0.3
+
+
+@dataclass(frozen=True, eq=False)
+class Correlation:
+    """Measured modes against the model's (result object).
+
+    Attributes
+    ----------
+    identified : IdentifiedModes
+        From the data, the band's modes plus one above it (which stands for the modes there).
+    model_frequency_hz, model_damping_ratio : numpy.ndarray
+        The model's modes in the band.
+    mac : numpy.ndarray
+        Measured (rows, in-band ones) × model modes.
+    pairs : tuple of tuple
+        (measured index, model index, MAC, frequency error (measured/model − 1), damping error (measured −
+        model)), each mode at most once, by decreasing MAC.
+    """
+
+    identified: IdentifiedModes
+    model_frequency_hz: np.ndarray
+    model_damping_ratio: np.ndarray
+    mac: np.ndarray = field(repr=False)
+    pairs: tuple[tuple[int, int, float, float, float], ...]
+
+
+def model_modes(case: Case, assumption: str, measured: MeasuredFRF, band_hz: tuple[float, float]):
+    """(frequency [Hz], damping ratio, residues channels × modes in receptance) of the model's oscillatory
+    poles in `band_hz`, at the measured channels' stations."""
+    stations = [c.station for c in measured.channels]
+    ports = [f"correlate_{k}=angle:{station}" for k, station in enumerate(stations)]
+    model = full_statespace(case.with_ports((), ports), assumption)
+    a, b, c = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C))
+    names = list(model.output_units)
+    rows = c[[names.index(p.split("=")[0]) for p in ports]]
+    lam, vectors = np.linalg.eig(a)
+    keep = (
+        (lam.imag > 2 * np.pi * band_hz[0])
+        & (lam.imag < 2 * np.pi * band_hz[1])
+        & (-lam.real < OSCILLATORY * np.abs(lam))
+    )
+    order = np.flatnonzero(keep)[np.argsort(np.abs(lam[keep]))]
+    left = np.linalg.solve(vectors, b[:, :1])[order, 0]  # participation of the input in each mode
+    residues = (rows @ vectors[:, order]) * left[None]
+    return np.abs(lam[order]) / (2 * np.pi), -lam[order].real / np.abs(lam[order]), residues
+
+
+def correlate(
+    case: Case, assumption: str, measured: MeasuredFRF, band_hz: tuple[float, float] | None = None
+) -> Correlation:
+    """Identify the measured modes in `band_hz` (the data's band by default) and pair them with the model's
+    by MAC (module docstring).
+
+    Raises
+    ------
+    InputError
+        For a channel at a station the case does not have, or a band with no model mode in it.
+    """
+    measured.check_stations([s.name for s in case.vehicle.stations])
+    f = measured.frequency_hz
+    band = (float(f[0]), float(f[-1])) if band_hz is None else (float(band_hz[0]), float(band_hz[1]))
+    frequency, damping, shapes = model_modes(case, assumption, measured, band)
+    if frequency.size == 0:
+        raise InputError("--band", f"the model has no mode in {band[0]:g}-{band[1]:g} Hz")
+    identified = identify_modes(measured, frequency.size + 1, band)
+    inside = np.flatnonzero(identified.frequency_hz <= band[1])
+    matrix = mac(identified.residues[:, inside], shapes)
+    pairs, used_test, used_model = [], set(), set()
+    for flat in np.argsort(matrix, axis=None)[::-1]:
+        i, j = np.unravel_index(flat, matrix.shape)
+        if i in used_test or j in used_model:
+            continue
+        used_test.add(i)
+        used_model.add(j)
+        test = inside[i]
+        pairs.append(
+            (
+                int(test),
+                int(j),
+                float(matrix[i, j]),
+                float(identified.frequency_hz[test] / frequency[j] - 1),
+                float(identified.damping_ratio[test] - damping[j]),
+            )
+        )
+    pairs.sort(key=lambda p: p[1])
+    return Correlation(identified, frequency, damping, matrix, tuple(pairs))
