@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError
-from modal_model.models import full_statespace
+from modal_model.models import full_statespace, statespace
 
 from .identification import IdentifiedModes, identify_modes, mac
 from .measured import MeasuredFRF
@@ -30,6 +30,8 @@ class Correlation:
 
     Attributes
     ----------
+    assumption : str
+        The model's law.
     identified : IdentifiedModes
         From the data, the band's modes plus one above it (which stands for the modes there).
     model_frequency_hz, model_damping_ratio : numpy.ndarray
@@ -41,11 +43,25 @@ class Correlation:
         model)), each mode at most once, by decreasing MAC.
     """
 
+    assumption: str
     identified: IdentifiedModes
     model_frequency_hz: np.ndarray
     model_damping_ratio: np.ndarray
     mac: np.ndarray = field(repr=False)
     pairs: tuple[tuple[int, int, float, float, float], ...]
+
+
+def model_frf(case: Case, assumption: str, measured: MeasuredFRF) -> np.ndarray:
+    """The model's FRFs at the measured channels (their quantity and station), channels × frequencies, per
+    N·m at the input station: the case's reduced model with a port per channel (its error 1e-6 of peak)."""
+    ports = [f"correlate_{k}={c.quantity}:{c.station}" for k, c in enumerate(measured.channels)]
+    model = statespace(case.with_ports((), ports), assumption)
+    a, b, c, d = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
+    names = list(model.output_units)
+    rows = [names.index(p.split("=")[0]) for p in ports]
+    eye = np.eye(a.shape[0])
+    states = np.stack([np.linalg.solve(2j * np.pi * f * eye - a, b[:, 0]) for f in measured.frequency_hz])
+    return (states @ c[rows].T + d[rows, 0]).T
 
 
 def model_modes(case: Case, assumption: str, measured: MeasuredFRF, band_hz: tuple[float, float]):
@@ -107,4 +123,4 @@ def correlate(
             )
         )
     pairs.sort(key=lambda p: p[1])
-    return Correlation(identified, frequency, damping, matrix, tuple(pairs))
+    return Correlation(assumption, identified, frequency, damping, matrix, tuple(pairs))

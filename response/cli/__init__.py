@@ -32,6 +32,7 @@ COMMANDS = {
     "dispersion": "Monte Carlo study of the chug response (Dask): percentiles, worst case, sensitivities",
     "analog": "the propellant's equivalent mechanical model: residual inertia and one oscillator per mode",
     "nastran": "write the coupled model as a NASTRAN deck (SOL 103 modes, 111 frequency response, 112 chug)",
+    "correlate": "measured FRFs against the model: modes identified and paired by MAC, their errors",
 }
 
 

@@ -434,3 +434,35 @@ def plot_analog(answer, frequency_hz: np.ndarray, path: str | Path) -> Path:
     _plain_log_axis(ax.xaxis)
     ax.grid(True, which="both", alpha=0.3)
     return _save(fig, path, 130)
+
+
+def plot_correlation(result, measured, model: np.ndarray, path: str | Path) -> Path:
+    """The MAC matrix of the measured modes against the model's, and each channel's measured FRF over the
+    model's (magnitude), the paired modes' frequencies marked."""
+    channels = measured.channels
+    fig, axes = plt.subplots(1, 1 + len(channels), figsize=(4.0 + 3.6 * len(channels), 3.8), squeeze=False)
+    ax = axes[0, 0]
+    image = ax.imshow(result.mac, vmin=0.0, vmax=1.0, cmap="viridis")
+    ax.set_xlabel("model mode")
+    ax.set_ylabel("measured mode")
+    ax.set_xticks(range(result.mac.shape[1]), [f"{f:.1f}" for f in result.model_frequency_hz], fontsize=7)
+    measured_hz = result.identified.frequency_hz[: result.mac.shape[0]]
+    ax.set_yticks(range(result.mac.shape[0]), [f"{f:.1f}" for f in measured_hz], fontsize=7)
+    for (i, j), value in np.ndenumerate(result.mac):
+        ax.text(j, i, f"{value:.2f}", ha="center", va="center", fontsize=7, color="w" if value < 0.5 else "k")
+    ax.set_title("MAC [Hz]")
+    fig.colorbar(image, ax=ax, fraction=0.046)
+    f = measured.frequency_hz
+    units = {"angle": "rad/(N·m)", "rate": "rad/s/(N·m)", "accel": "rad/s²/(N·m)"}
+    for k, channel in enumerate(channels):
+        ax = axes[0, k + 1]
+        ax.semilogy(f, np.abs(channel.values), color="0.3", lw=2.5, label="measured")
+        ax.semilogy(f, np.abs(model[k]), color=color(result.assumption), lw=1.2, label="model")
+        for frequency in result.model_frequency_hz:
+            ax.axvline(frequency, color="0.8", lw=0.8, zorder=0)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(f"|{channel.name}| [{units[channel.quantity]}]")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(_title(f"Test against model, {result.assumption}: {measured.source}", 110), fontsize=9)
+    return _save(fig, path, 120)
