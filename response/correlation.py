@@ -41,6 +41,8 @@ class Correlation:
     pairs : tuple of tuple
         (measured index, model index, MAC, frequency error (measured/model − 1), damping error (measured −
         model)), each mode at most once, by decreasing MAC.
+    model : dict
+        What produced the model's modes (its record: law and temperature, damping applied, basis, modes).
     """
 
     assumption: str
@@ -49,6 +51,7 @@ class Correlation:
     model_damping_ratio: np.ndarray
     mac: np.ndarray = field(repr=False)
     pairs: tuple[tuple[int, int, float, float, float], ...]
+    model: dict = field(default_factory=dict)
 
 
 def model_frf(case: Case, assumption: str, measured: MeasuredFRF) -> np.ndarray:
@@ -65,8 +68,8 @@ def model_frf(case: Case, assumption: str, measured: MeasuredFRF) -> np.ndarray:
 
 
 def model_modes(case: Case, assumption: str, measured: MeasuredFRF, band_hz: tuple[float, float]):
-    """(frequency [Hz], damping ratio, residues channels × modes in receptance) of the model's oscillatory
-    poles in `band_hz`, at the measured channels' stations."""
+    """(frequency [Hz], damping ratio, residues channels × modes in receptance, the model's record) of the
+    model's oscillatory poles in `band_hz`, at the measured channels' stations."""
     stations = [c.station for c in measured.channels]
     ports = [f"correlate_{k}=angle:{station}" for k, station in enumerate(stations)]
     model = full_statespace(case.with_ports((), ports), assumption)
@@ -82,7 +85,8 @@ def model_modes(case: Case, assumption: str, measured: MeasuredFRF, band_hz: tup
     order = np.flatnonzero(keep)[np.argsort(np.abs(lam[keep]))]
     left = np.linalg.solve(vectors, b[:, :1])[order, 0]  # participation of the input in each mode
     residues = (rows @ vectors[:, order]) * left[None]
-    return np.abs(lam[order]) / (2 * np.pi), -lam[order].real / np.abs(lam[order]), residues
+    record = {k: v for k, v in model.record().items() if k != "ports"}
+    return np.abs(lam[order]) / (2 * np.pi), -lam[order].real / np.abs(lam[order]), residues, record
 
 
 def correlate(
@@ -99,7 +103,7 @@ def correlate(
     measured.check_stations([s.name for s in case.vehicle.stations])
     f = measured.frequency_hz
     band = (float(f[0]), float(f[-1])) if band_hz is None else (float(band_hz[0]), float(band_hz[1]))
-    frequency, damping, shapes = model_modes(case, assumption, measured, band)
+    frequency, damping, shapes, record = model_modes(case, assumption, measured, band)
     if frequency.size == 0:
         raise InputError("--band", f"the model has no mode in {band[0]:g}-{band[1]:g} Hz")
     identified = identify_modes(measured, frequency.size + 1, band)
@@ -123,4 +127,4 @@ def correlate(
             )
         )
     pairs.sort(key=lambda p: p[1])
-    return Correlation(assumption, identified, frequency, damping, matrix, tuple(pairs))
+    return Correlation(assumption, identified, frequency, damping, matrix, tuple(pairs), record)

@@ -66,14 +66,16 @@ def run(args) -> int:
             "band_hz": list(identified.band_hz),
             "identification": {"method": identified.method, "modes": identified.frequency_hz.size,
                                "fit_error": identified.fit_error},
+            "model": result.model,
             "pairs": pairs,
             "mac": np.round(result.mac, 6).tolist(),
         }  # fmt: skip
         print(json.dumps(data, indent=2))
     else:
         low, high = identified.band_hz
+        law = case.laws()[args.assumption]
         print(
-            f"lvtorsion correlate {case.name} ({args.assumption}): {measured.source} "
+            f"lvtorsion correlate {case.name} ({law.text()}; {case.damping.text(law)}): {measured.source} "
             f"({len(measured.channels)} channels, {low:g}-{high:g} Hz)"
         )
         header = ("test [Hz]", "model [Hz]", "error", "test ζ", "model ζ", "Δζ", "MAC")

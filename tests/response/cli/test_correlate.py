@@ -35,6 +35,7 @@ def test_the_table_the_json_and_the_figure(survey, tmp_path, capsys):
     assert code == 0 and data["band_hz"] == [5.0, 90.0] and len(data["pairs"]) == 3
     assert all(abs(p["frequency_error"]) < 1e-3 and p["mac"] > 0.999 for p in data["pairs"])
     assert data["measured"]["channels"] == CHANNELS
+    assert data["model"]["assumption"] == "prony" and "temperature_k" in json.dumps(data["model"]).lower()
 
 
 @pytest.mark.parametrize(
