@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_demo
 	$(BIN)/python -m benchmarks.bench_nastran
 	$(BIN)/python -m benchmarks.bench_tunable
+	$(BIN)/python -m benchmarks.bench_update
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -24,6 +24,7 @@ says).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
@@ -83,6 +84,8 @@ class MeasuredFRF:
         The station of the input torque when the data says it (UFF's reference node).
     notes : tuple of str
         What a reader assumed (e.g. SI units where a file gave none).
+    comments : tuple of str
+        The file's own description (a CSV's ``#`` lines).
     """
 
     frequency_hz: np.ndarray = field(repr=False)
@@ -90,6 +93,7 @@ class MeasuredFRF:
     source: str = ""
     input_station: str | None = None
     notes: tuple[str, ...] = ()
+    comments: tuple[str, ...] = ()
 
     def record(self) -> dict:
         f = self.frequency_hz
@@ -100,7 +104,25 @@ class MeasuredFRF:
             "channels": [c.name for c in self.channels],
             "input_station": self.input_station,
             "notes": list(self.notes),
+            "comments": list(self.comments),
         }
+
+    def within(self, band_hz: tuple[float, float], where: str = "--band") -> MeasuredFRF:
+        """The data at the frequencies in `band_hz` [Hz] (ends included), or InputError if fewer than 2."""
+        f = self.frequency_hz
+        keep = (f >= band_hz[0]) & (f <= band_hz[1])
+        if keep.sum() < 2:
+            raise InputError(
+                where,
+                f"{band_hz[0]:g}-{band_hz[1]:g} Hz holds {int(keep.sum())} of the data's frequencies "
+                f"({f[0]:g}-{f[-1]:g} Hz); at least 2 are needed",
+            )
+        channels = tuple(
+            MeasuredChannel(c.station, c.quantity, c.values[keep], None if c.coherence is None else
+                            c.coherence[keep])
+            for c in self.channels
+        )  # fmt: skip
+        return dataclasses.replace(self, frequency_hz=f[keep], channels=channels)
 
     def check_stations(self, stations: Iterable[str], where: str = "--measured") -> None:
         """Refuse a channel at a station the case does not have (naming it and the ones it has)."""
@@ -163,7 +185,13 @@ def _frequencies(values: np.ndarray, unit: str, where: str) -> np.ndarray:
 def _read_csv(path: Path) -> MeasuredFRF:
     where = f"--measured {path.name}"
     with path.open(newline="", encoding="utf-8") as handle:
-        rows = [row for row in csv.reader(handle) if row and any(cell.strip() for cell in row)]
+        lines = handle.read().splitlines()
+    comments = tuple(line.lstrip("#").strip() for line in lines if line.lstrip().startswith("#"))
+    rows = [
+        row
+        for row in csv.reader(line for line in lines if not line.lstrip().startswith("#"))
+        if row and any(cell.strip() for cell in row)
+    ]
     if len(rows) < 3:
         raise InputError(where, "a header row and at least two rows of data are needed")
     header, body = rows[0], rows[1:]
@@ -213,7 +241,7 @@ def _read_csv(path: Path) -> MeasuredFRF:
         channels.append(MeasuredChannel(station, quantity, values))
     if not channels:
         raise InputError(where, "no channel after the frequency column")
-    return MeasuredFRF(frequency, tuple(channels), str(path))
+    return MeasuredFRF(frequency, tuple(channels), str(path), comments=comments)
 
 
 def _angle(values: np.ndarray, unit: str, where: str) -> np.ndarray:

@@ -37,7 +37,8 @@ def synthetic_survey(
     Raises
     ------
     InputError
-        For a law without a material modulus G*(ω) (the quasi-elastic law's is per mode), a coupling model
+        For a law without a material modulus G*(ω) (the quasi-elastic law's is per mode) or with a
+        propellant damping per mode (the exact reference has only the material's loss), a coupling model
         other than slices, a channel that is not ``angle|rate|accel:station`` or names no station.
     """
     law = case.laws().get(assumption)
@@ -53,6 +54,15 @@ def synthetic_survey(
 
         def modulus(w):
             return law.complex_modulus(w, g0)
+
+        damping = case.damping.for_law(law)
+        if damping.kind != "none" and getattr(damping, "ratio", None) != 0.0:
+            raise InputError(
+                "damping.propellant",
+                f"the {assumption} law's propellant damping ({damping.text()}) acts per model mode, not "
+                "through the material: the exact reference has no equivalent; use a law with its own loss "
+                "(prony) or no propellant damping",
+            )
 
     if not (0 < band_hz[0] < band_hz[1]) or points < 2:
         raise InputError("band", f"0 < low < high and at least 2 points; got {band_hz}, {points}")
@@ -82,15 +92,18 @@ def synthetic_survey(
     return MeasuredFRF(frequency, tuple(measured), source, case.signals.input_station)
 
 
-def write_csv(measured: MeasuredFRF, path: str | Path) -> Path:
-    """`measured` as the CSV :func:`response.measured.read_measured` reads: frequency [Hz], then re and im
-    of each channel in SI, every value as Python's shortest exact repr."""
+def write_csv(measured: MeasuredFRF, path: str | Path, comments: Sequence[str] = ()) -> Path:
+    """`measured` as the CSV :func:`response.measured.read_measured` reads: `comments` (and the data's
+    source) as ``#`` lines, frequency [Hz], then re and im of each channel in SI, every value as Python's
+    shortest exact repr."""
     path = Path(path)
     header = ["frequency [Hz]"]
     for c in measured.channels:
         unit = QUANTITIES[c.quantity]
         header += [f"{c.name} re [{unit}]", f"{c.name} im [{unit}]"]
     with path.open("w", newline="", encoding="utf-8") as handle:
+        for line in (*measured.comments, *comments, *([measured.source] if measured.source else [])):
+            handle.write(f"# {line}\n")
         writer = csv.writer(handle)
         writer.writerow(header)
         for k, f in enumerate(measured.frequency_hz):

@@ -1,5 +1,6 @@
 """Write README's generated blocks (the demo's conclusions and state counts, the default models' orders,
-the analog table, the tunable FMU's run, examples/tunable_temperature.py) and its demo figures (the sweep,
+the analog table, the tunable FMU's run, examples/tunable_temperature.py, the update on the bundled survey,
+examples/atlas_fire_survey.py) and its demo figures (the sweep,
 the torque diagram) from a fresh run of the demo's comparison.
 
 .venv/bin/python scripts/readme_numbers.py
@@ -30,7 +31,9 @@ if __name__ == "__main__":
     text = replace_block(text, "model-orders", orders_block(case))
     text = replace_block(text, "analog-table", analog_block(case))
     tunable = runpy.run_path(str(readme.parent / "examples" / "tunable_temperature.py"))
-    readme.write_text(replace_block(text, "tunable-run", tunable["table"]()), encoding="utf-8")
+    text = replace_block(text, "tunable-run", tunable["table"]())
+    survey = runpy.run_path(str(readme.parent / "examples" / "atlas_fire_survey.py"))
+    readme.write_text(replace_block(text, "update-run", survey["table"]()), encoding="utf-8")
     figures = readme.parent / "docs" / "figures"
     with tempfile.TemporaryDirectory() as folder:
         out = write_outputs(comparison, Path(folder) / "demo")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from modal_model import load_case
@@ -63,3 +64,30 @@ def test_the_tunable_run_quotes_the_full_models_and_agrees_with_them():
         assert f"{fresh['propellant_interface_torque']:.6g}" == f"{bond_full:.6g}"
         for ours, full in ((accel, accel_full), (bond, bond_full)):
             assert abs(ours - full) <= stated * full + 5e-6 * full  # + the table's six digits
+
+
+def test_the_bundled_survey_is_what_its_script_makes_and_the_update_run_quotes_it():
+    """examples/atlas-fire-survey.csv is a fresh run of examples/atlas_fire_survey.py bit for bit (its data
+    and its comments, the generating parameters); README's update-run block quotes those parameters and the
+    case's, and each fitted value (the update's 40 s are scripts/readme_numbers.py's) is within 2σ of them."""
+    import runpy
+
+    from response.measured import read_measured
+    from response.survey import synthetic_survey
+
+    example = runpy.run_path(str(Path(__file__).parents[1] / "examples" / "atlas_fire_survey.py"))
+    bundled = read_measured(example["SURVEY"])
+    _, parameters, truth, article = example["test_article"]()
+    settings = {k.lower(): example[k] for k in ("POINTS", "NOISE", "SEED")}
+    fresh = synthetic_survey(article, "prony", example["CHANNELS"], band_hz=example["BAND_HZ"], **settings)
+    assert np.array_equal(bundled.frequency_hz, fresh.frequency_hz)
+    for ours, theirs in zip(bundled.channels, fresh.channels, strict=True):
+        assert ours.name == theirs.name and np.array_equal(ours.values, theirs.values)
+    stated = tuple(line.strip() for line in example["generating_lines"]())
+    assert bundled.comments[: len(stated)] == stated
+    rows = [line.strip("|").split("|") for line in block(README, "update-run").splitlines() if "| `" in line]
+    assert [r[0].strip(" `") for r in rows] == [p.path for p in parameters]
+    for row, p, t in zip(rows, parameters, truth, strict=True):
+        assert f"{p.initial:.6g}" == row[1].strip() and f"{t:.6g}" == row[2].strip()
+        value, std = (float(x) for x in row[3].split("±"))
+        assert abs(value - t) < 2 * std

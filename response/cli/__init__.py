@@ -33,6 +33,7 @@ COMMANDS = {
     "analog": "the propellant's equivalent mechanical model: residual inertia and one oscillator per mode",
     "nastran": "write the coupled model as a NASTRAN deck (SOL 103 modes, 111 frequency response, 112 chug)",
     "correlate": "measured FRFs against the model: modes identified and paired by MAC, their errors",
+    "update": "fit case fields to measured FRFs: estimates, standard deviations, the updated case, report",
 }
 
 

@@ -466,3 +466,40 @@ def plot_correlation(result, measured, model: np.ndarray, path: str | Path) -> P
         ax.legend(fontsize=7)
     fig.suptitle(_title(f"Test against model, {result.assumption}: {measured.source}", 110), fontsize=9)
     return _save(fig, path, 120)
+
+
+def plot_update(result, path: str | Path) -> Path:
+    """Each channel's measured FRF with the model's before and after an update (magnitude over phase)."""
+    channels = result.measured.channels
+    columns = min(len(channels), 4)
+    rows = -(-len(channels) // columns)
+    fig, axes = plt.subplots(
+        2 * rows, columns, figsize=(3.6 * columns, 4.4 * rows), squeeze=False, sharex=True,
+        gridspec_kw={"height_ratios": [2, 1] * rows},
+    )  # fmt: skip
+    f = result.measured.frequency_hz
+    units = {"angle": "rad/(N·m)", "rate": "rad/s/(N·m)", "accel": "rad/s²/(N·m)"}
+    curves = (
+        ("measured", lambda k: channels[k].values, {"color": "0.3", "lw": 2.5}),
+        ("model before", lambda k: result.initial_frf[k], {"color": "0.6", "lw": 1.0, "ls": "--"}),
+        ("model after", lambda k: result.updated_frf[k], {"color": color(result.assumption), "lw": 1.2}),
+    )
+    for k, channel in enumerate(channels):
+        top, bottom = axes[2 * (k // columns), k % columns], axes[2 * (k // columns) + 1, k % columns]
+        after = result.updated_frf[k]
+        reference = np.unwrap(np.angle(after))  # each phase drawn as its difference to this, unwrapped once
+        for label, values, style in curves:
+            h = values(k)
+            top.semilogy(f, np.abs(h), label=label, **style)
+            bottom.plot(f, np.degrees(reference + np.angle(h / after)), **style)
+        top.set_ylabel(f"|{channel.name}| [{units[channel.quantity]}]", fontsize=8)
+        bottom.set_ylabel("phase [deg]", fontsize=8)
+        bottom.set_xlabel("frequency [Hz]")
+        for ax in (top, bottom):
+            ax.grid(True, which="both", alpha=0.3)
+        top.legend(fontsize=7)
+    for k in range(len(channels), rows * columns):
+        axes[2 * (k // columns), k % columns].set_visible(False)
+        axes[2 * (k // columns) + 1, k % columns].set_visible(False)
+    fig.suptitle(_title(f"Update, {result.assumption}: {result.measured.source}", 110), fontsize=9)
+    return _save(fig, path, 110)

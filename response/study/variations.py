@@ -16,6 +16,7 @@ from modal_model.case.chug import CHUG_UNITS
 from modal_model.units import frequency_in, hz_per, is_frequency, number_and_unit, registry
 
 from ..compare import Settings
+from ..fields import field_value, summarize, value_fields, write_field
 from ..signals import Chug
 
 DISTRIBUTIONS = {
@@ -67,18 +68,11 @@ class Variation:
         return self.a * math.exp(math.log(self.b) * rng.standard_normal())  # lognormal: median, factor
 
     def write(self, document: dict, value: float) -> None:
-        """Put `value` into a shallow copy of a case document, with its unit, as a case file would have it.
-
-        The tables on the way to the field are copied before they change ([chug] may be absent: then a new
-        one), so the document it was copied from, which the other samples share, stays as it was."""
-        if self.field == STIFFNESS_SCALE:
-            return
-        *parents, leaf = self.field.split(".")
-        table = document
-        for key in parents:
-            table[key] = dict(table.get(key, {}))
-            table = table[key]
-        table[leaf] = f"{value!r} {self.unit}" if self.unit else value
+        """Put `value` into a shallow copy of a case document, with its unit, as a case file would have it
+        (:func:`response.fields.write_field`: the document it was copied from, which the other samples
+        share, stays as it was; [chug] may be absent: then a new one)."""
+        if self.field != STIFFNESS_SCALE:
+            write_field(document, self.field, f"{value!r} {self.unit}" if self.unit else value)
 
 
 def _chug_defaults() -> dict[str, object]:
@@ -89,7 +83,7 @@ def _chug_defaults() -> dict[str, object]:
 
 
 def _field_value(document: dict, name: str) -> object:
-    """The current value of a dotted field of the document, or InputError naming the fields one can vary."""
+    """The current value of a field of the document, or InputError naming the fields one can vary."""
     if name == STIFFNESS_SCALE:
         if "vehicle" not in document:
             raise InputError("--vary", f"{name}: the case has no [vehicle]")
@@ -97,43 +91,19 @@ def _field_value(document: dict, name: str) -> object:
     section, _, key = name.partition(".")
     if section == "chug" and key in CHUG_UNITS:  # the built-in value where the case has none
         return document.get("chug", {}).get(key, _chug_defaults()[key])
-    table: object = document
-    for key in name.split("."):
-        if not isinstance(table, dict) or key not in table:
-            raise InputError(
-                "--vary",
-                f"unknown field {name!r}; fields with a value: {', '.join(variable_fields(document))}",
-            )
-        table = table[key]
-    if not _is_value(table):
-        raise InputError("--vary", f"{name} is not a single number or quantity (it is {table!r})")
-    return table
-
-
-def _is_value(value: object) -> bool:
-    """A plain number, or a string that is a number with units ("200 psi"); not a name such as "24"."""
-    if isinstance(value, bool):
-        return False
-    if isinstance(value, int | float):
-        return True
-    return (
-        isinstance(value, str)
-        and re.match(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*[^\d\s]", value) is not None
-    )
+    try:
+        return field_value(document, name, "--vary")
+    except InputError as exc:
+        if not exc.message.startswith("unknown field"):
+            raise
+        raise InputError(
+            "--vary", f"unknown field {name!r}; fields with a value: {summarize(variable_fields(document))}"
+        ) from None
 
 
 def variable_fields(document: dict) -> list[str]:
-    """Every dotted field of the document that holds one number or quantity, and the stiffness scale."""
-    found = []
-
-    def walk(table: dict, prefix: str) -> None:
-        for key, value in table.items():
-            if isinstance(value, dict):
-                walk(value, f"{prefix}{key}.")
-            elif _is_value(value):
-                found.append(f"{prefix}{key}")
-
-    walk({k: v for k, v in document.items() if k != "dispersion"}, "")
+    """Every field of the document that holds one number or quantity, and the stiffness scale."""
+    found = value_fields({k: v for k, v in document.items() if k != "dispersion"})
     found += [f"chug.{k}" for k in CHUG_UNITS if f"chug.{k}" not in found]
     return [*found, *([STIFFNESS_SCALE] if "vehicle" in document else [])]
 
@@ -164,7 +134,7 @@ def parse_variation(text: str, document: dict) -> Variation:
     The values take the units the user writes (converted into the first value's unit), which must have the
     dimension of the field's value in the case file; a plain-number field takes plain numbers.
     """
-    match = re.fullmatch(r"\s*([\w.]+)\s*=\s*(\w+)\s*\((.*)\)\s*", text)
+    match = re.fullmatch(r"\s*([\w.\[\]]+)\s*=\s*(\w+)\s*\((.*)\)\s*", text)
     if not match:
         raise InputError(
             "--vary", f"expected NAME=DIST(A, B), e.g. 'chug.frequency=normal(40 Hz, 2 Hz)'; got {text!r}"

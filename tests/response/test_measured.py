@@ -133,3 +133,21 @@ def test_h1_recovers_a_torsional_oscillator_and_coherence_sees_the_noise():
         assert error.max() < 0.03, error.max()
     assert clean.channels[0].coherence.min() > 0.98 and dirty.channels[0].coherence.mean() < 0.95
     assert "H1" in clean.source
+
+
+def test_comment_lines_are_the_file_s_description_and_a_band_keeps_its_frequencies(tmp_path):
+    """``#`` lines anywhere are kept as the data's comments (in its record), not read as rows; within a
+    band the channels keep the values at the frequencies inside it, ends included."""
+    path = tmp_path / "frf.csv"
+    path.write_text(
+        "# test article 2, run 14\n# shaker at station 24\nfrequency [Hz],accel:29 re [rad/s**2/(N*m)],"
+        "accel:29 im [rad/s**2/(N*m)]\n5,1,0\n# a note between rows\n10,2,1\n20,3,2\n"
+    )
+    measured = read_measured(path)
+    assert measured.comments == ("test article 2, run 14", "shaker at station 24", "a note between rows")
+    assert measured.record()["comments"][0] == "test article 2, run 14"
+    inside = measured.within((10.0, 20.0))
+    assert np.array_equal(inside.frequency_hz, [10.0, 20.0])
+    assert np.array_equal(inside.channels[0].values, [2 + 1j, 3 + 2j])
+    with pytest.raises(InputError, match="--band: 30-40 Hz holds 0 of the data's frequencies"):
+        measured.within((30.0, 40.0))

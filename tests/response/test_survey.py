@@ -68,6 +68,7 @@ def test_noise_of_the_stated_level_and_the_csv_round_trip(tmp_path):
     ("assumption", "channels", "message"),
     [
         ("viscoelastic", ["accel:29"], "no material G"),
+        ("elastic", ["accel:29"], "propellant damping .* per model mode"),
         ("prony", ["twist:29"], "expected <angle|rate|accel>:<station>"),
         ("prony", ["accel:99"], "99"),
     ],
