@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import json
-from pathlib import Path
 
 import numpy as np
 
@@ -13,9 +10,8 @@ from modal_model.coupled.system import COUPLING_MODELS
 
 from ..analog import analog_answer
 from ..files import atomic_path
+from ..tables import check_table_path, markdown_text, table_text
 from . import modeling, options
-
-TABLE_FORMATS = (".csv", ".md")
 
 
 def register(p) -> None:
@@ -49,10 +45,7 @@ def register(p) -> None:
 
 
 def run(args) -> int:
-    if args.output is not None and Path(args.output).suffix.lower() not in TABLE_FORMATS:
-        options.refuse(
-            "--output", f"the table is written as {' or '.join(TABLE_FORMATS)}; got {args.output!r}"
-        )
+    check_table_path(args.output)
     options.check_figure(args.figure, "--figure")
     case = modeling.load(args, [args.assumption])
     answer = analog_answer(case, args.assumption, propellant_modes=args.propellant_modes)
@@ -61,36 +54,19 @@ def run(args) -> int:
     rows = answer.rows()
     if args.output is not None:
         with atomic_path(args.output, "--output") as tmp:
-            tmp.write_text(_csv(rows) if args.output.lower().endswith(".csv") else _markdown(rows))
+            tmp.write_text(table_text(rows, args.output))
     if args.figure is not None:
         from ..report.plots import plot_analog
 
         first = min(m.frequency_hz for s in answer.analog.slices() for m in s.oscillators[:1])
         plot_analog(answer, np.geomspace(0.05 * first, 4.0 * first, 600), args.figure)
-    print(json.dumps(answer.record(), indent=2) if args.json else _markdown(rows, answer))
-    return 0
-
-
-def _csv(rows: list[dict]) -> str:
-    keys = list(dict.fromkeys(k for row in rows for k in row))
-    out = io.StringIO()
-    writer = csv.DictWriter(out, keys, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    return out.getvalue()
-
-
-def _markdown(rows: list[dict], answer=None) -> str:
-    keys = list(dict.fromkeys(k for row in rows for k in row))
-    lines = []
-    if answer is not None:
+    if args.json:
+        print(json.dumps(answer.record(), indent=2))
+    else:
         form = answer.record()["form"]
-        lines += [f"{answer.case.title}: equivalent mechanical model, {answer.assumption} ({form})", ""]
-    lines += ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    for row in rows:
-        lines.append("| " + " | ".join(_cell(row.get(k, "")) for k in keys) + " |")
-    return "\n".join(lines) + "\n"
-
-
-def _cell(value) -> str:
-    return f"{value:.6g}" if isinstance(value, float) else str(value)
+        print(
+            markdown_text(
+                rows, f"{answer.case.title}: equivalent mechanical model, {answer.assumption} ({form})"
+            )
+        )
+    return 0

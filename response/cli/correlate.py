@@ -8,7 +8,9 @@ import sys
 import numpy as np
 
 from ..correlation import correlate, model_frf
+from ..files import atomic_path
 from ..measured import read_measured
+from ..tables import check_table_path, table_text
 from . import modeling, options
 
 
@@ -22,12 +24,9 @@ def register(p) -> None:
     )
     options.add_case(p)
     options.add_assumption(p, required=False, default="prony")
-    p.add_argument("--measured", metavar="FILE", required=True, help="the FRFs: .csv or .uff/.unv")
-    p.add_argument(
-        "--band", nargs=2, metavar=("LOW", "HIGH"), default=None,
-        help="the band to identify in, e.g. 5 100 (Hz) or '30 rad/s' '600 rad/s' (default: the data's)",
-    )  # fmt: skip
+    options.add_measured(p, "the band to identify in")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    p.add_argument("-o", "--output", metavar="FILE", help="write the pairs' table (.csv or .md), SI and Hz")
     p.add_argument(
         "--figure", metavar="FILE.png", help="the MAC matrix and each channel's measured FRF over the model's"
     )
@@ -37,13 +36,10 @@ def register(p) -> None:
 
 def run(args) -> int:
     options.check_figure(args.figure, "--figure")
+    check_table_path(args.output)
     case = modeling.load(args, [args.assumption])
     measured = read_measured(args.measured)
-    band = None
-    if args.band is not None:
-        band = tuple(options.quantity(v, "Hz", "--band", positive=True) for v in args.band)
-        if not band[0] < band[1]:
-            options.refuse("--band", f"LOW < HIGH; got {args.band[0]} {args.band[1]}")
+    band = options.measured_band(args)
     result = correlate(case, args.assumption, measured, band)
     identified = result.identified
     pairs = [
@@ -58,6 +54,9 @@ def run(args) -> int:
         }
         for i, j, value, e_f, e_z in result.pairs
     ]
+    if args.output is not None:
+        with atomic_path(args.output, "--output") as tmp:
+            tmp.write_text(table_text(pairs, args.output))
     if args.json:
         data = {
             "case": case.name,
@@ -98,4 +97,6 @@ def run(args) -> int:
         path = plot_correlation(result, measured, model_frf(case, args.assumption, measured), args.figure)
         if not args.json:
             print(f"wrote {path}")
+    if args.output is not None and not args.json:
+        print(f"wrote {args.output}")
     return 0

@@ -161,6 +161,25 @@ def add_frequency_band(p: argparse.ArgumentParser, what: str = "frequency band")
     p.add_argument("--points", type=positive_int, default=400, help="number of frequencies (default 400)")
 
 
+def add_measured(p: argparse.ArgumentParser, band: str) -> None:
+    """--measured FILE and --band LOW HIGH (what the band does: `band`), for the commands on test data."""
+    p.add_argument("--measured", metavar="FILE", required=True, help="the FRFs: .csv or .uff/.unv")
+    p.add_argument(
+        "--band", nargs=2, metavar=("LOW", "HIGH"), default=None,
+        help=f"{band}, e.g. 5 100 (Hz) or '30 rad/s' '600 rad/s' (default: the data's)",
+    )  # fmt: skip
+
+
+def measured_band(args: argparse.Namespace) -> tuple[float, float] | None:
+    """--band in Hz (by kind), LOW < HIGH, or None."""
+    if args.band is None:
+        return None
+    band = tuple(quantity(v, "Hz", "--band", positive=True) for v in args.band)
+    if not band[0] < band[1]:
+        refuse("--band", f"LOW < HIGH; got {args.band[0]} {args.band[1]}")
+    return band
+
+
 def add_out(p: argparse.ArgumentParser, default: str) -> None:
     p.add_argument("-o", "--out", metavar="DIR", help=f"output folder (default {default})")
     p.add_argument("--force", action="store_true", help="replace a non-empty folder not created by lvtorsion")

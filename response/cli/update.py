@@ -5,9 +5,9 @@ from __future__ import annotations
 import json
 import os
 import sys
-import tempfile
 from pathlib import Path
 
+from ..files import atomic_path
 from ..measured import read_measured
 from ..progress import Progress
 from ..updating import SCALES, WEIGHTINGS, case_text, chug_effect, update
@@ -27,17 +27,13 @@ def register(p) -> None:
     )
     options.add_case(p)
     options.add_assumption(p, required=False, default="prony")
-    p.add_argument("--measured", metavar="FILE", required=True, help="the FRFs: .csv or .uff/.unv")
+    options.add_measured(p, "fit the data within this band")
     p.add_argument(
         "--fit", metavar="PATH[=LOW..HIGH]", action="append", required=True,
         help="a case field to fit (repeatable): any numeric field by the path dispersion uses "
         "(propellant.shear_modulus, damping.vehicle_ratio, 'vehicle.springs[2].stiffness', counted from 0) "
         f"or one of {', '.join(SCALES)}; bounds in units of the field (default: a decade either way, a "
         "temperature over the WLF data's range)",
-    )  # fmt: skip
-    p.add_argument(
-        "--band", nargs=2, metavar=("LOW", "HIGH"), default=None,
-        help="fit the data within this band, e.g. 5 100 (Hz) or '30 rad/s' '600 rad/s' (default: all)",
     )  # fmt: skip
     p.add_argument(
         "--weighting", choices=WEIGHTINGS, default="peak",
@@ -81,11 +77,7 @@ def run(args) -> int:
     case = modeling.load(args, [args.assumption])
     output, report = _targets(args, case.name)
     measured = read_measured(args.measured)
-    band = None
-    if args.band is not None:
-        band = tuple(options.quantity(v, "Hz", "--band", positive=True) for v in args.band)
-        if not band[0] < band[1]:
-            options.refuse("--band", f"LOW < HIGH; got {args.band[0]} {args.band[1]}")
+    band = options.measured_band(args)
     progress = Progress(200, f"update {case.name}")
     try:
         result = update(
@@ -101,10 +93,8 @@ def run(args) -> int:
     text = case_text(result)
     path = write_report(result, effect, report, str(output))
     output.absolute().parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile("w", dir=output.absolute().parent, suffix=".tmp", delete=False,
-                                     encoding="utf-8") as handle:  # fmt: skip
-        handle.write(text)
-    os.replace(handle.name, output)
+    with atomic_path(output, "-o") as tmp:
+        tmp.write_text(text, encoding="utf-8")
     if args.json:
         print(json.dumps(result.record() | {"updated_case": str(output), "report": str(path)}, indent=2))
         return 0

@@ -196,3 +196,20 @@ def test_without_the_smoothing_stages_the_same_fit_is_lost(monkeypatch):
     monkeypatch.setattr(updating, "SMOOTHING", ())
     result = update(CASE, "prony", survey, FITS)
     assert np.any(np.abs(result.values - truth) > 10 * result.std)
+
+
+def test_a_mode_narrower_than_the_frequency_spacing_is_warned_about():
+    """A pole whose half-power bandwidth 2ζf is below the grid's spacing where it lies is named; a damped
+    one, or one outside the band, is not."""
+    from response.updating import _narrow_modes
+
+    f = np.linspace(5.0, 105.0, 101)  # 1 Hz apart
+
+    def pole(hz, zeta):
+        w = 2 * np.pi * hz
+        return complex(-zeta * w, w * np.sqrt(1 - zeta**2))
+
+    poles = np.array([pole(40.0, 0.001), pole(60.0, 0.05), pole(300.0, 0.0001), -3.0 + 0j])
+    warnings = _narrow_modes(poles, f)
+    assert len(warnings) == 1 and "40.00 Hz (ζ = 0.001)" in warnings[0] and "(1 Hz)" in warnings[0]
+    assert _narrow_modes(np.conj(poles), f) == warnings  # either member of a pair

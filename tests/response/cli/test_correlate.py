@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 
 import pytest
@@ -28,10 +29,15 @@ def test_the_table_the_json_and_the_figure(survey, tmp_path, capsys):
     rows = [line for line in text.splitlines() if line.strip()[:1].isdigit()]
     assert len(rows) == 3 and all(float(r.split()[-1]) > 0.999 for r in rows)
     assert figure.stat().st_size > 20_000
+    table = tmp_path / "pairs.csv"
     code, text, _ = run(
-        capsys, "correlate", "atlas-fire", "--measured", str(survey), "--json", "--band", "5", "90"
-    )
+        capsys, "correlate", "atlas-fire", "--measured", str(survey), "--json", "--band", "5", "90",
+        "-o", str(table),
+    )  # fmt: skip
     data = json.loads(text)
+    with table.open() as handle:
+        written = list(csv.DictReader(handle))
+    assert [float(r["model_hz"]) for r in written] == [p["model_hz"] for p in data["pairs"]]
     assert code == 0 and data["band_hz"] == [5.0, 90.0] and len(data["pairs"]) == 3
     assert all(abs(p["frequency_error"]) < 1e-3 and p["mac"] > 0.999 for p in data["pairs"])
     assert data["measured"]["channels"] == CHANNELS
@@ -45,6 +51,7 @@ def test_the_table_the_json_and_the_figure(survey, tmp_path, capsys):
         (["--band", "100", "5"], "LOW < HIGH"),
         (["--band", "5 Hz", "1 s"], "--band"),
         (["--figure", "mac.txt"], "a figure must end in"),
+        (["-o", "pairs.txt"], "--output: the table is written as .csv or .md"),
     ],
 )
 def test_refusals(survey, capsys, tmp_path, argv, message):
