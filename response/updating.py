@@ -53,7 +53,7 @@ from modal_model import Case, InputError
 from modal_model.case import case_from_document, tables
 from modal_model.case.toml_text import dumps
 from modal_model.models import FULL, ModelOptions, full_statespace, statespace
-from modal_model.units import number_and_unit, parse_temperature
+from modal_model.units import frequency_in, number_and_unit, parse_temperature
 
 from .fields import field_value, split_path, write_field
 from .frequency import output_response
@@ -174,6 +174,8 @@ def _si(value: object, unit: str, kind: str, where: str) -> float:
                 raise InputError(where, f"{value!r} needs a unit of {unit}")
             return float(value)
         quantity = number_and_unit(value)
+        if unit == "Hz" and not quantity.dimensionless:
+            return frequency_in(quantity, "Hz")  # by kind: 30 rad/s is 4.77 Hz, not 30
         if not unit:
             if not quantity.dimensionless:
                 raise InputError(where, f"{value!r} must be a plain number")
@@ -318,6 +320,7 @@ class Update:
             "identifiable": self.identifiable,
             "warnings": list(self.warnings),
             "converged": self.converged,
+            "optimizer": self.message,
             "evaluations": self.evaluations,
             "seconds": round(self.seconds, 2),
             "model": self.model,

@@ -30,6 +30,8 @@ def report_text(result: Update, effect: ChugEffect, case_file: str) -> str:
         f"then on the {result.weighting} noise model's maximum-likelihood residual; "
         f"{result.evaluations} model builds, {result.seconds:.1f} s. The updated case: `{case_file}`.",
         "",
+        f"The updated model: {_settings(result.model)}.",
+        "",
         "## Parameters",
         "",
         "| field | what | initial | updated | 1σ | 1σ / value | change |",
@@ -90,6 +92,21 @@ def report_text(result: Update, effect: ChugEffect, case_file: str) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _settings(model: dict) -> str:
+    """What produced the updated model, from its record: law, temperature, damping, basis, modes, states."""
+    damping = model.get("damping", {})
+    law = model.get("law", {})
+    parts = [f"law {law.get('law', model.get('assumption', '?'))}"]
+    if "temperature_c" in law:
+        parts.append(f"at {law['temperature_c']:g} °C")
+    parts.append(f"vehicle damping ratio {damping.get('vehicle_ratio', 0):g}")
+    parts.append(f"propellant damping: {damping.get('propellant_ratio', damping.get('propellant', 'none'))}")
+    for key in ("coupling_model", "basis", "propellant_modes", "vehicle_modes", "states"):
+        if key in model:
+            parts.append(f"{key.replace('_', ' ')} {model[key]}")
+    return ", ".join(parts)
 
 
 def _conclusion(result: Update, effect: ChugEffect) -> str:

@@ -213,3 +213,13 @@ def test_a_mode_narrower_than_the_frequency_spacing_is_warned_about():
     warnings = _narrow_modes(poles, f)
     assert len(warnings) == 1 and "40.00 Hz (ζ = 0.001)" in warnings[0] and "(1 Hz)" in warnings[0]
     assert _narrow_modes(np.conj(poles), f) == warnings  # either member of a pair
+
+
+def test_bounds_of_a_frequency_are_read_by_kind():
+    """A frequency field's bounds in rad/s are divided by 2π (pint's radian is dimensionless)."""
+    atlas = load_case("atlas-fire")
+    parameter = parse_fit("chug.frequency=100 rad/s..1000 rad/s", atlas, atlas.to_document())
+    assert parameter.initial == 40.0 and parameter.unit == "Hz"
+    assert parameter.lower == pytest.approx(100 / (2 * np.pi)) and parameter.upper == pytest.approx(
+        1000 / (2 * np.pi)
+    )

@@ -55,6 +55,7 @@ def test_the_json_the_case_file_and_the_report(survey, tmp_path, capsys):
                     "## Conclusion"):  # fmt: skip
         assert heading in report
     assert (tmp_path / "updated-report" / "update_frf.png").stat().st_size > 20_000
+    assert "The updated model: law prony, at 25 °C, vehicle damping ratio 0.02" in report
     # the table form, and an existing case file refused without --force
     code, _, err = run(capsys, *argv)
     assert code == 2 and "exists (use --force" in err
