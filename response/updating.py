@@ -481,13 +481,16 @@ def update(
     def values_of(x):
         return [p.from_coordinate(v) for p, v in zip(parameters, x, strict=True)]
 
-    builds: dict[bytes, np.ndarray] = {}  # x -> the model's FRFs: each trial value built once
+    builds: dict[bytes, tuple] = {}  # x -> the model's FRFs, record and poles: each trial value built once
 
-    def frf(x):
+    def built(x):
         key = np.asarray(x, dtype=float).tobytes()
         if key not in builds:
-            builds[key] = model.frf(values_of(x))
+            builds[key] = (model.frf(values_of(x)), model.last_record, model.last_poles)
         return builds[key]
+
+    def frf(x):
+        return built(x)[0]
 
     def stage(x_start, width_hz, tolerance, final=False):
         """One least-squares fit of the FRFs smoothed over `width_hz` (none for 0) from `x_start` on log
@@ -524,9 +527,7 @@ def update(
     fit, residual = stage(x, 0.0, 1e-10, final=True)
     initial_cost = 0.5 * float(np.sum(residual(x0) ** 2))
     x = fit.x
-    builds.pop(np.asarray(x, dtype=float).tobytes(), None)  # built again: its record and poles
-    updated = frf(x)
-    record = model.last_record
+    updated, record, poles = built(x)
     r = residual(x)
     jac = _jacobian(residual, x, steps)
     # each channel's variance from its residuals (its share of the degrees of freedom), then the sandwich
@@ -552,7 +553,7 @@ def update(
         if min(xk - lo, hi - xk) < AT_BOUND * max(1.0, hi - lo):
             warnings.append(f"{p.path} is at its bound ({p.shown(p.from_coordinate(xk))}): the data want it "
                             "beyond; its standard deviation does not hold")  # fmt: skip
-    warnings += _narrow_modes(model.last_poles, measured.frequency_hz)
+    warnings += _narrow_modes(poles, measured.frequency_hz)
     if not fit.success:
         warnings.append(f"the fit did not converge: {fit.message}")
     return Update(

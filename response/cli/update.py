@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
 from pathlib import Path
+
+from modal_model import InputError
 
 from ..files import atomic_path
 from ..measured import read_measured
 from ..progress import Progress
+from ..report.comparison import check_output_dir
 from ..updating import SCALES, WEIGHTINGS, case_text, chug_effect, update
 from . import modeling, options
 
@@ -62,14 +64,11 @@ def _targets(args, case_name: str) -> tuple[Path, Path]:
     if output.exists() and not args.force:
         options.refuse("-o", f"{str(output)!r} exists (use --force to replace it)")
     report = Path(args.report) if args.report else output.with_name(f"{output.stem}-report")
-    if report.exists() and not report.is_dir():
-        options.refuse("--report", f"{str(report)!r} exists and is not a folder")
-    for folder in (output.absolute().parent, report.absolute().parent):
-        while not folder.exists():
-            folder = folder.parent
-        if not os.access(folder, os.W_OK):
-            options.refuse("-o" if folder == output.absolute().parent else "--report",
-                           f"folder {str(folder)!r} is not writable")  # fmt: skip
+    for flag, folder, force in (("-o", output.parent, True), ("--report", report, args.force)):
+        try:
+            check_output_dir(folder, force)  # a folder, writable, and for the report: ours or empty
+        except InputError as exc:
+            options.refuse(flag, exc.message)
     return output, report
 
 

@@ -6,7 +6,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..files import atomic_folder
 from ..updating import ChugEffect, Update
+from .comparison import MARKER
 from .plots import plot_update
 
 FIGURE = "update_frf.png"
@@ -129,11 +131,11 @@ def _conclusion(result: Update, effect: ChugEffect) -> str:
 
 
 def write_report(result: Update, effect: ChugEffect, folder: Path, case_file: str) -> Path:
-    """report.md and its figure into `folder` (made if missing); returns report.md's path. The text is made
-    before anything is written."""
+    """report.md and its figure as the folder `folder` (replaced whole, or left as it was on an error);
+    returns report.md's path. The text is made before anything is written."""
     text = report_text(result, effect, case_file)
-    folder.mkdir(parents=True, exist_ok=True)
-    plot_update(result, folder / FIGURE)
-    path = folder / "report.md"
-    path.write_text(text, encoding="utf-8")
-    return path
+    with atomic_folder(folder) as tmp:
+        plot_update(result, tmp / FIGURE)
+        (tmp / "report.md").write_text(text, encoding="utf-8")
+        (tmp / MARKER).write_text("created by lvtorsion update\n")
+    return folder / "report.md"

@@ -84,3 +84,14 @@ def test_refusals_exit_2_and_write_nothing(survey, tmp_path, capsys, monkeypatch
     code, _, err = run(capsys, "update", CASE_FILE, "--measured", str(path), *extra)
     assert code == 2 and message in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_report_folder_not_made_by_lvtorsion_is_refused_before_the_fit(survey, tmp_path, capsys):
+    path, _ = survey
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep")
+    code, _, err = run(capsys, "update", CASE_FILE, "--measured", str(path), "--fit", "damping.vehicle_ratio",
+                       "-o", str(tmp_path / "u.toml"), "--report", str(foreign))  # fmt: skip
+    assert code == 2 and "--report:" in err and "not created by lvtorsion" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine"] and (foreign / "notes.txt").exists()
