@@ -33,6 +33,7 @@ bench: $(STAMP)
 	$(BIN)/python -m benchmarks.bench_nastran
 	$(BIN)/python -m benchmarks.bench_tunable
 	$(BIN)/python -m benchmarks.bench_update
+	$(BIN)/python -m benchmarks.bench_grain
 
 clean:
 	rm -rf $(VENV) build *.egg-info

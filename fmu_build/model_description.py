@@ -80,9 +80,13 @@ def summary_sentence(
         order = f"{model.nstates} states (full model)"
     else:
         error = reduction["max_measured_error_relative"]
+        band = reduction.get("bandwidth_hz")
+        inside = "" if band is None else f" up to {band:.4g} Hz"
+        above = reduction.get("max_measured_error_above_band_relative")
+        outside = "" if band is None or above is None else f", {above:.2g} above it"
         order = (
             f"{model.nstates} of {reduction['full_states']} states (measured error {error:.2g} of each "
-            "output's peak)"
+            f"output's peak{inside}{outside})"
         )
     for p in parameters:
         order += f", {p.name} a parameter from {p.shown(p.low)} to {p.shown(p.high)}"

@@ -8,6 +8,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from .case import Case
+from .case.chug import CHUG_FREQUENCY_HZ
 from .coupled.damping import UNDAMPED
 from .errors import InputError, did_you_mean
 from .statespace.model import RIGID_ROLL, TorsionStateSpace, to_statespace
@@ -116,14 +117,15 @@ def statespace(case: Case, assumption: str, options: ModelOptions | None = None)
     full = _with_settings(full, extra)
     explicit = options.reduction is not None or "reduction" in case.sections
     reduction = options.reduction if options.reduction is not None else case.reduction
+    chug_hz = case.chug.get("frequency", CHUG_FREQUENCY_HZ)
     if not explicit and reduction.active:
         try:
-            return reduce_model(full, reduction)
+            return reduce_model(full, reduction, chug_hz)
         except InputError as exc:  # the default, where it cannot act: said in the record
             return _with_settings(full, {"reduction": {"method": "none", "why": exc.message}})
     if not reduction.active:
         return _with_settings(full, {"reduction": {"method": "none"}})
-    return reduce_model(full, reduction)
+    return reduce_model(full, reduction, chug_hz)
 
 
 def _with_settings(model: TorsionStateSpace, extra: dict) -> TorsionStateSpace:

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from modal_model import InputError
+from modal_model.case.chug import CHUG_FREQUENCY_HZ
 from modal_model.units import read_table, require_finite
 
 
@@ -37,7 +38,7 @@ class Chug:
     frequency : float [Hz];  amplitude : float [N·m];  onset, hold, decay : float [s];  ramp_cycles : float
     """
 
-    frequency: float = 40.0
+    frequency: float = CHUG_FREQUENCY_HZ
     amplitude: float = 1.0e4
     onset: float = 0.1
     ramp_cycles: float = 3.0

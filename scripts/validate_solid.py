@@ -31,12 +31,13 @@ from modal_model.coupled.assembly import assemble
 from modal_model.grain.bore import Bore, CircularBore, StarBore
 from modal_model.grain.continuum import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
 from modal_model.grain.solid import SolidGrain, SolidSettings, solid_mesh
+from modal_model.grain.solid_accuracy import converged_reduction
 from modal_model.grain.solid_fields import bond_stress
 from modal_model.models import FULL, statespace
 from response.bond_stress import bond_stress_at
 from response.report.plots import plot_bond_stress
 from response.threads import limit_native_threads
-from tests.modal_model.calculix import fixed_interface_frequencies, station_stiffness
+from tests.modal_model.calculix import fixed_interface_frequencies, reference_frequencies, station_stiffness
 
 FIGURE = Path(__file__).parents[1] / "docs" / "figures" / "solid_bond_stress.png"
 CHUG_HZ = 40.0
@@ -214,7 +215,79 @@ def timings() -> None:
     )
 
 
+def _accuracy_run(grain_: SolidGrain, settings: SolidSettings, stations: np.ndarray, modes: int = 24):
+    """The reduction at `settings`' accuracy, its wall time [s] and peak resident memory growth [GB] (in a
+    fresh process: ru_maxrss is per process)."""
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    start = time.perf_counter()
+    red = converged_reduction(grain_, settings, tuple(f"s{k}" for k in range(stations.size)), stations, modes)
+    seconds = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return red, seconds, max(after, before) / 1e6
+
+
+def accuracy() -> None:
+    """The accuracy setting: the circular bore against the exact modes, the star against CalculiX on its
+    own graded mesh (C3D20R, three meshes at ratio 1.5, Richardson with each mode's observed order), at
+    ν = 0.49 for both (CalculiX's displacement elements lock beyond)."""
+    stations = ATLAS.require_system().grain_station_x()
+    exact, _ = closed_form_modes(Grain(C.outer_radius, BoreProfile.uniform(C.inner_radius, C.length),
+                                       C.density, C.shear_modulus), 4, 12)  # fmt: skip
+    print("\n### The accuracy setting: circular bore against the exact modes (ν = 0.4995)\n")
+    print("| accuracy | mesh (radial × half-sector × axial) | unknowns | time [s] | peak memory [GB] | "
+          "largest true error | largest estimate | estimate / true error |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|")
+    circle = Bore(CircularBore(C.inner_radius))
+    for value in (1e-3, 1e-4):
+        red, seconds, memory = _accuracy_run(grain(circle), SolidSettings(circle, accuracy=value), stations)
+        a = red.accuracy
+        error = np.abs(red.omega[a.modes] / exact[: a.modes.size] - 1)
+        m = a.mesh.describe()
+        print(f"| {value:g} | {m['radial_elements']} × {m['angular_elements']} × "
+              f"{m['axial_elements_before_stations']} | {red.fe.n_dofs} | {seconds:.1f} | {memory:.2f} | "
+              f"{error.max():.2e} | {a.largest:.2e} | {(a.estimate / error).min():.2f}-"
+              f"{(a.estimate / error).max():.2f} |")  # fmt: skip
+    print("\n### The star against CalculiX on its own graded mesh (ν = 0.49)\n")
+    star = grain(STAR, 0.49)
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, mesh in enumerate(((4, 4, 20), (6, 6, 30), (9, 9, 45))):
+            folder = Path(tmp) / f"m{k}"
+            folder.mkdir()
+            start = time.perf_counter()
+            runs.append(reference_frequencies(star, mesh, folder, 12, 0.49, element="C3D20R", grading=2.0))
+            print(f"CalculiX C3D20R {mesh}: {time.perf_counter() - start:.1f} s")
+    values = np.array(runs)
+    d1, d2 = values[0] - values[1], values[1] - values[2]
+    order = np.log(d1 / d2) / np.log(1.5)
+    reference = values[2] - d2 / (1.5**order - 1)
+    spread = np.abs(d2 / (1.5**order - 1)) / reference  # the extrapolation's own size: its error bound
+    print(
+        "\n| mode | CalculiX extrapolated [rad/s] | its order | extrapolation size | "
+        + " | ".join(f"ours at {v:g}: error (estimate)" for v in (1e-3, 3e-4))
+        + " |"
+    )
+    print("|---|---|---|---|---|---|")
+    ours = []
+    for value in (1e-3, 3e-4):
+        red, seconds, memory = _accuracy_run(star, SolidSettings(STAR, 0.49, accuracy=value), stations)
+        ours.append(red)
+        m = red.accuracy.mesh.describe()
+        print(f"ours at {value:g}: mesh {m['radial_elements']} × {m['angular_elements']} × "
+              f"{m['axial_elements_before_stations']}, {red.fe.n_dofs} unknowns, {seconds:.1f} s, "
+              f"{memory:.2f} GB")  # fmt: skip
+    for k in range(10):
+        cells = []
+        for red in ours:
+            a = red.accuracy
+            cells.append(f"{red.omega[a.modes[k]] / reference[k] - 1:+.1e} ({a.estimate[k]:.1e})")
+        print(f"| {k + 1} | {reference[k]:.4f} | {order[k]:.2f} | {spread[k]:.1e} | {' | '.join(cells)} |")
+
+
 PARTS = {
+    "accuracy": accuracy,
     "circle": circle_convergence,
     "locking": locking,
     "calculix": calculix,

@@ -221,6 +221,21 @@ class Case:
             raise InputError("coupling.model", f"case {self.name!r} has no [coupling] section")
         return self.with_section("coupling", dataclasses.replace(c, model=check_coupling_model(model)))
 
+    def with_grain_accuracy(self, accuracy: float) -> Case:
+        """The case with its solid grain's mesh chosen for `accuracy` (the first ten torsional frequencies'
+        relative error, :mod:`modal_model.grain.solid_accuracy`). Refused where the grain is not a solid or
+        the case gives its mesh outright."""
+        system = self.require_system()
+        field = "coupling.solid.accuracy"
+        if system.coupling_model != "solid":
+            raise InputError(field, f"acts on a solid grain; this case's grain is {system.coupling_model!r}")
+        settings = system.solid_settings()
+        if settings.mesh_given:
+            raise InputError(field, "the case gives the solid's mesh outright ([coupling.solid] *_elements)")
+        c = self.sections["coupling"]
+        solid = dataclasses.replace(settings, accuracy=accuracy)
+        return self.with_section("coupling", dataclasses.replace(c, solid=solid))
+
     def with_ports(self, inputs: Sequence[str] = (), outputs: Sequence[str] = ()) -> Case:
         """The case with more ports, given as on the command line (``NAME=STATION``,
         ``NAME=QUANTITY:STATION[,STATION]``)."""

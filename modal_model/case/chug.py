@@ -8,6 +8,8 @@ from dataclasses import dataclass, field
 from ..units import parse_quantity, require_finite
 from .keys import Key, Table, si
 
+#: The chug's frequency [Hz] where the file gives none (the response layer's built-in chug's too).
+CHUG_FREQUENCY_HZ = 40.0
 #: [chug] key -> (SI unit, "" for a plain number).
 CHUG_UNITS = {
     "frequency": "Hz",
@@ -24,7 +26,7 @@ CHUG = Table(
     "The booster-engine chug at shutdown: a sine that starts at onset, ramps up over ramp_cycles, holds, "
     "then decays; and the run.",
     (
-        Key("frequency", "chug frequency", "Hz", default="40 Hz"),
+        Key("frequency", "chug frequency", "Hz", default=f"{CHUG_FREQUENCY_HZ:g} Hz"),
         Key("amplitude", "torque amplitude", "N*m", default="10 kN*m"),
         Key("onset", "start", "s", default="0.1 s"),
         Key("ramp_cycles", "cycles of linear build-up", kind="number", default="3"),

@@ -18,7 +18,7 @@ from ..coupled.system import (
 from ..errors import InputError, did_you_mean
 from ..grain.bore import Bore, CircularBore, PolygonBore, StarBore
 from ..grain.continuum import BoreProfile
-from ..grain.solid import ANGULAR_ELEMENTS, POISSON_RATIO, RADIAL_ELEMENTS, SolidSettings
+from ..grain.solid import ACCURACY, POISSON_RATIO, SolidSettings
 from ..vehicle import TorsionVehicle
 from .keys import Key, Table, quantity, si
 from .vehicle import VehicleSection
@@ -90,10 +90,15 @@ SOLID = Table(
         Key("blend", "finocyl: the length of the linear change from star to circle", "m", default="0 m"),
         Key("poisson_ratio", "ν of the propellant (nearly incompressible)", kind="number",
             default=f"{POISSON_RATIO}", allowed="(0, 0.5)"),
-        Key("radial_elements", "mesh: elements across the wall", kind="number",
-            default=f"{RADIAL_ELEMENTS}"),
-        Key("angular_elements", "mesh: elements around one half-sector (a polygon: per sixteenth)",
-            kind="number", default=f"{ANGULAR_ELEMENTS}"),
+        Key("accuracy", "the relative error asked of the first ten torsional frequencies: picks the mesh, "
+            "estimated a posteriori from two meshes, refined until reached (docs/VALIDATION.md section 11)",
+            kind="number", default=f"{ACCURACY:g}", allowed="1e-6 to 0.1"),
+        Key("radial_elements", "mesh given outright: elements across the wall (no refinement)",
+            kind="number", default="from the accuracy"),
+        Key("angular_elements", "mesh given outright: elements around one half-sector (a polygon: per "
+            "sixteenth)", kind="number", default="from the accuracy"),
+        Key("axial_elements", "mesh given outright: elements along the grain, before the stations' nodes",
+            kind="number", default="from the accuracy"),
     ),
 )  # fmt: skip
 BORE_POINT = Table(
@@ -105,6 +110,8 @@ BORE_POINT = Table(
     ),
 )
 TABLES = (COUPLING, BORE_POINT, SOLID)
+#: The keys that give the solid's mesh outright.
+MESH_KEYS = ("radial_elements", "angular_elements", "axial_elements")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -270,8 +277,8 @@ def _solid(table: object, inner_radius: float | None) -> SolidSettings:
     return SolidSettings(
         bore,
         poisson_ratio=_number(table, "poisson_ratio", POISSON_RATIO),
-        radial_elements=_number(table, "radial_elements", RADIAL_ELEMENTS, int),
-        angular_elements=_number(table, "angular_elements", ANGULAR_ELEMENTS, int),
+        accuracy=_number(table, "accuracy", ACCURACY),
+        **{key: _number(table, key, None, int) for key in MESH_KEYS if key in table},
     )
 
 
@@ -298,11 +305,8 @@ def _write_solid(settings: SolidSettings) -> dict:
         }
         if math.isfinite(bore.end):
             out["star_to"] = si(bore.end, "m")
-    return out | {
-        "poisson_ratio": settings.poisson_ratio,
-        "radial_elements": settings.radial_elements,
-        "angular_elements": settings.angular_elements,
-    }
+    mesh = {key: getattr(settings, key) for key in MESH_KEYS if getattr(settings, key) is not None}
+    return out | {"poisson_ratio": settings.poisson_ratio, "accuracy": settings.accuracy} | mesh
 
 
 def read(table: object, outer_radius: float, length: float, inner_radius: float | None) -> CouplingSection:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..errors import InputError
 from ..statespace.reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
+from ..units import parse_quantity
 from .keys import Key, Table
 
 REDUCTION = Table(
@@ -32,24 +33,42 @@ REDUCTION = Table(
             default='"truncate"',
             allowed=", ".join(f'"{m}"' for m in METHODS),
         ),
+        Key(
+            "bandwidth",
+            "modes above it whose static residualization costs the band at most half the tolerance are "
+            "replaced by their DC contribution, and the error is measured up to it (a frequency, in Hz or "
+            'rad/s); "auto": ten times the larger of the chug and the sweep\'s top; "none": the whole '
+            "response",
+            "Hz",
+            default='"auto"',
+        ),
     ),
 )
 TABLES = (REDUCTION,)
 
 
+def read_bandwidth(value: object, field: str) -> float | str | None:
+    """A bandwidth as a case file or the command line gives it: "auto", "none" or a frequency [rad/s]."""
+    if isinstance(value, str) and value.strip().lower() in ("auto", "none"):
+        return None if value.strip().lower() == "none" else "auto"
+    return parse_quantity(value, "rad/s", field)
+
+
 def read(table: object) -> Reduction:
     table = REDUCTION.check(table)
     method = table.get("method", "truncate")
+    band = read_bandwidth(table["bandwidth"], "reduction.bandwidth") if "bandwidth" in table else "auto"
     if "states" in table and "tolerance" in table:
         raise InputError("reduction", "give tolerance or states, not both")
     if table.get("tolerance") == "none":
-        if "method" in table:
-            raise InputError("reduction.method", 'does not apply with tolerance = "none"')
+        for key in ("method", "bandwidth"):
+            if key in table:
+                raise InputError(f"reduction.{key}", 'does not apply with tolerance = "none"')
         return NONE
     try:
         if "states" in table:
-            return Reduction(tolerance=None, states=table["states"], method=method)
-        return Reduction(tolerance=table.get("tolerance", DEFAULT_TOLERANCE), method=method)
+            return Reduction(tolerance=None, states=table["states"], method=method, bandwidth=band)
+        return Reduction(tolerance=table.get("tolerance", DEFAULT_TOLERANCE), method=method, bandwidth=band)
     except InputError as exc:
         raise InputError(
             exc.field if exc.field.startswith("reduction") else "reduction", exc.message
@@ -60,6 +79,8 @@ def write(reduction: Reduction) -> dict:
     if not reduction.active:
         return {"tolerance": "none"}
     out = {"method": reduction.method}
+    band = reduction.bandwidth
+    out["bandwidth"] = "none" if band is None else band if band == "auto" else f"{band!r} rad/s"
     return out | (
         {"states": reduction.states} if reduction.states is not None else {"tolerance": reduction.tolerance}
     )

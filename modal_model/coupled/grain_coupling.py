@@ -5,12 +5,14 @@ of either, the grain's inertia lumped at its stations."""
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 import numpy as np
 
 from ..grain.continuum import RADIAL_ELEMENTS, GrainReduction, craig_bampton, grain_mesh, tributary_lengths
-from ..grain.solid import SolidGrain, solid_mesh
+from ..grain.solid import SolidGrain
+from ..grain.solid_accuracy import converged_reduction
 from ..propellant.laws import PropellantLaw
 from ..propellant.shear_modes import HollowCylinder
 from .coupled_model import (
@@ -33,21 +35,28 @@ def grain_reduction(
     stations = tuple(a.station for a in system.attachments)
     x = tuple(system.grain_station_x().tolist())
     if system.coupling_model == "solid":
-        settings = system.solid_settings()
-        mesh = (settings.radial_elements, settings.angular_elements)
-        return _reduction(system.grain(), stations, x, n_modes, mesh)
+        return _reduction(system.grain(), stations, x, n_modes, system.solid_settings())
     return _reduction(system.grain(), stations, x, n_modes, radial_elements)
 
 
-@functools.lru_cache(maxsize=8)
 def _reduction(grain, stations: tuple[str, ...], station_x: tuple[float, ...], n_modes: int, mesh):
+    """The reduction of a grain of unit density and shear modulus, cached, scaled to `grain`'s
+    (:meth:`GrainReduction.scaled`: exact): a study that varies only the grain's material meshes once."""
+    unit = dataclasses.replace(grain, density=1.0, shear_modulus=1.0)
+    return _unit_reduction(unit, stations, station_x, n_modes, mesh).scaled(grain)
+
+
+@functools.lru_cache(maxsize=8)
+def _unit_reduction(grain, stations: tuple[str, ...], station_x: tuple[float, ...], n_modes: int, mesh):
+    """`mesh`: the solid's settings (its accuracy or mesh), the continuum's radial elements."""
     x = np.array(station_x)
     if isinstance(grain, SolidGrain):
-        radial, angular = mesh
-        fe = solid_mesh(grain, radial_elements=radial, angular_elements=angular, breaks=x)
-    else:
-        fe = grain_mesh(grain, radial_elements=mesh, breaks=x)
-    return craig_bampton(fe, stations, x, n_modes)
+        return converged_reduction(grain, mesh, stations, x, n_modes)
+    return craig_bampton(grain_mesh(grain, radial_elements=mesh, breaks=x), stations, x, n_modes)
+
+
+def _accuracy(red: GrainReduction) -> dict:
+    return {} if red.accuracy is None else {"accuracy_estimate": red.accuracy.describe()}
 
 
 def _grain_bonds(
@@ -121,7 +130,7 @@ def _continuum(
         "grain_dofs": red.fe.n_dofs,
         "vehicle_modes": n_v,
     } | (
-        {"solid": system.solid_settings().describe() | red.fe.settings}
+        {"solid": system.solid_settings().describe() | red.fe.settings | _accuracy(red)}
         if system.coupling_model == "solid"
         else {}
     )

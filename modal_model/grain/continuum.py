@@ -27,6 +27,7 @@ this module; the FE mesh never reaches a state-space model or an FMU.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from dataclasses import dataclass, field
 
@@ -150,6 +151,16 @@ class GrainMesh:
     def n_dofs(self) -> int:
         return int(self.location.shape[1])
 
+    def scaled(self, grain: Grain) -> GrainMesh:
+        """The same mesh for `grain`, which differs from this one only in density and shear modulus: the
+        mass scales with δ, the stiffness with G (exactly: both are linear in them)."""
+        return dataclasses.replace(
+            self,
+            grain=_same_geometry(self.grain, grain),
+            mass=self.mass * (grain.density / self.grain.density),
+            stiffness=self.stiffness * (grain.shear_modulus / self.grain.shear_modulus),
+        )
+
     def at(self, x: float, r: float) -> int:
         """The degree of freedom at (x, r) [m] (nearest)."""
         return int(np.argmin((self.location[0] - x) ** 2 + (self.location[1] - r) ** 2))
@@ -175,6 +186,14 @@ class GrainMesh:
     def rigid_rotation(self) -> np.ndarray:
         """The dofs of a unit rotation: ψ = 1 everywhere."""
         return np.ones(self.n_dofs)
+
+
+def _same_geometry(old, new):
+    """`new`, checked to differ from `old` in nothing but the density and the shear modulus."""
+    material = {"density": 1.0, "shear_modulus": 1.0}
+    if dataclasses.replace(old, **material) != dataclasses.replace(new, **material):
+        raise ValueError("a mesh is rescaled only to a grain of the same geometry")
+    return new
 
 
 def _axial_grid(length: float, breaks: np.ndarray, n_elements: int) -> np.ndarray:
@@ -232,16 +251,43 @@ def grain_mesh(
     return GrainMesh(grain, mesh, basis, mass.tocsr(), stiffness.tocsr(), location, bonded)
 
 
-def _eigen(k: sparse.spmatrix, m: sparse.spmatrix, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
-    """Lowest `n_modes` of (K, M), mass-normalized: ω [rad/s], shapes as columns."""
+def factorized(k: sparse.spmatrix):
+    """A solver of K x = b for the symmetric (possibly indefinite: the solid's saddle point) K, from one
+    sparse LU: reverse Cuthill–McKee ordering and SuperLU's symmetric mode without pivoting. On the solid
+    grain's slender mesh the band along the axis is the natural separator: measured against SuperLU's
+    default (COLAMD, partial pivoting) at 21 215 unknowns, 0.57 of the fill and a quarter of the time,
+    residuals 6e-14."""
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+    k = k.tocsr()
+    order = reverse_cuthill_mckee(k, symmetric_mode=True)
+    lu = sparse_linalg.splu(
+        k[order][:, order].tocsc(),
+        permc_spec="NATURAL",
+        diag_pivot_thresh=0.0,
+        options={"SymmetricMode": True},
+    )
+
+    def solve(b: np.ndarray) -> np.ndarray:
+        b = np.asarray(b)
+        out = np.empty(b.shape, dtype=np.result_type(b, float))
+        out[order] = lu.solve(b[order])
+        return out
+
+    return solve
+
+
+def _eigen(k: sparse.spmatrix, m: sparse.spmatrix, n_modes: int, solve=None) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest `n_modes` of (K, M), mass-normalized: ω [rad/s], shapes as columns. `solve`: K⁻¹ from
+    :func:`factorized` where the caller has it (shift-invert about 0 reuses it)."""
     n = k.shape[0]
     if n_modes >= n - 1:
-        from scipy import linalg
-
         w2, v = linalg.eigh(k.toarray(), m.toarray())
         w2, v = w2[:n_modes], v[:, :n_modes]
     else:
-        w2, v = sparse_linalg.eigsh(k.tocsc(), k=n_modes, M=m.tocsc(), sigma=0.0, which="LM")
+        solve = solve or factorized(k)
+        inverse = sparse_linalg.LinearOperator(k.shape, matvec=solve, dtype=float)
+        w2, v = sparse_linalg.eigsh(k.tocsc(), k=n_modes, M=m.tocsc(), sigma=0.0, which="LM", OPinv=inverse)
         order = np.argsort(w2)
         w2, v = w2[order], v[:, order]
     v = v / np.sqrt(np.einsum("ij,ij->j", v, m @ v))
@@ -297,6 +343,8 @@ class GrainReduction:
     basis : numpy.ndarray
         (n_dofs, n_s + n_m): ψ = basis @ q over the FE degrees of freedom (for outputs and checks).
     fe : GrainMesh
+    accuracy : modal_model.grain.solid_accuracy.GrainAccuracy or None
+        The solid's torsional frequencies' estimated error (None: not estimated).
     """
 
     stations: tuple[str, ...]
@@ -307,6 +355,7 @@ class GrainReduction:
     omega: np.ndarray
     basis: np.ndarray = field(repr=False)
     fe: GrainMesh = field(repr=False)
+    accuracy: object = None
 
     @property
     def n_stations(self) -> int:
@@ -315,6 +364,36 @@ class GrainReduction:
     @property
     def n_modes(self) -> int:
         return int(self.omega.size)
+
+    def scaled(self, grain) -> GrainReduction:
+        """The reduction of `grain`, which differs from this one's only in density δ and shear modulus G (at
+        the same Poisson's ratio for a solid): the constraint modes are statics, independent of both; the
+        fixed-interface modes keep their shapes, ω scaling as √(G/δ) and the mass-normalized shapes as
+        1/√δ; the reduced mass scales with δ, the stiffness with G (their modal rows and columns by 1/√δ
+        too). Exact, not an approximation (tested
+        against a rebuild): what lets a study that varies only the grain's material reuse one mesh."""
+        rho = grain.density / self.fe.grain.density
+        g = grain.shear_modulus / self.fe.grain.shear_modulus
+        d = np.ones(self.n_stations + self.n_modes)
+        d[self.n_stations :] = 1.0 / np.sqrt(rho)  # q's modal part: the mass-normalized shapes rescale
+
+        def reduced(matrix: np.ndarray, factor: float) -> np.ndarray:
+            return factor * (d[:, None] * matrix * d[None, :])
+
+        return GrainReduction(
+            self.stations,
+            self.station_x,
+            reduced(self.mass, rho),
+            reduced(self.stiffness, g),
+            reduced(self.shear, g),
+            self.omega * np.sqrt(g / rho),
+            self.basis * d[None, :],
+            self.fe.scaled(grain),
+            self.accuracy,
+        )
+
+    def with_accuracy(self, accuracy) -> GrainReduction:
+        return dataclasses.replace(self, accuracy=accuracy)
 
 
 def craig_bampton(
@@ -341,11 +420,11 @@ def craig_bampton(
     t = fe.interface(station_x)
     k, m = fe.stiffness, fe.mass
     k_ii, m_ii = k[i][:, i].tocsc(), m[i][:, i].tocsc()
-    solve = sparse_linalg.splu(k_ii).solve
+    solve = factorized(k_ii)
     constraint = np.zeros((fe.n_dofs, station_x.size))
     constraint[b] = t
     constraint[i] = -solve(np.asarray(k[i][:, b] @ t))
-    omega, phi_i = _eigen(k_ii, m_ii, n_modes) if n_modes else (np.zeros(0), np.zeros((i.size, 0)))
+    omega, phi_i = _eigen(k_ii, m_ii, n_modes, solve) if n_modes else (np.zeros(0), np.zeros((i.size, 0)))
     if residual:
         loads = np.asarray(m[i] @ constraint)  # inertia of the constraint modes on the held grain
         subspace = np.hstack([phi_i, solve(loads)])

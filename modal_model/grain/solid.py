@@ -33,6 +33,7 @@ linearly in x (:func:`modal_model.grain.continuum.hat_functions`), as the contin
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
@@ -41,13 +42,37 @@ import numpy as np
 from scipy import sparse
 
 from ..errors import InputError
-from .bore import Bore
-from .continuum import _axial_grid, hat_functions
+from .bore import Bore, CircularBore
+from .continuum import _axial_grid, _same_geometry, hat_functions
+from .solid_assembly import solid_matrices
 
-#: Default mesh: elements across the wall, around a half-sector, and along the grain per wall thickness.
-RADIAL_ELEMENTS = 3
+#: The mesh of level 1 (:func:`mesh_density`): elements across the wall, around a half-sector, and along
+#: the grain per wall thickness and radial element. From the measured convergence (docs/VALIDATION.md
+#: section 11): at level 1 the first ten torsional modes of the circular and the star bore are within
+#: :data:`LEVEL_ERROR` of the converged ones, most of it the radial count's (a second radial harmonic is
+#: among them); the axial count (up to 8 axial half-waves) errs a third as much, the angular one (the star's
+#: half-sector) an eighth, so the angular count grows as ℓ^½ with the level ℓ, and a circle's torsion-class
+#: field, nearly axisymmetric, needs :data:`CIRCLE_ANGULAR_ELEMENTS` at every level.
+RADIAL_ELEMENTS = 6
 ANGULAR_ELEMENTS = 6
-AXIAL_PER_THICKNESS = 1.0
+CIRCLE_ANGULAR_ELEMENTS = 2
+AXIAL_PER_THICKNESS = 1.2
+#: A star's mesh is graded toward the bore (s^1.5 across the wall) and toward each point's fillet along
+#: the bore ((arc fraction)^1.6): the fillet is a notch the torsional field bends around. Without it the
+#: default mesh's tenth torsional frequency was 1.7e-3 high against CalculiX's converged star and the
+#: two-mesh estimate 7 times too small (slow, notch-limited convergence); the exponents were chosen
+#: against that reference among 1 to 2 (docs/VALIDATION.md section 11). A circle is not graded (it
+#: measured worse).
+RADIAL_GRADING = 1.5
+ANGULAR_GRADING = 1.6
+#: The torsional frequencies' relative error at level 1 (measured: 4.1e-4 circle, about 4.8e-4 star), and
+#: its order in the element size (P2: h⁴).
+LEVEL_ERROR = 5e-4
+ORDER = 4
+#: The accuracy asked for by default: the first ten torsional modes' relative error.
+ACCURACY = 1e-3
+#: A mesh above this many unknowns is refused (memory: about 30 kB per unknown, most of it the factor).
+MAX_DOFS = 200_000
 #: The element choices of :func:`solid_mesh`.
 ELEMENTS = {
     "taylor-hood": "Taylor-Hood P2/P1 tetrahedra",
@@ -59,30 +84,91 @@ POISSON_RATIO = 0.4995
 
 
 @dataclass(frozen=True)
+class MeshDensity:
+    """Elements across the wall, around one half-sector (a polygon's whole section: per sixteenth), and
+    along the grain (before the stations' nodes are added), each then cut into `split` along every
+    direction: a mesh of split 2 nests the one of split 1 exactly (what the error estimate needs)."""
+
+    radial: int
+    angular: int
+    axial: int
+    split: int = 1
+
+    @property
+    def counts(self) -> dict:
+        """The keywords of :func:`solid_mesh`."""
+        n = self.split
+        return {"radial_elements": n * self.radial, "angular_elements": n * self.angular,
+                "axial_elements": self.axial, "axial_split": n}  # fmt: skip
+
+    def coarse(self) -> MeshDensity:
+        """The nested mesh twice as coarse (split 1), or, for a mesh of split 1, every count halved."""
+        if self.split > 1:
+            return dataclasses.replace(self, split=1)
+        return MeshDensity(*(max(1, math.ceil(n / 2)) for n in (self.radial, self.angular, self.axial)))
+
+    def ratio(self, coarse: MeshDensity) -> float:
+        """The element size's refinement from `coarse` to this mesh: 2 where nested, else the counts' ratios'
+        geometric mean."""
+        if coarse == self.coarse() and self.nested:
+            return 2.0
+        mine, theirs = self.counts, coarse.counts
+        keys = ("radial_elements", "angular_elements")
+        ratios = [mine[k] / theirs[k] for k in keys]
+        ratios.append(
+            mine["axial_elements"] * mine["axial_split"] / (theirs["axial_elements"] * theirs["axial_split"])
+        )
+        return float(np.prod(ratios) ** (1.0 / 3.0))
+
+    @property
+    def nested(self) -> bool:
+        """Whether :meth:`coarse` is nested in this mesh at a ratio of exactly 2."""
+        return self.split == 2 or all(n % 2 == 0 for n in (self.radial, self.angular, self.axial))
+
+    def describe(self) -> dict:
+        n = self.split
+        return {"radial_elements": n * self.radial, "angular_elements": n * self.angular,
+                "axial_elements_before_stations": n * self.axial}  # fmt: skip
+
+
+@dataclass(frozen=True)
 class SolidSettings:
-    """What ``[coupling.solid]`` says: the bore along the grain, Poisson's ratio, the mesh density."""
+    """What ``[coupling.solid]`` says: the bore along the grain, Poisson's ratio, the accuracy asked of the
+    torsional frequencies (the mesh follows from it, :func:`mesh_density`) or a mesh given outright."""
 
     bore: Bore
     poisson_ratio: float = POISSON_RATIO
-    radial_elements: int = RADIAL_ELEMENTS
-    angular_elements: int = ANGULAR_ELEMENTS
+    accuracy: float = ACCURACY
+    radial_elements: int | None = None
+    angular_elements: int | None = None
+    axial_elements: int | None = None
 
     def __post_init__(self) -> None:
         if not (0.0 < self.poisson_ratio < 0.5):
             raise InputError(
                 "coupling.solid.poisson_ratio", f"must be in (0, 0.5); got {self.poisson_ratio!r}"
             )
-        for name in ("radial_elements", "angular_elements"):
+        a = self.accuracy
+        if isinstance(a, bool) or not isinstance(a, int | float) or not (1e-6 <= a <= 0.1):
+            raise InputError("coupling.solid.accuracy", f"must be a number in [1e-6, 0.1]; got {a!r}")
+        for name in ("radial_elements", "angular_elements", "axial_elements"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
                 raise InputError(f"coupling.solid.{name}", f"must be an integer >= 1; got {value!r}")
 
+    @property
+    def mesh_given(self) -> bool:
+        """Whether the case fixes the mesh (any count given) rather than the accuracy choosing it."""
+        return any(n is not None for n in (self.radial_elements, self.angular_elements, self.axial_elements))
+
     def describe(self) -> dict:
+        names = ("radial_elements", "angular_elements", "axial_elements")
+        mesh = {k: getattr(self, k) for k in names if getattr(self, k) is not None}
         return {
             "bore": self.bore.describe(),
             "poisson_ratio": self.poisson_ratio,
-            "mesh": {"radial_elements": self.radial_elements, "angular_elements": self.angular_elements},
-        }
+            "accuracy": self.accuracy,
+        } | ({"mesh": mesh} if mesh else {})
 
 
 @dataclass(frozen=True)
@@ -146,13 +232,71 @@ class SolidGrain:
         return float(self.density * np.trapezoid([self.area(xi) for xi in x], x))
 
 
-def _arc_length_angles(grain: SolidGrain, start: float, stop: float, count: int) -> np.ndarray:
-    """`count` + 1 angles from `start` to `stop`, evenly spaced along the bore's arc length at mid-grain."""
-    theta = np.linspace(start, stop, 2001)
+def _wall(grain: SolidGrain) -> float:
+    """The wall's thickness at the bore's valleys [m] (its largest: where the axial count is set)."""
+    symmetry = grain.bore_shape.symmetry
+    return grain.outer_radius - grain.bore_shape.section.radius_at(np.array([np.pi / max(symmetry, 1)]))[0]
+
+
+def _grading(grain: SolidGrain) -> tuple[float, float]:
+    """(radial, angular) grading of a bore with points: toward the bore and toward each point's fillet
+    (:data:`RADIAL_GRADING`, :data:`ANGULAR_GRADING`); a circle's field is smooth: none."""
+    bore = grain.bore_shape
+    if isinstance(bore.section, CircularBore) and bore.outside_radius is None:
+        return 1.0, 1.0
+    return RADIAL_GRADING, ANGULAR_GRADING
+
+
+def _axial(radial: int, length: float, wall: float) -> int:
+    return max(2, math.ceil(AXIAL_PER_THICKNESS * radial * length / wall - 1e-9))
+
+
+def mesh_density(grain: SolidGrain, settings: SolidSettings, level: float | None = None) -> MeshDensity:
+    """The mesh for the settings' accuracy (or the counts they give): at level ℓ = (:data:`LEVEL_ERROR` /
+    accuracy)^(1/:data:`ORDER`), ℓ times the level-1 radial count, ℓ^½ times the angular one (a circle's
+    fixed), the axial count :data:`AXIAL_PER_THICKNESS` times the radial one per wall thickness along the
+    grain; each rounded up to an even count (a coarse mesh split in two, :class:`MeshDensity`). `level`
+    overrides the accuracy's (a refinement
+    after an estimate, :mod:`modal_model.grain.solid_accuracy`). Refused above :data:`MAX_DOFS`."""
+    if level is None:
+        level = (LEVEL_ERROR / settings.accuracy) ** (1.0 / ORDER)
+    bore = grain.bore_shape
+    circle = isinstance(bore.section, CircularBore) and bore.outside_radius is None
+    wall = _wall(grain)
+    if settings.mesh_given:  # as given, the rest from level 1
+        radial = settings.radial_elements or RADIAL_ELEMENTS
+        around = settings.angular_elements or (CIRCLE_ANGULAR_ELEMENTS if circle else ANGULAR_ELEMENTS)
+        along = settings.axial_elements or _axial(radial, grain.length, wall)
+        density = MeshDensity(radial, around, along)
+    else:  # half the level's counts, each element split in two: the estimate's coarse mesh is nested
+        half = max(1, math.ceil(RADIAL_ELEMENTS * level / 2 - 1e-9))
+        angular = CIRCLE_ANGULAR_ELEMENTS / 2 if circle else ANGULAR_ELEMENTS * math.sqrt(level) / 2
+        around = max(1, math.ceil(angular - 1e-9))
+        density = MeshDensity(half, around, _axial(half, grain.length, wall), 2)
+    radial, around, along = (density.split * n for n in (density.radial, density.angular, density.axial))
+    # about 28 unknowns per hexahedral cell (8 P2 nodes, 3 components, a P1 pressure; measured); a bore
+    # without mirror planes is meshed whole, 8 times the count around
+    dofs = 28 * radial * around * along * (1 if bore.symmetry else 8)
+    if dofs > MAX_DOFS:
+        raise InputError(
+            "coupling.solid.accuracy",
+            f"{settings.accuracy:g} needs a mesh of {radial} x {around} x {along} elements, about {dofs:,} "
+            f"unknowns: more than the {MAX_DOFS:,} this machine's solver takes (docs/VALIDATION.md section "
+            "11 gives the cost per accuracy); ask for less",
+        )
+    return density
+
+
+def _arc_length_angles(
+    grain: SolidGrain, start: float, stop: float, count: int, grading: float = 1.0
+) -> np.ndarray:
+    """`count` + 1 angles from `start` to `stop` along the bore's arc length at mid-grain, the fraction of
+    it at node j (j/count)^grading: even for 1, closer together toward `start` (a point's fillet) above."""
+    theta = np.linspace(start, stop, 4001)
     r = grain.bore_shape.radius_at(theta, 0.5 * grain.length)
     y, z = r * np.cos(theta), r * np.sin(theta)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(y), np.diff(z)))])
-    return np.interp(np.linspace(0.0, s[-1], count + 1), s, theta)
+    return np.interp(s[-1] * np.linspace(0.0, 1.0, count + 1) ** grading, s, theta)
 
 
 def _mapped(grain: SolidGrain, params: np.ndarray) -> np.ndarray:
@@ -185,6 +329,32 @@ def _kuhn(shape: tuple[int, int, int]) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
+class VectorDofs:
+    """The displacement's unknowns as scikit-fem's ``ElementVector`` numbers them (component k of scalar
+    node n is 3n + k), without building that basis (its 30 vector functions cost more than the assembly).
+
+    Attributes
+    ----------
+    nodes : numpy.ndarray
+        (3, scalar nodes): where each node is [m].
+    """
+
+    nodes: np.ndarray = field(repr=False)
+
+    @property
+    def N(self) -> int:  # scikit-fem's name
+        return 3 * self.nodes.shape[1]
+
+    @property
+    def doflocs(self) -> np.ndarray:
+        return np.repeat(self.nodes, 3, axis=1)
+
+    def split_indices(self) -> list[np.ndarray]:
+        n = np.arange(self.nodes.shape[1])
+        return [3 * n + k for k in range(3)]
+
+
+@dataclass(frozen=True, eq=False)
 class SolidMesh:
     """The assembled mixed FE model of a solid grain, the cut planes' conditions applied (result object).
 
@@ -195,7 +365,8 @@ class SolidMesh:
     Attributes
     ----------
     grain : SolidGrain
-    mesh, displacement, pressure : skfem objects
+    mesh, pressure : skfem objects
+    displacement : VectorDofs
     mass, stiffness, shear : scipy.sparse.csr_matrix
         Over w: the mass, the whole mixed stiffness [[A, Bᵀ], [B, −C]] and its shear part [[A, 0], [0, 0]].
     bonded : numpy.ndarray
@@ -203,6 +374,9 @@ class SolidMesh:
     expand : scipy.sparse.csr_matrix
         (displacement dofs in the skfem basis's order, len(w)): u = expand @ w; its columns are orthonormal
         (a unit component, or a cut-plane node's unit e_θ), zero for the pressures.
+    displacement_mass : scipy.sparse.csr_matrix
+        The mesh's mass over the full displacement dofs (one sector's, the cut planes' conditions not
+        applied): what a mode's kinetic energy per direction is read with.
     sectors : int
         How many copies of the mesh make the grain (2N for a half-sector, 1 for the whole section).
     half_angle : float
@@ -211,13 +385,14 @@ class SolidMesh:
 
     grain: SolidGrain
     mesh: object = field(repr=False)
-    displacement: object = field(repr=False)
+    displacement: VectorDofs = field(repr=False)
     pressure: object = field(repr=False)
     mass: sparse.csr_matrix = field(repr=False)
     stiffness: sparse.csr_matrix = field(repr=False)
     shear: sparse.csr_matrix = field(repr=False)
     bonded: np.ndarray = field(repr=False)
     expand: sparse.csr_matrix = field(repr=False)
+    displacement_mass: sparse.csr_matrix = field(repr=False)
     sectors: int
     half_angle: float
     settings: dict = field(default_factory=dict)
@@ -225,6 +400,21 @@ class SolidMesh:
     @property
     def n_dofs(self) -> int:
         return int(self.stiffness.shape[0])
+
+    def scaled(self, grain: SolidGrain) -> SolidMesh:
+        """The same mesh for `grain`, which differs from this one only in density and shear modulus: the
+        masses scale with δ, the whole mixed stiffness with G (the pressure is scaled by G, and the bulk
+        modulus is proportional to G at a fixed Poisson's ratio)."""
+        rho = grain.density / self.grain.density
+        g = grain.shear_modulus / self.grain.shear_modulus
+        return dataclasses.replace(
+            self,
+            grain=_same_geometry(self.grain, grain),
+            mass=self.mass * rho,
+            displacement_mass=self.displacement_mass * rho,
+            stiffness=self.stiffness * g,
+            shear=self.shear * g,
+        )
 
     @functools.cached_property
     def _nodes(self) -> np.ndarray:
@@ -299,6 +489,7 @@ def solid_mesh(
     radial_elements: int = RADIAL_ELEMENTS,
     angular_elements: int = ANGULAR_ELEMENTS,
     axial_elements: int | None = None,
+    axial_split: int = 1,
     breaks: np.ndarray | None = None,
     whole: bool = False,
     elements: str = "taylor-hood",
@@ -316,15 +507,15 @@ def solid_mesh(
     axial_elements : int, optional
         Elements along the length (default: the length over the wall at the valleys, times
         :data:`AXIAL_PER_THICKNESS` and `radial_elements`), plus nodes at `breaks` (the stations' x).
+    axial_split : int
+        Each axial element of that grid then cut into this many (:class:`MeshDensity`).
     whole : bool
         Mesh the whole cross-section even where the bore has mirror planes (the check of the half-sector).
     elements : {"taylor-hood", "p1", "p2"}
         Taylor–Hood P2/P1 (default); "p1" or "p2": displacement elements only, the bulk modulus in the
         stiffness (the locking demonstration).
     """
-    from skfem import Basis, ElementTetP1, ElementTetP2, ElementVector, MeshTet, MeshTet2
-
-    from . import fe_forms
+    from skfem import Basis, ElementTetP1, ElementTetP2, MeshTet, MeshTet2
 
     if elements not in ELEMENTS:
         raise InputError("elements", f"must be one of {', '.join(ELEMENTS)}; got {elements!r}")
@@ -339,12 +530,15 @@ def solid_mesh(
         sectors, extent = 2 * symmetry, np.pi / symmetry
         count = angular_elements
     r0, length = grain.outer_radius, grain.length
-    wall = r0 - grain.bore_shape.section.radius_at(np.array([np.pi / max(symmetry, 1)]))[0]
+    grading = _grading(grain)
     if axial_elements is None:
-        axial_elements = max(2, int(np.ceil(AXIAL_PER_THICKNESS * radial_elements * length / wall)))
+        axial_elements = _axial(radial_elements, length, _wall(grain))
     xs = _axial_grid(length, np.asarray([] if breaks is None else breaks, dtype=float), axial_elements)
+    if axial_split > 1:
+        cuts = np.linspace(0.0, 1.0, axial_split + 1)[:-1]
+        xs = np.append((xs[:-1, None] + np.diff(xs)[:, None] * cuts[None, :]).ravel(), xs[-1])
     if symmetry:  # the half-sector's angles, mirrored around the whole section where asked
-        half = _arc_length_angles(grain, 0.0, np.pi / symmetry, angular_elements)
+        half = _arc_length_angles(grain, 0.0, np.pi / symmetry, angular_elements, grading[1])
         copies = 1 if sectors > 1 else 2 * symmetry
         pieces = [
             (half if k % 2 == 0 else np.pi / symmetry - half[::-1])[:-1] + k * np.pi / symmetry
@@ -353,7 +547,7 @@ def solid_mesh(
         thetas = np.concatenate(pieces) if sectors == 1 else half
     else:
         thetas = _arc_length_angles(grain, 0.0, 2 * np.pi, count)[:-1]  # periodic: the last is the first
-    s = np.linspace(0.0, 1.0, radial_elements + 1)
+    s = np.linspace(0.0, 1.0, radial_elements + 1) ** grading[0]
     ss, tt, xx = (a.ravel("F") for a in np.meshgrid(s, thetas, xs, indexing="ij"))
     params = np.stack([ss, tt, xx])  # (s, θ, x) of every vertex, i fastest
     shape = (s.size, thetas.size, xs.size)
@@ -385,57 +579,49 @@ def solid_mesh(
     mesh = MeshTet2(np.hstack([points, _mapped(grain, middle)]), linear.t)
     if elements == "p1":
         mesh = linear
-    ub = Basis(mesh, ElementVector(ElementTetP1() if elements == "p1" else ElementTetP2()), intorder=4)
+    scalar_element = ElementTetP1() if elements == "p1" else ElementTetP2()
+    sb = Basis(mesh, scalar_element, intorder=4)
+    ub = VectorDofs(sb.doflocs)
     pb = Basis(mesh, ElementTetP1(), intorder=4)
-    material = {"g": grain.shear_modulus, "bulk": grain.bulk_modulus, "rho": grain.density}
-    a = fe_forms.deviatoric.assemble(ub, **material)
-    m_u = fe_forms.inertia.assemble(ub, **material)
-    nu, npr = ub.N, pb.N
+    moduli = {"g": grain.shear_modulus, "bulk": grain.bulk_modulus, "rho": grain.density}
+    parts = solid_matrices(sb, pb if mixed else None, **moduli)
+    a, m_u = parts["a"], parts["m"]
+    nu, npr = ub.N, pb.N if mixed else 0
     if mixed:
-        b = fe_forms.divergence.assemble(ub, pb, **material)
-        c = fe_forms.compliance.assemble(pb, **material)
-        stiffness = sparse.bmat([[a, b.T], [b, -c]]).tocsr()
+        stiffness = sparse.bmat([[a, parts["b"].T], [parts["b"], -parts["c"]]]).tocsr()
         shear = sparse.bmat([[a, None], [None, sparse.csr_matrix((npr, npr))]]).tocsr()
         mass = sparse.bmat([[m_u, None], [None, sparse.csr_matrix((npr, npr))]]).tocsr()
     else:
-        stiffness = (a + fe_forms.volumetric.assemble(ub, **material)).tocsr()
-        shear, mass = a.tocsr(), m_u.tocsr()
-        npr = 0
-    # the cut planes' conditions as a map from the kept unknowns w to [u; p̂]
+        stiffness, shear, mass = (a + parts["v"]).tocsr(), a, m_u
+    # the cut planes' conditions as a map from the kept unknowns w to [u; p̂]: an interior node keeps its
+    # three components, a node on a cut plane its e_θ (u_x = 0, u·e_r = 0), a pressure off the planes itself
     index = ub.split_indices()
     nodes = ub.doflocs[:, index[0]]
     theta = np.arctan2(nodes[2], nodes[1])
-    columns, rows, values = [], [], []
-    kept = 0
     cut = np.zeros(nodes.shape[1], dtype=int)  # 0: interior; 1: the plane θ = 0; 2: θ = extent
     if sectors > 1:
         cut[np.isclose(theta, 0.0, atol=1e-9)] = 1
         cut[np.isclose(theta, extent, atol=1e-9)] = 2
-    for n in range(nodes.shape[1]):
-        if cut[n] == 0:
-            for comp in range(3):
-                rows.append(index[comp][n])
-                columns.append(kept)
-                values.append(1.0)
-                kept += 1
-        else:  # u_x = 0, u·e_r = 0: one unknown along e_θ
-            angle = 0.0 if cut[n] == 1 else extent
-            rows += [index[1][n], index[2][n]]
-            columns += [kept, kept]
-            values += [-math.sin(angle), math.cos(angle)]
-            kept += 1
-    displacement_columns = kept
+    width = np.where(cut == 0, 3, 1)  # unknowns per node
+    first = np.concatenate([[0], np.cumsum(width)[:-1]])
+    inner = np.flatnonzero(cut == 0)
+    planar = np.flatnonzero(cut > 0)
+    angle = np.where(cut[planar] == 1, 0.0, extent)
+    rows = [np.stack(index)[:, inner].T.ravel(), index[1][planar], index[2][planar]]
+    columns = [(first[inner, None] + np.arange(3)).ravel(), first[planar], first[planar]]
+    values = [np.ones(3 * inner.size), -np.sin(angle), np.cos(angle)]
+    kept = displacement_columns = int(width.sum())
     if npr:
-        pressure_nodes = pb.doflocs
-        pt = np.arctan2(pressure_nodes[2], pressure_nodes[1])
-        on_cut = (np.isclose(pt, 0.0, atol=1e-9) | np.isclose(pt, extent, atol=1e-9)) if sectors > 1 else None
-        for q in range(npr):
-            if on_cut is not None and on_cut[q]:
-                continue  # p = 0 on the cut planes (an odd field)
-            rows.append(nu + q)
-            columns.append(kept)
-            values.append(1.0)
-            kept += 1
+        pt = np.arctan2(pb.doflocs[2], pb.doflocs[1])
+        free = np.ones(npr, dtype=bool)
+        if sectors > 1:  # p = 0 on the cut planes (an odd field)
+            free &= ~(np.isclose(pt, 0.0, atol=1e-9) | np.isclose(pt, extent, atol=1e-9))
+        q = np.flatnonzero(free)
+        rows.append(nu + q)
+        columns.append(kept + np.arange(q.size))
+        values.append(np.ones(q.size))
+        kept += q.size
+    rows, columns, values = (np.concatenate(v) for v in (rows, columns, values))
     t = sparse.csr_matrix((values, (rows, columns)), shape=(nu + npr, kept))
     scale = float(sectors)
     reduced = {
@@ -466,6 +652,7 @@ def solid_mesh(
         shear=reduced["s"],
         bonded=bonded,
         expand=t[:nu].tocsr(),
+        displacement_mass=m_u,
         sectors=sectors,
         half_angle=extent,
         settings=settings,

@@ -10,39 +10,46 @@ import numpy as np
 
 from .solid import SolidMesh
 
-#: A mode's character: the share of its kinetic energy in one displacement direction that names it.
-CHARACTER_SHARE = 0.8
+#: A mode's character: the share of its kinetic energy in one displacement direction that names it. 0.9:
+#: on the star's converged shapes (docs/VALIDATION.md section 11) its first ten torsional modes hold 0.97 or
+#: more in e_θ, and a mode holding 0.89 has a tenth of its energy in warping and breathing: "other".
+CHARACTER_SHARE = 0.9
+#: The directions of :func:`energy_shares`, and the character each names.
+DIRECTIONS = {"circumferential": "torsional", "radial": "radial/breathing", "axial": "axial"}
 
 
-def mode_characters(fe: SolidMesh, shapes: np.ndarray) -> list[str]:
-    """ "torsional", "radial/breathing", "axial" or "other" for each mode (columns of `shapes`, over w):
-    the direction (e_θ, e_r, e_x) holding at least :data:`CHARACTER_SHARE` of its kinetic energy."""
+def energy_shares(fe: SolidMesh, shapes: np.ndarray) -> np.ndarray:
+    """(modes, 3): each mode's (columns of `shapes`, over w) kinetic energy in u·e_θ, u·e_r and u_x, as
+    shares of its total (the mass matrix is block diagonal by component, so the three add up to 1)."""
     index = fe.displacement.split_indices()
     nodes = fe._nodes
     theta = np.arctan2(nodes[2], nodes[1])
-    from . import fe_forms
-
-    m = fe_forms.inertia.assemble(fe.displacement, rho=fe.grain.density)  # each direction's part alone
+    c, s = np.cos(theta), np.sin(theta)
+    m = fe.displacement_mass
+    u = fe.expand @ shapes  # (full displacement dofs, modes)
+    uy, uz = u[index[1]], u[index[2]]
     out = []
-    for k in range(shapes.shape[1]):
-        u = fe.expand @ shapes[:, k]
-        uy, uz = u[index[1]], u[index[2]]
-        parts = {
-            "torsional": (-np.sin(theta) * uy + np.cos(theta) * uz, -np.sin(theta), np.cos(theta)),
-            "radial/breathing": (np.cos(theta) * uy + np.sin(theta) * uz, np.cos(theta), np.sin(theta)),
-        }
-        energy = {}
-        for name, (amplitude, cy, cz) in parts.items():
-            v = np.zeros_like(u)
-            v[index[1]], v[index[2]] = amplitude * cy, amplitude * cz
-            energy[name] = float(v @ (m @ v))
+    for amplitude, cy, cz in (
+        (-s[:, None] * uy + c[:, None] * uz, -s, c),
+        (c[:, None] * uy + s[:, None] * uz, c, s),
+    ):
         v = np.zeros_like(u)
-        v[index[0]] = u[index[0]]
-        energy["axial"] = float(v @ (m @ v))
-        total = sum(energy.values())
-        name = max(energy, key=energy.get)
-        out.append(name if total > 0 and energy[name] >= CHARACTER_SHARE * total else "other")
-    return out
+        v[index[1]], v[index[2]] = amplitude * cy[:, None], amplitude * cz[:, None]
+        out.append(np.einsum("ij,ij->j", v, m @ v))
+    v = np.zeros_like(u)
+    v[index[0]] = u[index[0]]
+    out.append(np.einsum("ij,ij->j", v, m @ v))
+    energy = np.stack(out, axis=1)
+    return energy / energy.sum(axis=1, keepdims=True)
+
+
+def mode_characters(fe: SolidMesh, shapes: np.ndarray, share: float = CHARACTER_SHARE) -> list[str]:
+    """ "torsional", "radial/breathing", "axial" or "other" for each mode (columns of `shapes`, over w):
+    the direction (e_θ, e_r, e_x) holding at least `share` of its kinetic energy (:func:`energy_shares`)."""
+    names = list(DIRECTIONS.values())
+    return [
+        names[int(np.argmax(row))] if row.max() >= share else "other" for row in energy_shares(fe, shapes)
+    ]
 
 
 @dataclass(frozen=True, eq=False)

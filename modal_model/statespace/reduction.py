@@ -28,6 +28,17 @@ by the outputs, with an H∞ error bound.
    modal frequency response (exact, O(n) per frequency), relative to the output's peak gain. With a
    tolerance, the order is the smallest whose measured error is at most the tolerance on every output
    (bisection between one state and the order the bound guarantees).
+5. **A band.** Modes far above any input are not dynamics a simulation needs, but kept as states they
+   set a Model Exchange integrator's pace (the elastic Atlas model keeps vehicle modes to 2.3e4 rad/s).
+   With a bandwidth ω_b (by default :data:`BANDWIDTH_FACTOR` times the larger of the chug's frequency and
+   the sweep's top, :func:`auto_bandwidth`), the elastic modes above ω_b that cost the band least leave
+   before the balanced reduction, fastest first, while their cost inside the band adds up to at most
+   :data:`RESIDUAL_SHARE` of the tolerance. As the method says: ``truncate`` drops them (the feedthrough
+   stays the physical one: no algebraic loop with a controller that feeds through; their DC contribution
+   is within the budget, measured), ``matchdc`` residualizes them statically (their DC contribution
+   −C_f A_f⁻¹ B_f joins the feedthrough: every DC gain exact, angles and rates gain a direct term). The
+   order is then chosen on the error inside the band (DC to ω_b) against the full model; the error above
+   it is measured and recorded, not bounded (the fast modes' dynamics, by design).
 """
 
 from __future__ import annotations
@@ -55,6 +66,16 @@ METHODS = {
 }
 #: Points of the error-measuring grid, log-spaced over the poles' span (plus each pole's own frequency).
 GRID_POINTS = 1500
+#: The automatic bandwidth: this times the larger of the chug's frequency and the sweep's top.
+BANDWIDTH_FACTOR = 10.0
+#: The sweep's top (as the comparison's default sweep band): this times the sixth lightly damped elastic
+#: system frequency (ζ below :data:`LIGHTLY_DAMPED`).
+SWEEP_TOP = 1.15
+SWEEP_MODES = 6
+LIGHTLY_DAMPED = 0.3
+#: The share of the tolerance the residualized modes may spend inside the band (the rest: the balanced
+#: truncation's).
+RESIDUAL_SHARE = 0.5
 
 
 @dataclass(frozen=True)
@@ -72,13 +93,24 @@ class Reduction:
         physics has none) or singular perturbation (DC gain exact, but every output, angles and rates too,
         gets a small direct feedthrough from the residualized fast states: an algebraic loop with any
         controller that feeds through).
+    bandwidth : float, "auto" or None
+        [rad/s]: modes above it residualized statically and the error measured up to it (module
+        docstring, 5); "auto": :func:`auto_bandwidth`; None: the whole response, every mode a candidate.
     """
 
     tolerance: float | None = DEFAULT_TOLERANCE
     states: int | None = None
     method: str = "truncate"
+    bandwidth: float | str | None = "auto"
 
     def __post_init__(self) -> None:
+        b = self.bandwidth
+        if (
+            b is not None
+            and b != "auto"
+            and (isinstance(b, bool) or not isinstance(b, int | float) or not (np.isfinite(b) and b > 0))
+        ):
+            raise InputError("reduction.bandwidth", f'must be a frequency > 0, "auto" or "none"; got {b!r}')
         if self.tolerance is not None and self.states is not None:
             raise InputError("reduction", "give a tolerance or a number of states, not both")
         if self.tolerance is not None:
@@ -100,9 +132,23 @@ class Reduction:
         if not self.active:
             return {"reduction": "none"}
         out = {"method": self.method}
-        return out | (
-            {"tolerance": self.tolerance} if self.tolerance is not None else {"states": self.states}
+        band = {"bandwidth_rad_s": "none" if self.bandwidth is None else self.bandwidth}
+        return (
+            out
+            | ({"tolerance": self.tolerance} if self.tolerance is not None else {"states": self.states})
+            | band
         )
+
+
+def auto_bandwidth(poles: np.ndarray, chug_hz: float | None = None) -> float:
+    """ω_b [rad/s]: :data:`BANDWIDTH_FACTOR` times the larger of the chug's frequency (if given) and the
+    sweep's top, :data:`SWEEP_TOP` times the :data:`SWEEP_MODES`-th lightly damped elastic system
+    frequency among `poles` (the oscillatory ones with ζ < :data:`LIGHTLY_DAMPED`, else the fastest)."""
+    lam = np.asarray(poles)
+    lam = lam[(lam.imag > 0) & (np.abs(lam) > 0)]
+    light = np.sort(np.abs(lam[-lam.real < LIGHTLY_DAMPED * np.abs(lam)]))
+    top = SWEEP_TOP * (light[min(SWEEP_MODES, light.size) - 1] if light.size else np.abs(lam).max())
+    return float(BANDWIDTH_FACTOR * max(top, 0.0 if chug_hz is None else 2.0 * np.pi * chug_hz))
 
 
 #: No reduction: the full model.
@@ -121,6 +167,8 @@ class ModalRealization:
         Its eigenvalues, one of each conjugate pair.
     rigid_states : numpy.ndarray
         Indices of the full model's rigid-pair states (position, velocity, ...), in order.
+    n_complex : int
+        The complex modes (the first 2 n_complex states, a 2×2 block each; the rest real modes).
     """
 
     a: np.ndarray
@@ -129,6 +177,7 @@ class ModalRealization:
     d: np.ndarray
     poles: np.ndarray
     rigid_states: np.ndarray
+    n_complex: int = 0
 
     def response(self, omega: np.ndarray) -> np.ndarray:
         """H(iω) of the elastic part, (frequencies, outputs, inputs), O(n) per frequency."""
@@ -170,7 +219,7 @@ def modal_realization(model) -> ModalRealization:
         i = 2 * n_c + (k - n_c)
         a[i, i], b[i], c[:, i] = lam[k].real, stepper.g[k].real, stepper.cv[:, k].real
     rigid = np.array([s for pair in stepper.rigid for s in pair], dtype=int)
-    return ModalRealization(a, b, c, np.asarray(stepper.d, dtype=float), lam, rigid)
+    return ModalRealization(a, b, c, np.asarray(stepper.d, dtype=float), lam, rigid, n_c)
 
 
 def _modal_response(a, b, c, d, omega: np.ndarray) -> np.ndarray:
@@ -206,7 +255,13 @@ class Reduced:
     bound : float
         The a-priori bound 2 Σ_{k>order} σ_k, relative.
     errors : numpy.ndarray
-        Measured error per output, relative to its peak gain.
+        Measured error per output, relative to its peak gain (inside the band where there is one).
+    bandwidth : float or None
+        [rad/s]; None: the whole response.
+    residualized : int
+        States of modes above the band replaced by their DC contribution.
+    errors_above : numpy.ndarray or None
+        Measured error per output above the band (up to twice the fastest pole), relative to the same peak.
     """
 
     system: control.StateSpace
@@ -214,6 +269,9 @@ class Reduced:
     hankel: np.ndarray
     bound: float
     errors: np.ndarray
+    bandwidth: float | None = None
+    residualized: int = 0
+    errors_above: np.ndarray | None = None
 
 
 def modal_gramians(realization: ModalRealization, output_scale: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -296,20 +354,32 @@ def reduce_elastic(realization: ModalRealization, reduction: Reduction, *, state
     """
     import control
 
-    omega = frequency_grid(realization.poles)
+    bandwidth = reduction.bandwidth
+    if bandwidth == "auto":  # the realization alone: the sweep's top
+        bandwidth = auto_bandwidth(realization.poles)
+    grid = frequency_grid(realization.poles)
+    inside = grid <= bandwidth if bandwidth is not None else np.ones(grid.size, dtype=bool)
+    omega, above = grid[inside], grid[~inside]
     full = realization.response(omega)  # (frequencies, outputs, inputs)
+    full_above = realization.response(above) if above.size else None
     peak = np.abs(full).max(axis=(0, 2))
     peak = np.where(peak > 0.0, peak, 1.0)  # an output the elastic part does not drive stays unscaled
     scale = 1.0 / peak
+    removed = 0
+    if bandwidth is not None:
+        budget = RESIDUAL_SHARE * (reduction.tolerance or DEFAULT_TOLERANCE)
+        kept = residualized(realization, bandwidth, scale, budget, static=reduction.method == "matchdc")
+        removed = realization.a.shape[0] - kept.a.shape[0]
+        realization = kept
     target = full * scale[None, :, None]
     n = realization.a.shape[0]
     scaled = control.ss(
         realization.a, realization.b, realization.c * scale[:, None], realization.d * scale[:, None]
     )
 
-    def measured(system) -> np.ndarray:
+    def measured(system, where=omega, reference=target) -> np.ndarray:
         arrays = (np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
-        return np.abs(_modal_response(*arrays, omega) - target).max(axis=(0, 2))
+        return np.abs(_modal_response(*arrays, where) - reference).max(axis=(0, 2))
 
     if reduction.states is not None:
         r = reduction.states - states_offset
@@ -349,7 +419,49 @@ def reduce_elastic(realization: ModalRealization, reduction: Reduction, *, state
     system = control.ss(
         reduced.A, reduced.B, np.asarray(reduced.C) * peak[:, None], np.asarray(reduced.D) * peak[:, None]
     )
-    return Reduced(system, r, hankel, float(2.0 * hankel[r:].sum()), errors)
+    errors_above = (
+        measured(reduced, above, full_above * scale[None, :, None]) if full_above is not None else None
+    )
+    return Reduced(system, r, hankel, float(2.0 * hankel[r:].sum()), errors, bandwidth, removed, errors_above)
+
+
+def residualized(
+    realization: ModalRealization, bandwidth: float, scale: np.ndarray, budget: float, *, static: bool = True
+) -> ModalRealization:
+    """`realization` without the modes above `bandwidth` [rad/s] that cost the band least (module
+    docstring, 5); the slowest mode always stays. With `static`, each is replaced by its DC contribution
+    −C_k A_k⁻¹ B_k in the feedthrough (DC exact) and costs its error at the band's top |H_k(iω_b) −
+    H_k(0)|; without, it is dropped and costs max(|H_k(iω_b)|, |H_k(0)|) (the feedthrough unchanged). For a
+    mode above the band these are the largest inside it. Scaled by `scale` (relative to each output's
+    peak), the fastest modes go first while the costs add up to at most `budget`."""
+    a, b, c = realization.a, realization.b, realization.c * scale[:, None]
+    n_c = realization.n_complex
+    blocks = [[2 * k, 2 * k + 1] if k < n_c else [n_c + k] for k in range(realization.poles.size)]
+    cost = np.full(len(blocks), np.inf)
+    for k, states in enumerate(blocks):
+        if abs(realization.poles[k]) <= bandwidth:
+            continue
+        ak, bk, ck = a[np.ix_(states, states)], b[states], c[:, states]
+        dynamic = ck @ np.linalg.solve(1j * bandwidth * np.eye(len(states)) - ak, bk)
+        dc = -ck @ np.linalg.solve(ak, bk)
+        worst = np.abs(dynamic - dc) if static else np.maximum(np.abs(dynamic), np.abs(dc))
+        cost[k] = float(worst.max())
+    fast = np.zeros(a.shape[0], dtype=bool)
+    spent = 0.0
+    for k in np.argsort(-np.abs(realization.poles))[:-1]:  # the slowest mode always stays
+        if not np.isfinite(cost[k]) or spent + cost[k] > budget:
+            break
+        spent += cost[k]
+        fast[blocks[k]] = True
+    slow = ~fast
+    d = realization.d
+    if static and fast.any():
+        d = d - realization.c[:, fast] @ np.linalg.solve(a[np.ix_(fast, fast)], b[fast])
+    keep = np.array([not fast[states[0]] for states in blocks], dtype=bool)
+    return ModalRealization(
+        a[np.ix_(slow, slow)], b[slow], realization.c[:, slow], d, realization.poles[keep],
+        realization.rigid_states, int(keep[:n_c].sum()),
+    )  # fmt: skip
 
 
 #: The last reductions, per process, by the content of the full model (its matrices, names and settings)
@@ -369,27 +481,31 @@ def _model_digest(model, reduction: Reduction) -> str:
     return digest.hexdigest()
 
 
-def reduce_model(model, reduction: Reduction):
+def reduce_model(model, reduction: Reduction, chug_hz: float | None = None):
     """The reduced TorsionStateSpace of `model` (full, modal) as `reduction` asks; `model` itself when
     `reduction` is :data:`NONE`. The rigid roll is kept exactly; settings["reduction"] records the method,
-    the order, the bound and the measured error per output. Cached by content (:data:`_REDUCED`)."""
+    the order, the bound and the measured error per output, the band's too. An automatic bandwidth is the
+    chug's (`chug_hz`, if given) and the model's sweep top's (:func:`auto_bandwidth`). Cached by content
+    (:data:`_REDUCED`)."""
     if not reduction.active:
         return model
-    key = _model_digest(model, reduction)
+    key = _model_digest(model, reduction) + f"{chug_hz!r}"
     if key in _REDUCED:
         _REDUCED.move_to_end(key)
         return _REDUCED[key]
-    reduced = _reduce(model, reduction)
+    reduced = _reduce(model, reduction, chug_hz)
     _REDUCED[key] = reduced
     while len(_REDUCED) > _REDUCED_SIZE:
         _REDUCED.popitem(last=False)
     return reduced
 
 
-def _reduce(model, reduction: Reduction):
+def _reduce(model, reduction: Reduction, chug_hz: float | None):
     import control
 
     realization = modal_realization(model)
+    if reduction.bandwidth == "auto":
+        reduction = dataclasses.replace(reduction, bandwidth=auto_bandwidth(realization.poles, chug_hz))
     rigid = realization.rigid_states
     result = reduce_elastic(realization, reduction, states_offset=rigid.size)
     a_full, b_full, c_full = (np.asarray(x, dtype=float) for x in (model.ss.A, model.ss.B, model.ss.C))
@@ -429,6 +545,19 @@ def _reduce(model, reduction: Reduction):
         },
         "max_measured_error_relative": float(result.errors.max()),
     }
+    if result.bandwidth is not None:
+        record |= {
+            "bandwidth_rad_s": result.bandwidth,
+            "bandwidth_hz": result.bandwidth / (2.0 * np.pi),
+            "residualized_states": result.residualized,
+            "error_inside_band": "measured_error_relative (DC to the bandwidth, against the full model)",
+            "bound_covers": "the balanced truncation of the modes inside the band only",
+            "max_measured_error_above_band_relative": (
+                None if result.errors_above is None else float(result.errors_above.max())
+            ),
+        }
+    else:
+        record["bandwidth_rad_s"] = "none (the whole response)"
     return dataclasses.replace(
         model,
         system=ss,

@@ -73,6 +73,22 @@ def _one_of_each_pair(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return keep, upper[keep]
 
 
+def _output_scaled(lam: np.ndarray, g: np.ndarray, cv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The modes rescaled (z → z / s_k: g / s_k, cv · s_k) so that a unit error in any modal coordinate
+    moves no output by more than its scale, the sum over the modes of each one's resonant peak
+    |cv_k| max|g_k| / |Re λ_k|: an integrator's absolute tolerance on these coordinates is one on the
+    outputs, whatever realization the model came in (LAPACK's unit eigenvectors of a balanced realization
+    and of the physical one gave the same mode coordinates of different sizes, and a reduced model that
+    integrated twice as slowly as its full model)."""
+    damping = np.maximum(-lam.real, 1e-6 * np.abs(lam))
+    influence = np.abs(cv)  # (outputs, modes)
+    scale = (influence * (np.abs(g).max(axis=1) / damping)[None, :]).sum(axis=1)
+    ratio = np.where(influence > 0, scale[:, None] / np.where(influence > 0, influence, 1.0), np.inf)
+    s = ratio.min(axis=0)
+    s = np.where(np.isfinite(s) & (s > 0), s, 1.0)
+    return g / s[:, None], cv * s[None, :]
+
+
 def histories(u: np.ndarray) -> tuple[np.ndarray, bool]:
     """Input histories u of shape (N,) or (N, k) as (N, k), and whether there was one (the transients'
     shared convention: one history in, (N, outputs) out; k of them, (N, outputs, k))."""
@@ -130,6 +146,7 @@ class ZohStepper:
                 real = lam[keep].imag == 0
                 g[real] = g[real].real
                 cv[:, real] = cv[:, real].real
+                g, cv = _output_scaled(lam[keep], g, cv)
                 order = np.argsort(real, kind="stable")
                 self.lam, self.g, self.cv, self.pair = lam[keep][order], g[order], cv[:, order], pair[order]
                 self.n_complex = int((~real).sum())

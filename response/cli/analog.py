@@ -40,7 +40,7 @@ def register(p) -> None:
         metavar="FILE.png",
         help="the analog's driving-point dynamic stiffness against the exact one",
     )
-    modeling.add_temperature(p)
+    modeling.add_case_options(p)
     p.set_defaults(run=run)
 
 

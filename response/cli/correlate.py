@@ -30,7 +30,7 @@ def register(p) -> None:
     p.add_argument(
         "--figure", metavar="FILE.png", help="the MAC matrix and each channel's measured FRF over the model's"
     )
-    modeling.add_temperature(p)
+    modeling.add_case_options(p)
     p.set_defaults(run=run)
 
 

@@ -8,6 +8,7 @@ import argparse
 
 from modal_model import InputError, load_case
 from modal_model.case import Case
+from modal_model.case.reduction import read_bandwidth
 from modal_model.coupled.system import BASES, COUPLING_MODELS, DEFAULT_PROPELLANT_MODES
 from modal_model.models import ModelOptions
 from modal_model.statespace.model import RIGID_ROLL
@@ -51,7 +52,7 @@ def add_model_options(p: argparse.ArgumentParser, *, statespace: bool) -> None:
         "a state space of a vehicle above 300 stations takes by default its modes below ten times its eighth "
         "elastic frequency plus static shapes where forces enter (within 1e-6 over the band)",
     )
-    add_temperature(p)
+    add_case_options(p)
     if not statespace:
         return
     p.add_argument("--undamped", action="store_true", help="every damping zero: the report's undamped system")
@@ -84,6 +85,14 @@ def add_model_options(p: argparse.ArgumentParser, *, statespace: bool) -> None:
         "perturbation, the DC gain exact but a small feedthrough on every output",
     )
     p.add_argument(
+        "--reduce-bandwidth",
+        metavar="F|auto|none",
+        default=None,
+        help="modes above F (e.g. '500 Hz', '3000 rad/s') that cost the band at most half the tolerance are "
+        "replaced by their DC contribution and the error is measured up to F; auto (default): ten times "
+        "the larger of the chug and the sweep's top; none: the whole response",
+    )
+    p.add_argument(
         "--attachment",
         metavar="STATION",
         default=None,
@@ -114,12 +123,22 @@ def add_model_options(p: argparse.ArgumentParser, *, statespace: bool) -> None:
     )
 
 
-def add_temperature(p: argparse.ArgumentParser) -> None:
+def add_case_options(p: argparse.ArgumentParser) -> None:
+    """The options that change the case itself: the propellant's temperature, the solid grain's accuracy."""
     p.add_argument(
         "--temperature",
         metavar="T",
         help="propellant temperature, e.g. -20degC or '250 K' (shifts a temperature-dependent law, prony, by "
         "the case's WLF constants; default: the case's [propellant] temperature)",
+    )
+    p.add_argument(
+        "--grain-accuracy",
+        metavar="E",
+        type=float,
+        default=None,
+        help="the solid grain (--coupling-model solid): the relative error asked of its first ten torsional "
+        "frequencies, e.g. 1e-4; picks the mesh, estimates the error from two meshes and refines until "
+        "reached (default: the case's [coupling.solid] accuracy, else 1e-3)",
     )
 
 
@@ -127,15 +146,20 @@ def reduction(args: argparse.Namespace) -> Reduction | None:
     """--reduce / --states / --reduce-method as a Reduction (None: the case's)."""
     tol, states = getattr(args, "reduce", None), getattr(args, "states", None)
     method = getattr(args, "reduce_method", None)
+    text = getattr(args, "reduce_bandwidth", None)
+    band = "auto" if text is None else read_bandwidth(text, "--reduce-bandwidth")
     if tol is not None and states is not None:
         refuse("--states", "give --reduce TOL or --states N, not both")
     if states is not None:
-        return Reduction(tolerance=None, states=states, method=method or "truncate")
+        return Reduction(tolerance=None, states=states, method=method or "truncate", bandwidth=band)
     if tol is None:
-        return None if method is None else Reduction(method=method)
+        if method is None and text is None:
+            return None
+        return Reduction(method=method or "truncate", bandwidth=band)
     if tol.strip().lower() == "none":
-        if method is not None:
-            refuse("--reduce-method", "does not apply with --reduce none")
+        for flag, value in (("--reduce-method", method), ("--reduce-bandwidth", text)):
+            if value is not None:
+                refuse(flag, "does not apply with --reduce none")
         return NONE
     try:
         value = float(tol)
@@ -143,7 +167,7 @@ def reduction(args: argparse.Namespace) -> Reduction | None:
         raise InputError(
             "--reduce", f"must be a tolerance in (0, 1) such as 1e-6, or none; got {tol!r}"
         ) from None
-    return Reduction(tolerance=value, method=method or "truncate")
+    return Reduction(tolerance=value, method=method or "truncate", bandwidth=band)
 
 
 def model_options(args: argparse.Namespace) -> ModelOptions:
@@ -162,7 +186,7 @@ def model_options(args: argparse.Namespace) -> ModelOptions:
 
 def load(args: argparse.Namespace, assumptions: list[str] | None = None) -> Case:
     """The case as the options change it: the coupling model, the ports, the temperature (refused where no
-    law of `assumptions` (None: the case's) depends on it)."""
+    law of `assumptions` (None: the case's) depends on it), the solid grain's accuracy."""
     case = load_case(args.case).with_coupling_model(getattr(args, "coupling_model", None))
     case = case.with_ports(getattr(args, "input_port", None) or (), getattr(args, "output_port", None) or ())
     temperature = getattr(args, "temperature", None)
@@ -176,4 +200,7 @@ def load(args: argparse.Namespace, assumptions: list[str] | None = None) -> Case
                 f"acts on a temperature-dependent propellant law (prony); the laws here: {names}",
             )
         case = case.with_temperature(parse_temperature(temperature, "--temperature"))
+    accuracy = getattr(args, "grain_accuracy", None)
+    if accuracy is not None:
+        case = case.with_grain_accuracy(accuracy)
     return case

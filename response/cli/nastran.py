@@ -37,7 +37,7 @@ def register(p) -> None:
     )
     options.add_frequency_band(p, "SOL 111's band")
     options.add_chug(p)
-    modeling.add_temperature(p)
+    modeling.add_case_options(p)
     p.set_defaults(run=run)
 
 

@@ -54,7 +54,7 @@ def register(p) -> None:
         "for the 3-D solid grain ([coupling.solid]), each mode's character labelled",
     )
     options.add_figure(p, what="prony: a figure of G', G'' and tan(delta)")
-    modeling.add_temperature(p)
+    modeling.add_case_options(p)
     p.set_defaults(run=run)
 
 

@@ -52,7 +52,7 @@ def register(p) -> None:
     )  # fmt: skip
     p.add_argument("--force", action="store_true", help="replace an existing updated case file")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
-    modeling.add_temperature(p)
+    modeling.add_case_options(p)
     p.set_defaults(run=run)
 
 

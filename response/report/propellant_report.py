@@ -118,37 +118,53 @@ class GrainModes:
     dofs: int
     coupling_model: str = "continuum"
     characters: list = field(default_factory=list)
+    shares: np.ndarray | None = None
+    symmetry_class: str = "axisymmetric torsion (the continuum's only field)"
+    accuracy: object = None
 
 
 def grain_modes(case: Case, assumption: str, n_modes: int) -> GrainModes:
     """The grain's modes with its bonded face held, on the coupled model's mesh, at the law's frequencies
-    (the continuum's or the solid's, as the case's coupling model says)."""
+    (the continuum's or the solid's, as the case's coupling model says). The solid's are its reduction's
+    (the same mesh, cache and error estimate as the coupled model's)."""
+    from modal_model.coupled.grain_coupling import grain_reduction
     from modal_model.grain.bore import CircularBore
     from modal_model.grain.continuum import fixed_face_modes, grain_mesh, mode_labels
-    from modal_model.grain.solid import solid_mesh
-    from modal_model.grain.solid_fields import mode_characters
+    from modal_model.grain.solid_fields import energy_shares, mode_characters
 
     law = _law(case, assumption)
     system = case.require_system()
     grain = system.grain()
+    shares, accuracy, symmetry = None, None, GrainModes.symmetry_class
     if system.coupling_model == "solid":
         settings = system.solid_settings()
-        fe = solid_mesh(
-            grain,
-            radial_elements=settings.radial_elements,
-            angular_elements=settings.angular_elements,
-            breaks=system.grain_station_x(),
-        )
-        omega, shapes = fixed_face_modes(fe, n_modes)
-        characters = mode_characters(fe, shapes)
+        red = grain_reduction(system, n_modes)
+        fe, accuracy = red.fe, red.accuracy
+        omega = red.omega[:n_modes]
+        shapes = red.basis[:, red.n_stations : red.n_stations + n_modes]
+        shares, characters = energy_shares(fe, shapes), mode_characters(fe, shapes)
         circle = isinstance(settings.bore.section, CircularBore) and settings.bore.outside_radius is None
         labels = _circle_labels(system, omega, characters) if circle else [None] * len(omega)
+        symmetry = _symmetry_class(fe)
     else:
         fe = grain_mesh(grain, breaks=system.grain_station_x())
         omega, _ = fixed_face_modes(fe, n_modes)
         labels, characters = mode_labels(grain, omega), ["torsional"] * len(omega)
     shown = law.mode_frequencies(omega, case.propellant.shear_modulus)
-    return GrainModes(case, assumption, omega, shown, labels, fe.n_dofs, system.coupling_model, characters)
+    return GrainModes(case, assumption, omega, shown, labels, fe.n_dofs, system.coupling_model, characters,
+                      shares, symmetry, accuracy)  # fmt: skip
+
+
+def _symmetry_class(fe) -> str:
+    """Which of the solid's modes the list holds (the half-sector carries one symmetry class)."""
+    if fe.sectors == 1:
+        return "every mode of the whole cross-section (the bore has no mirror planes)"
+    planes = fe.sectors // 2
+    return (
+        f"the torsion class only: antisymmetric about the bore's {planes} + {planes} mirror planes (a "
+        f"{np.degrees(fe.half_angle):.4g}° half-sector); the grain's axial, breathing and bending modes are "
+        "of other classes and not listed"
+    )
 
 
 def _circle_labels(system, omega: np.ndarray, characters: list[str]) -> list:
@@ -164,9 +180,16 @@ def _circle_labels(system, omega: np.ndarray, characters: list[str]) -> list:
 
 def grain_records(result: GrainModes) -> list[dict]:
     """The same keys as :func:`records` where they apply (mass-normalized shapes: generalized inertia 1),
-    plus the mode's (n, m)."""
-    return [
-        {
+    plus the mode's (n, m), character, and for the solid its kinetic energy's shares by direction and, for
+    the torsional modes the accuracy is about, their estimated relative error."""
+    from modal_model.grain.solid_fields import DIRECTIONS
+
+    estimated = {}
+    if result.accuracy is not None:
+        estimated = dict(zip(result.accuracy.modes.tolist(), result.accuracy.estimate.tolist(), strict=True))
+    rows = []
+    for i, label in enumerate(result.labels):
+        row = {
             "index": i,
             "omega_rad_s": float(result.omega[i]),
             "omega_elastic_rad_s": float(result.omega_elastic[i]),
@@ -176,11 +199,16 @@ def grain_records(result: GrainModes) -> list[dict]:
             "m": None if label is None else label[1],
             "character": result.characters[i],
         }
-        for i, label in enumerate(result.labels)
-    ]
+        if result.shares is not None:
+            row["kinetic_energy_shares"] = dict(zip(DIRECTIONS, result.shares[i].tolist(), strict=True))
+        if i in estimated:
+            row["estimated_relative_error"] = estimated[i]
+        rows.append(row)
+    return rows
 
 
 def grain_to_json(result: GrainModes) -> str:
+    solid = result.coupling_model == "solid"
     return json.dumps(
         {
             "case": result.case.name,
@@ -188,25 +216,54 @@ def grain_to_json(result: GrainModes) -> str:
             "boundary": "bonded face held, bore and ends free",
             "assumption": result.assumption,
             "fe_dofs": result.dofs,
-            "modes": grain_records(result),
-        },
+            "symmetry_class": result.symmetry_class,
+        }
+        | ({"character_rule": _character_rule()} if solid else {})
+        | ({"accuracy_estimate": result.accuracy.describe()} if result.accuracy is not None else {})
+        | {"modes": grain_records(result)},
         indent=2,
     )
 
 
+def _character_rule() -> str:
+    from modal_model.grain.solid_fields import CHARACTER_SHARE
+
+    return (
+        f"a mode is named by the direction (circumferential: torsional, radial, axial) holding at least "
+        f"{CHARACTER_SHARE:g} of its kinetic energy, else 'other'"
+    )
+
+
 def grain_to_table(result: GrainModes) -> str:
+    solid = result.shares is not None
     lines = [
         f"{result.coupling_model.capitalize()} grain of {result.case.name}: modes with the bonded face held "
         f"({result.dofs} FE dofs, {result.assumption})",
-        f"{'index':>5s} {'omega [rad/s]':>14s} {'f [Hz]':>10s} {'(n, m)':>8s}  character",
+        f"modes listed: {result.symmetry_class}",
     ]
+    if result.accuracy is not None:
+        a = result.accuracy
+        mesh = a.mesh.describe()
+        lines.append(
+            f"mesh {mesh['radial_elements']} x {mesh['angular_elements']} x "
+            f"{mesh['axial_elements_before_stations']} (radial x half-sector x axial); first "
+            f"{a.estimate.size} torsional frequencies' estimated error at most {a.largest:.2g} (asked "
+            f"{a.requested:g}: {'reached' if a.reached else 'NOT reached'}; Richardson, two meshes)"
+        )
+    header = f"{'index':>5s} {'omega [rad/s]':>14s} {'f [Hz]':>10s} {'(n, m)':>8s}"
+    header += f" {'KE share θ/r/x':>17s} {'est. error':>10s}" if solid else ""
+    lines.append(header + "  character")
     for row in grain_records(result):
         label = "" if row["n"] is None else f"({row['n']}, {row['m']})"
-        lines.append(
-            f"{row['index']:>5d} {row['omega_rad_s']:>14.4f} {row['frequency_hz']:>10.4f} {label:>8s}  "
-            f"{row['character']}"
-        )
+        line = f"{row['index']:>5d} {row['omega_rad_s']:>14.4f} {row['frequency_hz']:>10.4f} {label:>8s}"
+        if solid:
+            share = "/".join(f"{v:.2f}" for v in row["kinetic_energy_shares"].values())
+            error = row.get("estimated_relative_error")
+            line += f" {share:>17s} {'' if error is None else f'{error:.1e}':>10s}"
+        lines.append(f"{line}  {row['character']}")
     lines.append("(n: radial order, m: axial half-waves, for a uniform bore; shapes mass-normalized)")
+    if solid:
+        lines.append(f"(character: {_character_rule()})")
     return "\n".join(lines)
 
 

@@ -52,7 +52,7 @@ from modal_model.statespace.sections import vehicle_sections
 from ..compare import CAUSAL_OUTPUTS
 from .samples import PART_PEAKS, Sample, run_batch, sample_from_record, sample_record
 from .study_parts import PartStore
-from .variations import Variation, ignored_fields, parse_variation
+from .variations import Variation, grain_geometry_fields, ignored_fields, parse_variation
 
 #: The routes a study's samples run on.
 ROUTES = {
@@ -106,6 +106,9 @@ class Study:
     ignored : dict
         Assumption -> the varied fields its model does not depend on (one model for all their values,
         :func:`~response.study.variations.ignored_fields`).
+    grain : str or None
+        The grain's mesh over the samples ("one mesh, rescaled", or which fields rebuild it), for a grain
+        that is one body; None for the slices.
     """
 
     case_name: str
@@ -122,6 +125,7 @@ class Study:
     tolerance: float = DEFAULT_TOLERANCE
     points: dict[str, tuple[float, ...]] = field(default_factory=dict)
     ignored: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    grain: str | None = None
 
     def seed_of(self, index: int) -> np.random.SeedSequence:
         """Sample `index`'s seed: ``SeedSequence(seed).spawn(N)[index]``, made directly (spawn key)."""
@@ -431,7 +435,19 @@ def make_study(
         tolerance=float(tolerance),
         points=points,
         ignored={a: ignored_fields(case, varied, a) for a in chosen},
+        grain=_grain_mesh_note(case, varied),
     )
+
+
+def _grain_mesh_note(case: Case, varied) -> str | None:
+    """What the samples do with the grain's mesh (said in the report and summary.json)."""
+    system = case.system
+    if system is None or system.coupling_model == "slices":
+        return None
+    rebuilt = grain_geometry_fields(case, varied)
+    if rebuilt:
+        return f"meshed again for every sample: {', '.join(rebuilt)} change the grain's geometry"
+    return "one mesh for every sample, its modes rescaled to each sample's modulus and density (exact)"
 
 
 def output_units(case: Case, options: ModelOptions) -> dict[str, str]:

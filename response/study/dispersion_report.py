@@ -103,6 +103,8 @@ def route_record(result: DispersionResult) -> dict:
         } | (_reduced_record(result, assumption) if reduced else {"transient": EXACT_TRANSIENT})
         if study.ignored.get(assumption):
             record["models"][assumption]["independent_of"] = list(study.ignored[assumption])
+    if study.grain is not None:
+        record["grain_mesh"] = study.grain
     check = result.check()
     if check is not None:
         record["check"] = {
@@ -163,6 +165,8 @@ def _route_lines(route: dict) -> list[str]:
                 f"{assumption}: its model does not depend on {', '.join(m['independent_of'])}: one model.",
                 "",
             ]
+    if "grain_mesh" in route:
+        lines += [f"The grain's mesh: {route['grain_mesh']}.", ""]
     passivity = next((m["passivity"] for m in route["models"].values() if "passivity" in m), None)
     if passivity is not None:
         lines += [f"Passivity of the reduced models: {passivity} (a Cholesky factorization).", ""]

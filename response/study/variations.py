@@ -219,3 +219,19 @@ def ignored_fields(case, variations, assumption: str) -> tuple[str, ...]:
         for v in variations
         if v.field in MODEL_PARAMETERS and KNOBS[MODEL_PARAMETERS[v.field]].refusal(case, law) is not None
     )
+
+
+#: Fields that shape the grain's mesh (its bore, its size, where it is bonded): varied, every sample meshes
+#: the continuum or solid grain again; any other field reuses one mesh, rescaled to the sample's material
+#: (:meth:`modal_model.grain.continuum.GrainReduction.scaled`).
+GRAIN_GEOMETRY = ("coupling.", "propellant.outer_radius", "propellant.inner_radius", "propellant.length",
+                  "vehicle.stations")  # fmt: skip
+
+
+def grain_geometry_fields(case, variations) -> tuple[str, ...]:
+    """The varied fields that change the grain's mesh, for a case whose grain is one body (continuum or
+    solid; () for the slices, which have no mesh)."""
+    system = case.system
+    if system is None or system.coupling_model == "slices":
+        return ()
+    return tuple(v.field for v in variations if v.field.startswith(GRAIN_GEOMETRY))

@@ -18,6 +18,9 @@ from tests.helpers import logging_callbacks
 
 from .conftest import PORT_OPTIONS
 
+#: CVode's relative tolerance: the modes' coordinates are scaled by their outputs, so it bounds them.
+RTOL = 1e-10
+
 
 def _pointer(array: np.ndarray):
     return array.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
@@ -71,25 +74,24 @@ def _me_run(path, stop, u, outputs):
     signal["time"] = [0.0, stop]
     signal["booster_torque"], signal["roll_control_torque"] = u
     kw = dict(stop_time=stop, output_interval=1e-3, input=signal, output=outputs)
-    me = fmpy.simulate_fmu(
-        str(path), fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-12, **kw
-    )
+    me = fmpy.simulate_fmu(str(path), fmi_type="ModelExchange", solver="CVode", relative_tolerance=RTOL, **kw)
     cs = fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", **kw)
     return me, cs
 
 
 def test_model_exchange_equals_co_simulation(ported_fmus):
-    """fmpy's CVode (relative tolerance 1e-12) on the Model Exchange interface against the exact
+    """fmpy's CVode (relative tolerance 1e-10) on the Model Exchange interface against the exact
     co-simulation steps, constant torques on both inputs (so that fmpy's input interpolation does not
-    matter): every output within 1e-6 of its peak, the rigid roll's growing angle included (measured 5.9e-8,
-    the accelerations, whose 3.7 kHz modes CVode resolves least; 1.2e-5 at 1e-10)."""
+    matter): every output within 1e-7 of its peak, the rigid roll's growing angle included (measured 7.3e-9;
+    2.9e-7 at 1e-8. Before the modal coordinates were scaled by their outputs, the accelerations' 3.7 kHz
+    modes had coordinates below the absolute tolerance: 1.2e-5 at 1e-10, 5.9e-8 at 1e-12)."""
     path, model = ported_fmus["native"]
     outputs = list(model.output_units)
     me, cs = _me_run(path, 0.3, (3e4, -2e3), outputs)
     assert me["time"].size == cs["time"].size == 301
     for name in outputs:
         scale = np.abs(cs[name]).max()
-        assert np.abs(me[name] - cs[name]).max() <= 1e-6 * scale, name
+        assert np.abs(me[name] - cs[name]).max() <= 1e-7 * scale, name
 
 
 class Model:

@@ -44,14 +44,14 @@ def _nset(name: str, nodes: np.ndarray) -> list[str]:
     return out
 
 
-def _material(fe: SolidMesh, poisson_ratio: float) -> list[str]:
-    g = fe.grain.shear_modulus
+def _material(grain, poisson_ratio: float) -> list[str]:
+    g = grain.shear_modulus
     return [
         "*MATERIAL, NAME=PROPELLANT",
         "*ELASTIC",
         f"{2 * g * (1 + poisson_ratio):.17g}, {poisson_ratio:.17g}",
         "*DENSITY",
-        f"{fe.grain.density:.17g}",
+        f"{grain.density:.17g}",
         "*SOLID SECTION, ELSET=GRAIN, MATERIAL=PROPELLANT",
     ]
 
@@ -78,10 +78,14 @@ def fixed_interface_frequencies(fe: SolidMesh, folder: Path, count: int, poisson
     """The grain's first `count` frequencies [rad/s] with the bonded face clamped (ccx *FREQUENCY)."""
     nodes, _, sets = _deck(fe)
     lines = [*nodes, *(line for name, s in sets.items() for line in _nset(name, s)), *_transformed(sets)]
-    lines += _material(fe, poisson_ratio)
+    lines += _material(fe.grain, poisson_ratio)
     lines += ["*BOUNDARY", "BOND, 1, 3, 0", *_cut_conditions(sets)]
     lines += ["*STEP", "*FREQUENCY", f"{count}", "*END STEP"]
-    text = _run(folder, "frequency", lines)
+    return _frequencies(_run(folder, "frequency", lines), count)
+
+
+def _frequencies(text: str, count: int) -> np.ndarray:
+    """The first `count` eigenfrequencies [rad/s] of a ccx .dat file."""
     block = text.split("E I G E N V A L U E   O U T P U T")[1]
     rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s*$", block, flags=re.M)
     return np.array([float(r[2]) for r in rows[:count]])
@@ -94,7 +98,7 @@ def station_stiffness(fe: SolidMesh, folder: Path, poisson_ratio: float) -> floa
     nodes, points, sets = _deck(fe)
     length, r0 = fe.grain.length, fe.grain.outer_radius
     lines = [*nodes, *(line for name, s in sets.items() for line in _nset(name, s)), *_transformed(sets)]
-    lines += _material(fe, poisson_ratio)
+    lines += _material(fe.grain, poisson_ratio)
     lines += ["*STEP", "*STATIC", "*BOUNDARY", "BOND, 1, 1, 0", "BOND, 3, 3, 0", *_cut_conditions(sets)]
     lines += [f"{n}, 2, 2, {r0 * points[0, n - 1] / length:.17g}" for n in sets["BOND"]]
     lines += ["*NODE PRINT, NSET=BOND, GLOBAL=YES", "RF", "*END STEP"]
@@ -105,3 +109,73 @@ def station_stiffness(fe: SolidMesh, folder: Path, poisson_ratio: float) -> floa
     weight = hat_functions(points[0, n], np.array([0.0, length]))[:, 1]
     moment = points[1, n] * rows[:, 3] - points[2, n] * rows[:, 2]
     return float(fe.sectors * np.sum(weight * moment))
+
+
+#: C3D20's nodes in a cell's (I, J, K) half-index offsets (ξ along s, η along θ, ζ along x): the corners
+#: of the face ζ = −1 counterclockwise, those of ζ = +1, then the middles of edges 1-2, 2-3, 3-4, 4-1,
+#: 5-6, 6-7, 7-8, 8-5, 1-5, 2-6, 3-7, 4-8 (the CalculiX manual's order).
+C3D20_NODES = (
+    (0, 0, 0), (2, 0, 0), (2, 2, 0), (0, 2, 0), (0, 0, 2), (2, 0, 2), (2, 2, 2), (0, 2, 2),
+    (1, 0, 0), (2, 1, 0), (1, 2, 0), (0, 1, 0), (1, 0, 2), (2, 1, 2), (1, 2, 2), (0, 1, 2),
+    (0, 0, 1), (2, 0, 1), (2, 2, 1), (0, 2, 1),
+)  # fmt: skip
+
+
+def graded(n: int, power: float) -> np.ndarray:
+    """n + 1 points on [0, 1], clustered toward 0 as t^power."""
+    return np.linspace(0.0, 1.0, n + 1) ** power
+
+
+def hex_deck(
+    grain, radial: int, angular: int, axial: int, grading: float = 1.5, element: str = "C3D20"
+) -> tuple[list[str], dict]:
+    """CalculiX's own mesh of a grain's half-sector (0 <= θ <= π/N, N the bore's points): 20-node
+    hexahedra (C3D20) on a grid in (s, θ, x) mapped to r = r_b + s (R0 − r_b), graded toward the bore
+    (s^grading) and toward the point's fillet at θ = 0 ((θ N/π)^grading), every node (the edges' middles
+    too) placed on the mapped geometry: not our tetrahedra, nodes, spacing or element."""
+    symmetry = grain.bore_shape.symmetry
+    s = graded(radial, grading)
+    theta = graded(angular, grading) * np.pi / symmetry
+    x = np.linspace(0.0, grain.length, axial + 1)
+
+    def half(points):  # values at the half-indices: the grid's points and the middles between them
+        out = np.empty(2 * points.size - 1)
+        out[0::2], out[1::2] = points, 0.5 * (points[:-1] + points[1:])
+        return out
+
+    si, ti, xi = (half(a) for a in (s, theta, x))
+    index = np.full((si.size, ti.size, xi.size), -1)
+    ii, jj, kk = np.meshgrid(np.arange(si.size), np.arange(ti.size), np.arange(xi.size), indexing="ij")
+    keep = (ii % 2 + jj % 2 + kk % 2) <= 1  # corners and edges' middles (serendipity)
+    index[keep] = np.arange(int(keep.sum()))
+    ss, tt, xx = si[ii[keep]], ti[jj[keep]], xi[kk[keep]]
+    rb = grain.bore_shape.radius_at(tt, xx)
+    r = rb + ss * (grain.outer_radius - rb)
+    points = np.stack([xx, r * np.cos(tt), r * np.sin(tt)])
+    lines = ["*NODE"] + [f"{k + 1}, {a:.17g}, {b:.17g}, {c:.17g}" for k, (a, b, c) in enumerate(points.T)]
+    lines.append(f"*ELEMENT, TYPE={element}, ELSET=GRAIN")
+    offsets = np.array(C3D20_NODES)
+    number = 0
+    for i in range(radial):
+        for j in range(angular):
+            for k in range(axial):
+                nodes = index[2 * i + offsets[:, 0], 2 * j + offsets[:, 1], 2 * k + offsets[:, 2]]
+                number += 1  # at most 16 entries a line: the element's last five on a continuation
+                lines.append(f"{number}, " + ", ".join(str(n + 1) for n in nodes[:15]) + ",")
+                lines.append(", ".join(str(n + 1) for n in nodes[15:]))
+    bond = index[-1][index[-1] >= 0] + 1
+    cut = np.concatenate([index[:-1, 0][index[:-1, 0] >= 0], index[:-1, -1][index[:-1, -1] >= 0]]) + 1
+    return lines, {"BOND": np.sort(bond), "CUT": np.sort(cut)}
+
+
+def reference_frequencies(
+    grain, mesh: tuple[int, int, int], folder: Path, count: int, nu: float, **deck
+) -> np.ndarray:
+    """The grain's first `count` torsion-class frequencies [rad/s], bonded face clamped, by CalculiX on
+    :func:`hex_deck`'s mesh `mesh` (radial, angular, axial elements)."""
+    nodes, sets = hex_deck(grain, *mesh, **deck)
+    lines = [*nodes, *(line for name, s in sets.items() for line in _nset(name, s)), *_transformed(sets)]
+    lines += _material(grain, nu)
+    lines += ["*BOUNDARY", "BOND, 1, 3, 0", *_cut_conditions(sets)]
+    lines += ["*STEP", "*FREQUENCY", f"{count}", "*END STEP"]
+    return _frequencies(_run(folder, "reference", lines), count)

@@ -12,9 +12,17 @@ from scipy import linalg
 
 from modal_model import InputError, load_case
 from modal_model.coupled.damping import Damping, ModalRatio
+from modal_model.coupled.poles import poles
 from modal_model.models import ModelOptions, statespace
 from modal_model.statespace.dynamic_stiffness import exact_response
-from modal_model.statespace.reduction import Reduction, frequency_grid, modal_realization, reduce_elastic
+from modal_model.statespace.reduction import (
+    Reduction,
+    auto_bandwidth,
+    frequency_grid,
+    modal_realization,
+    reduce_elastic,
+    residualized,
+)
 from tests.helpers import CHAIN, full_model
 
 ATLAS = load_case("atlas-fire")
@@ -57,7 +65,7 @@ def test_slicot_equals_an_independent_square_root_implementation(chain_elastic):
     """The chain's elastic part (58 states) reduced to 12 by SLICOT (through the library) and by the square
     root method on scipy's Lyapunov solver: the same Hankel singular values and transfer function."""
     _full, realization = chain_elastic
-    reduced = reduce_elastic(realization, Reduction(tolerance=None, states=12))
+    reduced = reduce_elastic(realization, Reduction(tolerance=None, states=12, bandwidth=None))
     omega = frequency_grid(realization.poles)
     peak = np.abs(realization.response(omega)).max(axis=(0, 2))
     c = realization.c / peak[:, None]
@@ -77,7 +85,9 @@ def test_the_measured_error_never_exceeds_the_a_priori_bound(model, order, metho
     case = DAMPED_CHAIN if model[0] == "chain" else ATLAS
     realization = modal_realization(full_model(case, model[1], rigid_roll="exclude"))
     order = min(order, realization.a.shape[0] - 1)
-    result = reduce_elastic(realization, Reduction(tolerance=None, states=order, method=method))
+    result = reduce_elastic(
+        realization, Reduction(tolerance=None, states=order, method=method, bandwidth=None)
+    )
     assert result.errors.max() <= result.bound * (1 + 1e-6) + 1e-12
     assert np.linalg.eigvals(np.asarray(result.system.A)).real.max() < 0.0  # every reduced pole stable
 
@@ -87,7 +97,9 @@ def test_singular_perturbation_keeps_the_dc_gain_exact(chain_elastic):
     zero = np.array([0.0])
     full = realization.response(zero)
     for method in ("matchdc", "truncate"):
-        result = reduce_elastic(realization, Reduction(tolerance=None, states=6, method=method))
+        result = reduce_elastic(
+            realization, Reduction(tolerance=None, states=6, method=method, bandwidth=None)
+        )
         dc = _h(result.system, zero)
         error = np.abs(dc - full).max() / np.abs(full).max()
         assert error < 1e-10 if method == "matchdc" else error > 1e-8  # truncation does not match DC
@@ -188,3 +200,60 @@ def test_bad_reductions(kwargs, fragment):
         statespace(ATLAS, "rigid", ModelOptions(reduction=Reduction(tolerance=None, states=81)))
     with pytest.raises(InputError, match="damped model"):
         statespace(ATLAS, "elastic", ModelOptions(undamped=True, reduction=Reduction()))
+
+
+def test_modes_far_above_the_band_leave_the_states():
+    """The elastic Atlas model's default reduction (truncate): the modes above the automatic band that cost
+    it little are dropped before the balanced reduction (the fastest pole falls, the feedthrough stays the
+    full model's: no new algebraic loop), and inside the band the reduced model is within the tolerance of
+    the full model (python-control's dense solve, independent of the modal forms)."""
+    full = full_model(ATLAS, "elastic")
+    reduced = statespace(ATLAS, "elastic")
+    record = reduced.settings["reduction"]
+    band = record["bandwidth_rad_s"]
+    assert band == pytest.approx(auto_bandwidth(np.linalg.eigvals(np.asarray(full.ss.A)), 40.0))
+    light = sorted(p.omega_n for p in poles(full) if p.kind == "oscillatory" and p.damping_ratio < 0.3)
+    assert band == pytest.approx(10 * 1.15 * light[5])  # ten times the sweep's top (above the chug's)
+    assert record["residualized_states"] > 0 and record["max_measured_error_above_band_relative"] > 0
+    fastest = [np.abs(np.linalg.eigvals(np.asarray(m.ss.A))).max() for m in (full, reduced)]
+    assert fastest[1] < 0.5 * fastest[0] and fastest[1] < 1.5 * band
+    np.testing.assert_array_equal(np.asarray(reduced.ss.D), np.asarray(full.ss.D))
+    w = np.geomspace(1.0, band, 400)
+    h_full, h_reduced = _h(full.ss, w)[:, :, 0], _h(reduced.ss, w)[:, :, 0]
+    for i, name in enumerate(full.output_units):
+        if name in ("attach_angle", "booster_angle"):
+            continue  # the rigid roll's 1/(J s²), exact in both, dominates them
+        scale = np.abs(h_full[:, i]).max()
+        assert np.abs(h_reduced[:, i] - h_full[:, i]).max() <= 1.05e-6 * scale, name
+
+
+def test_a_static_residualization_keeps_every_dc_gain():
+    """matchdc's band: the dropped modes' DC contribution joins the feedthrough, so H(0) is the full
+    elastic part's to rounding, and inside the band the error stays within the budget."""
+    realization = modal_realization(full_model(ATLAS, "elastic", rigid_roll="exclude"))
+    band = 5000.0
+    omega = frequency_grid(realization.poles)
+    inside = omega[omega <= band]
+    scale = 1.0 / np.abs(realization.response(inside)).max(axis=(0, 2))
+    kept = residualized(realization, band, scale, 5e-7)
+    dropped = residualized(realization, band, scale, 5e-7, static=False)
+    assert kept.a.shape[0] <= dropped.a.shape[0] < realization.a.shape[0]  # static residuals cost less
+    dc_full, dc_kept = realization.response(np.zeros(1)), kept.response(np.zeros(1))
+    np.testing.assert_allclose(dc_kept, dc_full, rtol=1e-9, atol=1e-12 * np.abs(dc_full).max())
+    for smaller in (kept, dropped):
+        error = np.abs(smaller.response(inside) - realization.response(inside)).max(axis=(0, 2)) * scale
+        assert error.max() <= 5e-7 * (1 + 1e-9)
+    model = statespace(ATLAS, "elastic", ModelOptions(reduction=Reduction(method="matchdc")))
+    assert model.settings["reduction"]["residualized_states"] > 0
+
+
+def test_a_bandwidth_given_or_none():
+    none = statespace(ATLAS, "rigid", ModelOptions(reduction=Reduction(bandwidth=None)))
+    assert none.settings["reduction"]["bandwidth_rad_s"].startswith("none")
+    given = statespace(ATLAS, "rigid", ModelOptions(reduction=Reduction(bandwidth=2000.0)))
+    assert given.settings["reduction"]["bandwidth_rad_s"] == 2000.0
+    assert given.nstates <= none.nstates
+    with pytest.raises(InputError, match=r"reduction\.bandwidth"):
+        Reduction(bandwidth=-5.0)
+    with pytest.raises(InputError, match=r"reduction\.bandwidth"):
+        Reduction(bandwidth="fast")

@@ -13,8 +13,16 @@ import pytest
 
 from modal_model import InputError, load_case
 from modal_model.grain.bore import Bore, CircularBore, PolygonBore, StarBore
-from modal_model.grain.continuum import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
-from modal_model.grain.solid import SolidGrain, SolidSettings, solid_mesh
+from modal_model.grain.continuum import (
+    BoreProfile,
+    Grain,
+    closed_form_modes,
+    craig_bampton,
+    fixed_face_modes,
+    grain_mesh,
+)
+from modal_model.grain.solid import SolidGrain, SolidSettings, mesh_density, solid_mesh
+from modal_model.grain.solid_accuracy import converged_reduction
 from modal_model.grain.solid_fields import mode_characters
 from tests.helpers import CHAIN, full_model
 
@@ -192,6 +200,9 @@ def test_the_bond_stress_over_the_face_carries_the_bond_torque():
     from response.bond_stress import bond_stress_at
 
     case = load_case("atlas-fire-star")
+    coupling = case.sections["coupling"]
+    coarse = dataclasses.replace(coupling.solid, radial_elements=4, angular_elements=4, axial_elements=18)
+    case = case.with_section("coupling", dataclasses.replace(coupling, solid=coarse))  # the test's cost
     w = 2 * np.pi * 40.0
     for law in ("elastic", "prony"):
         model = statespace(case, law, FULL)
@@ -227,3 +238,102 @@ def test_a_finocyl_is_the_star_over_its_part_and_the_circle_elsewhere():
     fe = solid_mesh(_grain(bore), radial_elements=2, angular_elements=3)
     omega, _ = fixed_face_modes(fe, 2)
     assert np.all(np.isfinite(omega)) and omega[0] > 0
+
+
+@pytest.mark.parametrize("kind", ["solid", "continuum"])
+def test_a_grain_of_another_material_is_its_mesh_rescaled_exactly(kind):
+    """Modulus and density samples of a study reuse one mesh (:meth:`GrainReduction.scaled`): against a
+    rebuild of the reduction on a new mesh at the new material, every reduced matrix, frequency and shape."""
+    stations = np.array([0.1, 0.7, 1.3])
+    if kind == "solid":
+        base = _grain(STAR)
+
+        def build(grain):
+            return craig_bampton(solid_mesh(grain, radial_elements=2, angular_elements=3, breaks=stations),
+                                 ("a", "b", "c"), stations, 6)  # fmt: skip
+    else:
+        base = Grain(R0, BoreProfile((0.0, LENGTH), (RI, 1.3 * RI)), DENSITY, G)
+
+        def build(grain):
+            return craig_bampton(grain_mesh(grain, radial_elements=3, breaks=stations), ("a", "b", "c"),
+                                 stations, 6)  # fmt: skip
+
+    reference = build(base)
+    for change in (
+        {"shear_modulus": 0.37 * G},
+        {"density": 1.9 * DENSITY},
+        {"shear_modulus": 2.2 * G, "density": 0.6 * DENSITY},
+    ):
+        other = dataclasses.replace(base, **change)
+        scaled, rebuilt = reference.scaled(other), build(other)
+        # each eigensolve picks its own signs: align the rebuilt shapes to the scaled ones
+        sign = np.sign(np.einsum("ij,ij->j", scaled.basis, rebuilt.basis))
+        for name in ("mass", "stiffness", "shear", "omega", "basis"):
+            a, b = getattr(scaled, name), getattr(rebuilt, name)
+            b = b * sign if name == "basis" else b if name == "omega" else sign[:, None] * b * sign[None, :]
+            assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max(), (change, name)
+        assert (
+            np.abs(scaled.fe.stiffness - rebuilt.fe.stiffness).max()
+            <= 1e-10 * np.abs(rebuilt.fe.stiffness).max()
+        )
+        assert np.abs(scaled.fe.mass - rebuilt.fe.mass).max() <= 1e-10 * np.abs(rebuilt.fe.mass).max()
+    with pytest.raises(ValueError, match="same geometry"):
+        reference.scaled(dataclasses.replace(base, outer_radius=1.1 * R0))
+
+
+def test_the_default_mesh_of_a_circular_bore_is_within_its_accuracy_and_says_so():
+    """Against the exact free-pinned Bessel modes with axial harmonics: the first ten torsional frequencies
+    of the default mesh (accuracy 1e-3) within 1e-3, and each mode's two-mesh estimate within a factor 3 of
+    its true error (the estimate's own check, on a field with no notch: measured 0.79-0.93)."""
+    case = load_case("atlas-fire").with_coupling_model("solid")
+    from modal_model.coupled.grain_coupling import grain_reduction
+
+    red = grain_reduction(case.system, 24)
+    accuracy = red.accuracy
+    assert accuracy.requested == 1e-3 and accuracy.reached and accuracy.modes.size == 10
+    c = case.propellant
+    exact, _ = closed_form_modes(Grain(c.outer_radius, BoreProfile.uniform(c.inner_radius, c.length),
+                                       c.density, c.shear_modulus), 4, 12)  # fmt: skip
+    error = np.abs(red.omega[accuracy.modes] / exact[:10] - 1.0)
+    assert error.max() < 1e-3
+    ratio = accuracy.estimate / error
+    assert (ratio > 1 / 3).all() and (ratio < 3).all(), ratio
+    record = full_model(case, "elastic").settings["solid"]["accuracy_estimate"]
+    assert record["estimated_largest"] == pytest.approx(accuracy.largest) and record["reached"]
+
+
+def test_a_mesh_given_outright_is_estimated_and_not_refined():
+    grain = _grain(STAR, length=0.4)
+    ends = np.array([0.0, 0.4])
+    settings = SolidSettings(STAR, radial_elements=2, angular_elements=2, axial_elements=2)
+    red = converged_reduction(grain, settings, ("a", "b"), ends, 6)
+    assert red.accuracy.given and red.accuracy.mesh.describe()["radial_elements"] == 2
+    assert red.accuracy.coarse.radial == 1 and red.accuracy.ratio == 2.0  # even counts: nested
+
+
+@pytest.mark.parametrize(
+    ("accuracy", "fragment"), [(0.0, "[1e-6, 0.1]"), (1.0, "[1e-6, 0.1]"), ("high", "[1e-6, 0.1]")]
+)
+def test_a_bad_accuracy_is_refused_naming_the_field(accuracy, fragment):
+    with pytest.raises(InputError, match=r"coupling\.solid\.accuracy") as info:
+        SolidSettings(STAR, accuracy=accuracy)
+    assert fragment in str(info.value)
+
+
+def test_an_accuracy_beyond_the_machine_is_refused_before_meshing():
+    with pytest.raises(InputError, match="ask for less"):
+        mesh_density(_grain(STAR), SolidSettings(STAR, accuracy=1e-6))
+
+
+def test_grain_accuracy_acts_on_a_solid_only_and_not_on_a_mesh_given(tmp_path, capsys):
+    from response.cli import main
+
+    assert main(["propellant", "atlas-fire", "--grain-accuracy", "1e-3"]) == 2
+    assert "acts on a solid grain" in capsys.readouterr().err
+    case = tmp_path / "given.toml"
+    text = (
+        Path(__file__).parents[2] / "modal_model" / "case" / "builtin" / "atlas-fire-star.toml"
+    ).read_text()
+    case.write_text(text.replace("poisson_ratio = 0.4995", "poisson_ratio = 0.4995\nradial_elements = 2"))
+    assert main(["propellant", str(case), "--grain-accuracy", "1e-3"]) == 2
+    assert "outright" in capsys.readouterr().err

@@ -1,9 +1,14 @@
 """The solid grain against CalculiX, an independent FE code, on the Atlas star's cross-section at ν = 0.49
-(which its displacement elements handle): the first ten fixed-interface frequencies and the static
-torsional stiffness between the bonded ends, on two meshes: the two codes converge to each other (their
-difference falls by more than half per refinement) and on the finer mesh agree to 1e-3 (stiffness) and
-1.5e-2 (the tenth frequency, 1.03e-2 measured; 1e-3 for the first). docs/VALIDATION.md section 11 has
-the converged comparison."""
+(which its displacement elements handle).
+
+On our nodes (its C3D10 tetrahedra on our isoparametric mesh, the same conditions): the first ten
+fixed-interface frequencies and the static torsional stiffness between the bonded ends on two meshes, the
+codes' difference falling by more than half per refinement and the stiffness within 1e-3: a check of the
+assembly and the conditions, not of the mesh (it shares the mesh's error).
+
+On its own mesh (20-node hexahedra with reduced integration, graded toward the bore and the fillet,
+three meshes at ratio 1.5, Richardson-extrapolated with each mode's observed order): the reference the
+mesh's accuracy is checked against. docs/VALIDATION.md section 11 has the same on the Atlas grain."""
 
 from __future__ import annotations
 
@@ -12,8 +17,9 @@ import pytest
 
 from modal_model.grain.bore import Bore, StarBore
 from modal_model.grain.continuum import craig_bampton, fixed_face_modes
-from modal_model.grain.solid import SolidGrain, solid_mesh
-from tests.modal_model.calculix import fixed_interface_frequencies, station_stiffness
+from modal_model.grain.solid import SolidGrain, SolidSettings, solid_mesh
+from modal_model.grain.solid_accuracy import converged_reduction
+from tests.modal_model.calculix import fixed_interface_frequencies, reference_frequencies, station_stiffness
 
 NU = 0.49
 GRAIN = SolidGrain(0.377, 0.7, Bore(StarBore(6, 0.1564, 0.08, 0.01)), 1757.0, 1.379e6, NU)
@@ -34,5 +40,34 @@ def test_calculix_and_ours_converge_to_the_same_frequencies_and_stiffness(tmp_pa
         their_stiffness = station_stiffness(fe, folder, NU)
         differences.append((np.abs(theirs / ours - 1), abs(their_stiffness / stiffness - 1)))
     (coarse, k_coarse), (fine, k_fine) = differences
-    assert (fine < 0.5 * coarse).all() and k_fine < 0.5 * k_coarse
-    assert fine[0] < 1e-3 and fine.max() < 1.5e-2 and k_fine < 1e-3
+    assert (fine < 0.5 * coarse).all() and k_fine < 0.5 * k_coarse and k_fine < 1e-3
+
+
+def extrapolated(values: np.ndarray, ratio: float) -> tuple[np.ndarray, np.ndarray]:
+    """Richardson over three meshes refined by `ratio` each (rows): the limit and each column's order."""
+    d1, d2 = values[0] - values[1], values[1] - values[2]
+    order = np.log(d1 / d2) / np.log(ratio)
+    return values[2] - d2 / (ratio**order - 1.0), order
+
+
+def test_the_accuracy_asked_is_met_against_calculix_on_its_own_graded_mesh(tmp_path):
+    """A short star grain (0.3 m: cheap for both codes) at accuracy 3e-3: our torsional frequencies within
+    3e-3 of CalculiX's extrapolated ones (the reference's own spread, from its observed orders 3.1-3.9, is
+    well below: 1e-5), and our two-mesh estimate within a factor 3 of the difference, mode by mode."""
+    grain = SolidGrain(0.377, 0.3, GRAIN.bore_shape, 1757.0, 1.379e6, NU)
+    ends = np.array([0.0, grain.length])
+    red = converged_reduction(grain, SolidSettings(grain.bore_shape, NU, accuracy=3e-3), ("a", "b"), ends, 12)
+    accuracy = red.accuracy
+    runs = []
+    for k, mesh in enumerate(((4, 4, 4), (6, 6, 6), (9, 9, 9))):
+        folder = tmp_path / f"mesh{k}"
+        folder.mkdir()
+        runs.append(reference_frequencies(grain, mesh, folder, 12, NU, element="C3D20R", grading=2.0))
+    reference, order = extrapolated(np.array(runs), 1.5)
+    assert (order > 3.0).all()  # the graded reference converges at its elements' rate
+    modes = accuracy.modes  # the same symmetry class and conditions: the same order of modes
+    assert modes.size >= 5
+    error = np.abs(red.omega[modes] / reference[modes] - 1.0)
+    assert error.max() < 3e-3
+    ratio = accuracy.estimate / error
+    assert (ratio > 1 / 3).all() and (ratio < 3).all(), ratio

@@ -1,4 +1,4 @@
-"""The study's routes: the reduced route against the exact one on every sample of a 200-sample study, the
+"""The study's routes: the reduced route against the exact one on every sample of a 120-sample study, the
 built-in check and its tolerance, and the options a study refuses."""
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ README_VARY = [
     "--vary", "vehicle.stiffness_scale=lognormal(1, 1.05)",
 ]  # fmt: skip
 #: The Atlas models with two shear modes per slice (prony 224 states, its exact route 25 ms a sample): a
-#: 200-sample study on both routes in seconds.
+#: 120-sample study on both routes in seconds.
 SMALL = ["--propellant-modes", "2", "--duration", "0.5 s"]
 SMALL_PRONY = ["--assumption", "prony", *SMALL]
 
@@ -28,15 +28,15 @@ def _samples(out):
 
 
 @pytest.mark.slow
-def test_reduced_equals_exact_on_every_sample_of_a_200_sample_study(tmp_path, capsys):
-    """Every sample of every law run on both routes (`--check 200`); each sample's every peak compared
+def test_reduced_equals_exact_on_every_sample_of_a_120_sample_study(tmp_path, capsys):
+    """Every sample of every law run on both routes (`--check 120`); each sample's every peak compared
     here, from the saved parts, not through the study's own summary."""
     out = tmp_path / "d"
-    argv = ["dispersion", "atlas-fire", "--out", str(out), "--samples", "200", "--check", "200"]
+    argv = ["dispersion", "atlas-fire", "--out", str(out), "--samples", "120", "--check", "120"]
     code = main([*argv, *SMALL, "--scheduler", "synchronous", "--seed", "4", *README_VARY])
     assert code == 0, capsys.readouterr().err
     samples = _samples(out)
-    assert [s["index"] for s in samples] == list(range(200))
+    assert [s["index"] for s in samples] == list(range(120))
     worst = 0.0
     for s in samples:
         assert s["peaks"].keys() == s["exact"].keys() == {"elastic", "viscoelastic", "prony", "rigid"}

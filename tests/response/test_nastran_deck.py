@@ -3,6 +3,8 @@ evaluated from their cards (tests.nastran_tools) against the direct solve of the
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -61,6 +63,10 @@ def test_round_trip_gives_the_same_vehicle(tmp_path):
 @pytest.mark.parametrize(("name", "grain"), [("atlas-fire", "continuum"), ("atlas-fire-star", "solid")])
 def test_the_grain_superelement_in_dmig(tmp_path, name, grain):
     case = load_case(name).with_coupling_model(grain)
+    if grain == "solid":  # a coarse mesh given outright: the deck, not the mesh, is under test
+        coupling = case.sections["coupling"]
+        coarse = dataclasses.replace(coupling.solid, radial_elements=2, angular_elements=2, axial_elements=8)
+        case = case.with_section("coupling", dataclasses.replace(coupling, solid=coarse))
     path = tmp_path / "grain.bdf"
     path.write_text(nastran_deck(case, "elastic").text)
     assert "K2GG = KPROP" in path.read_text()

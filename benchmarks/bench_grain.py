@@ -1,0 +1,103 @@
+"""Solid-grain benchmark (issue 34): the mesh, reduction and two-mesh error estimate per accuracy setting
+(wall time and peak memory, each run in a fresh process), and a dispersion study's samples per second on the
+solid grain (modulus and density varied: one mesh, rescaled) against the slices'.
+
+    .venv/bin/python -m benchmarks.bench_grain
+
+(Model Exchange seconds per simulated second per law: ``benchmarks.bench_reduction``.)
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from benchmarks.bench_propellant import machine
+
+#: One accuracy run in a fresh process: prints {"seconds", "gigabytes", "dofs", "largest_estimate"}.
+RUN = """
+import json, resource, sys, time
+from modal_model import load_case
+from modal_model.coupled.grain_coupling import grain_reduction
+from response.threads import limit_native_threads
+limit_native_threads()
+case = load_case(sys.argv[1]).with_coupling_model("solid").with_grain_accuracy(float(sys.argv[2]))
+start = time.perf_counter()
+red = grain_reduction(case.system, 24)
+print(json.dumps({"seconds": time.perf_counter() - start, "dofs": red.fe.n_dofs,
+                  "gigabytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
+                  "largest_estimate": red.accuracy.largest}))
+"""
+#: (case, accuracy); the star at 3e-4 (128 226 unknowns, 3.3 min, 4.2 GB) is in scripts/validate_solid.py.
+SETTINGS = (("atlas-fire", 1e-3), ("atlas-fire", 1e-4), ("atlas-fire-star", 1e-3))
+REPEAT = 2
+SAMPLES = 16
+
+
+def accuracy_runs() -> None:
+    print(
+        "| case (bore) | accuracy | unknowns | time [s], min / median | peak memory [GB] | largest estimate |"
+    )
+    print("|---|---|---|---|---|---|")
+    for case, accuracy in SETTINGS:
+        runs = []
+        for _ in range(REPEAT):
+            done = subprocess.run(
+                [sys.executable, "-c", RUN, case, str(accuracy)], capture_output=True, text=True, check=True
+            )
+            runs.append(json.loads(done.stdout.strip().splitlines()[-1]))
+        seconds = [r["seconds"] for r in runs]
+        timing = f"{min(seconds):.1f} / {statistics.median(seconds):.1f}"
+        print(
+            f"| {case} | {accuracy:g} | {runs[0]['dofs']} | {timing} | "
+            f"{max(r['gigabytes'] for r in runs):.2f} | {runs[0]['largest_estimate']:.2e} |"
+        )
+
+
+def dispersion_rate(case: str, extra: list[str]) -> float:
+    """Samples per second of `lvtorsion dispersion` (elastic law, synchronous), the first build included."""
+    with tempfile.TemporaryDirectory() as tmp:
+        argv = [
+            str(Path(sys.executable).parent / "lvtorsion"),
+            "dispersion",
+            case,
+            *extra,
+            "--samples",
+            str(SAMPLES),
+            "--seed",
+            "1",
+            "--assumption",
+            "elastic",
+            "--scheduler",
+            "synchronous",
+            "--out",
+            str(Path(tmp) / "d"),
+            "--vary",
+            "propellant.shear_modulus=uniform(150 psi, 250 psi)",
+            "--vary",
+            "propellant.density=normal(0.0635 lb/in^3, 0.001 lb/in^3)",
+        ]
+        start = time.perf_counter()
+        subprocess.run(argv, capture_output=True, text=True, check=True)
+        return SAMPLES / (time.perf_counter() - start)
+
+
+def main() -> None:
+    print(machine())
+    accuracy_runs()
+    slices = [dispersion_rate("atlas-fire", []) for _ in range(REPEAT)]
+    solid = [dispersion_rate("atlas-fire-star", []) for _ in range(REPEAT)]
+    print(
+        f"\ndispersion, {SAMPLES} samples varying G and density (elastic, synchronous, cold start included): "
+        f"slices {max(slices):.2f} samples/s, solid star grain {max(solid):.2f} samples/s "
+        f"(best of {REPEAT}; ratio {max(slices) / max(solid):.2f})"
+    )
+
+
+if __name__ == "__main__":
+    main()
