@@ -59,16 +59,15 @@ def accuracy_runs() -> None:
         )
 
 
-def dispersion_rate(case: str, extra: list[str]) -> float:
-    """Samples per second of `lvtorsion dispersion` (elastic law, synchronous), the first build included."""
+def dispersion_seconds(case: str, samples: int) -> float:
+    """Wall seconds of `lvtorsion dispersion` (elastic law, synchronous, G and density varied)."""
     with tempfile.TemporaryDirectory() as tmp:
         argv = [
             str(Path(sys.executable).parent / "lvtorsion"),
             "dispersion",
             case,
-            *extra,
             "--samples",
-            str(SAMPLES),
+            str(samples),
             "--seed",
             "1",
             "--assumption",
@@ -84,19 +83,19 @@ def dispersion_rate(case: str, extra: list[str]) -> float:
         ]
         start = time.perf_counter()
         subprocess.run(argv, capture_output=True, text=True, check=True)
-        return SAMPLES / (time.perf_counter() - start)
+        return time.perf_counter() - start
 
 
 def main() -> None:
     print(machine())
     accuracy_runs()
-    slices = [dispersion_rate("atlas-fire", []) for _ in range(REPEAT)]
-    solid = [dispersion_rate("atlas-fire-star", []) for _ in range(REPEAT)]
-    print(
-        f"\ndispersion, {SAMPLES} samples varying G and density (elastic, synchronous, cold start included): "
-        f"slices {max(slices):.2f} samples/s, solid star grain {max(solid):.2f} samples/s "
-        f"(best of {REPEAT}; ratio {max(slices) / max(solid):.2f})"
-    )
+    print(f"\ndispersion varying G and density (elastic, synchronous; best of {REPEAT}): samples per second")
+    print("| grain | with the first build (8 samples) | warm (the next 16) |")
+    print("|---|---|---|")
+    for label, case in (("slices", "atlas-fire"), ("solid star", "atlas-fire-star")):
+        few = min(dispersion_seconds(case, 8) for _ in range(REPEAT))
+        more = min(dispersion_seconds(case, 8 + SAMPLES) for _ in range(REPEAT))
+        print(f"| {label} | {8 / few:.2f} | {SAMPLES / (more - few):.2f} |")
 
 
 if __name__ == "__main__":

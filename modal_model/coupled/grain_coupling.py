@@ -65,7 +65,7 @@ def _grain_bonds(
     """One bond per attachment station of the continuum grain, ψ = field @ z at the FE dofs: the twist of
     the bore against the bonded face at the station's x (zero for a grain rigid in shear), u_θ = r ψ there,
     and the bond torque from the vehicle's equilibrium at the station (`rows`: :func:`vehicle_rows`)."""
-    fe, grain, index = red.fe, system.grain(), system.vehicle.index
+    fe, grain, index = red.mesh, system.grain(), system.vehicle.index  # rows of the geometry alone
     lengths = tributary_lengths(grain, red.station_x)
     out = []
     for k, station in enumerate(red.stations):
@@ -122,15 +122,15 @@ def _continuum(
     grain_c = damping.for_law(law).grain(system, red.stiffness, n_s, omega)
     c = rows[1] @ vehicle + q.T @ grain_c @ q
     field = red.basis @ q
-    momentum = (red.fe.rigid_rotation() @ red.fe.mass) @ field  # the grain's angular momentum per ż
+    momentum = red.momentum_row @ field  # the grain's angular momentum per ż
     settings = {
         "basis": "fixed-interface",
         "coupling_model": system.coupling_model,
         "grain_modes": red.n_modes,
-        "grain_dofs": red.fe.n_dofs,
+        "grain_dofs": red.mesh.n_dofs,
         "vehicle_modes": n_v,
     } | (
-        {"solid": system.solid_settings().describe() | red.fe.settings | _accuracy(red)}
+        {"solid": system.solid_settings().describe() | red.mesh.settings | _accuracy(red)}
         if system.coupling_model == "solid"
         else {}
     )

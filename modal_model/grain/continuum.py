@@ -28,6 +28,7 @@ this module; the FE mesh never reaches a state-space model or an FMU.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 from dataclasses import dataclass, field
 
@@ -342,9 +343,13 @@ class GrainReduction:
         The fixed-interface modes' frequencies [rad/s].
     basis : numpy.ndarray
         (n_dofs, n_s + n_m): ψ = basis @ q over the FE degrees of freedom (for outputs and checks).
-    fe : GrainMesh
+    mesh : GrainMesh or SolidMesh
+        The FE model the reduction was built on (its material may be another grain's: :meth:`scaled`); what
+        depends on the geometry alone (rows, node sets) is read off it. :attr:`fe` is it for this grain.
     accuracy : modal_model.grain.solid_accuracy.GrainAccuracy or None
         The solid's torsional frequencies' estimated error (None: not estimated).
+    grain : Grain, SolidGrain or None
+        The grain this reduction is of where it is not the mesh's (None: the mesh's).
     """
 
     stations: tuple[str, ...]
@@ -354,8 +359,16 @@ class GrainReduction:
     shear: np.ndarray
     omega: np.ndarray
     basis: np.ndarray = field(repr=False)
-    fe: GrainMesh = field(repr=False)
+    mesh: GrainMesh = field(repr=False)
     accuracy: object = None
+    grain: object = None
+
+    @functools.cached_property
+    def fe(self):
+        """The FE model of this reduction's grain: the mesh, its matrices rescaled to the grain's material
+        on first use (most samples of a study never need them: their 160 MB of copies were a tenth of a
+        second a sample)."""
+        return self.mesh if self.grain is None else self.mesh.scaled(self.grain)
 
     @property
     def n_stations(self) -> int:
@@ -372,8 +385,8 @@ class GrainReduction:
         1/√δ; the reduced mass scales with δ, the stiffness with G (their modal rows and columns by 1/√δ
         too). Exact, not an approximation (tested
         against a rebuild): what lets a study that varies only the grain's material reuse one mesh."""
-        rho = grain.density / self.fe.grain.density
-        g = grain.shear_modulus / self.fe.grain.shear_modulus
+        rho = grain.density / self.mesh.grain.density
+        g = grain.shear_modulus / self.mesh.grain.shear_modulus
         d = np.ones(self.n_stations + self.n_modes)
         d[self.n_stations :] = 1.0 / np.sqrt(rho)  # q's modal part: the mass-normalized shapes rescale
 
@@ -388,12 +401,26 @@ class GrainReduction:
             reduced(self.shear, g),
             self.omega * np.sqrt(g / rho),
             self.basis * d[None, :],
-            self.fe.scaled(grain),
+            self.mesh,
             self.accuracy,
+            None if grain == self.mesh.grain else _same_geometry(self.mesh.grain, grain),
         )
 
     def with_accuracy(self, accuracy) -> GrainReduction:
         return dataclasses.replace(self, accuracy=accuracy)
+
+    @functools.cached_property
+    def momentum_row(self) -> np.ndarray:
+        """The grain's angular momentum per unit rate of its FE unknowns: the rigid rotation's row times the
+        mass (its unit-material row, kept in the mesh's geometry rows, times the density)."""
+        mesh = self.mesh
+        density = (self.grain or mesh.grain).density
+        rows = getattr(mesh, "geometry_rows", None)
+        if rows is None:
+            return mesh.rigid_rotation() @ mesh.mass * (density / mesh.grain.density)
+        if "momentum" not in rows:  # first for this geometry: per unit density
+            rows["momentum"] = (mesh.rigid_rotation() @ mesh.mass) / mesh.grain.density
+        return rows["momentum"] * density
 
 
 def craig_bampton(

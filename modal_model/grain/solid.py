@@ -396,6 +396,9 @@ class SolidMesh:
     sectors: int
     half_angle: float
     settings: dict = field(default_factory=dict)
+    #: Rows that depend on the geometry alone (:meth:`rotation_rows`), shared with the meshes :meth:`scaled`
+    #: makes: a study's samples of another material reuse them.
+    geometry_rows: dict = field(default_factory=dict, repr=False)
 
     @property
     def n_dofs(self) -> int:
@@ -449,7 +452,13 @@ class SolidMesh:
     def rotation_rows(self, x: float, radius: str | float) -> np.ndarray:
         """A row over w: the mean rotation u_θ / r over the nodes of the cross-section nearest x on the bore
         (`radius` "bore") or on the bonded face ("bonded"); at a radius [m], on the ray through a valley
-        (the mesh's last angle) at the node nearest it."""
+        (the mesh's last angle) at the node nearest it. Kept in :attr:`geometry_rows`."""
+        key = (round(float(x), 12), radius if isinstance(radius, str) else round(float(radius), 12))
+        if key not in self.geometry_rows:
+            self.geometry_rows[key] = self._rotation_rows(x, radius)
+        return self.geometry_rows[key]
+
+    def _rotation_rows(self, x: float, radius: str | float) -> np.ndarray:
         nodes = self._nodes
         planes = np.unique(np.round(nodes[0], 12))
         plane = planes[np.argmin(np.abs(planes - x))]

@@ -209,3 +209,25 @@ def test_tunable_refusals(capsys):
     ]:
         code, _, err = run(capsys, "statespace", "atlas-fire", "--assumption", "prony", *argv)
         assert code == 2 and message in err, err
+
+
+def test_the_reduction_band_is_an_option_and_in_the_record(capsys):
+    """--reduce-bandwidth in any frequency unit (Hz and rad/s read by kind), said in the JSON record with
+    the error inside and above it; refused where nothing is reduced or the unit is ambiguous."""
+    assert (
+        main(["statespace", "atlas-fire", "--assumption", "rigid", "--json", "--reduce-bandwidth", "500 Hz"])
+        == 0
+    )
+    record = json.loads(capsys.readouterr().out)["model"]["reduction"]
+    assert record["bandwidth_hz"] == pytest.approx(500.0) and record["bandwidth_rad_s"] == pytest.approx(
+        1000 * np.pi
+    )
+    assert (
+        record["max_measured_error_relative"] <= 1e-6 and "max_measured_error_above_band_relative" in record
+    )
+    for extra, fragment in (
+        (["--reduce-bandwidth", "50 1/s"], "cycles or radians"),
+        (["--reduce", "none", "--reduce-bandwidth", "auto"], "does not apply with --reduce none"),
+    ):
+        assert main(["statespace", "atlas-fire", "--assumption", "rigid", *extra]) == 2
+        assert fragment in capsys.readouterr().err
