@@ -36,7 +36,8 @@ print(json.dumps({"seconds": time.perf_counter() - start, "dofs": red.fe.n_dofs,
 #: (case, accuracy); the star at 3e-4 (128 226 unknowns, 3.3 min, 4.2 GB) is in scripts/validate_solid.py.
 SETTINGS = (("atlas-fire", 1e-3), ("atlas-fire", 1e-4), ("atlas-fire-star", 1e-3))
 REPEAT = 2
-SAMPLES = 16
+#: Samples after the first 8 for the warm rate: enough that they, not the start-up's noise, set the time.
+SAMPLES = 400
 
 
 def accuracy_runs() -> None:
@@ -90,7 +91,7 @@ def main() -> None:
     print(machine())
     accuracy_runs()
     print(f"\ndispersion varying G and density (elastic, synchronous; best of {REPEAT}): samples per second")
-    print("| grain | with the first build (8 samples) | warm (the next 16) |")
+    print(f"| grain | with the first build (8 samples) | warm (the next {SAMPLES}) |")
     print("|---|---|---|")
     for label, case in (("slices", "atlas-fire"), ("solid star", "atlas-fire-star")):
         few = min(dispersion_seconds(case, 8) for _ in range(REPEAT))

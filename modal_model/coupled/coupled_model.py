@@ -6,6 +6,7 @@ system's undamped modes. The kinds themselves: :mod:`modal_model.coupled.slices`
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -90,8 +91,9 @@ class CoupledModel:
         Row: the whole propellant's angular momentum (the torque through all the bonds is momentum · z̈);
         None: the slices' sum.
     grain : GrainReduction or None
-        The continuum grain's reduction, and `grain_field` (n_dofs, n): its rotation ψ = grain_field @ z
-        at every FE degree of freedom (for fields along the grain; the mesh stays here).
+        The continuum grain's reduction, and `grain_coordinates` Q (its coordinates q = Q z): the field
+        :attr:`grain_field` = basis Q over every FE degree of freedom follows on first use (for fields along
+        the grain; the mesh stays here).
     settings : dict
         What produced it (basis, numbers of modes).
     """
@@ -108,7 +110,15 @@ class CoupledModel:
     settings: dict = field(default_factory=dict)
     momentum: np.ndarray | None = None
     grain: GrainReduction | None = field(default=None, repr=False)
-    grain_field: np.ndarray | None = field(default=None, repr=False)
+    grain_coordinates: np.ndarray | None = field(default=None, repr=False)
+
+    @functools.cached_property
+    def grain_field(self) -> np.ndarray | None:
+        """(n_dofs, n): the grain's field ψ = grain_field @ z at every FE degree of freedom (formed when a
+        field is asked for: a study's samples read only rows of it, :func:`grain_rows`)."""
+        if self.grain is None or self.grain_coordinates is None:
+            return None
+        return self.grain.basis @ self.grain_coordinates
 
     @property
     def assumption(self) -> str:

@@ -60,11 +60,13 @@ def _accuracy(red: GrainReduction) -> dict:
 
 
 def _grain_bonds(
-    system: PropellantVehicle, red: GrainReduction, field: np.ndarray, rows: tuple, deformable: bool
+    system: PropellantVehicle, red: GrainReduction, q: np.ndarray, rows: tuple, deformable: bool
 ) -> tuple[BondedSlice, ...]:
-    """One bond per attachment station of the continuum grain, ψ = field @ z at the FE dofs: the twist of
-    the bore against the bonded face at the station's x (zero for a grain rigid in shear), u_θ = r ψ there,
-    and the bond torque from the vehicle's equilibrium at the station (`rows`: :func:`vehicle_rows`)."""
+    """One bond per attachment station of the continuum grain, its field ψ = basis @ q @ z at the FE dofs:
+    the twist of the bore against the bonded face at the station's x (zero for a grain rigid in shear),
+    u_θ = r ψ there, and the bond torque from the vehicle's equilibrium at the station (`rows`:
+    :func:`vehicle_rows`). Each row over the FE unknowns meets the basis first (a row of the reduced
+    coordinates), not the whole field."""
     fe, grain, index = red.mesh, system.grain(), system.vehicle.index  # rows of the geometry alone
     lengths = tributary_lengths(grain, red.station_x)
     out = []
@@ -72,20 +74,18 @@ def _grain_bonds(
         j = index[station]
         x_s = float(np.clip(red.station_x[k], 0.0, grain.length))
         bore = float(grain.bore(x_s))
-        twist = (fe.rotation_rows(x_s, "bore") - fe.rotation_rows(x_s, "bonded")) @ field
+        twist = ((fe.rotation_rows(x_s, "bore") - fe.rotation_rows(x_s, "bonded")) @ red.basis) @ q
         if not deformable:
             twist = np.zeros_like(twist)
         equivalent = HollowCylinder(grain.outer_radius, bore, lengths[k], grain.density, grain.shear_modulus)
 
         def deflection(r, x_s=x_s):
             r = np.atleast_1d(np.asarray(r, dtype=float))
-            return r[:, None] * np.array([fe.rotation_rows(x_s, float(ri)) @ field for ri in r])
+            return r[:, None] * np.array([(fe.rotation_rows(x_s, float(ri)) @ red.basis) @ q for ri in r])
 
         reaction = tuple(m[:, j] for m in rows)
         out.append(
-            BondedSlice(
-                station, equivalent, "outer", twist, np.zeros(field.shape[1]), deflection, red, reaction
-            )
+            BondedSlice(station, equivalent, "outer", twist, np.zeros(q.shape[1]), deflection, red, reaction)
         )
     return tuple(out)
 
@@ -121,8 +121,7 @@ def _continuum(
     stiffness = rows[2] @ vehicle + q.T @ grain_k @ q
     grain_c = damping.for_law(law).grain(system, red.stiffness, n_s, omega)
     c = rows[1] @ vehicle + q.T @ grain_c @ q
-    field = red.basis @ q
-    momentum = red.momentum_row @ field  # the grain's angular momentum per ż
+    momentum = (red.momentum_row @ red.basis) @ q  # the grain's angular momentum per ż
     settings = {
         "basis": "fixed-interface",
         "coupling_model": system.coupling_model,
@@ -142,12 +141,12 @@ def _continuum(
         damping=c,
         constraint=np.zeros((0, n)),
         vehicle=vehicle,
-        slices=_grain_bonds(system, red, field, rows, deformable=True),
+        slices=_grain_bonds(system, red, q, rows, deformable=True),
         relaxation=law_branches(system, law, q.T @ red.shear @ q),
         settings=settings,
         momentum=momentum,
         grain=red,
-        grain_field=field,
+        grain_coordinates=q,
     )
 
 
@@ -163,7 +162,8 @@ def _rigid_continuum(
     stations = t_v[[system.vehicle.index[s] for s in red.stations]]  # θ_s = rows · z
     m_ss = red.mass[:n_s, :n_s]
     rows = vehicle_rows(system, t_v, damping)
-    field = red.basis[:, :n_s] @ stations
+    # the grain turns rigidly with its stations: q is their rotations, its residual vectors at rest
+    q = np.vstack([stations, np.zeros((red.basis.shape[1] - n_s, stations.shape[1]))])
     settings = {
         "basis": "fixed-interface",
         "coupling_model": system.coupling_model,
@@ -178,11 +178,11 @@ def _rigid_continuum(
         damping=rows[1] @ t_v,
         constraint=stations[1:] - stations[0],  # every attachment station turns with the first
         vehicle=t_v,
-        slices=_grain_bonds(system, red, field, rows, deformable=False),
+        slices=_grain_bonds(system, red, q, rows, deformable=False),
         settings=settings,
         momentum=np.ones(n_s) @ m_ss @ stations,
         grain=red,
-        grain_field=field,
+        grain_coordinates=q,
     )
 
 
