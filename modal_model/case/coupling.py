@@ -91,7 +91,7 @@ SOLID = Table(
         Key("poisson_ratio", "ν of the propellant (nearly incompressible)", kind="number",
             default=f"{POISSON_RATIO}", allowed="(0, 0.5)"),
         Key("accuracy", "the relative error asked of the first ten torsional frequencies: picks the mesh, "
-            "estimated a posteriori from two meshes, refined until reached (docs/VALIDATION.md section 11)",
+            "estimated a posteriori from two meshes, refined until reached (docs/VALIDATION.md section 17)",
             kind="number", default=f"{ACCURACY:g}", allowed="1e-6 to 0.1"),
         Key("radial_elements", "mesh given outright: elements across the wall (no refinement)",
             kind="number", default="from the accuracy"),

@@ -35,10 +35,10 @@ REDUCTION = Table(
         ),
         Key(
             "bandwidth",
-            "modes above it whose static residualization costs the band at most half the tolerance are "
-            "replaced by their DC contribution, and the error is measured up to it (a frequency, in Hz or "
-            'rad/s); "auto": ten times the larger of the chug and the sweep\'s top; "none": the whole '
-            "response",
+            "modes above it that cost the band at most half the tolerance leave the model (truncate: "
+            "dropped; matchdc: their DC contribution kept), and the error is measured up to it (a frequency, "
+            'in Hz or rad/s); "auto": ten times the larger of the chug and the sweep\'s top; "none": the '
+            "whole response (docs/VALIDATION.md section 17)",
             "Hz",
             default='"auto"',
         ),
