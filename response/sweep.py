@@ -33,13 +33,12 @@ from modal_model import InputError
 from modal_model.coupled.poles import poles, system_frequencies
 from modal_model.statespace.model import TorsionStateSpace
 from modal_model.statespace.outputs import worst
+from modal_model.statespace.reduction import LIGHTLY_DAMPED, SWEEP_MODES, SWEEP_TOP
 
 from .frequency import output_response
 from .signals import Chug
 from .transient import modal_transient
 
-#: Damping ratio below which a system pole is a resonance the sweep covers.
-LIGHTLY_DAMPED = 0.3
 #: The lightest damping ratio the peak search resolves (an undamped model's peaks are infinite).
 SMALLEST_RATIO = 2e-3
 #: Rounds of halving the spacing around each output's best chug frequency.
@@ -106,16 +105,17 @@ def _lightly_damped_hz(model: TorsionStateSpace) -> np.ndarray:
     )
 
 
-def sweep_band(models: dict[str, TorsionStateSpace], modes: int = 6) -> tuple[float, float]:
-    """From half the lowest to 1.15 times the `modes`-th lightly damped elastic system frequency [Hz] over
-    the models."""
+def sweep_band(models: dict[str, TorsionStateSpace], modes: int = SWEEP_MODES) -> tuple[float, float]:
+    """From half the lowest to :data:`SWEEP_TOP` times the `modes`-th lightly damped elastic system
+    frequency [Hz] over the models (the rule the reduction's automatic bandwidth takes too, stated once in
+    :mod:`modal_model.statespace.reduction`)."""
     frequencies = [_lightly_damped_hz(m) for m in models.values()]
     frequencies = [f for f in frequencies if f.size]
     if not frequencies:
         raise InputError("sweep_band", "no lightly damped system mode to sweep over: give --sweep-band")
     lowest = min(f[0] for f in frequencies)
     highest = max(f[min(modes, f.size) - 1] for f in frequencies)
-    return 0.5 * lowest, 1.15 * highest
+    return 0.5 * lowest, SWEEP_TOP * highest
 
 
 @dataclass(frozen=True)

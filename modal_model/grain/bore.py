@@ -223,6 +223,11 @@ class Bore:
     def symmetry(self) -> int:
         return self.section.symmetry
 
+    @property
+    def circular(self) -> bool:
+        """A circle along the whole grain (no finocyl): its torsion field is axisymmetric."""
+        return isinstance(self.section, CircularBore) and self.outside_radius is None
+
     def radius_at(self, theta: np.ndarray, x: np.ndarray) -> np.ndarray:
         """r_b(θ, x) [m], θ and x broadcast."""
         inside = self.section.radius_at(theta)

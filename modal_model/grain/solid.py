@@ -42,13 +42,13 @@ import numpy as np
 from scipy import sparse
 
 from ..errors import InputError
-from .bore import Bore, CircularBore
+from .bore import Bore
 from .continuum import _axial_grid, _same_geometry, hat_functions
 from .solid_assembly import solid_matrices
 
 #: The mesh of level 1 (:func:`mesh_density`): elements across the wall, around a half-sector, and along
 #: the grain per wall thickness and radial element. From the measured convergence (docs/VALIDATION.md
-#: section 11): at level 1 the first ten torsional modes of the circular and the star bore are within
+#: section 17): at level 1 the first ten torsional modes of the circular and the star bore are within
 #: :data:`LEVEL_ERROR` of the converged ones, most of it the radial count's (a second radial harmonic is
 #: among them); the axial count (up to 8 axial half-waves) errs a third as much, the angular one (the star's
 #: half-sector) an eighth, so the angular count grows as ℓ^½ with the level ℓ, and a circle's torsion-class
@@ -61,7 +61,7 @@ AXIAL_PER_THICKNESS = 1.2
 #: the bore ((arc fraction)^1.6): the fillet is a notch the torsional field bends around. Without it the
 #: default mesh's tenth torsional frequency was 1.7e-3 high against CalculiX's converged star and the
 #: two-mesh estimate 7 times too small (slow, notch-limited convergence); the exponents were chosen
-#: against that reference among 1 to 2 (docs/VALIDATION.md section 11). A circle is not graded (it
+#: against that reference among 1 to 2 (docs/VALIDATION.md section 17). A circle is not graded (it
 #: measured worse).
 RADIAL_GRADING = 1.5
 ANGULAR_GRADING = 1.6
@@ -241,10 +241,7 @@ def _wall(grain: SolidGrain) -> float:
 def _grading(grain: SolidGrain) -> tuple[float, float]:
     """(radial, angular) grading of a bore with points: toward the bore and toward each point's fillet
     (:data:`RADIAL_GRADING`, :data:`ANGULAR_GRADING`); a circle's field is smooth: none."""
-    bore = grain.bore_shape
-    if isinstance(bore.section, CircularBore) and bore.outside_radius is None:
-        return 1.0, 1.0
-    return RADIAL_GRADING, ANGULAR_GRADING
+    return (1.0, 1.0) if grain.bore_shape.circular else (RADIAL_GRADING, ANGULAR_GRADING)
 
 
 def _axial(radial: int, length: float, wall: float) -> int:
@@ -261,7 +258,7 @@ def mesh_density(grain: SolidGrain, settings: SolidSettings, level: float | None
     if level is None:
         level = (LEVEL_ERROR / settings.accuracy) ** (1.0 / ORDER)
     bore = grain.bore_shape
-    circle = isinstance(bore.section, CircularBore) and bore.outside_radius is None
+    circle = bore.circular
     wall = _wall(grain)
     if settings.mesh_given:  # as given, the rest from level 1
         radial = settings.radial_elements or RADIAL_ELEMENTS
@@ -278,11 +275,12 @@ def mesh_density(grain: SolidGrain, settings: SolidSettings, level: float | None
     # without mirror planes is meshed whole, 8 times the count around
     dofs = 28 * radial * around * along * (1 if bore.symmetry else 8)
     if dofs > MAX_DOFS:
+        asked = "the mesh given" if settings.mesh_given else f"accuracy {settings.accuracy:g}"
         raise InputError(
-            "coupling.solid.accuracy",
-            f"{settings.accuracy:g} needs a mesh of {radial} x {around} x {along} elements, about {dofs:,} "
-            f"unknowns: more than the {MAX_DOFS:,} this machine's solver takes (docs/VALIDATION.md section "
-            "11 gives the cost per accuracy); ask for less",
+            "coupling.solid" if settings.mesh_given else "coupling.solid.accuracy",
+            f"{asked} needs {radial} x {around} x {along} elements, about {dofs:,} unknowns: more than the "
+            f"{MAX_DOFS:,} this machine's solver takes (docs/VALIDATION.md section 17 gives the cost per "
+            "accuracy); ask for less",
         )
     return density
 

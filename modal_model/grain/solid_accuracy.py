@@ -34,7 +34,7 @@ TORSIONAL_MODES = 10
 ROUNDS = 2
 #: The accuracy counts as reached where the estimate is this many times below it: against the exact modes
 #: of a circular bore the true errors were 1.04 to 1.27 times the estimate, against CalculiX's converged
-#: star 1.0 to 1.9 times (the fillet's notch slows the convergence below h⁴ at these meshes).
+#: star 0.96 to 1.9 times (the fillet's notch slows the convergence below h⁴ at these meshes).
 SAFETY = 1.5
 #: A refinement aims this much below the accuracy asked.
 MARGIN = 0.8

@@ -11,7 +11,7 @@ import numpy as np
 from .solid import SolidMesh
 
 #: A mode's character: the share of its kinetic energy in one displacement direction that names it. 0.9:
-#: on the star's converged shapes (docs/VALIDATION.md section 11) its first ten torsional modes hold 0.97 or
+#: on the star's converged shapes (docs/VALIDATION.md section 17) its first ten torsional modes hold 0.97 or
 #: more in e_θ, and a mode holding 0.89 has a tenth of its energy in warping and breathing: "other".
 CHARACTER_SHARE = 0.9
 #: The directions of :func:`energy_shares`, and the character each names.

@@ -68,13 +68,14 @@ METHODS = {
 GRID_POINTS = 1500
 #: The automatic bandwidth: this times the larger of the chug's frequency and the sweep's top.
 BANDWIDTH_FACTOR = 10.0
-#: The sweep's top (as the comparison's default sweep band): this times the sixth lightly damped elastic
-#: system frequency (ζ below :data:`LIGHTLY_DAMPED`).
+#: The sweep's top (the comparison's default sweep band, :func:`response.sweep.sweep_band`, takes these
+#: too): this times the sixth lightly damped elastic system frequency (ζ below :data:`LIGHTLY_DAMPED`: a
+#: resonance the chug can tune to; a nearly critically damped Prony pole is a relaxation).
 SWEEP_TOP = 1.15
 SWEEP_MODES = 6
 LIGHTLY_DAMPED = 0.3
-#: The share of the tolerance the residualized modes may spend inside the band (the rest: the balanced
-#: truncation's).
+#: The share of the tolerance the modes taken out above the band may spend inside it (the rest: the
+#: balanced truncation's).
 RESIDUAL_SHARE = 0.5
 
 
@@ -94,8 +95,9 @@ class Reduction:
         gets a small direct feedthrough from the residualized fast states: an algebraic loop with any
         controller that feeds through).
     bandwidth : float, "auto" or None
-        [rad/s]: modes above it residualized statically and the error measured up to it (module
-        docstring, 5); "auto": :func:`auto_bandwidth`; None: the whole response, every mode a candidate.
+        [rad/s]: modes above it that cost the band little leave the model (dropped by ``truncate``,
+        residualized statically by ``matchdc``) and the error is measured up to it (module docstring, 5);
+        "auto": :func:`auto_bandwidth`; None: the whole response, every mode a candidate.
     """
 
     tolerance: float | None = DEFAULT_TOLERANCE
@@ -258,8 +260,8 @@ class Reduced:
         Measured error per output, relative to its peak gain (inside the band where there is one).
     bandwidth : float or None
         [rad/s]; None: the whole response.
-    residualized : int
-        States of modes above the band replaced by their DC contribution.
+    removed : int
+        States of modes above the band taken out before the balanced reduction (:func:`band_limited`).
     errors_above : numpy.ndarray or None
         Measured error per output above the band (up to twice the fastest pole), relative to the same peak.
     """
@@ -270,7 +272,7 @@ class Reduced:
     bound: float
     errors: np.ndarray
     bandwidth: float | None = None
-    residualized: int = 0
+    removed: int = 0
     errors_above: np.ndarray | None = None
 
 
@@ -368,7 +370,7 @@ def reduce_elastic(realization: ModalRealization, reduction: Reduction, *, state
     removed = 0
     if bandwidth is not None:
         budget = RESIDUAL_SHARE * (reduction.tolerance or DEFAULT_TOLERANCE)
-        kept = residualized(realization, bandwidth, scale, budget, static=reduction.method == "matchdc")
+        kept = band_limited(realization, bandwidth, scale, budget, static=reduction.method == "matchdc")
         removed = realization.a.shape[0] - kept.a.shape[0]
         realization = kept
     target = full * scale[None, :, None]
@@ -425,7 +427,7 @@ def reduce_elastic(realization: ModalRealization, reduction: Reduction, *, state
     return Reduced(system, r, hankel, float(2.0 * hankel[r:].sum()), errors, bandwidth, removed, errors_above)
 
 
-def residualized(
+def band_limited(
     realization: ModalRealization, bandwidth: float, scale: np.ndarray, budget: float, *, static: bool = True
 ) -> ModalRealization:
     """`realization` without the modes above `bandwidth` [rad/s] that cost the band least (module
@@ -549,7 +551,10 @@ def _reduce(model, reduction: Reduction, chug_hz: float | None):
         record |= {
             "bandwidth_rad_s": result.bandwidth,
             "bandwidth_hz": result.bandwidth / (2.0 * np.pi),
-            "residualized_states": result.residualized,
+            "states_removed_above_band": result.removed,
+            "removed_how": "residualized statically (DC kept)"
+            if reduction.method == "matchdc"
+            else "dropped",
             "error_inside_band": "measured_error_relative (DC to the bandwidth, against the full model)",
             "bound_covers": "the balanced truncation of the modes inside the band only",
             "max_measured_error_above_band_relative": (

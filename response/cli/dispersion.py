@@ -98,7 +98,7 @@ def register(p) -> None:
 
 
 #: Options of the state-space commands a study does not take: its route decides the reduction.
-_ROUTED = ("reduce", "states", "reduce_method")
+_ROUTED = ("reduce", "states", "reduce_method", "reduce_bandwidth")
 
 
 def run(args) -> int:

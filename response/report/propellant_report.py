@@ -128,7 +128,6 @@ def grain_modes(case: Case, assumption: str, n_modes: int) -> GrainModes:
     (the continuum's or the solid's, as the case's coupling model says). The solid's are its reduction's
     (the same mesh, cache and error estimate as the coupled model's)."""
     from modal_model.coupled.grain_coupling import grain_reduction
-    from modal_model.grain.bore import CircularBore
     from modal_model.grain.continuum import fixed_face_modes, grain_mesh, mode_labels
     from modal_model.grain.solid_fields import energy_shares, mode_characters
 
@@ -143,8 +142,7 @@ def grain_modes(case: Case, assumption: str, n_modes: int) -> GrainModes:
         omega = red.omega[:n_modes]
         shapes = red.basis[:, red.n_stations : red.n_stations + n_modes]
         shares, characters = energy_shares(fe, shapes), mode_characters(fe, shapes)
-        circle = isinstance(settings.bore.section, CircularBore) and settings.bore.outside_radius is None
-        labels = _circle_labels(system, omega, characters) if circle else [None] * len(omega)
+        labels = _circle_labels(system, omega, characters) if settings.bore.circular else [None] * len(omega)
         symmetry = _symmetry_class(fe)
     else:
         fe = grain_mesh(grain, breaks=system.grain_station_x())

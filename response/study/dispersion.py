@@ -444,7 +444,7 @@ def _grain_mesh_note(case: Case, varied) -> str | None:
     system = case.system
     if system is None or system.coupling_model == "slices":
         return None
-    rebuilt = grain_geometry_fields(case, varied)
+    rebuilt = grain_geometry_fields(varied)
     if rebuilt:
         return f"meshed again for every sample: {', '.join(rebuilt)} change the grain's geometry"
     return "one mesh for every sample, its modes rescaled to each sample's modulus and density (exact)"

@@ -228,10 +228,6 @@ GRAIN_GEOMETRY = ("coupling.", "propellant.outer_radius", "propellant.inner_radi
                   "vehicle.stations")  # fmt: skip
 
 
-def grain_geometry_fields(case, variations) -> tuple[str, ...]:
-    """The varied fields that change the grain's mesh, for a case whose grain is one body (continuum or
-    solid; () for the slices, which have no mesh)."""
-    system = case.system
-    if system is None or system.coupling_model == "slices":
-        return ()
+def grain_geometry_fields(variations) -> tuple[str, ...]:
+    """The varied fields that change a continuum or solid grain's mesh."""
     return tuple(v.field for v in variations if v.field.startswith(GRAIN_GEOMETRY))

@@ -18,10 +18,10 @@ from modal_model.statespace.dynamic_stiffness import exact_response
 from modal_model.statespace.reduction import (
     Reduction,
     auto_bandwidth,
+    band_limited,
     frequency_grid,
     modal_realization,
     reduce_elastic,
-    residualized,
 )
 from tests.helpers import CHAIN, full_model
 
@@ -214,7 +214,7 @@ def test_modes_far_above_the_band_leave_the_states():
     assert band == pytest.approx(auto_bandwidth(np.linalg.eigvals(np.asarray(full.ss.A)), 40.0))
     light = sorted(p.omega_n for p in poles(full) if p.kind == "oscillatory" and p.damping_ratio < 0.3)
     assert band == pytest.approx(10 * 1.15 * light[5])  # ten times the sweep's top (above the chug's)
-    assert record["residualized_states"] > 0 and record["max_measured_error_above_band_relative"] > 0
+    assert record["states_removed_above_band"] > 0 and record["max_measured_error_above_band_relative"] > 0
     fastest = [np.abs(np.linalg.eigvals(np.asarray(m.ss.A))).max() for m in (full, reduced)]
     assert fastest[1] < 0.5 * fastest[0] and fastest[1] < 1.5 * band
     np.testing.assert_array_equal(np.asarray(reduced.ss.D), np.asarray(full.ss.D))
@@ -235,8 +235,8 @@ def test_a_static_residualization_keeps_every_dc_gain():
     omega = frequency_grid(realization.poles)
     inside = omega[omega <= band]
     scale = 1.0 / np.abs(realization.response(inside)).max(axis=(0, 2))
-    kept = residualized(realization, band, scale, 5e-7)
-    dropped = residualized(realization, band, scale, 5e-7, static=False)
+    kept = band_limited(realization, band, scale, 5e-7)
+    dropped = band_limited(realization, band, scale, 5e-7, static=False)
     assert kept.a.shape[0] <= dropped.a.shape[0] < realization.a.shape[0]  # static residuals cost less
     dc_full, dc_kept = realization.response(np.zeros(1)), kept.response(np.zeros(1))
     np.testing.assert_allclose(dc_kept, dc_full, rtol=1e-9, atol=1e-12 * np.abs(dc_full).max())
@@ -244,7 +244,7 @@ def test_a_static_residualization_keeps_every_dc_gain():
         error = np.abs(smaller.response(inside) - realization.response(inside)).max(axis=(0, 2)) * scale
         assert error.max() <= 5e-7 * (1 + 1e-9)
     model = statespace(ATLAS, "elastic", ModelOptions(reduction=Reduction(method="matchdc")))
-    assert model.settings["reduction"]["residualized_states"] > 0
+    assert model.settings["reduction"]["states_removed_above_band"] > 0
 
 
 def test_a_bandwidth_given_or_none():

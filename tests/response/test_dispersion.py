@@ -317,3 +317,26 @@ def test_a_law_without_a_temperature_builds_its_model_once_in_a_temperature_stud
     samples._MODELS.clear()
     rebuilt = dispersion.run_study(dataclasses.replace(study, ignored={}), "synchronous")
     assert np.array_equal(rebuilt.values("elastic", "propellant_interface_shear_stress"), elastic)
+
+
+def test_a_study_says_what_it_does_with_the_grain_s_mesh():
+    """A continuum grain: one mesh for samples that vary its material, a new one per sample where a varied
+    field shapes it (said in the study and its route record); the slices have no mesh to speak of."""
+    from response.study import dispersion
+
+    grain = load_case("atlas-fire").with_coupling_model("continuum")
+    material = dispersion.make_study(
+        grain, ["propellant.shear_modulus=uniform(150 psi, 250 psi)"], samples=2, seed=1,
+        assumptions=["elastic"], check=0,
+    )  # fmt: skip
+    assert material.grain.startswith("one mesh")
+    shape = dispersion.make_study(
+        grain, ["propellant.outer_radius=normal(14.85 in, 0.01 in)"], samples=2, seed=1,
+        assumptions=["elastic"], check=0,
+    )  # fmt: skip
+    assert shape.grain.startswith("meshed again") and "propellant.outer_radius" in shape.grain
+    slices = dispersion.make_study(
+        load_case("atlas-fire"), ["propellant.shear_modulus=uniform(150 psi, 250 psi)"], samples=2, seed=1,
+        assumptions=["elastic"], check=0,
+    )  # fmt: skip
+    assert slices.grain is None

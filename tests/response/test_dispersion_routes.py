@@ -95,6 +95,7 @@ def test_the_exact_route_checks_nothing_and_runs_the_full_model(tmp_path):
         (["--reduce", "1e-3"], "--reduce: a study reduces each sample by its own route"),
         (["--states", "20"], "--states: a study reduces each sample by its own route"),
         (["--reduce-method", "matchdc"], "--reduce-method: a study reduces"),
+        (["--reduce-bandwidth", "500 Hz"], "--reduce-bandwidth: a study reduces"),
         (["--resume"], "holds no saved study"),
     ],
 )
