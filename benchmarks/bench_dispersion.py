@@ -42,7 +42,7 @@ def _fastest(work, repeats: int = 3) -> tuple[float, object]:
 
 def sample_breakdown(case) -> str:
     """One sample's cost per assumption (least of 3): the full model, each route's set-up and transient."""
-    from modal_model.models import FULL, statespace
+    from modal_model.models import FULL, torsion_model
     from modal_model.statespace.projection import interpolation_points, krylov_reduce
     from response.lifted import LiftedTransient
     from response.signals import Chug
@@ -52,7 +52,7 @@ def sample_breakdown(case) -> str:
     parts = []
     with one_thread():
         for assumption in case.assumptions():
-            t_model, full = _fastest(lambda a=assumption: statespace(case, a, FULL))
+            t_model, full = _fastest(lambda a=assumption: torsion_model(case, a, FULL))
             t_eig, exact = _fastest(lambda m=full: modal_transient(m))
             t_run, _ = _fastest(lambda e=exact: e.simulate(torque, 5e-4))
             points = interpolation_points(full)

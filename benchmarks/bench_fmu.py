@@ -20,7 +20,7 @@ import numpy as np
 from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from modal_model.models import FULL, statespace
+from modal_model.models import FULL, torsion_model
 from tests.fmu_build.libcosim import compile_c_host, unpack_for_c_host
 
 STEPS = 100_000
@@ -140,7 +140,7 @@ def build(model, path: Path, backend: str, **options) -> Path:
 def main() -> None:
     print(machine())
     case = load_case("atlas-fire")
-    outputs = list(statespace(case, "rigid", FULL).output_units)
+    outputs = list(torsion_model(case, "rigid", FULL).output_units)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         noop = noop_fmu(folder, outputs)
@@ -151,7 +151,7 @@ def main() -> None:
         python_cost = {}
         for backend in ("pythonfmu", "native"):
             for assumption in case.assumptions():
-                model = statespace(case, assumption, FULL)
+                model = torsion_model(case, assumption, FULL)
 
                 path = build(model, folder / f"{assumption}-{backend}.fmu", backend)
                 f, c = fmpy_cost(path, outputs), libcosim_cost(path)

@@ -17,7 +17,7 @@ import numpy as np
 from benchmarks.bench_propellant import machine
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from modal_model.models import FULL, ModelOptions, statespace
+from modal_model.models import FULL, ModelOptions, torsion_model
 from modal_model.statespace.reduction import Reduction
 from response.signals import Chug
 from response.threads import one_thread
@@ -64,9 +64,9 @@ def main() -> None:
         for assumption in case.assumptions():
             with one_thread():
                 start = time.perf_counter()
-                full = statespace(case, assumption, FULL)
+                full = torsion_model(case, assumption, FULL)
                 built = time.perf_counter()
-                reduced = statespace(case, assumption, ModelOptions())
+                reduced = torsion_model(case, assumption, ModelOptions())
                 seconds = (time.perf_counter() - built) - (built - start)  # the reduction's own time
                 y_full = full.stepper().simulate(torque, 5e-4)
                 y_red = reduced.stepper().simulate(torque, 5e-4)
@@ -76,7 +76,7 @@ def main() -> None:
             record = reduced.settings["reduction"]
             fastest = [np.abs(np.linalg.eigvals(np.asarray(m.ss.A))).max() for m in (full, reduced)]
             outputs = list(full.output_units)
-            coarse = statespace(case, assumption, ModelOptions(reduction=Reduction(tolerance=1e-4)))
+            coarse = torsion_model(case, assumption, ModelOptions(reduction=Reduction(tolerance=1e-4)))
             costs = [
                 model_exchange_cost(
                     build_fmu(m, Path(tmp) / f"{assumption}-{k}.fmu", backend="native"), outputs

@@ -12,7 +12,7 @@ from benchmarks.bench_propellant import best_of, machine
 from modal_model import load_case
 from modal_model.coupled.assembly import assemble
 from modal_model.coupled.coupling import couple
-from modal_model.models import FULL, statespace
+from modal_model.models import FULL, torsion_model
 
 
 def main() -> None:
@@ -47,8 +47,8 @@ def main() -> None:
     )
     for a in ("elastic", "prony"):
         slices, grain = (
-            statespace(case, a, FULL).ss.nstates,
-            statespace(continuum, a, FULL).ss.nstates,
+            torsion_model(case, a, FULL).ss.nstates,
+            torsion_model(continuum, a, FULL).ss.nstates,
         )
         print(f"  state-space states, {a:8s}: slices {slices}, continuum {grain}")
     star = load_case("atlas-fire-star")
@@ -62,7 +62,7 @@ def main() -> None:
         f"{fe.sectors} half-sectors), {coupled.grain.n_modes} grain modes"
     )
     for a in ("elastic", "prony"):
-        full, reduced = statespace(star, a, FULL).nstates, statespace(star, a).nstates
+        full, reduced = torsion_model(star, a, FULL).nstates, torsion_model(star, a).nstates
         print(f"  state-space states, {a:8s}: full {full}, reduced {reduced}")
 
 

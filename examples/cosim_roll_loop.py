@@ -30,7 +30,7 @@ from roll_autopilot import ACTUATOR_LAG_S, PORTS, autopilot, rigid_inertia
 
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from modal_model.models import statespace
+from modal_model.models import torsion_model
 
 STEP = 1e-3  # master step [s]
 DURATION = 0.6  # [s]
@@ -134,7 +134,7 @@ def main(argv=None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     case = load_case("atlas-fire").with_ports(*PORTS)
-    model = statespace(case, "elastic")
+    model = torsion_model(case, "elastic")
     controller = autopilot(rigid_inertia(model), 2.0)
     kp, kd = (-float(np.asarray(controller.B)[0, j]) * ACTUATOR_LAG_S for j in (0, 1))
     plant = build_fmu(model, out / "torsion.fmu", backend="native")

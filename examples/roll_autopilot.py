@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from modal_model import load_case
-from modal_model.models import statespace
+from modal_model.models import torsion_model
 from response.frequency import output_response
 
 PORTS = (["roll_control_torque=1"], ["gyro_angle=angle:19", "gyro_rate=rate:19"])
@@ -87,7 +87,7 @@ def main(argv=None) -> int:
     print(f"{'propellant':14s} {'stable':>6s} {'PM deg':>7s} {'at Hz':>6s} {'GM dB':>7s} {'at Hz':>6s}"
           f"  first torsion mode, closed loop")  # fmt: skip
     for assumption in case.assumptions():
-        model = statespace(case, assumption)
+        model = torsion_model(case, assumption)
         controller = autopilot(rigid_inertia(model), args.crossover_hz)
         closed = control.interconnect(
             [model.ss, controller],

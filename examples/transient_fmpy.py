@@ -23,7 +23,7 @@ from fmpy.fmi2 import FMU2Slave
 
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from modal_model.models import statespace
+from modal_model.models import torsion_model
 from response.signals import Chug
 
 OUTPUT = "propellant_interface_shear_stress_36"  # the bond of the slice at station 36
@@ -63,7 +63,7 @@ def main() -> None:
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     case = load_case("atlas-fire")
-    model = statespace(case, "prony")
+    model = torsion_model(case, "prony")
     path = build_fmu(model, args.out / "atlas_fire_prony.fmu",
                      backend="native")  # fmt: skip
     chug, duration = Chug(frequency=40.0, amplitude=1.0e4), 1.0

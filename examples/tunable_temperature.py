@@ -16,7 +16,7 @@ import numpy as np
 
 from fmu_build.builder import build_fmu
 from modal_model import load_case
-from modal_model.models import full_statespace
+from modal_model.models import full_torsion_model
 from modal_model.tunable import parametric_model
 from response.signals import Chug
 
@@ -35,7 +35,7 @@ def chug_history(case) -> tuple[np.ndarray, np.ndarray, float]:
 
 def full_peaks(case, temperature_k: float, torque: np.ndarray, step: float) -> dict[str, float]:
     """Peak |y| of the full (unreduced) model built at `temperature_k`, stepped exactly."""
-    full = full_statespace(case.with_temperature(temperature_k), "prony")
+    full = full_torsion_model(case.with_temperature(temperature_k), "prony")
     y = full.stepper().simulate(torque, step)
     names = list(full.output_units)
     return {n: float(np.abs(y[:, names.index(n)]).max()) for n in OUTPUTS}

@@ -46,7 +46,16 @@ def check_request(backend: str, fmi_version: int) -> None:
 
 def fmu_file_name(model: TorsionStateSpace) -> str:
     """The default file name: the model identifier and a tag for each setting that changes the answer away
-    from the case's defaults (temperature, coupling model, basis, rigid roll, reduction, undamped)."""
+    from the case's defaults (temperature, coupling model, basis, rigid roll, reduction, undamped).
+
+    Parameters
+    ----------
+    model : TorsionStateSpace
+
+    Returns
+    -------
+    str
+    """
     settings = model.settings
     tags = []
     temperature = settings.get("temperature_k")
@@ -81,7 +90,7 @@ def build_fmu(
     Parameters
     ----------
     model : TorsionStateSpace or TunableStateSpace
-        From :func:`modal_model.models.statespace`; it names its case and attachment station. A
+        From :func:`modal_model.models.torsion_model`; it names its case and attachment station. A
         :class:`~modal_model.statespace.parametric.TunableStateSpace` (e.g.
         :meth:`~modal_model.statespace.parametric.TemperatureModel.tunable`) gives an FMU whose parameters
         (FMI ``causality="parameter"``, ``variability="fixed"``) are set before initialization ends.
@@ -138,7 +147,18 @@ def build_fmu(
 
 def read_provenance(path: str | Path) -> dict:
     """The provenance an lvtorsion FMU carries (:data:`~fmu_build.model_description.PROVENANCE_FILE`), or
-    InputError for a file that is not one."""
+    InputError for a file that is not one.
+
+    Parameters
+    ----------
+    path : str or Path
+        An FMU lvtorsion wrote.
+
+    Returns
+    -------
+    dict
+        The model's record, the builder's settings and versions.
+    """
     path = Path(path)
     try:
         with zipfile.ZipFile(path) as fmu:

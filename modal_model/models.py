@@ -5,6 +5,7 @@ builds a case's model for one propellant law with them (full, then reduced as th
 from __future__ import annotations
 
 import dataclasses
+import numbers
 from dataclasses import dataclass
 
 from .case import Case
@@ -18,7 +19,8 @@ from .statespace.reduction import NONE, Reduction, reduce_model
 
 @dataclass(frozen=True, kw_only=True)
 class ModelOptions:
-    """How a command builds a case's models; None means the case's own setting.
+    """How a command builds a case's models; None means the case's own setting (the command line's
+    model options, docs/PYTHON.md has the table).
 
     Attributes
     ----------
@@ -28,9 +30,10 @@ class ModelOptions:
     rigid_roll : {"keep", "exclude"}
     undamped : bool
         Every damping zero (the report's undamped system).
-    reduction : Reduction or None
-        None: the case's ``[reduction]`` (default: tolerance 1e-6), which an undamped model, having no
-        finite Gramians, skips (the record says so); given explicitly it must apply.
+    reduction : Reduction, float, "none" or None
+        A tolerance is ``Reduction(tolerance=...)``, "none" the full model; None: the case's
+        ``[reduction]`` (default: tolerance 1e-6), which an undamped model, having no finite Gramians,
+        skips (the record says so); given explicitly it must apply.
     section_torques : bool
         The torque of every vehicle section among the outputs (:mod:`modal_model.statespace.sections`).
     attachment : str or None
@@ -47,6 +50,13 @@ class ModelOptions:
     attachment: str | None = None
 
     def __post_init__(self) -> None:
+        r = self.reduction
+        if isinstance(r, str) and r.strip().lower() == "none":
+            object.__setattr__(self, "reduction", NONE)
+        elif isinstance(r, numbers.Real) and not isinstance(r, bool):
+            object.__setattr__(self, "reduction", Reduction(tolerance=float(r)))
+        elif r is not None and not isinstance(r, Reduction):
+            raise InputError("reduction", f'must be a Reduction, a tolerance in (0, 1) or "none"; got {r!r}')
         if self.rigid_roll not in RIGID_ROLL:
             raise InputError("rigid_roll", f"must be one of {', '.join(RIGID_ROLL)}; got {self.rigid_roll!r}")
 
@@ -89,8 +99,26 @@ class ModelOptions:
 FULL = ModelOptions(reduction=NONE)
 
 
-def full_statespace(case: Case, assumption: str, options: ModelOptions = FULL) -> TorsionStateSpace:
-    """The case's full (modal, unreduced) model for one propellant law."""
+def full_torsion_model(case: Case, assumption: str, options: ModelOptions | None = None) -> TorsionStateSpace:
+    """The case's full (modal, unreduced) model for one propellant law.
+
+    Parameters
+    ----------
+    case : Case
+    assumption : str
+        The propellant law: one of ``case.assumptions()`` (elastic, viscoelastic, prony, rigid).
+    options : ModelOptions, optional
+        How it is built; its reduction does not act here.
+
+    Returns
+    -------
+    TorsionStateSpace
+    """
+    options = FULL if options is None else options
+    if not isinstance(case, Case):
+        raise InputError("case", f"must be a Case (load_case of a name or a file); got {case!r}")
+    if not isinstance(options, ModelOptions):
+        raise InputError("options", f"must be a ModelOptions; got {options!r}")
     return to_statespace(
         case.require_system(),
         assumption,
@@ -104,13 +132,29 @@ def full_statespace(case: Case, assumption: str, options: ModelOptions = FULL) -
     )
 
 
-def statespace(case: Case, assumption: str, options: ModelOptions | None = None) -> TorsionStateSpace:
-    """The case's model for one propellant law: full, then reduced (module docstring).
+def torsion_model(case: Case, assumption: str, options: ModelOptions | None = None) -> TorsionStateSpace:
+    """The case's model for one propellant law, as every command builds it: the full model, then reduced as
+    the options or the case's ``[reduction]`` say. Its settings record what produced it, temperature and
+    undamped included.
 
-    Its settings record what produced it, temperature and undamped included.
+    Parameters
+    ----------
+    case : Case
+        :func:`~modal_model.case.load_case` of a built-in name or a file, changed by its ``with_*`` methods.
+    assumption : str
+        The propellant law: one of ``case.assumptions()`` (elastic, viscoelastic, prony, rigid).
+    options : ModelOptions, optional
+        What the command line's model options set (None: the case's settings); reduced by the case's
+        ``[reduction]`` (default: balanced truncation to 1e-6 of every output's peak gain) unless
+        ``ModelOptions(reduction="none")``.
+
+    Returns
+    -------
+    TorsionStateSpace
+        ``.ss`` is its ``control.StateSpace``; ``.record()`` what produced it.
     """
     options = ModelOptions() if options is None else options
-    full = full_statespace(case, assumption, options)
+    full = full_torsion_model(case, assumption, options)
     extra = {"undamped": options.undamped}
     if full.law.temperature_dependent and case.temperature is not None:
         extra["temperature_k"] = case.temperature
@@ -133,5 +177,17 @@ def _with_settings(model: TorsionStateSpace, extra: dict) -> TorsionStateSpace:
 
 
 def case_models(case: Case, options: ModelOptions | None = None) -> dict[str, TorsionStateSpace]:
-    """Assumption -> model, for every propellant law the case has data for."""
-    return {a: statespace(case, a, options) for a in case.assumptions()}
+    """Assumption -> model, for every propellant law the case has data for.
+
+    Parameters
+    ----------
+    case : Case
+    options : ModelOptions, optional
+        As :func:`torsion_model`'s.
+
+    Returns
+    -------
+    dict
+        Law name -> :class:`~modal_model.statespace.model.TorsionStateSpace`.
+    """
+    return {a: torsion_model(case, a, options) for a in case.assumptions()}

@@ -13,7 +13,7 @@ import numpy as np
 from .case import Case
 from .coupled.damping import ModalRatio
 from .errors import InputError
-from .models import FULL, full_statespace
+from .models import FULL, full_torsion_model
 from .statespace.parametric import RANGE_SLACK, ParametricModel, TunableParameter, train
 
 
@@ -118,6 +118,26 @@ def parametric_model(
     the parameter's unit; names of :data:`KNOBS`), its start values the case's
     (:func:`modal_model.statespace.parametric.train` says how it is trained and measured).
 
+    Parameters
+    ----------
+    case : Case
+    assumption : str
+        The propellant law.
+    ranges : mapping
+        Parameter name -> (low, high): ``temperature`` (numbers in K, or with units: ``("-40 degC",
+        "60 degC")``), ``vehicle_damping_ratio``, ``propellant_damping_ratio`` (numbers, or ``"2 %"``).
+    tolerance : float, optional
+        The error asked of the model at held-out points, relative to each output's peak.
+    training, held_out : int, optional
+        Training candidates and held-out check points.
+    options : ModelOptions, optional
+        How each full model is built.
+
+    Returns
+    -------
+    ParametricModel
+        Its ``tunable`` goes to :func:`fmu_build.build_fmu`.
+
     Raises
     ------
     InputError
@@ -136,7 +156,7 @@ def parametric_model(
         sample = case
         for knob, value in zip(knobs, point, strict=True):
             sample = knob.apply(sample, value)
-        return full_statespace(sample, assumption, options)
+        return full_torsion_model(sample, assumption, options)
 
     parameters = [k.parameter(case, *ranges[k.name], k.start(case)) for k in knobs]
     return train(full, parameters, tolerance=tolerance, training=training, held_out=held_out)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import csv
 import functools
 import math
+import numbers
 import re
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -159,7 +160,7 @@ def require_finite(value: float, field: str, *, positive: bool = True, minimum: 
     """Check a plain number (already SI) and return it as float."""
     if type(value) is float and 0.0 < value < math.inf and (minimum is None or value >= minimum):
         return value  # the common case, without the checks' cost (a study builds thousands of stations)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise InputError(field, f"must be a number; got {value!r}")
     number = float(value)
     if not math.isfinite(number):
@@ -202,6 +203,58 @@ def number_and_unit(text: object) -> pint.Quantity:
     if not match:
         raise ValueError(f"not a number followed by a unit: {text!r}")
     return registry().Quantity(float(match.group(1)), match.group(2) or "dimensionless")
+
+
+def quantity_in(value: object, unit: str, field: str, *, positive: bool = True) -> float:
+    """A value as a script or the command line gives it, in `unit` (SI).
+
+    Parameters
+    ----------
+    value : float, str or pint.Quantity
+        A number (taken in `unit`), a string with units (``"40 Hz"``, ``"10 kN*m"``; a bare number string is
+        in `unit`, as on the command line), or a pint quantity of `unit`'s dimension. Frequencies convert by
+        kind (module docstring): ``"251.3 rad/s"`` is 40 Hz.
+    unit : str
+        The SI unit the value is returned in.
+    field : str
+        Named in errors (an option or keyword argument).
+    positive : bool
+        Require a value > 0 (else any finite value).
+
+    Raises
+    ------
+    InputError
+        For any other type, a unit of another dimension, a non-finite value, or a value <= 0 where
+        `positive`.
+    """
+    if isinstance(value, str):
+        try:
+            number = float(value)
+        except ValueError:
+            return parse_quantity(value.strip(), unit, field, positive=positive)
+        return require_finite(number, field, positive=positive)
+    if hasattr(value, "magnitude") and hasattr(value, "units"):  # a pint quantity, of any registry
+        return parse_quantity(f"{float(value.magnitude)!r} {value.units:~}", unit, field, positive=positive)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        example = f'"1 {registry().Unit(unit):~}"'
+        raise InputError(
+            field, f"must be a number in {unit} or a string with units, e.g. {example}; got {value!r}"
+        )
+    return require_finite(value, field, positive=positive)
+
+
+def temperature_in(value: object, field: str) -> float:
+    """An absolute temperature in kelvin from a number (K), a string with units (``"-20 degC"``) or a pint
+    quantity (offset units too); :func:`parse_temperature` says what is refused."""
+    if hasattr(value, "magnitude") and hasattr(value, "units"):
+        value = f"{float(value.magnitude)!r} {value.units:~}"
+    if isinstance(value, str):
+        return parse_temperature(value, field)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(
+            field, f'must be a number in K or a temperature with units, e.g. "-20 degC"; got {value!r}'
+        )
+    return require_finite(value, field)
 
 
 def parse_temperature(value: object, field: str) -> float:

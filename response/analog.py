@@ -142,7 +142,21 @@ def _slice_record(s) -> dict:
 
 def analog_answer(case: Case, assumption: str, *, propellant_modes: int | None = None) -> AnalogAnswer:
     """The equivalent mechanical model of `case` under `assumption`, with the case's damping, the slices in
-    their exact fixed-interface modes (no residual vector: every oscillator is a mode)."""
+    their exact fixed-interface modes (no residual vector: every oscillator is a mode).
+
+    Parameters
+    ----------
+    case : Case
+    assumption : str
+        A law without its own loss (elastic, viscoelastic at its modes' frequencies, rigid).
+    propellant_modes : int, optional
+        Oscillators per slice (default: the case's).
+
+    Returns
+    -------
+    AnalogAnswer
+        ``.rows()`` the table, ``.record()`` the ``--json`` object (docs/GNC.md).
+    """
     system = case.require_system()
     analog = mechanical_analog(system, assumption, propellant_modes=propellant_modes, damping=case.damping)
     settings = dict(analog.settings) | {

@@ -10,24 +10,27 @@ frequency response. It returns data; :mod:`response.report.comparison` writes th
 from __future__ import annotations
 
 import dataclasses
+import numbers
 import time as clock
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from fmu_build.builder import check_request
 from modal_model import Case, InputError
 from modal_model.coupled.poles import Pole, system_frequencies
-from modal_model.models import ModelOptions, full_statespace, statespace
+from modal_model.models import ModelOptions, full_torsion_model, torsion_model
 from modal_model.statespace.model import TorsionStateSpace
 from modal_model.statespace.outputs import SUMMARY, worst
+from modal_model.units import temperature_in
 
 from .bond_stress import bond_stress_at
 from .fmu_cache import cached_fmu
-from .frequency import FrequencyResponse, default_band, frequency_response, output_response
+from .frequency import FrequencyResponse, default_band, frequency_response, output_response, read_band
 from .progress import Progress
-from .run import TimeHistory, max_relative_difference, run_fmu, run_statespace
-from .signals import Chug
-from .sweep import Sweep, run_sweep
+from .run import TimeHistory, max_relative_difference, run_fmu, run_length, run_statespace
+from .signals import Chug, sampled_torque
+from .sweep import Sweep, even_points, run_sweep
 from .threads import describe as threads
 
 #: The quantities the causal comparison and the temperature sweep report (per-slice ones: worst slice).
@@ -41,12 +44,28 @@ CAUSAL_OUTPUTS = (
 
 @dataclass(frozen=True, kw_only=True)
 class Settings:
-    """How the comparison runs (SI).
+    """How the comparison runs (SI; every duration, frequency and temperature may carry units: ``"2 s"``,
+    ``("5 Hz", "60 Hz")``, ``("-40 degC", "60 degC", 11)``).
 
     duration [s] and step [s] of the time histories (the FMU is exact for any step; the input is sampled
     and held per step); sweep on/off with `sweep_points` chug frequencies over `sweep_band` [Hz] (default:
     from half the lowest to 1.15 times the highest sixth elastic system frequency); verify against
     ``control.forced_response`` and the full model; a temperature sweep of the temperature-dependent law.
+
+    Parameters
+    ----------
+    duration, step : float or str
+        The run [s] (default 2 s, 0.5 ms), or with units.
+    sweep : bool
+        Each output's worst case over the chug frequency (:func:`~response.sweep.run_sweep`).
+    sweep_points : int
+        The sweep's even grid (>= 3).
+    sweep_band : tuple, optional
+        (low, high) [Hz] or with units.
+    verify : bool
+        Also run ``control.forced_response`` of each FMU's model and the full model.
+    temperature_sweep : tuple, optional
+        (low, high, N): temperatures in K or with units, N in [2, 200].
     """
 
     duration: float = 2.0
@@ -58,24 +77,25 @@ class Settings:
     temperature_sweep: tuple[float, float, int] | None = None
 
     def __post_init__(self) -> None:
-        if not (np.isfinite(self.duration) and self.duration > 0):
-            raise InputError("duration", f"must be > 0 s; got {self.duration!r}")
-        if not (np.isfinite(self.step) and 0 < self.step <= self.duration / 10):
-            raise InputError("step", f"must be > 0 and at most a tenth of the duration; got {self.step!r} s")
-        if self.duration / self.step > 2_000_000:
-            raise InputError("step", "more than 2,000,000 steps: use a larger step or a shorter duration")
-        if self.sweep_points < 3:
-            raise InputError("sweep_points", f"must be >= 3; got {self.sweep_points}")
+        duration, step = run_length(self.duration, self.step)
+        object.__setattr__(self, "duration", duration)
+        object.__setattr__(self, "step", step)
         if self.sweep_band is not None:
-            lo, hi = self.sweep_band
-            if not (0 < lo < hi and np.isfinite(hi)):
-                raise InputError("sweep_band", f"needs 0 < low < high; got {self.sweep_band!r}")
+            object.__setattr__(self, "sweep_band", read_band(self.sweep_band, "sweep_band"))
+        even_points(self.sweep_points, "sweep_points")
         if self.temperature_sweep is not None:
-            lo, hi, n = self.temperature_sweep
-            if not (0 < lo < hi and np.isfinite(hi)):
+            given = self.temperature_sweep
+            if not (isinstance(given, tuple | list) and len(given) == 3):
+                raise InputError("temperature_sweep", f"must be (LOW, HIGH, N); got {given!r}")
+            low, high, count = given
+            if isinstance(count, bool) or not isinstance(count, numbers.Integral):
+                raise InputError("temperature_sweep", f"N must be an integer; got {count!r}")
+            lo, hi = (temperature_in(low, "temperature_sweep"), temperature_in(high, "temperature_sweep"))
+            if not lo < hi:
                 raise InputError("temperature_sweep", "needs LOW < HIGH (absolute temperatures above 0 K)")
-            if not 2 <= n <= 200:
-                raise InputError("temperature_sweep", f"N must lie in [2, 200]; got {n}")
+            if not 2 <= count <= 200:
+                raise InputError("temperature_sweep", f"N must lie in [2, 200]; got {count}")
+            object.__setattr__(self, "temperature_sweep", (lo, hi, int(count)))
 
     def describe(self) -> dict:
         return {"duration_s": self.duration, "step_s": self.step, "sweep": self.sweep, "verify": self.verify}
@@ -163,7 +183,7 @@ def _temperature_sweep(
     peaks: dict[str, list] = {o: [] for o in CAUSAL_OUTPUTS}
     stations: dict[str, list[str]] = {}
     for temperature in temperatures:
-        model = statespace(case.with_temperature(float(temperature)), law, options)
+        model = torsion_model(case.with_temperature(float(temperature)), law, options)
         values, where = _peaks(model, model.stepper().simulate(torque, settings.step), CAUSAL_OUTPUTS)
         for key, value in values.items():
             peaks[key].append(float(value))
@@ -235,8 +255,8 @@ class Comparison:
 
 def run_comparison(
     case: Case,
-    signal,
-    settings: Settings,
+    signal=None,
+    settings: Settings | None = None,
     sweep_chug: Chug | None = None,
     backend: str = "pythonfmu",
     options: ModelOptions | None = None,
@@ -250,9 +270,11 @@ def run_comparison(
     ----------
     case : Case
         With [vehicle], [coupling] and an input station.
-    signal
-        A torque signal from :mod:`response.signals` (its ``torque(t)`` gives N·m).
-    settings : Settings
+    signal : Chug, SineDwell, Chirp or MeasuredTrace, optional
+        A torque signal from :mod:`response.signals` (its ``torque(t)`` gives N·m); default the case's
+        ``[chug]``.
+    settings : Settings, optional
+        Default: the case's ``[chug]`` duration and step, the sweep on.
     sweep_chug : Chug, optional
         Shape of the chug used by the frequency sweep (default: `signal` if it is a chug, else the default
         chug at the signal's amplitude).
@@ -261,15 +283,19 @@ def run_comparison(
     options : ModelOptions, optional
         How the models are built (:mod:`modal_model.models`).
     """
+    if signal is None or settings is None:
+        values = dict(case.chug)
+        run = {k: values.pop(k) for k in ("duration", "step") if k in values}
+        signal = Chug(**values) if signal is None else signal
+        settings = Settings(**run) if settings is None else settings
+    check_request(backend, 2)
     # the torque diagram needs every section's torque
     options = dataclasses.replace(ModelOptions() if options is None else options, section_torques=True)
     timings: dict[str, float] = {}
     start = clock.perf_counter()
     assumptions = case.assumptions()
     t = np.arange(0.0, settings.duration + 0.5 * settings.step, settings.step)
-    torque = signal.torque(t)
-    if not np.all(np.isfinite(torque)):
-        raise InputError("input", "the torque signal has non-finite values")
+    torque = sampled_torque(signal, t)
     steps = (
         len(assumptions) * (2 if settings.sweep else 1)
         + (len(assumptions) if settings.verify else 0)
@@ -277,7 +303,7 @@ def run_comparison(
         + 1
     )
     progress = Progress(steps, f"compare {case.name}")
-    models = {a: statespace(case, a, options) for a in assumptions}
+    models = {a: torsion_model(case, a, options) for a in assumptions}
     timings["models_s"] = clock.perf_counter() - start
     results = {}
     t0 = clock.perf_counter()
@@ -298,7 +324,7 @@ def run_comparison(
             verification["fmu_vs_statespace"] = max(
                 verification["fmu_vs_statespace"], max_relative_difference(results[a].history, reference)
             )
-            full = full_statespace(case, a, options)
+            full = full_torsion_model(case, a, options)
             y_full = full.stepper().simulate(torque, settings.step)
             y = model.stepper().simulate(torque, settings.step)
             scale = np.abs(y_full).max(axis=0)
@@ -316,8 +342,8 @@ def run_comparison(
                 signal if isinstance(signal, Chug) else Chug(amplitude=float(np.abs(torque).max()) or 1.0)
             )
         sweep = run_sweep(
-            models, sweep_chug, t, settings.step, points=settings.sweep_points, band=settings.sweep_band,
-            progress=progress,
+            models, sweep_chug, duration=settings.duration, step=settings.step, points=settings.sweep_points,
+            band=settings.sweep_band, progress=progress,
         )  # fmt: skip
         timings["sweep_s"] = clock.perf_counter() - t0
     t0 = clock.perf_counter()

@@ -15,8 +15,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError
-from modal_model.models import full_statespace, statespace
+from modal_model.models import full_torsion_model, torsion_model
 
+from .frequency import read_band
 from .identification import IdentifiedModes, identify_modes, mac
 from .measured import MeasuredFRF
 
@@ -58,7 +59,7 @@ def model_frf(case: Case, assumption: str, measured: MeasuredFRF) -> np.ndarray:
     """The model's FRFs at the measured channels (their quantity and station), channels × frequencies, per
     N·m at the input station: the case's reduced model with a port per channel (its error 1e-6 of peak)."""
     ports = [f"correlate_{k}={c.quantity}:{c.station}" for k, c in enumerate(measured.channels)]
-    model = statespace(case.with_ports((), ports), assumption)
+    model = torsion_model(case.with_ports((), ports), assumption)
     a, b, c, d = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C, model.ss.D))
     names = list(model.output_units)
     rows = [names.index(p.split("=")[0]) for p in ports]
@@ -72,7 +73,7 @@ def model_modes(case: Case, assumption: str, measured: MeasuredFRF, band_hz: tup
     model's oscillatory poles in `band_hz`, at the measured channels' stations."""
     stations = [c.station for c in measured.channels]
     ports = [f"correlate_{k}=angle:{station}" for k, station in enumerate(stations)]
-    model = full_statespace(case.with_ports((), ports), assumption)
+    model = full_torsion_model(case.with_ports((), ports), assumption)
     a, b, c = (np.asarray(x) for x in (model.ss.A, model.ss.B, model.ss.C))
     names = list(model.output_units)
     rows = c[[names.index(p.split("=")[0]) for p in ports]]
@@ -90,10 +91,24 @@ def model_modes(case: Case, assumption: str, measured: MeasuredFRF, band_hz: tup
 
 
 def correlate(
-    case: Case, assumption: str, measured: MeasuredFRF, band_hz: tuple[float, float] | None = None
+    case: Case, assumption: str, measured: MeasuredFRF, band_hz: tuple | None = None
 ) -> Correlation:
     """Identify the measured modes in `band_hz` (the data's band by default) and pair them with the model's
     by MAC (module docstring).
+
+    Parameters
+    ----------
+    case : Case
+    assumption : str
+        The propellant law of the model.
+    measured : MeasuredFRF
+        :func:`~response.measured.read_measured` of a UFF or CSV file.
+    band_hz : tuple, optional
+        (low, high) [Hz] or with units (``("5 Hz", "60 Hz")``).
+
+    Returns
+    -------
+    Correlation
 
     Raises
     ------
@@ -102,10 +117,10 @@ def correlate(
     """
     measured.check_stations([s.name for s in case.vehicle.stations])
     f = measured.frequency_hz
-    band = (float(f[0]), float(f[-1])) if band_hz is None else (float(band_hz[0]), float(band_hz[1]))
+    band = (float(f[0]), float(f[-1])) if band_hz is None else read_band(band_hz, "band")
     frequency, damping, shapes, record = model_modes(case, assumption, measured, band)
     if frequency.size == 0:
-        raise InputError("--band", f"the model has no mode in {band[0]:g}-{band[1]:g} Hz")
+        raise InputError("band", f"the model has no mode in {band[0]:g}-{band[1]:g} Hz")
     identified = identify_modes(measured, frequency.size + 1, band)
     inside = np.flatnonzero(identified.frequency_hz <= band[1])
     matrix = mac(identified.residues[:, inside], shapes)

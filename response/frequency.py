@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import control
@@ -10,6 +11,7 @@ import numpy as np
 from modal_model import InputError
 from modal_model.coupled.poles import Pole, system_frequencies
 from modal_model.statespace.model import TorsionStateSpace
+from modal_model.units import quantity_in
 
 
 @dataclass(frozen=True, eq=False)
@@ -44,7 +46,23 @@ class FrequencyResponse:
 def frequency_response(
     models: dict[str, TorsionStateSpace], output: str, frequency_hz: np.ndarray, input: str | None = None
 ) -> FrequencyResponse:
-    """Evaluate ``output / input`` of each model at `frequency_hz` (`input`: default the first)."""
+    """Evaluate ``output / input`` of each model at `frequency_hz` (`input`: default the first).
+
+    Parameters
+    ----------
+    models : dict
+        Law -> model (:func:`modal_model.case_models`); every model has the same signals.
+    output : str
+        An output name (``model.output_units`` lists them), e.g. ``"attach_accel"``.
+    frequency_hz : numpy.ndarray
+        [Hz] (:func:`frequency_range` takes units).
+    input : str, optional
+        An input name (default the first, the booster torque).
+
+    Returns
+    -------
+    FrequencyResponse
+    """
     first = next(iter(models.values()))
     names = list(first.output_units)
     if output not in names:
@@ -53,7 +71,15 @@ def frequency_response(
     input = inputs[0] if input is None else input
     if input not in inputs:
         raise InputError("input_signal", f"unknown input {input!r}; allowed: {', '.join(inputs)}")
-    frequency_hz = np.asarray(frequency_hz, dtype=float)
+    wrong = f"must be numbers in Hz (frequency_range takes units); got {frequency_hz!r}"
+    if isinstance(frequency_hz, bool | str | bytes):
+        raise InputError("frequency", wrong)
+    try:
+        frequency_hz = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    except (TypeError, ValueError):
+        raise InputError("frequency", wrong) from None
+    if frequency_hz.ndim != 1:
+        raise InputError("frequency", wrong)
     if frequency_hz.size == 0 or np.any(~np.isfinite(frequency_hz)) or np.any(frequency_hz <= 0.0):
         raise InputError("frequency", "frequencies must be finite and > 0 Hz")
     k = names.index(output)
@@ -94,14 +120,45 @@ def output_response(
 
 def default_band(models: dict[str, TorsionStateSpace], n_modes: int = 8, points: int = 400) -> np.ndarray:
     """Log-spaced frequencies [Hz] from half the lowest to 1.5 times the n-th elastic system frequency
-    (undamped, of the full models)."""
+    (undamped, of the full models).
+
+    Parameters
+    ----------
+    models : dict
+        Law -> model.
+    n_modes : int
+        The system mode that sets the top.
+    points : int
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     lowest = min(m.omega[1] for m in models.values()) / (2 * np.pi)
     highest = max(m.omega[min(n_modes, m.omega.size - 1)] for m in models.values()) / (2 * np.pi)
     return np.geomspace(0.5 * lowest, 1.5 * highest, points)
 
 
-def frequency_range(low_hz: float, high_hz: float, points: int) -> np.ndarray:
-    """Log-spaced frequencies [Hz] over a band given by a user (0 < low < high)."""
-    if not (0.0 < low_hz < high_hz and np.isfinite(high_hz)):
-        raise InputError("frequency", f"needs 0 Hz < LOW < HIGH; got {low_hz:g} Hz, {high_hz:g} Hz")
+def read_band(value: object, field: str) -> tuple[float, float]:
+    """A band (low, high) [Hz] from a pair of numbers in Hz or of values with units, 0 < low < high."""
+    if not (isinstance(value, tuple | list) and len(value) == 2):
+        raise InputError(field, f"must be (LOW, HIGH) in Hz or with units; got {value!r}")
+    low, high = (quantity_in(v, "Hz", field) for v in value)
+    if not low < high:
+        raise InputError(field, f"LOW < HIGH needed; got {low:g} Hz, {high:g} Hz")
+    return low, high
+
+
+def frequency_range(low: float | str, high: float | str, points: int = 400) -> np.ndarray:
+    """Log-spaced frequencies [Hz] over a band given by a user (0 < low < high).
+
+    Parameters
+    ----------
+    low, high : float or str
+        [Hz], or with units (``"2 Hz"``, ``"600 rad/s"``).
+    points : int
+    """
+    low_hz, high_hz = read_band((low, high), "frequency")
+    if isinstance(points, bool) or not isinstance(points, numbers.Integral) or points < 2:
+        raise InputError("points", f"must be an integer >= 2; got {points!r}")
     return np.geomspace(low_hz, high_hz, points)

@@ -151,7 +151,7 @@ def identify_modes(
     keep = (f >= band[0]) & (f <= band[1])
     if modes < 1 or keep.sum() < 4 * modes + 4:
         raise InputError(
-            "--band", f"{keep.sum()} frequencies in {band[0]:g}-{band[1]:g} Hz; too few for {modes} modes"
+            "band", f"{keep.sum()} frequencies in {band[0]:g}-{band[1]:g} Hz; too few for {modes} modes"
         )
     omega = 2.0 * np.pi * f[keep]
     raw = np.array([c.values[keep] for c in measured.channels])

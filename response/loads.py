@@ -80,7 +80,16 @@ def _positions(comparison) -> dict[str, float]:
 
 
 def run_torque_diagram(comparison) -> TorqueDiagram:
-    """The peak of every section's torque over the run, per law."""
+    """The peak of every section's torque over the run, per law.
+
+    Parameters
+    ----------
+    comparison : Comparison
+
+    Returns
+    -------
+    TorqueDiagram
+    """
     sections = _sections(comparison)
     peaks = {
         law: np.array([np.abs(r.history.outputs[s.name]).max() for s in sections])
@@ -90,7 +99,17 @@ def run_torque_diagram(comparison) -> TorqueDiagram:
 
 
 def sweep_torque_diagram(comparison) -> TorqueDiagram:
-    """Every section's worst case over the chug sweep, per law, with its chug frequency."""
+    """Every section's worst case over the chug sweep, per law, with its chug frequency.
+
+    Parameters
+    ----------
+    comparison : Comparison
+        Run with the sweep on.
+
+    Returns
+    -------
+    TorqueDiagram
+    """
     sweep = comparison.sweep
     sections = _sections(comparison)
     peaks, at = {}, {}

@@ -107,7 +107,7 @@ class MeasuredFRF:
             "comments": list(self.comments),
         }
 
-    def within(self, band_hz: tuple[float, float], where: str = "--band") -> MeasuredFRF:
+    def within(self, band_hz: tuple[float, float], where: str = "band") -> MeasuredFRF:
         """The data at the frequencies in `band_hz` [Hz] (ends included), or InputError if fewer than 2."""
         f = self.frequency_hz
         keep = (f >= band_hz[0]) & (f <= band_hz[1])
@@ -137,7 +137,16 @@ class MeasuredFRF:
 
 def read_measured(path: str | Path) -> MeasuredFRF:
     """The FRFs of a ``.csv`` or ``.uff``/``.unv`` file (module docstring), or InputError naming the column,
-    the data set or the row that is wrong."""
+    the data set or the row that is wrong.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    MeasuredFRF
+    """
     path = Path(path)
     if not path.is_file():
         raise InputError("--measured", f"no such file {str(path)!r}")

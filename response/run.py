@@ -5,10 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import control
 import numpy as np
 
+from modal_model import InputError
 from modal_model.statespace.model import TorsionStateSpace
+from modal_model.units import quantity_in
+
+from .signals import sampled_torque
 
 
 class FmuRunError(RuntimeError):
@@ -43,6 +46,21 @@ def run_fmu(
     fmu: str | Path, time: np.ndarray, torque: np.ndarray, input_name: str, outputs: list[str]
 ) -> TimeHistory:
     """Run an FMU with fmpy on a uniform grid, the input held constant over each step.
+
+    Parameters
+    ----------
+    fmu : str or Path
+    time : numpy.ndarray
+        The uniform grid [s].
+    torque : numpy.ndarray
+        The input at each grid point [N·m].
+    input_name : str
+        The FMU's input it drives.
+    outputs : list of str
+
+    Returns
+    -------
+    TimeHistory
 
     Raises
     ------
@@ -88,7 +106,22 @@ def run_fmu(
 
 def run_statespace(model: TorsionStateSpace, time: np.ndarray, torque: np.ndarray) -> TimeHistory:
     """The reference: ``control.forced_response`` of ``c2d(model, step, 'zoh')`` on the same grid, the
-    torque at the first input (port inputs, if any, zero)."""
+    torque at the first input (port inputs, if any, zero).
+
+    Parameters
+    ----------
+    model : TorsionStateSpace
+    time : numpy.ndarray
+        The uniform grid [s].
+    torque : numpy.ndarray
+        [N·m] at each grid point.
+
+    Returns
+    -------
+    TimeHistory
+    """
+    import control  # here: a script that never asks for this reference does not load python-control
+
     time = np.asarray(time, dtype=float)
     step = float(time[1] - time[0])
     discrete = control.c2d(model.ss, step, "zoh")
@@ -106,6 +139,54 @@ def run_statespace(model: TorsionStateSpace, time: np.ndarray, torque: np.ndarra
         {name: y[i] for i, name in enumerate(names)},
         "state-space",
     )
+
+
+def run_length(duration: object, step: object) -> tuple[float, float]:
+    """A run's duration and step [s] (numbers in s, or with units), checked: the step at most a tenth of
+    the duration, at most 2,000,000 steps."""
+    duration, step = quantity_in(duration, "s", "duration"), quantity_in(step, "s", "step")
+    if not step <= duration / 10:
+        raise InputError("step", f"must be > 0 and at most a tenth of the duration; got {step!r} s")
+    if duration / step > 2_000_000:
+        raise InputError("step", "more than 2,000,000 steps: use a larger step or a shorter duration")
+    return duration, step
+
+
+def transient_response(
+    model: TorsionStateSpace,
+    signal,
+    *,
+    duration: float | str = 2.0,
+    step: float | str = 5e-4,
+    input: str | None = None,
+) -> TimeHistory:
+    """The model's outputs from rest under a torque signal held over each step: the exact zero-order hold
+    the FMUs step with (no integration error at any step), on the grid 0, step, ..., duration.
+
+    Parameters
+    ----------
+    model : TorsionStateSpace
+    signal : Chug, SineDwell, Chirp or MeasuredTrace
+        Its ``torque(t)`` [N·m] is sampled at each grid point and held to the next.
+    duration, step : float or str
+        [s], or with units (``"2 s"``, ``"0.5 ms"``); at most 2,000,000 steps.
+    input : str, optional
+        The input the torque enters at (default the model's first, the booster torque; the others zero).
+
+    Returns
+    -------
+    TimeHistory
+    """
+    duration, step = run_length(duration, step)
+    inputs = list(model.input_units)
+    name = inputs[0] if input is None else input
+    if name not in inputs:
+        raise InputError("input_signal", f"unknown input {name!r}; allowed: {', '.join(inputs)}")
+    time = np.arange(0.0, duration + 0.5 * step, step)
+    torque = sampled_torque(signal, time)
+    y = model.stepper().simulate(torque, step, inputs.index(name))
+    outputs = {n: y[:, i] for i, n in enumerate(model.output_units)}
+    return TimeHistory(time, name, torque, outputs, "state-space (exact zero-order hold)")
 
 
 def max_relative_difference(a: TimeHistory, b: TimeHistory) -> float:

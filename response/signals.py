@@ -14,15 +14,30 @@ import numpy as np
 
 from modal_model import InputError
 from modal_model.case.chug import CHUG_FREQUENCY_HZ
-from modal_model.units import read_table, require_finite
+from modal_model.units import quantity_in, read_table, require_finite
 
 
-def _positive(value: float, field: str) -> float:
-    return require_finite(value, field)
+def _in_si(signal, name: str, unit: str, rule: str = "positive") -> None:
+    """Field `name` of a frozen signal as a number in `unit`, from a number (in `unit`), a string with units
+    (``"40 Hz"``) or a pint quantity; `rule` "positive", "non-negative" or "any"."""
+    field = f"{signal.kind}.{name}"
+    value = quantity_in(getattr(signal, name), unit, field, positive=rule == "positive")
+    if rule == "non-negative":
+        value = require_finite(value, field, positive=False, minimum=0.0)
+    object.__setattr__(signal, name, value)
 
 
-def _non_negative(value: float, field: str) -> float:
-    return require_finite(value, field, positive=False, minimum=0.0)
+def sampled_torque(signal: object, time: np.ndarray, field: str = "signal") -> np.ndarray:
+    """`signal`'s torque [N·m] at `time`, checked: a signal of this module (anything with ``torque(t)``)
+    whose values are finite."""
+    if not callable(getattr(signal, "torque", None)):
+        raise InputError(
+            field, f"must be a torque signal (Chug, SineDwell, Chirp or read_trace's); got {signal!r}"
+        )
+    torque = np.asarray(signal.torque(time), dtype=float)
+    if torque.shape != np.shape(time) or not np.all(np.isfinite(torque)):
+        raise InputError(field, "the torque signal must give one finite value per time")
+    return torque
 
 
 @dataclass(frozen=True)
@@ -33,9 +48,15 @@ class Chug:
     `ramp_cycles` cycles, holds for `hold`, then decays exponentially with time constant `decay`.
     Defaults are assumptions, justified in docs/VALIDATION.md (section 6).
 
-    Parameters (SI)
-    ---------------
-    frequency : float [Hz];  amplitude : float [N·m];  onset, hold, decay : float [s];  ramp_cycles : float
+    Parameters
+    ----------
+    frequency : float or str
+        [Hz], or with units (``"40 Hz"``, ``"251.3 rad/s"``).
+    amplitude : float or str
+        [N·m], or with units (``"10 kN*m"``).
+    onset, hold, decay : float or str
+        [s], or with units (``"100 ms"``).
+    ramp_cycles : float
     """
 
     frequency: float = CHUG_FREQUENCY_HZ
@@ -48,12 +69,12 @@ class Chug:
     kind = "chug"
 
     def __post_init__(self) -> None:
-        _positive(self.frequency, "chug.frequency")
-        require_finite(self.amplitude, "chug.amplitude", positive=False)
-        _non_negative(self.onset, "chug.onset")
-        _non_negative(self.ramp_cycles, "chug.ramp_cycles")
-        _non_negative(self.hold, "chug.hold")
-        _positive(self.decay, "chug.decay")
+        _in_si(self, "frequency", "Hz")
+        _in_si(self, "amplitude", "N*m", "any")
+        _in_si(self, "onset", "s", "non-negative")
+        _in_si(self, "ramp_cycles", "dimensionless", "non-negative")
+        _in_si(self, "hold", "s", "non-negative")
+        _in_si(self, "decay", "s")
 
     def torque(self, t: np.ndarray) -> np.ndarray:
         tau = np.asarray(t, dtype=float) - self.onset
@@ -90,7 +111,18 @@ class Chug:
 
 @dataclass(frozen=True)
 class SineDwell:
-    """A sine of constant amplitude from `onset` on (frequency [Hz], amplitude [N·m], onset [s])."""
+    """A sine of constant amplitude from `onset` on (frequency [Hz], amplitude [N·m], onset [s]; each a number
+    in that unit or a string with units, as :class:`Chug`'s).
+
+    Parameters
+    ----------
+    frequency : float or str
+        [Hz], or with units.
+    amplitude : float or str
+        [N·m], or with units.
+    onset : float or str
+        [s], or with units.
+    """
 
     frequency: float
     amplitude: float = 1.0e4
@@ -99,9 +131,9 @@ class SineDwell:
     kind = "sine"
 
     def __post_init__(self) -> None:
-        _positive(self.frequency, "sine.frequency")
-        require_finite(self.amplitude, "sine.amplitude", positive=False)
-        _non_negative(self.onset, "sine.onset")
+        _in_si(self, "frequency", "Hz")
+        _in_si(self, "amplitude", "N*m", "any")
+        _in_si(self, "onset", "s", "non-negative")
 
     def torque(self, t: np.ndarray) -> np.ndarray:
         tau = np.asarray(t, dtype=float) - self.onset
@@ -124,7 +156,19 @@ class SineDwell:
 
 @dataclass(frozen=True)
 class Chirp:
-    """A swept sine from f0 to f1 [Hz] over `sweep_time` [s], linear or logarithmic in frequency."""
+    """A swept sine from f0 to f1 [Hz] over `sweep_time` [s], linear or logarithmic in frequency (each a
+    number in that unit or a string with units, as :class:`Chug`'s).
+
+    Parameters
+    ----------
+    f0, f1 : float or str
+        [Hz], or with units.
+    sweep_time : float or str
+        [s], or with units; zero torque after it.
+    amplitude : float or str
+        [N·m], or with units.
+    method : {"linear", "log"}
+    """
 
     f0: float
     f1: float
@@ -135,10 +179,10 @@ class Chirp:
     kind = "chirp"
 
     def __post_init__(self) -> None:
-        _positive(self.f0, "chirp.f0")
-        _positive(self.f1, "chirp.f1")
-        _positive(self.sweep_time, "chirp.sweep_time")
-        require_finite(self.amplitude, "chirp.amplitude", positive=False)
+        _in_si(self, "f0", "Hz")
+        _in_si(self, "f1", "Hz")
+        _in_si(self, "sweep_time", "s")
+        _in_si(self, "amplitude", "N*m", "any")
         if self.method not in ("linear", "log"):
             raise InputError("chirp.method", f"must be 'linear' or 'log'; got {self.method!r}")
 
@@ -175,7 +219,17 @@ class Chirp:
 class MeasuredTrace:
     """A measured torque history, linearly interpolated between its samples and zero before the first and
     after the last (a trace that does not end at zero steps to zero there); each communication step then
-    holds the value at its start."""
+    holds the value at its start.
+
+    Attributes
+    ----------
+    source : str
+        The file it was read from.
+    time : numpy.ndarray
+        [s], strictly increasing.
+    values : numpy.ndarray
+        The torque [N·m] at `time`.
+    """
 
     source: str
     time: np.ndarray
@@ -211,6 +265,14 @@ class MeasuredTrace:
 
 def read_trace(path: str | Path) -> MeasuredTrace:
     """Read a CSV with a header ``time [unit], torque [unit]`` (e.g. ``time [ms], torque [kN*m]``).
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    MeasuredTrace
 
     Raises
     ------

@@ -25,6 +25,7 @@ resonance to find; their worst case over the sweep is the largest on the points 
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -35,7 +36,8 @@ from modal_model.statespace.model import TorsionStateSpace
 from modal_model.statespace.outputs import worst
 from modal_model.statespace.reduction import LIGHTLY_DAMPED, SWEEP_MODES, SWEEP_TOP
 
-from .frequency import output_response
+from .frequency import output_response, read_band
+from .run import run_length
 from .signals import Chug
 from .transient import modal_transient
 
@@ -108,7 +110,18 @@ def _lightly_damped_hz(model: TorsionStateSpace) -> np.ndarray:
 def sweep_band(models: dict[str, TorsionStateSpace], modes: int = SWEEP_MODES) -> tuple[float, float]:
     """From half the lowest to :data:`SWEEP_TOP` times the `modes`-th lightly damped elastic system
     frequency [Hz] over the models (the rule the reduction's automatic bandwidth takes too, stated once in
-    :mod:`modal_model.statespace.reduction`)."""
+    :mod:`modal_model.statespace.reduction`).
+
+    Parameters
+    ----------
+    models : dict
+        Law -> model.
+    modes : int
+
+    Returns
+    -------
+    tuple of float
+    """
     frequencies = [_lightly_damped_hz(m) for m in models.values()]
     frequencies = [f for f in frequencies if f.size]
     if not frequencies:
@@ -227,14 +240,21 @@ def _gap(frequencies: np.ndarray, peaks: np.ndarray) -> float:
     return gap
 
 
+def even_points(value: object, field: str) -> int:
+    """The sweep's even grid: an integer >= 3."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 3:
+        raise InputError(field, f"must be an integer >= 3; got {value!r}")
+    return int(value)
+
+
 def run_sweep(
     models: dict[str, TorsionStateSpace],
-    chug: Chug,
-    t: np.ndarray,
-    step: float,
+    chug: Chug | None = None,
     *,
+    duration: float | str = 2.0,
+    step: float | str = 5e-4,
     points: int = 60,
-    band: tuple[float, float] | None = None,
+    band: tuple | None = None,
     progress=None,
 ) -> Sweep:
     """The sweep of every law (module docstring): the transient at the chug frequencies that find each
@@ -243,17 +263,27 @@ def run_sweep(
     Parameters
     ----------
     models : dict
-        Law -> model.
-    chug : Chug
-        The chug's shape; its frequency varies.
-    t : numpy.ndarray
-        The run's times [s] (uniform, `step` apart).
+        Law -> model (:func:`modal_model.case_models`).
+    chug : Chug, optional
+        The chug's shape (default :class:`Chug`'s); its frequency varies.
+    duration, step : float or str
+        The run [s], or with units (``"2 s"``, ``"0.5 ms"``).
     points : int
-        The even grid's points.
-    band : tuple of float, optional
-        [Hz]; default :func:`sweep_band`.
+        The even grid's points (>= 3).
+    band : tuple, optional
+        (low, high) [Hz] or with units (``("5 Hz", "60 Hz")``); default :func:`sweep_band`.
+    progress : Progress, optional
+        Advanced once per law (:class:`response.progress.Progress`).
+
+    Returns
+    -------
+    Sweep
     """
-    band = sweep_band(models) if band is None else band
+    duration, step = run_length(duration, step)
+    points = even_points(points, "sweep_points")
+    chug = Chug() if chug is None else chug
+    t = np.arange(0.0, duration + 0.5 * step, step)
+    band = sweep_band(models) if band is None else read_band(band, "sweep_band")
     even = np.linspace(band[0], band[1], points)
     frequencies, peaks, stations, tolerance = {}, {}, {}, {}
     for name, model in models.items():

@@ -25,7 +25,7 @@ FRFs rather than paired modes, because they need no identification step (no pole
 the antiresonances and the residual flexibility of the modes above the band carry information too) and
 their noise model is the data's own.
 
-The model is the case's full modal model (:func:`modal_model.models.full_statespace`, no reduction) at the
+The model is the case's full modal model (:func:`modal_model.models.full_torsion_model`, no reduction) at the
 measured channels, evaluated in modal form (:func:`response.frequency.output_response`). Every trial value
 goes through the case file's own checks: it is written into a copy of the case's TOML document
 (:mod:`response.fields`), which is read back. Positive parameters are fitted in log(value) (bounded, scale-
@@ -52,11 +52,11 @@ from scipy.optimize import least_squares
 from modal_model import Case, InputError
 from modal_model.case import case_from_document, tables
 from modal_model.case.toml_text import dumps
-from modal_model.models import FULL, ModelOptions, full_statespace, statespace
+from modal_model.models import ModelOptions, full_torsion_model, torsion_model
 from modal_model.units import frequency_in, number_and_unit, parse_temperature
 
 from .fields import field_value, split_path, write_field
-from .frequency import output_response
+from .frequency import output_response, read_band
 from .measured import MeasuredFRF
 
 #: Fields no case file has: one factor on a family of values (-> what it scales).
@@ -342,7 +342,7 @@ class _Model:
     def frf(self, values) -> np.ndarray:
         document = trial_document(self.document, self.case, self.parameters, values)
         trial = case_from_document(self.case.name, self.case.source, document).with_ports((), self.ports)
-        model = full_statespace(trial, self.assumption, self.options)
+        model = full_torsion_model(trial, self.assumption, self.options)
         names = list(model.output_units)
         rows = [names.index(p.split("=")[0]) for p in self.ports]
         self.evaluations += 1
@@ -445,11 +445,31 @@ def update(
     *,
     band_hz: tuple[float, float] | None = None,
     weighting: str = "peak",
-    options: ModelOptions = FULL,
+    options: ModelOptions | None = None,
     on_evaluation: Callable[[int, float], None] | None = None,
 ) -> Update:
     """Fit the fields `fits` (``PATH`` or ``PATH=LOW..HIGH``, :func:`parse_fit`) of `case`'s `assumption`
     model to `measured` within `band_hz` (module docstring).
+
+    Parameters
+    ----------
+    case : Case
+    assumption : str
+    measured : MeasuredFRF
+        :func:`~response.measured.read_measured` of a UFF or CSV file.
+    fits : sequence of str
+        Case fields, e.g. ``"propellant.shear_modulus"`` or ``"damping.vehicle_ratio=0.005..0.05"``.
+    band_hz : tuple, optional
+        (low, high) [Hz] or with units.
+    weighting : {"peak", "relative"}
+    options : ModelOptions, optional
+        How each trial model is built (default: full).
+    on_evaluation : callable, optional
+        Called with the model builds so far and the cost (progress).
+
+    Returns
+    -------
+    Update
 
     Raises
     ------
@@ -467,7 +487,7 @@ def update(
         raise InputError("--fit", "name at least one field to fit")
     measured.check_stations([s.name for s in case.vehicle.stations])
     if band_hz is not None:
-        measured = measured.within(band_hz)
+        measured = measured.within(read_band(band_hz, "band"))
     document = case.to_document()
     parameters = tuple(parse_fit(text, case, document) for text in fits)
     paths = [p.path for p in parameters]
@@ -583,7 +603,16 @@ def update(
 
 
 def updated_case(result: Update) -> Case:
-    """The case with the fitted values (read from the updated document, with every check)."""
+    """The case with the fitted values (read from the updated document, with every check).
+
+    Parameters
+    ----------
+    result : Update
+
+    Returns
+    -------
+    Case
+    """
     return case_from_document(result.case.name, result.case.source, result.document)
 
 
@@ -637,7 +666,7 @@ def chug_effect(result: Update, modes: int = 6) -> ChugEffect:
     torque = chug.torque(np.arange(0.0, duration + 0.5 * step, step))
     peaks, units, frequencies = {}, {}, []
     for case in (result.case, updated_case(result)):
-        model = statespace(case, result.assumption)
+        model = torsion_model(case, result.assumption)
         y = np.abs(model.stepper().simulate(torque, step)).max(axis=0)
         for name in CHUG_OUTPUTS:
             rows = [k for k, n in enumerate(model.output_units) if n == name or n.startswith(name + "_")]

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from modal_model import load_case
 from response.compare import Settings, run_comparison
-from response.report.comparison import summary, write_outputs
+from response.report.comparison import summary, write_comparison
 from response.report.demo_numbers import analog_block, demo_block, orders_block, replace_block
 from response.signals import Chug
 from response.threads import limit_native_threads
@@ -36,7 +36,7 @@ if __name__ == "__main__":
     readme.write_text(replace_block(text, "update-run", survey["table"]()), encoding="utf-8")
     figures = readme.parent / "docs" / "figures"
     with tempfile.TemporaryDirectory() as folder:
-        out = write_outputs(comparison, Path(folder) / "demo")
+        out = write_comparison(comparison, Path(folder) / "demo")
         for name in ("sweep", "torque_diagram"):
             shutil.copyfile(out / f"{name}.png", figures / f"{name}_atlas_fire.png")
     print(f"wrote {readme} and {figures}/sweep_atlas_fire.png, torque_diagram_atlas_fire.png")

@@ -18,7 +18,7 @@ from modal_model import load_case
 from modal_model.coupled.assembly import assemble, undamped_modes
 from modal_model.coupled.coupling import couple, fe_reference
 from modal_model.coupled.damping import UNDAMPED
-from modal_model.models import FULL, ModelOptions, statespace
+from modal_model.models import FULL, ModelOptions, torsion_model
 from modal_model.statespace.dynamic_stiffness import exact_response
 from modal_model.statespace.reduction import NONE
 
@@ -83,7 +83,7 @@ def response_table() -> None:
         for basis in ("fixed-interface", "free-free"):
             rows = {"attach_accel": [], "propellant twist": []}
             for n in counts:
-                model = statespace(
+                model = torsion_model(
                     case,
                     "elastic",
                     ModelOptions(reduction=NONE, undamped=True, basis=basis, propellant_modes=n),
@@ -111,8 +111,8 @@ def sizes_table() -> None:
     for name in ("atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel"):
         case = load_case(name)
         for a in case.assumptions():
-            fixed = statespace(case, a, ModelOptions(reduction=NONE, basis="fixed-interface")).ss.nstates
-            free = statespace(case, a, ModelOptions(reduction=NONE, basis="free-free")).ss.nstates
+            fixed = torsion_model(case, a, ModelOptions(reduction=NONE, basis="fixed-interface")).ss.nstates
+            free = torsion_model(case, a, ModelOptions(reduction=NONE, basis="free-free")).ss.nstates
             print(f"| {name} | {a} | {fixed} | {free} |")
     print()
 
@@ -137,7 +137,7 @@ def slice_twists() -> None:
     print("|---|" + "---|" * (len(stations) + 1))
     w = np.array([2 * np.pi * 40.0])
     for a in ("elastic", "viscoelastic"):
-        model = statespace(case, a, FULL)
+        model = torsion_model(case, a, FULL)
         names = list(model.output_units)
         values = [
             abs(

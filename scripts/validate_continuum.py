@@ -28,7 +28,7 @@ from modal_model.grain.continuum import (
     fixed_face_modes,
     grain_mesh,
 )
-from modal_model.models import FULL, statespace
+from modal_model.models import FULL, torsion_model
 
 FIGURE = Path(__file__).parents[1] / "docs" / "figures" / "continuum_twist_stress.png"
 CHUG_HZ = 40.0
@@ -63,7 +63,7 @@ def solve_harmonic(model, w: float) -> np.ndarray:
 def along_the_grain(case, assumption: str):
     """x [m], twist(x) (bore against bonded face) and the bond shear stress τ_rθ(R0, x) per unit booster
     torque at the chug frequency, from the FE field of the continuum model."""
-    model = statespace(case.with_coupling_model("continuum"), assumption, FULL).second_order
+    model = torsion_model(case.with_coupling_model("continuum"), assumption, FULL).second_order
     coupled = model.coupled
     fe, field = coupled.grain.fe, coupled.grain_field
     z = solve_harmonic(model, 2 * np.pi * CHUG_HZ)
@@ -90,7 +90,7 @@ def along_the_grain(case, assumption: str):
 
 def station_values(case, assumption: str):
     """Per-station twist and bond stress of the slice model per unit booster torque at the chug frequency."""
-    model = statespace(case, assumption, FULL)
+    model = torsion_model(case, assumption, FULL)
     import control
 
     h = np.asarray(control.frequency_response(model.ss, [2 * np.pi * CHUG_HZ]).complex)[:, 0, 0]

@@ -33,7 +33,7 @@ from modal_model.grain.continuum import BoreProfile, Grain, closed_form_modes, c
 from modal_model.grain.solid import SolidGrain, SolidSettings, solid_mesh
 from modal_model.grain.solid_accuracy import converged_reduction
 from modal_model.grain.solid_fields import bond_stress
-from modal_model.models import FULL, statespace
+from modal_model.models import FULL, torsion_model
 from response.bond_stress import bond_stress_at
 from response.report.plots import plot_bond_stress
 from response.threads import limit_native_threads
@@ -144,7 +144,7 @@ def star_against_cylinder() -> None:
     fields = {}
     for name, case in variants.items():
         for law in ("elastic", "prony"):
-            model = statespace(case, law, FULL)
+            model = torsion_model(case, law, FULL)
             poles = np.linalg.eigvals(np.asarray(model.ss.A))
             hz = np.sort(np.abs(poles[poles.imag > 1]))[:4] / (2 * np.pi)
             w = 2 * np.pi * CHUG_HZ
@@ -205,7 +205,7 @@ def points_and_fillets() -> None:
 def timings() -> None:
     case = load_case("atlas-fire-star")
     start = time.perf_counter()
-    model = statespace(case, "prony", FULL)
+    model = torsion_model(case, "prony", FULL)
     built = time.perf_counter() - start
     red = assemble(case.require_system(), "prony", damping=case.damping).grain
     print(

@@ -17,7 +17,7 @@ from fmpy.fmi2 import (
 )
 
 from modal_model import load_case
-from modal_model.models import ModelOptions, statespace
+from modal_model.models import ModelOptions, torsion_model
 from modal_model.statespace.reduction import NONE
 
 BUILTIN_GEOMETRIES = ("atlas-fire", "disc-shaft-neoprene", "disc-shaft-steel")
@@ -41,7 +41,7 @@ CONTRACT_OUTPUTS = [
 
 def full_model(case, assumption: str, **options):
     """The case's full (unreduced) state-space model: what the physics tests check."""
-    return statespace(case, assumption, ModelOptions(reduction=NONE, **options))
+    return torsion_model(case, assumption, ModelOptions(reduction=NONE, **options))
 
 
 def atlas_with_input_at(station: str):

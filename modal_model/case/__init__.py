@@ -25,7 +25,7 @@ from ..propellant.laws import Materials, PropellantLaw
 from ..propellant.shear_modes import HollowCylinder
 from ..statespace.ports import Signals, parse_input_port, parse_output_port
 from ..statespace.reduction import Reduction
-from ..units import parse_temperature, require_finite
+from ..units import temperature_in
 from ..vehicle import TorsionVehicle
 from . import chug, coupling, damping, dispersion, ports, propellant, reduction, vehicle
 from .keys import Key, Table, check_keys
@@ -197,12 +197,10 @@ class Case:
     def with_temperature(self, temperature: float | str) -> Case:
         """The same case at another temperature: the Prony terms shifted by the case's WLF constants.
 
-        `temperature` with units as in a case file (``"-20 degC"``, ``"253.15 K"``), or a number in K.
+        `temperature` with units as in a case file (``"-20 degC"``, ``"253.15 K"``), a pint quantity, or a
+        number in K.
         """
-        if isinstance(temperature, str):
-            temperature = parse_temperature(temperature, "temperature")
-        else:
-            temperature = require_finite(temperature, "temperature")
+        temperature = temperature_in(temperature, "temperature")
         material = self.materials.prony
         if material is None:
             raise InputError("temperature", f"case {self.name!r} has no [propellant.prony] to shift")
@@ -239,6 +237,7 @@ class Case:
     def with_ports(self, inputs: Sequence[str] = (), outputs: Sequence[str] = ()) -> Case:
         """The case with more ports, given as on the command line (``NAME=STATION``,
         ``NAME=QUANTITY:STATION[,STATION]``)."""
+        inputs, outputs = ([x] if isinstance(x, str) else x for x in (inputs, outputs))  # one port alone
         if not inputs and not outputs:
             return self
         self.require_signals()
@@ -301,6 +300,15 @@ def read_document(case: str | Path) -> tuple[str, str, dict[str, Any]]:
 
 def load_case(case: str | Path) -> Case:
     """Load a built-in case by name, or a case file by path.
+
+    Parameters
+    ----------
+    case : str or Path
+        A built-in name (:func:`builtin_cases`) or a TOML file (docs/CASE_FILE.md).
+
+    Returns
+    -------
+    Case
 
     Raises
     ------

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from ..errors import InputError
 from ..statespace.reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
-from ..units import parse_quantity
 from .keys import Key, Table
 
 REDUCTION = Table(
@@ -47,17 +46,10 @@ REDUCTION = Table(
 TABLES = (REDUCTION,)
 
 
-def read_bandwidth(value: object, field: str) -> float | str | None:
-    """A bandwidth as a case file or the command line gives it: "auto", "none" or a frequency [rad/s]."""
-    if isinstance(value, str) and value.strip().lower() in ("auto", "none"):
-        return None if value.strip().lower() == "none" else "auto"
-    return parse_quantity(value, "rad/s", field)
-
-
 def read(table: object) -> Reduction:
     table = REDUCTION.check(table)
     method = table.get("method", "truncate")
-    band = read_bandwidth(table["bandwidth"], "reduction.bandwidth") if "bandwidth" in table else "auto"
+    band = table.get("bandwidth", "auto")  # Reduction reads the units
     if "states" in table and "tolerance" in table:
         raise InputError("reduction", "give tolerance or states, not both")
     if table.get("tolerance") == "none":

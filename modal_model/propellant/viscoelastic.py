@@ -121,6 +121,18 @@ def loss_factor(omega: np.ndarray | float, shear_modulus: float, modulus: Viscoe
 
     The effective storage modulus of eq 2-39 is G0 + G1(ω); a mode then dissipates like a damping ratio
     ζ ≈ η / 2. The rigid rotation stores no strain energy, so its η is irrelevant (reported as 0).
+
+    Parameters
+    ----------
+    omega : float or numpy.ndarray
+        [rad/s].
+    shear_modulus : float
+        G0 [Pa].
+    modulus : ViscoelasticModulus
+
+    Returns
+    -------
+    numpy.ndarray
     """
     omega = np.asarray(omega, dtype=float)
     eta = modulus.loss(omega) / (shear_modulus + modulus.storage(omega))

@@ -282,7 +282,7 @@ def train(
     ----------
     full : callable
         A point (one value per parameter, in their units) -> the full modal model built there
-        (:func:`modal_model.models.full_statespace`); called once per point.
+        (:func:`modal_model.models.full_torsion_model`); called once per point.
     parameters : sequence of TunableParameter
         Their start values become the model's (inside the box; otherwise the box's middle).
     """

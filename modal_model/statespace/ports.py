@@ -130,7 +130,7 @@ def output_port(
 
 def parse_input_port(text: str, stations: Sequence[str]) -> InputPort:
     """``NAME=STATION`` (``--input-port``)."""
-    name, sep, station = text.partition("=")
+    name, sep, station = text.partition("=") if isinstance(text, str) else ("", "", "")
     if not sep:
         raise InputError("--input-port", f"expected NAME=STATION, e.g. roll_control_torque=19; got {text!r}")
     return InputPort(
@@ -140,7 +140,7 @@ def parse_input_port(text: str, stations: Sequence[str]) -> InputPort:
 
 def parse_output_port(text: str, stations: Sequence[str]) -> OutputPort:
     """``NAME=QUANTITY:STATION[,STATION]`` (``--output-port``)."""
-    name, sep, rest = text.partition("=")
+    name, sep, rest = text.partition("=") if isinstance(text, str) else ("", "", "")
     quantity, colon, where = rest.partition(":")
     if not (sep and colon):
         raise InputError(

@@ -47,6 +47,7 @@ import collections
 import dataclasses
 import hashlib
 import json
+import numbers
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -56,6 +57,7 @@ if TYPE_CHECKING:  # python-control (and through it matplotlib) loads where a mo
     import control
 
 from ..errors import InputError
+from ..units import parse_quantity, quantity_in
 
 #: The default tolerance: every output within 1e-6 of its peak gain.
 DEFAULT_TOLERANCE = 1e-6
@@ -79,6 +81,17 @@ LIGHTLY_DAMPED = 0.3
 RESIDUAL_SHARE = 0.5
 
 
+def read_bandwidth(value: object, field: str) -> float | str | None:
+    """A bandwidth as a case file, the command line or a script gives it: "auto", "none" (None), or a
+    frequency with units (``"500 Hz"``, ``"3000 rad/s"``, a pint quantity), returned in rad/s; a bare
+    number string is refused (Hz or rad/s?)."""
+    if isinstance(value, str) and value.strip().lower() in ("auto", "none"):
+        return None if value.strip().lower() == "none" else "auto"
+    if hasattr(value, "units"):
+        return quantity_in(value, "rad/s", field)
+    return parse_quantity(value, "rad/s", field)
+
+
 @dataclass(frozen=True)
 class Reduction:
     """How to reduce a model: to a tolerance (relative, every output) or to a number of states, or not.
@@ -88,16 +101,18 @@ class Reduction:
     tolerance : float or None
         In (0, 1): the smallest order whose measured error is at most this on every output.
     states : int or None
-        A fixed number of states (the rigid roll's two included); exclusive with `tolerance`.
+        A fixed number of states (the rigid roll's two included), in place of the default tolerance;
+        refused with any other.
     method : {"truncate", "matchdc"}
         Balanced truncation (the default: the full model's feedthrough D is kept exactly, zero where the
         physics has none) or singular perturbation (DC gain exact, but every output, angles and rates too,
         gets a small direct feedthrough from the residualized fast states: an algebraic loop with any
         controller that feeds through).
-    bandwidth : float, "auto" or None
-        [rad/s]: modes above it that cost the band little leave the model (dropped by ``truncate``,
-        residualized statically by ``matchdc``) and the error is measured up to it (module docstring, 5);
-        "auto": :func:`auto_bandwidth`; None: the whole response, every mode a candidate.
+    bandwidth : float, str, "auto" or None
+        [rad/s], or with units (``"500 Hz"``, ``"3000 rad/s"``; "none" is None): modes above it that cost
+        the band little leave the model (dropped by ``truncate``, residualized statically by ``matchdc``)
+        and the error is measured up to it (module docstring, 5); "auto": :func:`auto_bandwidth`; None:
+        the whole response, every mode a candidate.
     """
 
     tolerance: float | None = DEFAULT_TOLERANCE
@@ -107,12 +122,14 @@ class Reduction:
 
     def __post_init__(self) -> None:
         b = self.bandwidth
-        if (
-            b is not None
-            and b != "auto"
-            and (isinstance(b, bool) or not isinstance(b, int | float) or not (np.isfinite(b) and b > 0))
+        if isinstance(b, str) or hasattr(b, "units"):
+            object.__setattr__(self, "bandwidth", read_bandwidth(b, "reduction.bandwidth"))
+        elif b is not None and (
+            isinstance(b, bool) or not isinstance(b, numbers.Real) or not (np.isfinite(b) and b > 0)
         ):
             raise InputError("reduction.bandwidth", f'must be a frequency > 0, "auto" or "none"; got {b!r}')
+        if self.states is not None and self.tolerance == DEFAULT_TOLERANCE:
+            object.__setattr__(self, "tolerance", None)  # ``Reduction(states=40)``: the states replace it
         if self.tolerance is not None and self.states is not None:
             raise InputError("reduction", "give a tolerance or a number of states, not both")
         if self.tolerance is not None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from modal_model.models import statespace
+from modal_model.models import torsion_model
 
 from ..files import atomic_path
 from ..frequency import default_band, frequency_range, frequency_response
@@ -43,14 +43,9 @@ def run(args) -> int:
     case = modeling.load(args, args.assumption)
     chosen = args.assumption or case.assumptions()
     model_options = modeling.model_options(args)
-    models = {a: statespace(case, a, model_options) for a in chosen}
-    if args.frequency_range is not None:
-        low, high = (
-            options.quantity(v, "Hz", "--frequency-range", positive=True) for v in args.frequency_range
-        )
-        band = frequency_range(low, high, args.points)
-    else:
-        band = default_band(models, points=args.points)
+    given = None if args.frequency_range is None else frequency_range(*args.frequency_range, args.points)
+    models = {a: torsion_model(case, a, model_options) for a in chosen}
+    band = default_band(models, points=args.points) if given is None else given
     fr = frequency_response(models, args.signal, band, args.input)
     if args.csv:
         provenance = [f"lvtorsion bode {case.name}: {fr.output} per unit {fr.input}"] + [

@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 
 from modal_model import InputError
-from modal_model.units import parse_temperature
 
 from ..compare import Settings, run_comparison
-from ..report.comparison import check_output_dir, summary, write_outputs
+from ..report.comparison import check_output_dir, summary, write_comparison
 from ..signals import Chirp, Chug, SineDwell, read_trace
 from . import modeling, options
 
@@ -103,21 +102,13 @@ def run(args) -> int:
     run = {k: values.pop(k) for k in ("duration", "step") if k in values}
     chug = Chug(**values)
     signal = _signal(args, chug, run)
-    band = None
-    if args.sweep_band:
-        band = tuple(options.quantity(v, "Hz", "--sweep-band", positive=True) for v in args.sweep_band)
     temperatures = None
     if args.temperature_sweep:
         low, high, count = args.temperature_sweep
         try:
-            count = int(count)
+            temperatures = (low, high, int(count))
         except ValueError:
             raise InputError("--temperature-sweep", f"N must be an integer; got {count!r}") from None
-        temperatures = (
-            parse_temperature(low, "--temperature-sweep"),
-            parse_temperature(high, "--temperature-sweep"),
-            count,
-        )
     if not args.sweep and (args.sweep_band or args.sweep_points != 60):
         options.refuse(
             "--sweep-band" if args.sweep_band else "--sweep-points",
@@ -127,14 +118,14 @@ def run(args) -> int:
         sweep=args.sweep,
         verify=args.verify,
         sweep_points=args.sweep_points,
-        sweep_band=band,
+        sweep_band=args.sweep_band,
         temperature_sweep=temperatures,
         **run,
     )
     comparison = run_comparison(
         case, signal, settings, sweep_chug=chug, backend=args.backend, options=modeling.model_options(args)
     )
-    write_outputs(comparison, out, force=args.force)
+    write_comparison(comparison, out, force=args.force)
     print(_text(comparison, out))
     return 0
 

@@ -39,8 +39,7 @@ def run(args) -> int:
     check_table_path(args.output)
     case = modeling.load(args, [args.assumption])
     measured = read_measured(args.measured)
-    band = options.measured_band(args)
-    result = correlate(case, args.assumption, measured, band)
+    result = correlate(case, args.assumption, measured, args.band)
     identified = result.identified
     pairs = [
         {

@@ -12,7 +12,6 @@ from ..study.dispersion import (
     DEFAULT_TOLERANCE,
     batches,
     make_study,
-    output_units,
     run_study,
     statistics,
 )
@@ -159,7 +158,7 @@ def run(args) -> int:
     progress.close()
     if len(result.failed) == study.samples:
         raise InputError("--vary", f"every sample failed; the first: {result.failed[0].error}")
-    write_dispersion(result, output_units(case, study.options), out)
+    write_dispersion(result, out)
     ran = result.ran and result.seconds > 0
     rate = f"{result.ran / result.seconds:.2f}/s" if ran else "nothing left to run"
     resumed = f" ({result.resumed} samples read back)" if result.resumed else ""

@@ -6,7 +6,7 @@ import json
 import math
 
 from fmu_build.builder import build_fmu, check_request, fmu_file_name, read_provenance
-from modal_model.models import statespace
+from modal_model.models import torsion_model
 from modal_model.statespace.parametric import TunableParameter
 from modal_model.tunable import KNOBS, parametric_model
 
@@ -61,7 +61,7 @@ def run(args) -> int:
         ranges = options.tunable_ranges(args.tunable)
     case = modeling.load(args, [args.assumption])
     if args.tunable is None:
-        model = built = statespace(case, args.assumption, modeling.model_options(args))
+        model = built = torsion_model(case, args.assumption, modeling.model_options(args))
         target = args.output or fmu_file_name(model)
     else:
         for name, (low, high) in ranges.items():  # before the work; what else is wrong, the model says

@@ -8,11 +8,10 @@ import argparse
 
 from modal_model import InputError, load_case
 from modal_model.case import Case
-from modal_model.case.reduction import read_bandwidth
 from modal_model.coupled.system import BASES, COUPLING_MODELS, DEFAULT_PROPELLANT_MODES
 from modal_model.models import ModelOptions
 from modal_model.statespace.model import RIGID_ROLL
-from modal_model.statespace.reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction
+from modal_model.statespace.reduction import DEFAULT_TOLERANCE, METHODS, NONE, Reduction, read_bandwidth
 from modal_model.units import parse_temperature
 
 from .options import positive_int, refuse

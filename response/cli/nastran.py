@@ -7,7 +7,7 @@ import sys
 from modal_model.coupled.system import COUPLING_MODELS
 
 from ..files import atomic_path
-from ..nastran_deck import SOLUTIONS, nastran_deck
+from ..nastran_export import SOLUTIONS, nastran_deck
 from . import modeling, options
 
 
@@ -58,12 +58,6 @@ def run(args) -> int:
     ):
         if args.sol != 111 and given_here:
             options.refuse(flag, "sets the band of SOL 111 only")
-    band = None
-    if args.frequency_range is not None:
-        low, high = (
-            options.quantity(v, "Hz", "--frequency-range", positive=True) for v in args.frequency_range
-        )
-        band = (low, high)
     values = case.chug | given
     run_keys = {k: values.pop(k) for k in ("duration", "step") if k in values}
     deck = nastran_deck(
@@ -71,7 +65,7 @@ def run(args) -> int:
         args.assumption,
         sol=args.sol,
         propellant_modes=args.propellant_modes,
-        frequency_hz=band,
+        frequency_hz=args.frequency_range,
         points=args.points,
         chug=Chug(**values),
         **run_keys,

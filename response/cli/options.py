@@ -14,7 +14,7 @@ from fmu_build.builder import BACKENDS
 from fmu_build.native import FMI_VERSIONS
 from modal_model import InputError
 from modal_model.propellant.laws import law_names
-from modal_model.units import parse_quantity
+from modal_model.units import quantity_in
 
 from ..report.plots import FIGURE_FORMATS
 
@@ -30,16 +30,8 @@ def positive_int(text: str) -> int:
 
 
 def quantity(text: str | None, unit: str, flag: str, *, positive: bool = False) -> float | None:
-    """A command-line value with units ("40 Hz", "10 kN*m") or a bare number in `unit`."""
-    if text is None:
-        return None
-    try:
-        value = float(text)
-    except ValueError:
-        return parse_quantity(text, unit, flag, positive=positive)
-    if positive and not value > 0:
-        raise InputError(flag, f"must be > 0; got {text!r}")
-    return value
+    """A command-line value with units ("40 Hz", "10 kN*m") or a bare number in `unit` (None stays None)."""
+    return None if text is None else quantity_in(text, unit, flag, positive=positive)
 
 
 def refuse(flag: str, why: str) -> None:
@@ -170,16 +162,6 @@ def add_measured(p: argparse.ArgumentParser, band: str) -> None:
     )  # fmt: skip
 
 
-def measured_band(args: argparse.Namespace) -> tuple[float, float] | None:
-    """--band in Hz (by kind), LOW < HIGH, or None."""
-    if args.band is None:
-        return None
-    band = tuple(quantity(v, "Hz", "--band", positive=True) for v in args.band)
-    if not band[0] < band[1]:
-        refuse("--band", f"LOW < HIGH; got {args.band[0]} {args.band[1]}")
-    return band
-
-
 def add_out(p: argparse.ArgumentParser, default: str) -> None:
     p.add_argument("-o", "--out", metavar="DIR", help=f"output folder (default {default})")
     p.add_argument("--force", action="store_true", help="replace a non-empty folder not created by lvtorsion")
@@ -215,6 +197,8 @@ FLAGS = {
     "method": "--method",
     "stress-constraint": "--stress-constraint",
     "frequency": "--frequency-range",
+    "points": "--points",
+    "band": "--band",
     "output_signal": "--signal",
     "input_signal": "--input",
     "attachment": "--attachment",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from modal_model.models import statespace
+from modal_model.models import torsion_model
 
 from ..files import atomic_path
 from ..report import statespace_report
@@ -36,7 +36,7 @@ def run(args) -> int:
     if args.tunable is not None:
         return run_tunable(args)
     case = modeling.load(args, [args.assumption])
-    model = statespace(case, args.assumption, modeling.model_options(args))
+    model = torsion_model(case, args.assumption, modeling.model_options(args))
     arrays = model.arrays()
     if args.npz:
         with atomic_path(args.npz, "--npz") as tmp:

@@ -76,11 +76,10 @@ def run(args) -> int:
     case = modeling.load(args, [args.assumption])
     output, report = _targets(args, case.name)
     measured = read_measured(args.measured)
-    band = options.measured_band(args)
     progress = Progress(200, f"update {case.name}")
     try:
         result = update(
-            case, args.assumption, measured, args.fit, band_hz=band, weighting=args.weighting,
+            case, args.assumption, measured, args.fit, band_hz=args.band, weighting=args.weighting,
             on_evaluation=lambda n, cost: progress.advance(1, f"{n} model builds, cost {cost:.4g}"),
         )  # fmt: skip
     finally:
@@ -101,7 +100,7 @@ def run(args) -> int:
     low, high = result.band_hz
     print(
         f"lvtorsion update {case.name} ({law.text()}): {measured.source} ({len(measured.channels)} channels, "
-        f"{measured.frequency_hz.size if band is None else result.measured.frequency_hz.size} frequencies, "
+        f"{result.measured.frequency_hz.size} frequencies, "
         f"{low:g}-{high:g} Hz; {args.weighting} weighting)"
     )
     width = max(len(p.path) for p in result.parameters)

@@ -12,7 +12,17 @@ from modal_model.case.chug import CHUG_UNITS
 def case_summary(case: Case) -> dict:
     """The parsed case in SI with units in the keys, and the derived quantities a user checks first: the
     propellant's mass and polar inertia, the vehicle's roll inertia J without and with the propellant (what
-    a host integrating the rigid roll divides by), the slices' shares."""
+    a host integrating the rigid roll divides by), the slices' shares.
+
+    Parameters
+    ----------
+    case : Case
+
+    Returns
+    -------
+    dict
+        What ``lvtorsion case --json`` prints.
+    """
     c = case.propellant
     out: dict = {
         "case": case.name,

@@ -484,8 +484,22 @@ def _bond_stress_lines(records: dict | None) -> list[str]:
     return [*lines, "", "![bond stress](bond_stress.png)", ""]
 
 
-def write_outputs(comparison: Comparison, out_dir: str | Path, *, force: bool = False) -> Path:
-    """Write all files of `comparison` into `out_dir` atomically (see the module docstring)."""
+def write_comparison(comparison: Comparison, out_dir: str | Path, *, force: bool = False) -> Path:
+    """Write all files of `comparison` into `out_dir` atomically (see the module docstring).
+
+    Parameters
+    ----------
+    comparison : Comparison
+    out_dir : str or Path
+        Created if missing; an existing folder must be one lvtorsion wrote, or empty.
+    force : bool
+        Replace a non-empty folder lvtorsion did not write.
+
+    Returns
+    -------
+    Path
+        `out_dir`.
+    """
     out_dir = check_output_dir(out_dir, force)
     with atomic_folder(out_dir) as tmp:
         data = summary(comparison)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import re
 
 from modal_model import Case
-from modal_model.models import statespace
+from modal_model.models import torsion_model
 
 from ..compare import Comparison
 
@@ -44,7 +44,7 @@ def orders_block(case: Case) -> str:
     """The default reduced order of each law's model as `lvtorsion statespace` builds it."""
     parts = []
     for law in case.assumptions():
-        record = statespace(case, law).record()
+        record = torsion_model(case, law).record()
         parts.append(f"{law} {_states(record)}")
     return f"{case.name}, full → reduced states: " + ", ".join(parts) + "."
 

@@ -84,7 +84,21 @@ def plot_system_modes(modes: SystemModes, path: str | Path, count: int = 6, titl
     """System mode shapes like the report's figs. 19–24: vehicle rotation along the stations (eq 3-56), each
     branch of the spring tree its own labelled line, and the propellant's rotation φ = ρ/r across the radius
     (eq 3-55) at each bonded station. Each mode is scaled to a largest rotation of 1; damped modes (a law
-    with its own loss) are shown at the phase of their largest vehicle rotation, with ω_n and ζ."""
+    with its own loss) are shown at the phase of their largest vehicle rotation, with ω_n and ζ.
+
+    Parameters
+    ----------
+    modes : SystemModes
+        ``mode_shapes(system_answer(...))`` of :mod:`response.report.system_report`.
+    path : str or Path
+    count : int
+        The lowest modes drawn.
+    title : str
+
+    Returns
+    -------
+    Path
+    """
     system = modes.system
     vehicle = system.vehicle
     elastic = np.flatnonzero(~modes.rigid)[:count]
@@ -143,7 +157,19 @@ def plot_system_modes(modes: SystemModes, path: str | Path, count: int = 6, titl
 
 def plot_bode(fr, path: str | Path, title: str = "") -> Path:
     """Magnitude and phase of a :class:`response.frequency.FrequencyResponse`, laws overlaid; each law's
-    system frequencies (undamped modes, or damped poles) dotted at their frequency in Hz."""
+    system frequencies (undamped modes, or damped poles) dotted at their frequency in Hz.
+
+    Parameters
+    ----------
+    fr : FrequencyResponse
+    path : str or Path
+        The figure (.png, .svg or .pdf).
+    title : str
+
+    Returns
+    -------
+    Path
+    """
     fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(9, 7), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     f = fr.frequency_hz
     marks = {}
@@ -183,7 +209,20 @@ def plot_bode(fr, path: str | Path, title: str = "") -> Path:
 
 
 def plot_time_histories(comparison, outputs: list[str], path: str | Path, title: str = "") -> Path:
-    """One axes per output, the laws overlaid, plus the input torque on top."""
+    """One axes per output, the laws overlaid, plus the input torque on top.
+
+    Parameters
+    ----------
+    comparison : Comparison
+    outputs : list of str
+        Output names, or per-slice quantities (their worst slice's).
+    path : str or Path
+    title : str
+
+    Returns
+    -------
+    Path
+    """
     first = next(iter(comparison.results.values()))
     t = comparison.time
     fig, axes = plt.subplots(
@@ -210,7 +249,18 @@ def plot_time_histories(comparison, outputs: list[str], path: str | Path, title:
 
 
 def plot_sweep(comparison, path: str | Path) -> Path:
-    """Peak of the key outputs against chug frequency, per law, with the system frequencies marked."""
+    """Peak of the key outputs against chug frequency, per law, with the system frequencies marked.
+
+    Parameters
+    ----------
+    comparison : Comparison
+        Run with the sweep on.
+    path : str or Path
+
+    Returns
+    -------
+    Path
+    """
     sweep = comparison.sweep
     first = next(iter(comparison.results.values()))
     outputs = ["attach_accel", "propellant_interface_torque", "propellant_twist", "twist"]
@@ -377,7 +427,18 @@ def plot_bond_stress(answers: list, path: str | Path, titles: list[str] | None =
 
 def plot_torque_diagram(diagrams: list, path: str | Path, title: str = "") -> Path:
     """Torque diagrams (:class:`response.loads.TorqueDiagram`), one panel each: every section's peak torque
-    as a bar across its stations' x, per law, the envelope over the laws in black, its largest labelled."""
+    as a bar across its stations' x, per law, the envelope over the laws in black, its largest labelled.
+
+    Parameters
+    ----------
+    diagrams : list of TorqueDiagram
+    path : str or Path
+    title : str
+
+    Returns
+    -------
+    Path
+    """
     fig, axes = plt.subplots(len(diagrams), 1, figsize=(11, 3.6 * len(diagrams) + 0.6), squeeze=False)
     for ax, diagram in zip(axes[:, 0], diagrams, strict=True):
         x = diagram.positions

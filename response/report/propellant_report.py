@@ -36,7 +36,20 @@ def propellant_modes(
     case: Case, assumption: str, n_modes: int, boundary: str, method: str
 ) -> PropellantModes:
     """The shear modes of the case's cylinder, at the frequencies of the law `assumption` (eq 2-39 for the
-    quasi-elastic one); `method` "exact" (Bessel) or "asymptotic" (Appendix C)."""
+    quasi-elastic one); `method` "exact" (Bessel) or "asymptotic" (Appendix C).
+
+    Parameters
+    ----------
+    case : Case
+    assumption : str
+    n_modes : int
+    boundary : {"free-free", "free-pinned", "pinned-free"}
+    method : {"exact", "asymptotic"}
+
+    Returns
+    -------
+    PropellantModes
+    """
     law = _law(case, assumption)
     solve = asymptotic_shear_modes if method == "asymptotic" else shear_modes
     modes = solve(case.propellant, n_modes, boundary)
@@ -126,7 +139,19 @@ class GrainModes:
 def grain_modes(case: Case, assumption: str, n_modes: int) -> GrainModes:
     """The grain's modes with its bonded face held, on the coupled model's mesh, at the law's frequencies
     (the continuum's or the solid's, as the case's coupling model says). The solid's are its reduction's
-    (the same mesh, cache and error estimate as the coupled model's)."""
+    (the same mesh, cache and error estimate as the coupled model's).
+
+    Parameters
+    ----------
+    case : Case
+        With a continuum or solid grain.
+    assumption : str
+    n_modes : int
+
+    Returns
+    -------
+    GrainModes
+    """
     from modal_model.coupled.grain_coupling import grain_reduction
     from modal_model.grain.continuum import fixed_face_modes, grain_mesh, mode_labels
     from modal_model.grain.solid_fields import energy_shares, mode_characters
@@ -323,7 +348,16 @@ class PronyReport:
 
 
 def prony_report(case: Case) -> PronyReport:
-    """The Prony series of `case` at its temperature, or :class:`InputError` if it has none."""
+    """The Prony series of `case` at its temperature, or :class:`InputError` if it has none.
+
+    Parameters
+    ----------
+    case : Case
+
+    Returns
+    -------
+    PronyReport
+    """
     material = case.materials.prony
     if material is None:
         raise InputError("assumption", f"case {case.name!r} has no [propellant.prony] section")

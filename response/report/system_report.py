@@ -135,17 +135,35 @@ class SystemAnswer:
 
 
 def system_answer(
-    case: Case, assumption: str, options, *, method: str | None, stress_constraint: bool
+    case: Case, assumption: str, options=None, *, method: str | None = None, stress_constraint: bool = False
 ) -> SystemAnswer:
-    """The system's frequencies for one law, with every option acting or refused."""
+    """The system's frequencies for one law, with every option acting or refused.
+
+    Parameters
+    ----------
+    case : Case
+    assumption : str
+    options : ModelOptions, optional
+        Its basis, modes and undamped act; the others are refused.
+    method : {"primal", "lagrange", "fe"} or None
+        The coupled eigenproblem's solution (``lvtorsion system --method``; None: primal).
+    stress_constraint : bool
+        Also impose the report's stress-continuity multiplier (``--stress-constraint``; for comparison
+        only: it pins the vehicle at the attachment).
+
+    Returns
+    -------
+    SystemAnswer
+    """
     import dataclasses
     import warnings
 
     from modal_model import InputError
     from modal_model.coupled.coupling import StressConstraintWarning, couple
-    from modal_model.models import statespace
+    from modal_model.models import ModelOptions, torsion_model
     from modal_model.statespace.reduction import NONE
 
+    options = ModelOptions() if options is None else options
     law = case.require_system().law(assumption)
     if law.own_loss:
         for flag, given in (("--method", method is not None), ("--stress-constraint", stress_constraint)):
@@ -155,7 +173,7 @@ def system_answer(
                     f"{assumption} damps itself: its poles come from the state space, not from an "
                     "undamped solve",
                 )
-        model = statespace(case, assumption, dataclasses.replace(options, undamped=True, reduction=NONE))
+        model = torsion_model(case, assumption, dataclasses.replace(options, undamped=True, reduction=NONE))
         return SystemAnswer(case, assumption, model=model)
     if not law.deformable and method not in (None, "primal"):
         raise InputError(

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError, tool_version
-from modal_model.models import ModelOptions, statespace
+from modal_model.models import ModelOptions, torsion_model
 from modal_model.statespace.outputs import output_units as units_of
 from modal_model.statespace.projection import BAND_HZ, interpolation_points
 from modal_model.statespace.reduction import NONE
@@ -78,7 +78,7 @@ def batches(samples: int) -> list[list[int]]:
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class Study:
-    """What a study runs: picklable, sent once to every worker.
+    """What a study runs (result object of :func:`make_study`): picklable, sent once to every worker.
 
     Attributes
     ----------
@@ -109,6 +109,8 @@ class Study:
     grain : str or None
         The grain's mesh over the samples ("one mesh, rescaled", or which fields rebuild it), for a grain
         that is one body; None for the slices.
+    units : dict
+        Output name -> unit of every peak a sample records (:func:`output_units`).
     """
 
     case_name: str
@@ -126,6 +128,7 @@ class Study:
     points: dict[str, tuple[float, ...]] = field(default_factory=dict)
     ignored: dict[str, tuple[str, ...]] = field(default_factory=dict)
     grain: str | None = None
+    units: dict[str, str] = field(default_factory=dict)
 
     def seed_of(self, index: int) -> np.random.SeedSequence:
         """Sample `index`'s seed: ``SeedSequence(seed).spawn(N)[index]``, made directly (spawn key)."""
@@ -331,8 +334,73 @@ def run_study(
     return DispersionResult(study, samples, engine, count, clock.perf_counter() - start, resumed)
 
 
+def run_dispersion(
+    case: Case,
+    vary: Sequence[str] = (),
+    *,
+    samples: int | None = None,
+    seed: int | None = None,
+    assumptions: Sequence[str] | None = None,
+    options: ModelOptions | None = None,
+    overrides: dict | None = None,
+    route: str = "reduced",
+    check: int | None = None,
+    tolerance: float = DEFAULT_TOLERANCE,
+    scheduler: str = "local",
+    workers: int | None = None,
+) -> DispersionResult:
+    """The Monte Carlo study ``lvtorsion dispersion`` runs, in one call: :func:`make_study` then
+    :func:`run_study` (nothing saved on the way; :func:`~response.study.dispersion_report.write_dispersion`
+    writes its files).
+
+    Parameters
+    ----------
+    case : Case
+    vary : sequence of str
+        ``"FIELD=DIST(A, B)"`` each, as ``--vary``, with units: ``"propellant.shear_modulus=uniform(150 psi,
+        250 psi)"``, ``"chug.frequency=normal(40 Hz, 2 Hz)"``; added to the case's ``[dispersion] vary``.
+    samples, seed : int, optional
+        Default: the case's ``[dispersion]``, else 100 and 0.
+    assumptions : sequence of str, optional
+        Default: every law the case has data for.
+    options : ModelOptions, optional
+        How each sample's models are built (never reduced: `route` decides).
+    overrides : dict, optional
+        Chug and run values (``frequency``, ``amplitude``, ``duration``, ``step``, ...) for every sample.
+    route : {"reduced", "exact"}
+    check : int, optional
+        Samples also run on the exact route (reduced route).
+    tolerance : float
+        The largest relative peak difference the check allows.
+    scheduler : str
+        "synchronous", "local" (a LocalCluster) or a Dask scheduler address.
+    workers : int, optional
+        The local cluster's worker processes.
+
+    Returns
+    -------
+    DispersionResult
+    """
+    study = make_study(
+        case, vary, samples=samples, seed=seed, assumptions=assumptions, options=options, overrides=overrides,
+        route=route, check=check, tolerance=tolerance,
+    )  # fmt: skip
+    return run_study(study, scheduler, workers)
+
+
 def statistics(values: np.ndarray) -> dict[str, float]:
-    """Mean, SD (ddof 1), the percentiles of :data:`PERCENTILES` (numpy's linear interpolation), max."""
+    """Mean, SD (ddof 1), the percentiles of :data:`PERCENTILES` (numpy's linear interpolation), max.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        One peak per sample (:meth:`DispersionResult.values`).
+
+    Returns
+    -------
+    dict
+        ``mean``, ``sd``, ``p50``, ``p95``, ``p99``, ``p99_87``, ``max``; empty for no values.
+    """
     if values.size == 0:
         return {}
     out = {"mean": float(values.mean()), "sd": float(values.std(ddof=1)) if values.size > 1 else 0.0}
@@ -376,6 +444,20 @@ def make_study(
     (``samples``, ``seed``, ``vary = ["FIELD=DIST(A, B)", ...]``), field by field for `vary`. `options`
     must not reduce (the route does): their reduction is set to none. The reduced route's interpolation
     points come from each law's nominal model.
+
+    Parameters
+    ----------
+    case : Case
+    vary : sequence of str
+        ``"FIELD=DIST(A, B)"`` each, with units (:func:`run_dispersion`).
+    samples, seed : int or None
+        None: the case's ``[dispersion]``, else 100 and 0.
+    assumptions, options, overrides, route, check, tolerance
+        As :func:`run_dispersion`'s.
+
+    Returns
+    -------
+    Study
     """
     if route not in ROUTES:
         raise InputError("route", f"must be one of {', '.join(ROUTES)}; got {route!r}")
@@ -387,6 +469,9 @@ def make_study(
     table = case.dispersion
     document = case.to_document()
     variations: dict[str, Variation] = {}
+    vary = [vary] if isinstance(vary, str) else vary  # one variation given on its own
+    if not (isinstance(vary, list | tuple) and all(isinstance(v, str) for v in vary)):
+        raise InputError("--vary", f"must be a list of 'FIELD=DIST(A, B)' strings; got {vary!r}")
     for text in [*table.vary, *vary]:  # the command line last: it wins
         variation = parse_variation(text, document)
         variations.pop(variation.field, None)
@@ -417,7 +502,7 @@ def make_study(
     points = {}
     if route == "reduced":
         for assumption in chosen:
-            nominal = statespace(case, assumption, options)
+            nominal = torsion_model(case, assumption, options)
             if nominal.modal is not None:
                 points[assumption] = tuple(float(w) for w in interpolation_points(nominal, BAND_HZ))
     return Study(
@@ -436,6 +521,7 @@ def make_study(
         points=points,
         ignored={a: ignored_fields(case, varied, a) for a in chosen},
         grain=_grain_mesh_note(case, varied),
+        units=output_units(case, options),
     )
 
 

@@ -307,10 +307,21 @@ def report_markdown(result: DispersionResult, data: dict) -> str:
     return "\n".join(lines)
 
 
-def write_dispersion(result: DispersionResult, units: dict[str, str], out_dir: str | Path) -> Path:
-    """Write every file of the study into its folder `out_dir` (:func:`response.study.study_parts.open_store`
-    made it), atomically, its saved batches kept."""
+def write_dispersion(result: DispersionResult, out_dir: str | Path) -> Path:
+    """Write every file of the study into its folder `out_dir` (report.md, summary.json, samples.csv and
+    figures), atomically, the batches :func:`response.study.study_parts.open_store` saved there kept.
+
+    Parameters
+    ----------
+    result : DispersionResult
+    out_dir : str or Path
+
+    Returns
+    -------
+    Path
+    """
     out_dir = Path(out_dir)
+    units = result.study.units
     with atomic_folder(out_dir, keep=KEPT) as tmp:
         data = summary(result, units)
         write_samples_csv(result, units, tmp / "samples.csv")

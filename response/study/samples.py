@@ -17,7 +17,7 @@ import numpy as np
 
 from modal_model import Case, InputError
 from modal_model.case import case_from_document
-from modal_model.models import statespace
+from modal_model.models import torsion_model
 from modal_model.statespace.model import TorsionStateSpace
 from modal_model.statespace.outputs import names_of
 from modal_model.statespace.projection import krylov_reduce
@@ -156,7 +156,7 @@ def _model(study: Study, document: dict, case: Case, factor: float, assumption: 
         return _MODELS[key]
     if factor != 1.0:
         case = _scaled_vehicle(case, factor)
-    full = statespace(case, assumption, study.options)
+    full = torsion_model(case, assumption, study.options)
     model = _MODELS[key] = _Models(full, study.points.get(assumption, ()))
     while len(_MODELS) > _CACHE_SIZE:
         _MODELS.popitem(last=False)

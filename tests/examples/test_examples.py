@@ -103,3 +103,17 @@ def test_cosimulated_loop_equals_the_sampled_loop(tmp_path):
     for _, peak, sampled, continuous in rows:
         assert float(peak) > 0 and float(sampled) < 1e-9 and 1e-4 < float(continuous) < 0.05
     assert (tmp_path / "torsion.fmu").is_file()
+
+
+TABLE_ROW = re.compile(r"^\s*(-?\d+|elastic|rigid)\s+([\d.e+]+)\s+([\d.e+]+)$", re.M)
+
+
+def test_the_scripting_notebook_tends_to_the_rigid_propellant_when_cold(tmp_path):
+    """examples/scripting.py, run whole: one row per temperature and per bound. The glassy limit: a cold
+    causal propellant is stiff, its peaks within 1 % of the rigid propellant's; a warm one's far from it."""
+    rows = {m[0]: (float(m[1]), float(m[2])) for m in TABLE_ROW.findall(_run("scripting.py", tmp_path))}
+    assert {"-40", "60", "elastic", "rigid"} <= set(rows), rows
+    for k in (0, 1):
+        assert abs(rows["-40"][k] / rows["rigid"][k] - 1) < 0.01, rows
+        assert rows["60"][k] < 0.8 * rows["rigid"][k], rows
+    assert (tmp_path / "scripting.png").stat().st_size > 10_000

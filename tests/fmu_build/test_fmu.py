@@ -18,7 +18,7 @@ from fmpy.validation import validate_fmu
 from fmu_build.builder import build_fmu, read_provenance
 from fmu_build.model_description import model_identifier
 from modal_model import InputError, load_case
-from modal_model.models import ModelOptions, statespace
+from modal_model.models import ModelOptions, torsion_model
 from response.run import FmuRunError, max_relative_difference, run_fmu, run_statespace
 from tests.fmu_build.libcosim import run_libcosim
 from tests.helpers import CONTRACT_OUTPUTS, Slave, atlas_with_input_at, chug, full_model
@@ -227,7 +227,7 @@ def test_an_fmu_without_the_rigid_roll_runs_the_elastic_part_exactly(tmp_path, b
         5e-4,
     )
     # The command's model: reduced to its default tolerance, the rigid roll left out.
-    model = statespace(load_case("atlas-fire"), "rigid", ModelOptions(rigid_roll="exclude"))
+    model = torsion_model(load_case("atlas-fire"), "rigid", ModelOptions(rigid_roll="exclude"))
     assert f"{model.nstates} of " in md.description  # the description says the order
     assert read_provenance(path)["states"] == model.nstates
     t = np.arange(0.0, 0.4 + 1e-12, 1e-3)
@@ -251,7 +251,7 @@ def test_an_fmu_without_the_rigid_roll_runs_the_elastic_part_exactly(tmp_path, b
 def test_section_torques_as_an_option(tmp_path, backend):
     """`--section-torques`: every section's torque among the FMU's outputs, with its unit and description,
     the same in both backends, and the FMU's run equal to the state space it was built from."""
-    model = statespace(load_case("atlas-fire"), "rigid", ModelOptions(section_torques=True))
+    model = torsion_model(load_case("atlas-fire"), "rigid", ModelOptions(section_torques=True))
     path = build_fmu(model, tmp_path / "s.fmu", backend=backend)
     assert validate_fmu(str(path)) == []
     md = read_model_description(str(path))

@@ -13,7 +13,7 @@ from fmpy.validation import validate_fmu
 
 from fmu_build.builder import build_fmu, read_provenance
 from modal_model import load_case
-from modal_model.models import full_statespace, statespace
+from modal_model.models import full_torsion_model, torsion_model
 from modal_model.tunable import parametric_model
 from tests.helpers import Slave
 
@@ -81,7 +81,7 @@ def _run(path, temperature: float | None, u: np.ndarray) -> tuple[np.ndarray, li
 def _full_response(case, temperature: float, u: np.ndarray) -> np.ndarray:
     """The full modal model built at `temperature` from the case, stepped exactly (ZOH), outputs after
     each step as the FMU gives them."""
-    full = full_statespace(case.with_temperature(temperature), "prony")
+    full = full_torsion_model(case.with_temperature(temperature), "prony")
     names = list(full.output_units)
     y = full.stepper().simulate(np.append(u, 0.0), H)[1:]
     return y[:, [names.index(n) for n in OUTPUTS]]
@@ -141,7 +141,7 @@ def test_at_its_start_value_it_is_the_fixed_fmu(tunable, tmp_path):
     """Not setting the parameter gives the case's temperature: the same response as today's fixed FMU
     (balanced truncation at the case's temperature) within both reductions' errors (2e-5 of each peak)."""
     case, _, _, fmus = tunable
-    fixed = build_fmu(statespace(case, "prony"), tmp_path / "fixed.fmu", backend="native")
+    fixed = build_fmu(torsion_model(case, "prony"), tmp_path / "fixed.fmu", backend="native")
     u = _chug(np.arange(0.0, 0.2, H))
     reference, _ = _run(fixed, None, u)
     peak = np.abs(reference).max(axis=0)
@@ -270,7 +270,7 @@ def test_a_damping_ratio_as_a_parameter(tmp_path):
     )
     u = _chug(np.arange(0.0, 0.3, H))
     damped = case.with_section("damping", dataclasses.replace(case.damping, vehicle_ratio=0.009))
-    full = full_statespace(damped, "elastic")
+    full = full_torsion_model(damped, "elastic")
     names = list(full.output_units)
     exact = full.stepper().simulate(np.append(u, 0.0), H)[1:][:, [names.index(n) for n in OUTPUTS]]
     peak = np.abs(exact).max(axis=0)

@@ -19,7 +19,7 @@ from modal_model.case import case_from_document
 from modal_model.coupled.coupled_model import BondedSlice, CoupledModel
 from modal_model.coupled.damping import vehicle_damping_matrix
 from modal_model.coupled.kinds import CouplingKind, coupling_kind, register, unregister
-from modal_model.models import ModelOptions, statespace
+from modal_model.models import ModelOptions, torsion_model
 from modal_model.statespace.reduction import NONE
 from response.run import max_relative_difference, run_fmu, run_statespace
 from tests.helpers import CHAIN
@@ -115,7 +115,7 @@ def _closed_form(case, omega):
 
 
 def test_a_registered_kind_is_named_by_a_case_and_matches_its_closed_form(toy):
-    model = statespace(toy, "elastic", ModelOptions(reduction=NONE))
+    model = torsion_model(toy, "elastic", ModelOptions(reduction=NONE))
     assert model.settings["coupling_model"] == "oscillators" and model.settings["oscillators"] == 2
     omega = 2 * np.pi * np.array([5.0, 22.0, 29.0, 31.0, 47.0, 120.0])
     h = np.asarray(control.frequency_response(model.ss, omega).complex)[:, 0, :]
@@ -131,7 +131,7 @@ def test_a_registered_kind_is_named_by_a_case_and_matches_its_closed_form(toy):
 
 def test_a_registered_kind_builds_an_fmu_that_runs(toy, tmp_path):
     for law in ("elastic", "rigid"):  # the kind's deformable model and its rigid limit
-        model = statespace(toy, law)
+        model = torsion_model(toy, law)
         path = build_fmu(model, tmp_path / f"{law}.fmu")
         t = np.arange(0.0, 0.3, 1e-3)
         torque = 100.0 * np.sin(2 * np.pi * 25.0 * t)

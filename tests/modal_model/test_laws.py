@@ -70,11 +70,11 @@ def test_a_registered_law_matches_the_exact_reference_through_the_state_space(sl
 
 def test_a_registered_law_builds_an_fmu_that_runs(sls, tmp_path):
     from fmu_build.builder import build_fmu
-    from modal_model.models import statespace
+    from modal_model.models import torsion_model
     from response.run import run_fmu, run_statespace
     from response.signals import Chug
 
-    model = statespace(load_case(CHAIN), "sls_test")
+    model = torsion_model(load_case(CHAIN), "sls_test")
     path = build_fmu(model, tmp_path / "sls.fmu", backend="native")
     t = np.arange(0.0, 0.3, 5e-4)
     torque = Chug(frequency=40.0, amplitude=100.0, onset=0.01, hold=0.1).torque(t)

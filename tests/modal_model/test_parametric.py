@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from modal_model import InputError, load_case
-from modal_model.models import ModelOptions, full_statespace
+from modal_model.models import ModelOptions, full_torsion_model
 from modal_model.tunable import parametric_model
 
 LOW, HIGH = 233.15, 333.15
@@ -35,7 +35,7 @@ def test_against_the_full_model_at_a_temperature_it_never_saw(model):
     t = 265.85
     assert np.min(np.abs(np.concatenate([model.training.ravel(), model.held_out.ravel()]) - t)) > 1.0
     omega = 2 * np.pi * np.geomspace(5.0, 200.0, 40)
-    exact = _dense_response(full_statespace(CASE.with_temperature(t), "prony").ss, omega)
+    exact = _dense_response(full_torsion_model(CASE.with_temperature(t), "prony").ss, omega)
     error = _error(exact, _dense_response(model.at(t).ss, omega))
     # 5 training and 3 held-out temperatures (the command uses 7 and 20): between the held-out ones the
     # error is larger than at them (observed 3.5x here), so the measure is of the right order, not a bound
@@ -57,7 +57,7 @@ def test_two_damping_ratios_against_the_full_model_at_a_point_it_never_saw():
 
     damping = dataclasses.replace(CASE.damping, vehicle_ratio=0.013, propellant=ModalRatio(0.071))
     omega = 2 * np.pi * np.geomspace(5.0, 200.0, 40)
-    exact = _dense_response(full_statespace(CASE.with_section("damping", damping), "elastic").ss, omega)
+    exact = _dense_response(full_torsion_model(CASE.with_section("damping", damping), "elastic").ss, omega)
     ours = _dense_response(model.at(point).ss, omega)
     assert _error(exact, ours) < max(5 * model.errors.max(), 1e-8), (_error(exact, ours), model.errors)
     low = _dense_response(

@@ -13,7 +13,7 @@ from scipy import linalg
 from modal_model import InputError, load_case
 from modal_model.coupled.damping import Damping, ModalRatio
 from modal_model.coupled.poles import poles
-from modal_model.models import ModelOptions, statespace
+from modal_model.models import ModelOptions, torsion_model
 from modal_model.statespace.dynamic_stiffness import exact_response
 from modal_model.statespace.reduction import (
     Reduction,
@@ -110,7 +110,7 @@ def test_the_rigid_roll_is_kept_exactly(assumption):
     """The reduced model's rigid pair is the full model's, bit for bit: angle per torque → −1/(J ω²) with J
     the vehicle's inertia plus the propellant's π δ l (R0⁴ − Ri⁴)/2 (closed form)."""
     full = full_model(ATLAS, assumption)
-    reduced = statespace(ATLAS, assumption)
+    reduced = torsion_model(ATLAS, assumption)
     assert reduced.nstates < full.nstates and list(reduced.state_units)[:2] == ["mode0_x", "mode0_v"]
     (i, j), (k, m) = full.stepper().rigid[0], reduced.stepper().rigid[0]
     a_full, a_reduced = np.asarray(full.ss.A), np.asarray(reduced.ss.A)
@@ -136,7 +136,7 @@ def test_reduced_response_is_within_the_tolerance_of_the_exact_reference(case, a
     different length)."""
     tolerance = 1e-5
     full = full_model(case, assumption)
-    reduced = statespace(case, assumption, ModelOptions(reduction=Reduction(tolerance=tolerance)))
+    reduced = torsion_model(case, assumption, ModelOptions(reduction=Reduction(tolerance=tolerance)))
     f = np.geomspace(2.0, 250.0, 120)
     law = case.system.law(assumption)
     g0 = case.propellant.shear_modulus
@@ -155,7 +155,7 @@ def test_reduced_response_is_within_the_tolerance_of_the_exact_reference(case, a
 def test_chug_and_step_transients_stay_within_the_tolerance(assumption):
     tolerance = 1e-6
     full = full_model(ATLAS, assumption)
-    reduced = statespace(ATLAS, assumption, ModelOptions(reduction=Reduction(tolerance=tolerance)))
+    reduced = torsion_model(ATLAS, assumption, ModelOptions(reduction=Reduction(tolerance=tolerance)))
     h = 5e-4
     t = np.arange(0.0, 1.0, h)
     chug = (
@@ -174,7 +174,7 @@ def test_chug_and_step_transients_stay_within_the_tolerance(assumption):
 
 
 def test_the_record_says_what_the_reduction_did():
-    model = statespace(ATLAS, "prony")
+    model = torsion_model(ATLAS, "prony")
     r = model.settings["reduction"]
     assert r["full_states"] == 704 and r["states"] == model.nstates < 100
     assert r["max_measured_error_relative"] <= r["tolerance"] == 1e-6 <= r["bound_relative"] * 10
@@ -197,9 +197,9 @@ def test_bad_reductions(kwargs, fragment):
     with pytest.raises(InputError, match=fragment):
         Reduction(**kwargs)
     with pytest.raises(InputError, match="between 3 and"):
-        statespace(ATLAS, "rigid", ModelOptions(reduction=Reduction(tolerance=None, states=81)))
+        torsion_model(ATLAS, "rigid", ModelOptions(reduction=Reduction(tolerance=None, states=81)))
     with pytest.raises(InputError, match="damped model"):
-        statespace(ATLAS, "elastic", ModelOptions(undamped=True, reduction=Reduction()))
+        torsion_model(ATLAS, "elastic", ModelOptions(undamped=True, reduction=Reduction()))
 
 
 def test_modes_far_above_the_band_leave_the_states():
@@ -208,7 +208,7 @@ def test_modes_far_above_the_band_leave_the_states():
     full model's: no new algebraic loop), and inside the band the reduced model is within the tolerance of
     the full model (python-control's dense solve, independent of the modal forms)."""
     full = full_model(ATLAS, "elastic")
-    reduced = statespace(ATLAS, "elastic")
+    reduced = torsion_model(ATLAS, "elastic")
     record = reduced.settings["reduction"]
     band = record["bandwidth_rad_s"]
     assert band == pytest.approx(auto_bandwidth(np.linalg.eigvals(np.asarray(full.ss.A)), 40.0))
@@ -243,14 +243,14 @@ def test_a_static_residualization_keeps_every_dc_gain():
     for smaller in (kept, dropped):
         error = np.abs(smaller.response(inside) - realization.response(inside)).max(axis=(0, 2)) * scale
         assert error.max() <= 5e-7 * (1 + 1e-9)
-    model = statespace(ATLAS, "elastic", ModelOptions(reduction=Reduction(method="matchdc")))
+    model = torsion_model(ATLAS, "elastic", ModelOptions(reduction=Reduction(method="matchdc")))
     assert model.settings["reduction"]["states_removed_above_band"] > 0
 
 
 def test_a_bandwidth_given_or_none():
-    none = statespace(ATLAS, "rigid", ModelOptions(reduction=Reduction(bandwidth=None)))
+    none = torsion_model(ATLAS, "rigid", ModelOptions(reduction=Reduction(bandwidth=None)))
     assert none.settings["reduction"]["bandwidth_rad_s"].startswith("none")
-    given = statespace(ATLAS, "rigid", ModelOptions(reduction=Reduction(bandwidth=2000.0)))
+    given = torsion_model(ATLAS, "rigid", ModelOptions(reduction=Reduction(bandwidth=2000.0)))
     assert given.settings["reduction"]["bandwidth_rad_s"] == 2000.0
     assert given.nstates <= none.nstates
     with pytest.raises(InputError, match=r"reduction\.bandwidth"):

@@ -196,7 +196,7 @@ def test_the_bond_stress_over_the_face_carries_the_bond_torque():
     G0's (with G0 its traction would carry a fifth of the torque)."""
     import control
 
-    from modal_model.models import FULL, statespace
+    from modal_model.models import FULL, torsion_model
     from response.bond_stress import bond_stress_at
 
     case = load_case("atlas-fire-star")
@@ -205,7 +205,7 @@ def test_the_bond_stress_over_the_face_carries_the_bond_torque():
     case = case.with_section("coupling", dataclasses.replace(coupling, solid=coarse))  # the test's cost
     w = 2 * np.pi * 40.0
     for law in ("elastic", "prony"):
-        model = statespace(case, law, FULL)
+        model = torsion_model(case, law, FULL)
         k = list(model.output_units).index("propellant_interface_torque")
         expected = abs(np.asarray(control.frequency_response(model.ss, [w]).complex)[k, 0, 0]) * 1e4
         answer = bond_stress_at(case, law, 40.0, 1e4)

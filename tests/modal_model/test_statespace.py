@@ -232,12 +232,12 @@ def test_the_prony_state_space_is_affine_in_the_inverse_shift_factor():
     """Temperature moves only the Maxwell branches' relaxation times (τ_i a_T): the full state space is
     A0 + A_p / a_T with B, C, D unchanged, exactly (what a model tunable in temperature can rely on)."""
     from modal_model import load_case
-    from modal_model.models import full_statespace
+    from modal_model.models import full_torsion_model
 
     case = load_case("atlas-fire")
     wlf = case.materials.prony.wlf
     temperatures = (233.15, 333.15, 271.0)
-    systems = [full_statespace(case.with_temperature(t), "prony").ss for t in temperatures]
+    systems = [full_torsion_model(case.with_temperature(t), "prony").ss for t in temperatures]
     p = [1.0 / wlf.shift(t) for t in temperatures]
     a = [np.asarray(s.A) for s in systems]
     slope = (a[0] - a[1]) / (p[0] - p[1])
@@ -257,7 +257,7 @@ def test_the_state_space_is_affine_in_the_damping_ratios_with_no_cross_terms():
 
     from modal_model import load_case
     from modal_model.coupled.damping import ModalRatio
-    from modal_model.models import full_statespace
+    from modal_model.models import full_torsion_model
 
     case = load_case("atlas-fire")
 
@@ -266,7 +266,7 @@ def test_the_state_space_is_affine_in_the_damping_ratios_with_no_cross_terms():
         sample = case.with_section("damping", damping)
         if temperature is not None:
             sample = sample.with_temperature(temperature)
-        ss = full_statespace(sample, law).ss
+        ss = full_torsion_model(sample, law).ss
         return {k: np.asarray(getattr(ss, k)) for k in "ABCD"}
 
     def second_difference(corners):

@@ -291,13 +291,13 @@ def test_a_law_without_a_temperature_builds_its_model_once_in_a_temperature_stud
     from response.study import dispersion, samples
 
     built = []
-    original = samples.statespace
+    original = samples.torsion_model
 
     def counting(case, assumption, options):
         built.append(assumption)
         return original(case, assumption, options)
 
-    monkeypatch.setattr(samples, "statespace", counting)
+    monkeypatch.setattr(samples, "torsion_model", counting)
     samples._MODELS.clear()
     case = load_case("atlas-fire")
     vary = ["propellant.temperature=uniform(-30 degC, 50 degC)"]

@@ -81,14 +81,14 @@ def test_the_atlas_survey_with_one_mode_above_the_band():
     1e-4 in frequency and 2 % in damping; with the band's three only, a constant residual cannot hold the
     111 Hz mode next to the edge and the fit is far worse."""
     from modal_model import load_case
-    from modal_model.models import full_statespace
+    from modal_model.models import full_torsion_model
     from response.survey import synthetic_survey
 
     case = load_case("atlas-fire")
     survey = synthetic_survey(
         case, "prony", ["accel:29", "accel:19", "accel:1", "angle:36"], band_hz=(5, 100)
     )
-    poles = np.linalg.eigvals(np.asarray(full_statespace(case, "prony").ss.A))
+    poles = np.linalg.eigvals(np.asarray(full_torsion_model(case, "prony").ss.A))
     poles = poles[
         (poles.imag > 2 * np.pi * 5) & (poles.imag < 2 * np.pi * 100) & (-poles.real < 0.3 * np.abs(poles))
     ]

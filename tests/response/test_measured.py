@@ -149,5 +149,5 @@ def test_comment_lines_are_the_file_s_description_and_a_band_keeps_its_frequenci
     inside = measured.within((10.0, 20.0))
     assert np.array_equal(inside.frequency_hz, [10.0, 20.0])
     assert np.array_equal(inside.channels[0].values, [2 + 1j, 3 + 2j])
-    with pytest.raises(InputError, match="--band: 30-40 Hz holds 0 of the data's frequencies"):
+    with pytest.raises(InputError, match="band: 30-40 Hz holds 0 of the data's frequencies"):
         measured.within((30.0, 40.0))

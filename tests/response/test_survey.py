@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from modal_model import InputError, load_case
-from modal_model.models import full_statespace
+from modal_model.models import full_torsion_model
 from response.measured import read_measured
 from response.survey import synthetic_survey, write_csv
 
@@ -38,7 +38,7 @@ def test_the_channels_differ_and_follow_the_model_in_the_band():
     a, b = (c.values for c in survey.channels)
     assert np.max(np.abs(a - b)) > 0.1 * np.max(np.abs(a))
     ported = CASE.with_ports((), [f"m_{n.replace(':', '_')}={n}" for n in channels])
-    model = full_statespace(ported, "prony")
+    model = full_torsion_model(ported, "prony")
     ss = model.ss
     big_a, big_b, big_c, big_d = (np.asarray(x) for x in (ss.A, ss.B, ss.C, ss.D))
     names = list(model.output_units)

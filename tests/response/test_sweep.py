@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from modal_model import load_case
-from modal_model.models import ModelOptions, statespace
+from modal_model.models import ModelOptions, torsion_model
 from modal_model.statespace.reduction import NONE
 from response.signals import Chug
 from response.sweep import LIGHTLY_DAMPED, _drifts, _transient_peaks, run_sweep, sweep_band
@@ -20,9 +20,9 @@ T = np.arange(0.0, 1.2 + 0.5 * STEP, STEP)  # the chug's hold ends at 0.6 s + ra
 
 @pytest.fixture(scope="module")
 def rigid():
-    model = statespace(CASE, "rigid", ModelOptions(section_torques=True))
+    model = torsion_model(CASE, "rigid", ModelOptions(section_torques=True))
     band = sweep_band({"rigid": model})
-    sweep = run_sweep({"rigid": model}, Chug(), T, STEP, points=60, band=band)
+    sweep = run_sweep({"rigid": model}, Chug(), duration=1.2, step=STEP, points=60, band=band)
     fine = np.linspace(*band, 900)
     return model, sweep, fine, _transient_peaks(model, Chug(), T, STEP, fine)
 
@@ -55,7 +55,7 @@ def test_band_from_the_lightly_damped_poles_only():
     """The full prony model's nearly critically damped pairs (ζ 0.99 and more, at 0.3 Hz) set no band edge:
     the band is half its lowest to 1.15 times its sixth lightly damped pole, counted from A's eigenvalues
     here."""
-    model = statespace(CASE, "prony", ModelOptions(reduction=NONE))
+    model = torsion_model(CASE, "prony", ModelOptions(reduction=NONE))
     lam = np.linalg.eigvals(np.asarray(model.ss.A))
     lam = lam[(lam.imag > 0) & (np.abs(lam) > 1e-6)]
     zeta = -lam.real / np.abs(lam)

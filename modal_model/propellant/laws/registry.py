@@ -30,7 +30,7 @@ def law_names() -> tuple[str, ...]:
 
 def law_class(name: str) -> type[PropellantLaw]:
     """The class of a registered law, or :class:`InputError` naming the allowed ones."""
-    if name not in _LAWS:
+    if not isinstance(name, str) or name not in _LAWS:
         raise InputError("assumption", f"unknown assumption {name!r}; allowed: {', '.join(law_names())}")
     return _LAWS[name]
 

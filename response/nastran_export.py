@@ -31,6 +31,8 @@ from modal_model.coupled.analog import MechanicalAnalog, analog_of
 from modal_model.coupled.assembly import assemble
 from modal_model.coupled.damping import vehicle_damping_matrix
 
+from .frequency import read_band
+from .run import run_length
 from .signals import Chug
 
 SOLUTIONS = (103, 111, 112)
@@ -143,24 +145,37 @@ def nastran_deck(
     *,
     sol: int = 103,
     propellant_modes: int | None = None,
-    frequency_hz: tuple[float, float] | None = None,
+    frequency_hz: tuple | None = None,
     points: int = 400,
     chug: Chug | None = None,
-    duration: float = 2.0,
-    step: float = 5e-4,
+    duration: float | str = 2.0,
+    step: float | str = 5e-4,
 ) -> NastranDeck:
     """The deck for one law of `case` (see the module docstring).
 
     Parameters
     ----------
+    case : Case
+    assumption : str
+        The propellant law (one without its own loss for SOL 103 and 112).
+    sol : {103, 111, 112}
+    propellant_modes : int, optional
+        The grain's fixed-interface modes.
     frequency_hz : (low, high), optional
-        SOL 111's band [Hz] (default: half the lowest to 1.5 times the eighth system frequency), `points`
-        log-spaced frequencies.
+        SOL 111's band [Hz] or with units (default: half the lowest to 1.5 times the eighth system
+        frequency), `points` log-spaced frequencies.
     chug, duration, step
-        SOL 112's torque history [N·m], its length and time step [s].
+        SOL 112's torque history [N·m], its length and time step [s] (or with units).
+
+    Returns
+    -------
+    NastranDeck
+        Its ``text`` is the deck.
     """
     if sol not in SOLUTIONS:
         raise InputError("--sol", f"must be one of {', '.join(map(str, SOLUTIONS))}; got {sol}")
+    duration, step = run_length(duration, step)
+    frequency_hz = None if frequency_hz is None else read_band(frequency_hz, "frequency")
     system = case.require_system()
     signals = case.require_signals() if sol != 103 else case.signals
     law = system.law(assumption)

@@ -11,7 +11,7 @@ import pytest
 from modal_model import load_case
 from modal_model.coupled.assembly import assemble, undamped_modes
 from modal_model.nastran.stick import DeckUnits, read_stick
-from response.nastran_deck import nastran_deck
+from response.nastran_export import nastran_deck
 from tests.helpers import direct_response, full_model, run
 from tests.nastran_tools import DeckMatrices, mystran_frequencies
 
