@@ -20,6 +20,7 @@ _WHERE = {
     "full_torsion_model": ".models",
     "case_models": ".models",
     "Reduction": ".statespace.reduction",
+    "reduce_model": ".statespace.reduction",
     "TorsionStateSpace": ".statespace.model",
     "parametric_model": ".tunable",
     "ParametricModel": ".statespace.parametric",

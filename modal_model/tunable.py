@@ -15,6 +15,7 @@ from .coupled.damping import ModalRatio
 from .errors import InputError
 from .models import FULL, full_torsion_model
 from .statespace.parametric import RANGE_SLACK, ParametricModel, TunableParameter, train
+from .units import quantity_in, temperature_in
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,13 @@ class Knob:
         if self.name == "vehicle_damping_ratio":
             return case.damping.vehicle_ratio
         return getattr(case.damping.propellant, "ratio", 0.0)
+
+    def read(self, value: object, field: str) -> float:
+        """A value of this parameter in its unit: a temperature a number in K or with units (``"-40 degC"``),
+        a ratio a number or with units (``"2 %"``)."""
+        if self.unit == "K":
+            return temperature_in(value, field)
+        return quantity_in(value, "dimensionless", field, positive=False)
 
     def bounds(self, case: Case) -> tuple[float, float]:
         """The values the case allows (the WLF data's range; a ratio in [0, 1))."""
@@ -125,7 +133,8 @@ def parametric_model(
         The propellant law.
     ranges : mapping
         Parameter name -> (low, high): ``temperature`` (numbers in K, or with units: ``("-40 degC",
-        "60 degC")``), ``vehicle_damping_ratio``, ``propellant_damping_ratio`` (numbers, or ``"2 %"``).
+        "60 degC")``), ``vehicle_damping_ratio``, ``propellant_damping_ratio`` (numbers, or ``"2 %"``);
+        :data:`KNOBS` lists them.
     tolerance : float, optional
         The error asked of the model at held-out points, relative to each output's peak.
     training, held_out : int, optional
@@ -148,8 +157,9 @@ def parametric_model(
     law = case.laws().get(assumption)
     if law is None:
         raise InputError("--assumption", f"the case has no {assumption} law")
-    if not ranges:
-        raise InputError("--tunable", "give at least one parameter")
+    if not isinstance(ranges, Mapping) or not ranges:
+        raise InputError("--tunable", f"give at least one parameter as {{NAME: (LOW, HIGH)}}; got {ranges!r}")
+    ranges = {name: read_range(name, pair) for name, pair in ranges.items()}
     knobs = [_checked(case, law, name, low, high, options) for name, (low, high) in ranges.items()]
 
     def full(point: tuple[float, ...]):
@@ -160,6 +170,18 @@ def parametric_model(
 
     parameters = [k.parameter(case, *ranges[k.name], k.start(case)) for k in knobs]
     return train(full, parameters, tolerance=tolerance, training=training, held_out=held_out)
+
+
+def read_range(name: object, pair: object) -> tuple[float, float]:
+    """(low, high) of the parameter `name` in its unit, from numbers or values with units
+    (:meth:`Knob.read`)."""
+    knob = KNOBS.get(name) if isinstance(name, str) else None
+    if knob is None:
+        raise InputError("--tunable", f"unknown parameter {name!r}; allowed: {', '.join(KNOBS)}")
+    if isinstance(pair, str) or not (isinstance(pair, tuple | list) and len(pair) == 2):
+        raise InputError("--tunable", f"{name}: give the range as (LOW, HIGH); got {pair!r}")
+    low, high = (knob.read(v, f"--tunable {name}") for v in pair)
+    return low, high
 
 
 def _checked(case: Case, law, name: str, low: float, high: float, options) -> Knob:

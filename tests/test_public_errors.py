@@ -142,3 +142,23 @@ def test_units_are_read_as_the_command_line_reads_them():
         (233.15, 333.15, 3)
     )
     assert frequency_range("1 Hz", "2 Hz", 3) == pytest.approx([1.0, 2**0.5, 2.0])
+
+
+def test_tunable_ranges_and_study_overrides_take_units():
+    from modal_model.case.chug import chug_values
+    from modal_model.tunable import read_range
+
+    assert read_range("temperature", ("-40 degC", 333.15)) == pytest.approx((233.15, 333.15))
+    assert read_range("vehicle_damping_ratio", ("0.5 %", 0.02)) == pytest.approx((0.005, 0.02))
+    assert chug_values({"frequency": "251.32741228718345 rad/s", "step": "0.5 ms"}, "overrides") == (
+        pytest.approx({"frequency": 40.0, "step": 5e-4})
+    )
+    for call, field in (
+        (lambda: read_range("temperatures", (1, 2)), "--tunable"),
+        (lambda: read_range("temperature", "-40 degC..60 degC"), "--tunable"),
+        (lambda: chug_values({"frequency": "40 m"}, "overrides"), "overrides.frequency"),
+        (lambda: chug_values({"freq": 40}, "overrides"), "overrides"),
+    ):
+        with pytest.raises(InputError) as raised:
+            call()
+        assert raised.value.field == field

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..units import parse_quantity, require_finite
+from ..errors import InputError
+from ..units import parse_quantity, quantity_in, require_finite
 from .keys import Key, Table, si
 
 #: The chug's frequency [Hz] where the file gives none (the response layer's built-in chug's too).
@@ -56,6 +57,19 @@ def read(table: object) -> ChugSection:
         else:
             values[key] = require_finite(value, f"chug.{key}", positive=False)
     return ChugSection(values)
+
+
+def chug_values(values: object, field: str) -> dict[str, float]:
+    """Chug and run values a script gives (keys of :data:`CHUG_UNITS`), each a number in SI or with units
+    (``{"frequency": "38 Hz", "duration": "1 s"}``), in SI; signs and sizes are the signal's to check."""
+    if not isinstance(values, dict):
+        raise InputError(field, f"must be a dict of chug values ({', '.join(CHUG_UNITS)}); got {values!r}")
+    out = {}
+    for key, value in values.items():
+        if key not in CHUG_UNITS:
+            raise InputError(field, f"unknown key {key!r}; allowed: {', '.join(CHUG_UNITS)}")
+        out[key] = quantity_in(value, CHUG_UNITS[key] or "dimensionless", f"{field}.{key}", positive=False)
+    return out
 
 
 def write(section: ChugSection) -> dict:

@@ -505,7 +505,22 @@ def reduce_model(model, reduction: Reduction, chug_hz: float | None = None):
     `reduction` is :data:`NONE`. The rigid roll is kept exactly; settings["reduction"] records the method,
     the order, the bound and the measured error per output, the band's too. An automatic bandwidth is the
     chug's (`chug_hz`, if given) and the model's sweep top's (:func:`auto_bandwidth`). Cached by content
-    (:data:`_REDUCED`)."""
+    (:data:`_REDUCED`).
+
+    Parameters
+    ----------
+    model : TorsionStateSpace
+        A full model (:func:`modal_model.models.full_torsion_model`).
+    reduction : Reduction
+    chug_hz : float, optional
+        [Hz]; the automatic bandwidth covers it.
+
+    Returns
+    -------
+    TorsionStateSpace
+    """
+    if not isinstance(reduction, Reduction):
+        raise InputError("reduction", f"must be a Reduction; got {reduction!r}")
     if not reduction.active:
         return model
     key = _model_digest(model, reduction) + f"{chug_hz!r}"

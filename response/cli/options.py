@@ -221,32 +221,19 @@ def add_tunable(p: argparse.ArgumentParser, what: str) -> None:
 
 def tunable_ranges(texts: list[str]) -> dict[str, tuple[float, float]]:
     """``NAME=LOW..HIGH`` each -> {name: (low, high)} in the parameter's unit (a temperature in K, with
-    units; a ratio a number or a percentage)."""
-    from modal_model.tunable import KNOBS
-    from modal_model.units import parse_temperature
+    units; a ratio a number or a percentage: :func:`modal_model.tunable.read_range`)."""
+    from modal_model.tunable import read_range
 
     out = {}
     for text in texts:
         name, _, span = (part.strip() for part in text.partition("="))
-        if name not in KNOBS:
-            refuse("--tunable", f"unknown parameter {name!r}; allowed: {', '.join(KNOBS)}")
         if name in out:
             refuse("--tunable", f"{name} given twice")
         low, sep, high = (part.strip() for part in span.partition(".."))
         if not sep or not low or not high:
             refuse("--tunable", f"give the range as {name}=LOW..HIGH; got {text!r}")
-        if KNOBS[name].unit == "K":
-            out[name] = (parse_temperature(low, "--tunable"), parse_temperature(high, "--tunable"))
-        else:
-            out[name] = (_ratio(low, name), _ratio(high, name))
+        out[name] = read_range(name, (low, high))
     return out
-
-
-def _ratio(text: str, name: str) -> float:
-    """A damping ratio: a number (0.02) or with units (2 %)."""
-    value = quantity(text, "dimensionless", f"--tunable {name}")
-    assert value is not None
-    return value
 
 
 def refuse_with_tunable(args: argparse.Namespace, flags: tuple[str, ...] = ()) -> None:

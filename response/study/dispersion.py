@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError, tool_version
+from modal_model.case.chug import chug_values
 from modal_model.models import ModelOptions, torsion_model
 from modal_model.statespace.outputs import output_units as units_of
 from modal_model.statespace.projection import BAND_HZ, interpolation_points
@@ -366,7 +367,8 @@ def run_dispersion(
     options : ModelOptions, optional
         How each sample's models are built (never reduced: `route` decides).
     overrides : dict, optional
-        Chug and run values (``frequency``, ``amplitude``, ``duration``, ``step``, ...) for every sample.
+        Chug and run values for every sample (``{"frequency": "38 Hz", "duration": "1 s"}``: the keys of
+        ``[chug]``, numbers in SI or with units).
     route : {"reduced", "exact"}
     check : int, optional
         Samples also run on the exact route (reduced route).
@@ -514,7 +516,7 @@ def make_study(
         options=options,
         samples=samples,
         seed=seed,
-        overrides=dict(overrides or {}),
+        overrides=chug_values(overrides or {}, "overrides"),
         route=route,
         check=check,
         tolerance=float(tolerance),
