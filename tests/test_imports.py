@@ -27,6 +27,15 @@ def _loaded(code: str) -> set[str]:
         ("import modal_model.statespace.zoh", (*HEAVY, "scipy", "pint")),  # what an FMU's runtime imports
         ("from modal_model import load_case; load_case('atlas-fire').system", HEAVY[:2] + HEAVY[4:]),
         ("from response.cli import build_parser; build_parser(['--help'])", (*HEAVY, "numpy", "scipy")),
+        ("import response, fmu_build", (*HEAVY, "numpy", "scipy", "pint")),  # a script's first line
+        # a script's transient: no FMU library, no Dask cluster (python-control and its matplotlib come with
+        # the models, dask with pint)
+        (
+            "from response import Chug, transient_response; from modal_model import *;"
+            "model = torsion_model(load_case('atlas-fire'), 'rigid', ModelOptions(reduction='none'));"
+            "transient_response(model, Chug())",
+            ("distributed", "fmpy", "pythonfmu"),
+        ),
     ],
 )
 def test_what_an_import_loads(code, absent):
