@@ -49,6 +49,7 @@ _WHERE = {
     "grain_modes": ".report.propellant_report",
     "prony_report": ".report.propellant_report",
     "system_answer": ".report.system_report",
+    "mode_shapes": ".report.system_report",
     "analog_answer": ".analog",
     "AnalogAnswer": ".analog",
     "nastran_deck": ".nastran_export",

@@ -200,7 +200,18 @@ def render(answer: SystemAnswer, count: int, *, json_output: bool) -> str:
 
 
 def mode_shapes(answer: SystemAnswer) -> SystemModes:
-    """The shapes to draw: the undamped modes, or the damped (complex) modes of a lossy law."""
+    """The shapes to draw: the undamped modes, or the damped (complex) modes of a lossy law.
+
+    Parameters
+    ----------
+    answer : SystemAnswer
+        :func:`system_answer`'s.
+
+    Returns
+    -------
+    SystemModes
+        What :func:`response.report.plots.plot_system_modes` draws.
+    """
     from modal_model.coupled.poles import complex_modes
 
     if answer.modes is not None:

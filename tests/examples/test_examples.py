@@ -108,10 +108,13 @@ def test_cosimulated_loop_equals_the_sampled_loop(tmp_path):
 TABLE_ROW = re.compile(r"^\s*(-?\d+|elastic|rigid)\s+([\d.e+]+)\s+([\d.e+]+)$", re.M)
 
 
-def test_the_scripting_notebook_tends_to_the_rigid_propellant_when_cold(tmp_path):
-    """examples/scripting.py, run whole: one row per temperature and per bound. The glassy limit: a cold
-    causal propellant is stiff, its peaks within 1 % of the rigid propellant's; a warm one's far from it."""
-    rows = {m[0]: (float(m[1]), float(m[2])) for m in TABLE_ROW.findall(_run("scripting.py", tmp_path))}
+def test_the_scripting_notebook_tends_to_the_rigid_propellant_when_cold(tmp_path, monkeypatch, capsys):
+    """examples/scripting.py, its cells run in order in this process as a notebook runs them, then its
+    table and figure: one row per temperature and per bound. The glassy limit: a cold causal propellant is
+    stiff, its peaks within 1 % of the rigid propellant's; a warm one's far from it."""
+    monkeypatch.setattr(sys, "argv", ["scripting.py", "--out", str(tmp_path)])
+    _load("scripting.py").main()
+    rows = {m[0]: (float(m[1]), float(m[2])) for m in TABLE_ROW.findall(capsys.readouterr().out)}
     assert {"-40", "60", "elastic", "rigid"} <= set(rows), rows
     for k in (0, 1):
         assert abs(rows["-40"][k] / rows["rigid"][k] - 1) < 0.01, rows
