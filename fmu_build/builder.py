@@ -16,6 +16,7 @@ from pathlib import Path
 from modal_model import InputError
 from modal_model.statespace.model import TorsionStateSpace
 from modal_model.statespace.parametric import TunableStateSpace
+from modal_model.units import quantity_in
 
 from .model_description import (
     PROVENANCE_FILE,
@@ -99,8 +100,9 @@ def build_fmu(
     backend : {"pythonfmu", "native"}
         A pythonfmu FMU (needs Python with numpy where it runs) or a native one compiled from generated C
         (:mod:`fmu_build.native`).
-    experiment : tuple of float, optional
-        (stop time, communication step) [s] for the modelDescription's ``DefaultExperiment``.
+    experiment : tuple, optional
+        (stop time, communication step) [s] or with units, for the modelDescription's
+        ``DefaultExperiment``.
     fmi_version : {2, 3}
         FMI 3.0 from the native backend only (pythonfmu writes FMI 2.0).
 
@@ -109,8 +111,16 @@ def build_fmu(
     Path
         The FMU written.
     """
+    if not isinstance(model, TorsionStateSpace | TunableStateSpace):
+        raise InputError("model", f"must be a model of torsion_model or parametric_model; got {model!r}")
+    if not isinstance(path, str | Path):
+        raise InputError("output", f"must be a file name ending in .fmu; got {path!r}")
     path = Path(path)
     check_request(backend, fmi_version)
+    if experiment is not None:
+        if not (isinstance(experiment, tuple | list) and len(experiment) == 2):
+            raise InputError("experiment", f"must be (stop time, step); got {experiment!r}")
+        experiment = tuple(quantity_in(v, "s", "experiment") for v in experiment)
     if path.suffix != ".fmu":
         raise InputError("output", f"the FMU file name must end in .fmu; got {str(path)!r}")
     folder = path.parent if str(path.parent) else Path(".")

@@ -7,6 +7,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+from fmu_build import build_fmu
 from modal_model import InputError, ModelOptions, Reduction, load_case, torsion_model
 from response import (
     Chirp,
@@ -15,10 +16,13 @@ from response import (
     SineDwell,
     frequency_range,
     frequency_response,
+    plot_bode,
     run_comparison,
     run_dispersion,
     run_sweep,
     transient_response,
+    write_comparison,
+    write_dispersion,
 )
 from tests.helpers import run
 
@@ -105,6 +109,12 @@ ENTRIES = {
     "run_comparison.signal": lambda v: run_comparison(CASE, v),
     "run_dispersion.vary": lambda v: run_dispersion(CASE, [v], samples=2, scheduler="synchronous"),
     "Case.with_ports": lambda v: CASE.with_ports([v]),
+    "build_fmu.model": lambda v: build_fmu(v, "x.fmu"),
+    "build_fmu.path": lambda v: build_fmu(RIGID, v),
+    "build_fmu.experiment": lambda v: build_fmu(RIGID, "x.fmu", experiment=(v, 1e-3)),
+    "plot_bode": lambda v: plot_bode(v, "x.png"),
+    "write_comparison": lambda v: write_comparison(v, "out"),
+    "write_dispersion": lambda v: write_dispersion(v, "out"),
 }
 
 #: The entries where None is the default (the case's, or none at all).

@@ -500,6 +500,8 @@ def write_comparison(comparison: Comparison, out_dir: str | Path, *, force: bool
     Path
         `out_dir`.
     """
+    if not isinstance(comparison, Comparison):
+        raise InputError("comparison", f"must be run_comparison's result; got {comparison!r}")
     out_dir = check_output_dir(out_dir, force)
     with atomic_folder(out_dir) as tmp:
         data = summary(comparison)

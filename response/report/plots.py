@@ -17,9 +17,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.ticker import FuncFormatter, LogLocator
 
+from modal_model import InputError
 from modal_model.coupled.coupling import SystemModes
 from modal_model.propellant.laws import color
 from modal_model.statespace.outputs import label_of, unit_of
+
+from ..frequency import FrequencyResponse
 
 #: What matplotlib writes: the figure options accept these endings.
 FIGURE_FORMATS = ("png", "pdf", "svg")
@@ -170,6 +173,8 @@ def plot_bode(fr, path: str | Path, title: str = "") -> Path:
     -------
     Path
     """
+    if not isinstance(fr, FrequencyResponse):
+        raise InputError("fr", f"must be frequency_response's result; got {fr!r}")
     fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(9, 7), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     f = fr.frequency_hz
     marks = {}

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from modal_model import InputError
 from modal_model.case import case_from_document
 from modal_model.statespace.outputs import KEY_OUTPUTS
 from modal_model.statespace.projection import GROWTH_LIMIT
@@ -320,6 +321,8 @@ def write_dispersion(result: DispersionResult, out_dir: str | Path) -> Path:
     -------
     Path
     """
+    if not isinstance(result, DispersionResult):
+        raise InputError("result", f"must be run_dispersion's or run_study's result; got {result!r}")
     out_dir = Path(out_dir)
     units = result.study.units
     with atomic_folder(out_dir, keep=KEPT) as tmp:
