@@ -43,6 +43,17 @@ class FrequencyResponse:
         return f"{self.output_unit}/(N·m)"
 
 
+def as_models(models: object) -> dict[str, TorsionStateSpace]:
+    """Law -> model from a dict of models or one model (its law the key); InputError for anything else."""
+    if isinstance(models, TorsionStateSpace):
+        return {models.assumption: models}
+    if not (
+        isinstance(models, dict) and models and all(isinstance(m, TorsionStateSpace) for m in models.values())
+    ):
+        raise InputError("models", f"must be a model or a dict of them (case_models); got {models!r}")
+    return models
+
+
 def frequency_response(
     models: dict[str, TorsionStateSpace], output: str, frequency_hz: np.ndarray, input: str | None = None
 ) -> FrequencyResponse:
@@ -50,8 +61,8 @@ def frequency_response(
 
     Parameters
     ----------
-    models : dict
-        Law -> model (:func:`modal_model.case_models`); every model has the same signals.
+    models : dict or TorsionStateSpace
+        Law -> model (:func:`modal_model.case_models`; every model has the same signals), or one model.
     output : str
         An output name (``model.output_units`` lists them), e.g. ``"attach_accel"``.
     frequency_hz : numpy.ndarray
@@ -63,6 +74,7 @@ def frequency_response(
     -------
     FrequencyResponse
     """
+    models = as_models(models)
     first = next(iter(models.values()))
     names = list(first.output_units)
     if output not in names:

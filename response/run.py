@@ -177,6 +177,8 @@ def transient_response(
     -------
     TimeHistory
     """
+    if not isinstance(model, TorsionStateSpace):
+        raise InputError("model", f"must be a model (torsion_model); got {model!r}")
     duration, step = run_length(duration, step)
     inputs = list(model.input_units)
     name = inputs[0] if input is None else input

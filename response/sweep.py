@@ -36,7 +36,7 @@ from modal_model.statespace.model import TorsionStateSpace
 from modal_model.statespace.outputs import worst
 from modal_model.statespace.reduction import LIGHTLY_DAMPED, SWEEP_MODES, SWEEP_TOP
 
-from .frequency import output_response, read_band
+from .frequency import as_models, output_response, read_band
 from .run import run_length
 from .signals import Chug
 from .transient import modal_transient
@@ -262,8 +262,8 @@ def run_sweep(
 
     Parameters
     ----------
-    models : dict
-        Law -> model (:func:`modal_model.case_models`).
+    models : dict or TorsionStateSpace
+        Law -> model (:func:`modal_model.case_models`), or one model.
     chug : Chug, optional
         The chug's shape (default :class:`Chug`'s); its frequency varies.
     duration, step : float or str
@@ -279,6 +279,7 @@ def run_sweep(
     -------
     Sweep
     """
+    models = as_models(models)
     duration, step = run_length(duration, step)
     points = even_points(points, "sweep_points")
     chug = Chug() if chug is None else chug

@@ -103,6 +103,9 @@ ENTRIES = {
     "transient_response.signal": lambda v: transient_response(RIGID, v),
     "run_sweep.band": lambda v: run_sweep({"rigid": RIGID}, band=v),
     "frequency_response.frequency_hz": lambda v: frequency_response({"rigid": RIGID}, "attach_accel", v),
+    "frequency_response.models": lambda v: frequency_response(v, "attach_accel", [1.0]),
+    "run_sweep.models": lambda v: run_sweep(v),
+    "transient_response.model": lambda v: transient_response(v, Chug()),
     "torsion_model.case": lambda v: torsion_model(v, "rigid"),
     "torsion_model.assumption": lambda v: torsion_model(CASE, v),
     "torsion_model.options": lambda v: torsion_model(CASE, "rigid", v),
@@ -152,6 +155,8 @@ def test_units_are_read_as_the_command_line_reads_them():
         (233.15, 333.15, 3)
     )
     assert frequency_range("1 Hz", "2 Hz", 3) == pytest.approx([1.0, 2**0.5, 2.0])
+    one = frequency_response(RIGID, "attach_accel", [1.0, 2.0])  # one model: keyed by its law
+    assert list(one.response) == ["rigid"]
 
 
 def test_tunable_ranges_and_study_overrides_take_units():
