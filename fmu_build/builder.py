@@ -14,6 +14,7 @@ import zipfile
 from pathlib import Path
 
 from modal_model import InputError
+from modal_model.errors import require
 from modal_model.statespace.model import TorsionStateSpace
 from modal_model.statespace.parametric import TunableStateSpace
 from modal_model.units import quantity_in
@@ -57,6 +58,7 @@ def fmu_file_name(model: TorsionStateSpace) -> str:
     -------
     str
     """
+    require(model, TorsionStateSpace, "model", "a model (torsion_model)")
     settings = model.settings
     tags = []
     temperature = settings.get("temperature_k")
@@ -111,10 +113,10 @@ def build_fmu(
     Path
         The FMU written.
     """
-    if not isinstance(model, TorsionStateSpace | TunableStateSpace):
-        raise InputError("model", f"must be a model of torsion_model or parametric_model; got {model!r}")
-    if not isinstance(path, str | Path):
-        raise InputError("output", f"must be a file name ending in .fmu; got {path!r}")
+    require(
+        model, TorsionStateSpace | TunableStateSpace, "model", "a model of torsion_model or parametric_model"
+    )
+    require(path, str | Path, "output", "a file name ending in .fmu")
     path = Path(path)
     check_request(backend, fmi_version)
     if experiment is not None:
@@ -169,6 +171,7 @@ def read_provenance(path: str | Path) -> dict:
     dict
         The model's record, the builder's settings and versions.
     """
+    require(path, str | Path, "fmu", "the path of an FMU")
     path = Path(path)
     try:
         with zipfile.ZipFile(path) as fmu:

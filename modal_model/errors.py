@@ -31,6 +31,13 @@ class ToolchainError(RuntimeError):
     """
 
 
+def require(value: object, kind: type | tuple[type, ...], field: str, what: str) -> None:
+    """InputError naming `field` unless `value` is a `kind`; `what` says what is allowed, e.g. ``"a Case
+    (load_case)"``: a script that passes the wrong object hears it in one line, not from deep inside."""
+    if not isinstance(value, kind):
+        raise InputError(field, f"must be {what}; got {value!r}")
+
+
 def did_you_mean(value: object, allowed) -> str:
     """``"; did you mean 'x'?"`` for the closest of `allowed` to a mistyped `value`, or ``""``."""
     import difflib

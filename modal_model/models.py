@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from .case import Case
 from .case.chug import CHUG_FREQUENCY_HZ
 from .coupled.damping import UNDAMPED
-from .errors import InputError, did_you_mean
+from .errors import InputError, did_you_mean, require
 from .statespace.model import RIGID_ROLL, TorsionStateSpace, to_statespace
 from .statespace.ports import Signals
 from .statespace.reduction import NONE, Reduction, reduce_model
@@ -115,10 +115,8 @@ def full_torsion_model(case: Case, assumption: str, options: ModelOptions | None
     TorsionStateSpace
     """
     options = FULL if options is None else options
-    if not isinstance(case, Case):
-        raise InputError("case", f"must be a Case (load_case of a name or a file); got {case!r}")
-    if not isinstance(options, ModelOptions):
-        raise InputError("options", f"must be a ModelOptions; got {options!r}")
+    require(case, Case, "case", "a Case (load_case)")
+    require(options, ModelOptions, "options", "a ModelOptions")
     return to_statespace(
         case.require_system(),
         assumption,
@@ -190,4 +188,5 @@ def case_models(case: Case, options: ModelOptions | None = None) -> dict[str, To
     dict
         Law name -> :class:`~modal_model.statespace.model.TorsionStateSpace`.
     """
+    require(case, Case, "case", "a Case (load_case)")
     return {a: torsion_model(case, a, options) for a in case.assumptions()}

@@ -12,7 +12,7 @@ import numpy as np
 
 from .case import Case
 from .coupled.damping import ModalRatio
-from .errors import InputError
+from .errors import InputError, require
 from .models import FULL, full_torsion_model
 from .statespace.parametric import RANGE_SLACK, ParametricModel, TunableParameter, train
 from .units import quantity_in, temperature_in
@@ -153,6 +153,7 @@ def parametric_model(
         For a parameter the law or case does not have, a range with low >= high or outside the values the
         case allows (the WLF data, a ratio in [0, 1)), or an undamped model with a damping parameter.
     """
+    require(case, Case, "case", "a Case (load_case)")
     options = FULL if options is None else options
     law = case.laws().get(assumption)
     if law is None:

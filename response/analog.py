@@ -10,6 +10,7 @@ import numpy as np
 
 from modal_model.case import Case
 from modal_model.coupled.analog import GrainAnalog, MechanicalAnalog, mechanical_analog
+from modal_model.errors import require
 from modal_model.statespace.dynamic_stiffness import bonded_slice
 
 
@@ -157,6 +158,7 @@ def analog_answer(case: Case, assumption: str, *, propellant_modes: int | None =
     AnalogAnswer
         ``.rows()`` the table, ``.record()`` the ``--json`` object (docs/GNC.md).
     """
+    require(case, Case, "case", "a Case (load_case)")
     system = case.require_system()
     analog = mechanical_analog(system, assumption, propellant_modes=propellant_modes, damping=case.damping)
     settings = dict(analog.settings) | {

@@ -19,6 +19,7 @@ import numpy as np
 from fmu_build.builder import check_request
 from modal_model import Case, InputError
 from modal_model.coupled.poles import Pole, system_frequencies
+from modal_model.errors import require
 from modal_model.models import ModelOptions, full_torsion_model, torsion_model
 from modal_model.statespace.model import TorsionStateSpace
 from modal_model.statespace.outputs import SUMMARY, worst
@@ -283,6 +284,7 @@ def run_comparison(
     options : ModelOptions, optional
         How the models are built (:mod:`modal_model.models`).
     """
+    require(case, Case, "case", "a Case (load_case)")
     if signal is None or settings is None:
         values = dict(case.chug)
         run = {k: values.pop(k) for k in ("duration", "step") if k in values}

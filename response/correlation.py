@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError
+from modal_model.errors import require
 from modal_model.models import full_torsion_model, torsion_model
 
 from .frequency import read_band
@@ -115,6 +116,8 @@ def correlate(
     InputError
         For a channel at a station the case does not have, or a band with no model mode in it.
     """
+    require(case, Case, "case", "a Case (load_case)")
+    require(measured, MeasuredFRF, "measured", "read_measured's result")
     measured.check_stations([s.name for s in case.vehicle.stations])
     f = measured.frequency_hz
     band = (float(f[0]), float(f[-1])) if band_hz is None else read_band(band_hz, "band")

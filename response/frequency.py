@@ -146,6 +146,7 @@ def default_band(models: dict[str, TorsionStateSpace], n_modes: int = 8, points:
     -------
     numpy.ndarray
     """
+    models = as_models(models)
     lowest = min(m.omega[1] for m in models.values()) / (2 * np.pi)
     highest = max(m.omega[min(n_modes, m.omega.size - 1)] for m in models.values()) / (2 * np.pi)
     return np.geomspace(0.5 * lowest, 1.5 * highest, points)

@@ -9,7 +9,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from modal_model.errors import require
 from modal_model.statespace.sections import Section
+
+from .compare import Comparison
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,6 +93,7 @@ def run_torque_diagram(comparison) -> TorqueDiagram:
     -------
     TorqueDiagram
     """
+    require(comparison, Comparison, "comparison", "run_comparison's result")
     sections = _sections(comparison)
     peaks = {
         law: np.array([np.abs(r.history.outputs[s.name]).max() for s in sections])
@@ -110,6 +114,7 @@ def sweep_torque_diagram(comparison) -> TorqueDiagram:
     -------
     TorqueDiagram
     """
+    require(comparison, Comparison, "comparison", "run_comparison's result")
     sweep = comparison.sweep
     sections = _sections(comparison)
     peaks, at = {}, {}

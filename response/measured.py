@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from modal_model import InputError
+from modal_model.errors import require
 from modal_model.units import hz_per, registry
 
 #: Quantity -> its SI unit per N·m of input torque.
@@ -147,6 +148,7 @@ def read_measured(path: str | Path) -> MeasuredFRF:
     -------
     MeasuredFRF
     """
+    require(path, str | Path, "measured", "the path of a .csv or .uff file")
     path = Path(path)
     if not path.is_file():
         raise InputError("--measured", f"no such file {str(path)!r}")

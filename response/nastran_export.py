@@ -30,6 +30,7 @@ from modal_model.case import Case
 from modal_model.coupled.analog import MechanicalAnalog, analog_of
 from modal_model.coupled.assembly import assemble
 from modal_model.coupled.damping import vehicle_damping_matrix
+from modal_model.errors import require
 
 from .frequency import read_band
 from .run import run_length
@@ -172,6 +173,7 @@ def nastran_deck(
     NastranDeck
         Its ``text`` is the deck.
     """
+    require(case, Case, "case", "a Case (load_case)")
     if sol not in SOLUTIONS:
         raise InputError("--sol", f"must be one of {', '.join(map(str, SOLUTIONS))}; got {sol}")
     duration, step = run_length(duration, step)

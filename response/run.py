@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from modal_model import InputError
+from modal_model.errors import require
 from modal_model.statespace.model import TorsionStateSpace
 from modal_model.units import quantity_in
 
@@ -67,6 +68,7 @@ def run_fmu(
     FmuRunError
         If the result is shorter than the grid (a failed step), with the FMU's log messages.
     """
+    require(fmu, str | Path, "fmu", "the path of an FMU")
     import fmpy
 
     time = np.asarray(time, dtype=float)
@@ -120,6 +122,7 @@ def run_statespace(model: TorsionStateSpace, time: np.ndarray, torque: np.ndarra
     -------
     TimeHistory
     """
+    require(model, TorsionStateSpace, "model", "a model (torsion_model)")
     import control  # here: a script that never asks for this reference does not load python-control
 
     time = np.asarray(time, dtype=float)
@@ -177,8 +180,7 @@ def transient_response(
     -------
     TimeHistory
     """
-    if not isinstance(model, TorsionStateSpace):
-        raise InputError("model", f"must be a model (torsion_model); got {model!r}")
+    require(model, TorsionStateSpace, "model", "a model (torsion_model)")
     duration, step = run_length(duration, step)
     inputs = list(model.input_units)
     name = inputs[0] if input is None else input

@@ -14,6 +14,7 @@ import numpy as np
 
 from modal_model import InputError
 from modal_model.case.chug import CHUG_FREQUENCY_HZ
+from modal_model.errors import require
 from modal_model.units import quantity_in, read_table, require_finite
 
 
@@ -280,6 +281,7 @@ def read_trace(path: str | Path) -> MeasuredTrace:
         For a missing or unreadable file, a header without units or with wrong dimensions, fewer than two
         rows, non-numeric or non-finite values, or times that do not increase strictly.
     """
+    require(path, str | Path, "input_csv", "the path of a CSV file")
     path = Path(path)
     field = "input_csv"
     time, torque = read_table(path, ("s", "N*m"), field, "time [unit], torque [unit]").T

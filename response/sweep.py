@@ -122,6 +122,7 @@ def sweep_band(models: dict[str, TorsionStateSpace], modes: int = SWEEP_MODES) -
     -------
     tuple of float
     """
+    models = as_models(models)
     frequencies = [_lightly_damped_hz(m) for m in models.values()]
     frequencies = [f for f in frequencies if f.size]
     if not frequencies:

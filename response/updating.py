@@ -52,6 +52,7 @@ from scipy.optimize import least_squares
 from modal_model import Case, InputError
 from modal_model.case import case_from_document, tables
 from modal_model.case.toml_text import dumps
+from modal_model.errors import require
 from modal_model.models import ModelOptions, full_torsion_model, torsion_model
 from modal_model.units import frequency_in, number_and_unit, parse_temperature
 
@@ -477,6 +478,8 @@ def update(
         For a field that is not numeric or does not exist, bounds of the wrong unit, a field given twice, a
         channel at a station the case does not have, a band with no data, an unknown weighting.
     """
+    require(case, Case, "case", "a Case (load_case)")
+    require(measured, MeasuredFRF, "measured", "read_measured's result")
     start = clock.perf_counter()
     if assumption not in case.laws():
         allowed = ", ".join(case.laws())
@@ -613,6 +616,7 @@ def updated_case(result: Update) -> Case:
     -------
     Case
     """
+    require(result, Update, "result", "update's result")
     return case_from_document(result.case.name, result.case.source, result.document)
 
 

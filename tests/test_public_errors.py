@@ -177,3 +177,32 @@ def test_tunable_ranges_and_study_overrides_take_units():
         with pytest.raises(InputError) as raised:
             call()
         assert raised.value.field == field
+
+
+def _public_functions():
+    import inspect
+
+    import fmu_build
+    import modal_model
+    import response
+
+    for package in (modal_model, fmu_build, response):
+        for name in package.__all__:
+            function = getattr(package, name)
+            if inspect.isfunction(function):
+                needed = [
+                    p
+                    for p in inspect.signature(function).parameters.values()
+                    if p.default is p.empty and p.kind is p.POSITIONAL_OR_KEYWORD
+                ]
+                if needed:
+                    yield pytest.param(function, len(needed), id=f"{package.__name__}.{name}")
+
+
+@pytest.mark.parametrize(("function", "arguments"), list(_public_functions()))
+def test_every_public_function_refuses_a_wrong_object_by_name(function, arguments):
+    """Each public function given an object of no kind it takes (its first argument; the others None):
+    InputError in one line, whatever the function (a case, a model, a result, a path, numbers)."""
+    with pytest.raises(InputError) as raised:
+        function(object(), *[None] * (arguments - 1))
+    assert raised.value.field and "\n" not in str(raised.value)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import linalg
 
-from ..errors import InputError
+from ..errors import InputError, require
 from ..propellant.shear_modes import Boundary, HollowCylinder, check_boundary, normalization_radius
 
 
@@ -172,6 +172,7 @@ def radial_fe_modes(
     -------
     RadialFEModes
     """
+    require(cylinder, HollowCylinder, "cylinder", "a HollowCylinder")
     boundary = check_boundary(boundary)
     if grading is None:
         grading = 0.5 if boundary == "pinned-free" else 0.0

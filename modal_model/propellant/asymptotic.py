@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, require
 from .shear_modes import HollowCylinder, ShearModes, check_modes, find_roots, rigid_rotation
 
 
@@ -94,6 +94,7 @@ def asymptotic_shear_modes(
     ShearModes
         With ``method == "asymptotic"``.
     """
+    require(cylinder, HollowCylinder, "cylinder", "a HollowCylinder")
     if boundary != "free-free":
         raise InputError(
             "boundary", f"the Appendix C approximation exists for free-free only; got {boundary!r}"

@@ -24,7 +24,7 @@ from typing import Literal, get_args
 import numpy as np
 from scipy import special
 
-from ..errors import InputError
+from ..errors import InputError, require
 from ..units import require_finite
 
 Boundary = Literal["free-free", "free-pinned", "pinned-free"]
@@ -454,6 +454,7 @@ def shear_modes(cylinder: HollowCylinder, n_modes: int = 9, boundary: Boundary =
     --------
     modal_model.propellant.asymptotic.asymptotic_shear_modes : the Appendix C approximation.
     """
+    require(cylinder, HollowCylinder, "cylinder", "a HollowCylinder")
     boundary = check_boundary(boundary)
     n_modes = check_modes(n_modes)
     n_rigid = 1 if boundary == "free-free" else 0

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
-from ..errors import InputError
+from ..errors import InputError, require
 from ..units import require_finite
 
 
@@ -82,6 +82,19 @@ def _frequency_ratio(b: float, kappa: float) -> float:
     return optimize.brentq(g, 1.0, upper, xtol=1e-15, rtol=4 * np.finfo(float).eps)
 
 
+def _angular(value: object, field: str) -> np.ndarray:
+    """Frequencies [rad/s] as a float array, or InputError."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, f"must be numbers in rad/s; got {value!r}") from None
+
+
+def _check(shear_modulus: object, modulus: object) -> None:
+    require_finite(shear_modulus, "shear_modulus")
+    require(modulus, ViscoelasticModulus, "modulus", "a ViscoelasticModulus")
+
+
 def viscoelastic_frequency(
     omega_elastic: np.ndarray | float, shear_modulus: float, modulus: ViscoelasticModulus
 ) -> np.ndarray:
@@ -106,7 +119,8 @@ def viscoelastic_frequency(
     numpy.ndarray
         ω_v [rad/s], same shape as `omega_elastic`.
     """
-    omega_e = np.asarray(omega_elastic, dtype=float)
+    omega_e = _angular(omega_elastic, "omega_elastic")
+    _check(shear_modulus, modulus)
     kappa = modulus.storage_exponent
     out = np.zeros_like(omega_e)
     for index, w in np.ndenumerate(omega_e):
@@ -134,6 +148,7 @@ def loss_factor(omega: np.ndarray | float, shear_modulus: float, modulus: Viscoe
     -------
     numpy.ndarray
     """
-    omega = np.asarray(omega, dtype=float)
+    omega = _angular(omega, "omega")
+    _check(shear_modulus, modulus)
     eta = modulus.loss(omega) / (shear_modulus + modulus.storage(omega))
     return np.where(omega > 0.0, eta, 0.0)

@@ -56,7 +56,7 @@ import numpy as np
 if TYPE_CHECKING:  # python-control (and through it matplotlib) loads where a model is first used
     import control
 
-from ..errors import InputError
+from ..errors import InputError, require
 from ..units import parse_quantity, quantity_in
 
 #: The default tolerance: every output within 1e-6 of its peak gain.
@@ -519,8 +519,7 @@ def reduce_model(model, reduction: Reduction, chug_hz: float | None = None):
     -------
     TorsionStateSpace
     """
-    if not isinstance(reduction, Reduction):
-        raise InputError("reduction", f"must be a Reduction; got {reduction!r}")
+    require(reduction, Reduction, "reduction", "a Reduction")
     if not reduction.active:
         return model
     key = _model_digest(model, reduction) + f"{chug_hz!r}"

@@ -7,6 +7,7 @@ import math
 
 from modal_model import Case
 from modal_model.case.chug import CHUG_UNITS
+from modal_model.errors import require
 
 
 def case_summary(case: Case) -> dict:
@@ -23,6 +24,7 @@ def case_summary(case: Case) -> dict:
     dict
         What ``lvtorsion case --json`` prints.
     """
+    require(case, Case, "case", "a Case (load_case)")
     c = case.propellant
     out: dict = {
         "case": case.name,

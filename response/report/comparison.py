@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from modal_model import InputError
+from modal_model.errors import require
 from modal_model.statespace.outputs import SUMMARY
 
 from ..compare import Comparison
@@ -500,8 +501,7 @@ def write_comparison(comparison: Comparison, out_dir: str | Path, *, force: bool
     Path
         `out_dir`.
     """
-    if not isinstance(comparison, Comparison):
-        raise InputError("comparison", f"must be run_comparison's result; got {comparison!r}")
+    require(comparison, Comparison, "comparison", "run_comparison's result")
     out_dir = check_output_dir(out_dir, force)
     with atomic_folder(out_dir) as tmp:
         data = summary(comparison)

@@ -17,12 +17,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.ticker import FuncFormatter, LogLocator
 
-from modal_model import InputError
 from modal_model.coupled.coupling import SystemModes
+from modal_model.errors import require
 from modal_model.propellant.laws import color
 from modal_model.statespace.outputs import label_of, unit_of
 
+from ..compare import Comparison
 from ..frequency import FrequencyResponse
+from ..loads import TorqueDiagram
 
 #: What matplotlib writes: the figure options accept these endings.
 FIGURE_FORMATS = ("png", "pdf", "svg")
@@ -102,6 +104,7 @@ def plot_system_modes(modes: SystemModes, path: str | Path, count: int = 6, titl
     -------
     Path
     """
+    require(modes, SystemModes, "modes", "mode_shapes' result")
     system = modes.system
     vehicle = system.vehicle
     elastic = np.flatnonzero(~modes.rigid)[:count]
@@ -173,8 +176,7 @@ def plot_bode(fr, path: str | Path, title: str = "") -> Path:
     -------
     Path
     """
-    if not isinstance(fr, FrequencyResponse):
-        raise InputError("fr", f"must be frequency_response's result; got {fr!r}")
+    require(fr, FrequencyResponse, "fr", "frequency_response's result")
     fig, (ax_m, ax_p) = plt.subplots(2, 1, figsize=(9, 7), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     f = fr.frequency_hz
     marks = {}
@@ -228,6 +230,7 @@ def plot_time_histories(comparison, outputs: list[str], path: str | Path, title:
     -------
     Path
     """
+    require(comparison, Comparison, "comparison", "run_comparison's result")
     first = next(iter(comparison.results.values()))
     t = comparison.time
     fig, axes = plt.subplots(
@@ -266,6 +269,7 @@ def plot_sweep(comparison, path: str | Path) -> Path:
     -------
     Path
     """
+    require(comparison, Comparison, "comparison", "run_comparison's result")
     sweep = comparison.sweep
     first = next(iter(comparison.results.values()))
     outputs = ["attach_accel", "propellant_interface_torque", "propellant_twist", "twist"]
@@ -444,6 +448,9 @@ def plot_torque_diagram(diagrams: list, path: str | Path, title: str = "") -> Pa
     -------
     Path
     """
+    require(diagrams, list | tuple, "diagrams", "a list of TorqueDiagram")
+    for diagram in diagrams:
+        require(diagram, TorqueDiagram, "diagrams", "a list of TorqueDiagram")
     fig, axes = plt.subplots(len(diagrams), 1, figsize=(11, 3.6 * len(diagrams) + 0.6), squeeze=False)
     for ax, diagram in zip(axes[:, 0], diagrams, strict=True):
         x = diagram.positions

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modal_model import Case, InputError, ShearModes, asymptotic_shear_modes, shear_modes
+from modal_model.errors import require
 from modal_model.propellant.prony import PronyMaterial, PronySeries
 
 
@@ -50,6 +51,7 @@ def propellant_modes(
     -------
     PropellantModes
     """
+    require(case, Case, "case", "a Case (load_case)")
     law = _law(case, assumption)
     solve = asymptotic_shear_modes if method == "asymptotic" else shear_modes
     modes = solve(case.propellant, n_modes, boundary)
@@ -152,6 +154,7 @@ def grain_modes(case: Case, assumption: str, n_modes: int) -> GrainModes:
     -------
     GrainModes
     """
+    require(case, Case, "case", "a Case (load_case)")
     from modal_model.coupled.grain_coupling import grain_reduction
     from modal_model.grain.continuum import fixed_face_modes, grain_mesh, mode_labels
     from modal_model.grain.solid_fields import energy_shares, mode_characters
@@ -358,6 +361,7 @@ def prony_report(case: Case) -> PronyReport:
     -------
     PronyReport
     """
+    require(case, Case, "case", "a Case (load_case)")
     material = case.materials.prony
     if material is None:
         raise InputError("assumption", f"case {case.name!r} has no [propellant.prony] section")

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from modal_model import Case
 from modal_model.coupled.coupling import SystemModes
 from modal_model.coupled.poles import poles
+from modal_model.errors import require
 from modal_model.statespace.model import TorsionStateSpace
 
 
@@ -155,6 +156,7 @@ def system_answer(
     -------
     SystemAnswer
     """
+    require(case, Case, "case", "a Case (load_case)")
     import dataclasses
     import warnings
 
@@ -212,6 +214,7 @@ def mode_shapes(answer: SystemAnswer) -> SystemModes:
     SystemModes
         What :func:`response.report.plots.plot_system_modes` draws.
     """
+    require(answer, SystemAnswer, "answer", "system_answer's result")
     from modal_model.coupled.poles import complex_modes
 
     if answer.modes is not None:

@@ -44,6 +44,7 @@ import numpy as np
 
 from modal_model import Case, InputError, tool_version
 from modal_model.case.chug import chug_values
+from modal_model.errors import require
 from modal_model.models import ModelOptions, torsion_model
 from modal_model.statespace.outputs import output_units as units_of
 from modal_model.statespace.projection import BAND_HZ, interpolation_points
@@ -293,6 +294,7 @@ def run_study(
         Where each finished batch is saved as it completes, and the batches already saved are read from
         (they are not run again).
     """
+    require(study, Study, "study", "make_study's result")
     if scheduler not in ("synchronous", "local") and not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler):
         raise InputError("--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {scheduler!r}")
     start = clock.perf_counter()
@@ -403,6 +405,10 @@ def statistics(values: np.ndarray) -> dict[str, float]:
     dict
         ``mean``, ``sd``, ``p50``, ``p95``, ``p99``, ``p99_87``, ``max``; empty for no values.
     """
+    try:
+        values = np.asarray(values, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise InputError("values", f"must be numbers, one peak per sample; got {values!r}") from None
     if values.size == 0:
         return {}
     out = {"mean": float(values.mean()), "sd": float(values.std(ddof=1)) if values.size > 1 else 0.0}
@@ -429,10 +435,10 @@ def rank_correlations(result: DispersionResult, assumption: str, output: str) ->
 
 def make_study(
     case: Case,
-    vary: Sequence[str],
+    vary: Sequence[str] = (),
     *,
-    samples: int | None,
-    seed: int | None,
+    samples: int | None = None,
+    seed: int | None = None,
     assumptions: Sequence[str] | None = None,
     options: ModelOptions | None = None,
     overrides: dict | None = None,
@@ -461,6 +467,7 @@ def make_study(
     -------
     Study
     """
+    require(case, Case, "case", "a Case (load_case)")
     if route not in ROUTES:
         raise InputError("route", f"must be one of {', '.join(ROUTES)}; got {route!r}")
     if check is not None and (isinstance(check, bool) or not isinstance(check, int) or check < 0):

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from modal_model import InputError
 from modal_model.case import case_from_document
+from modal_model.errors import require
 from modal_model.statespace.outputs import KEY_OUTPUTS
 from modal_model.statespace.projection import GROWTH_LIMIT
 from modal_model.statespace.sections import vehicle_sections
@@ -321,8 +321,7 @@ def write_dispersion(result: DispersionResult, out_dir: str | Path) -> Path:
     -------
     Path
     """
-    if not isinstance(result, DispersionResult):
-        raise InputError("result", f"must be run_dispersion's or run_study's result; got {result!r}")
+    require(result, DispersionResult, "result", "run_dispersion's or run_study's result")
     out_dir = Path(out_dir)
     units = result.study.units
     with atomic_folder(out_dir, keep=KEPT) as tmp:
