@@ -4,8 +4,6 @@ This layer imports no FMU, fmpy, plotting or command-line code. Its public names
 reference in docs/PYTHON.md) load with their modules on first use (:mod:`modal_model.lazy`).
 """
 
-from importlib import metadata
-
 from .lazy import lazy_names
 
 #: Public name -> the module that defines it.
@@ -42,6 +40,8 @@ __getattr__, __dir__ = lazy_names(__name__, _WHERE)
 
 def tool_version() -> str:
     """The installed lvtorsion version (every answer and FMU records it)."""
+    from importlib import metadata  # here: 50 ms that `import modal_model` and `--help` need not pay
+
     try:
         return metadata.version("lvtorsion")
     except metadata.PackageNotFoundError:  # a source tree without installation

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numbers
 from dataclasses import dataclass
 
-import control
 import numpy as np
 
 from modal_model import InputError
@@ -113,6 +112,8 @@ def output_response(
     stepper = model.stepper()
     rows = np.atleast_1d(np.arange(len(model.output_units))[k])
     if not stepper.modal:
+        import control  # only here: the modal form is the rule, and plotting need not load it
+
         h = np.asarray(control.frequency_response(model.ss, omega).complex)[rows, input]
         return h if isinstance(k, slice) else h[0]
     s = 1j * omega[None, :]

@@ -28,6 +28,7 @@ def _loaded(code: str) -> set[str]:
         ("from modal_model import load_case; load_case('atlas-fire').system", HEAVY[:2] + HEAVY[4:]),
         ("from response.cli import build_parser; build_parser(['--help'])", (*HEAVY, "numpy", "scipy")),
         ("import response, fmu_build", (*HEAVY, "numpy", "scipy", "pint")),  # a script's first line
+        ("import response.report.plots", HEAVY[1:]),  # every figure a command draws: matplotlib alone
         # a script's transient: no FMU library, no Dask cluster (python-control and its matplotlib come with
         # the models, dask with pint)
         (

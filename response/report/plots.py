@@ -22,12 +22,18 @@ from modal_model.errors import require
 from modal_model.propellant.laws import color
 from modal_model.statespace.outputs import label_of, unit_of
 
-from ..compare import Comparison
 from ..frequency import FrequencyResponse
-from ..loads import TorqueDiagram
 
 #: What matplotlib writes: the figure options accept these endings.
 FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
+def _require_comparison(value: object) -> None:
+    """InputError unless `value` is run_comparison's result (imported here: the comparison's FMU and
+    python-control imports would otherwise load with every figure a command draws)."""
+    from ..compare import Comparison
+
+    require(value, Comparison, "comparison", "run_comparison's result")
 
 
 def _save(fig, path: str | Path, dpi: int) -> Path:
@@ -230,7 +236,7 @@ def plot_time_histories(comparison, outputs: list[str], path: str | Path, title:
     -------
     Path
     """
-    require(comparison, Comparison, "comparison", "run_comparison's result")
+    _require_comparison(comparison)
     first = next(iter(comparison.results.values()))
     t = comparison.time
     fig, axes = plt.subplots(
@@ -269,7 +275,7 @@ def plot_sweep(comparison, path: str | Path) -> Path:
     -------
     Path
     """
-    require(comparison, Comparison, "comparison", "run_comparison's result")
+    _require_comparison(comparison)
     sweep = comparison.sweep
     first = next(iter(comparison.results.values()))
     outputs = ["attach_accel", "propellant_interface_torque", "propellant_twist", "twist"]
@@ -448,6 +454,8 @@ def plot_torque_diagram(diagrams: list, path: str | Path, title: str = "") -> Pa
     -------
     Path
     """
+    from ..loads import TorqueDiagram  # here, as in _require_comparison
+
     require(diagrams, list | tuple, "diagrams", "a list of TorqueDiagram")
     for diagram in diagrams:
         require(diagram, TorqueDiagram, "diagrams", "a list of TorqueDiagram")
