@@ -48,25 +48,21 @@ class Settings:
     """How the comparison runs (SI; every duration, frequency and temperature may carry units: ``"2 s"``,
     ``("5 Hz", "60 Hz")``, ``("-40 degC", "60 degC", 11)``).
 
-    duration [s] and step [s] of the time histories (the FMU is exact for any step; the input is sampled
-    and held per step); sweep on/off with `sweep_points` chug frequencies over `sweep_band` [Hz] (default:
-    from half the lowest to 1.15 times the highest sixth elastic system frequency); verify against
-    ``control.forced_response`` and the full model; a temperature sweep of the temperature-dependent law.
-
     Parameters
     ----------
     duration, step : float or str
-        The run [s] (default 2 s, 0.5 ms), or with units.
+        The time histories' length and step [s] (default 2 s, 0.5 ms), or with units; the FMU is exact for
+        any step, the input is sampled and held over each.
     sweep : bool
         Each output's worst case over the chug frequency (:func:`~response.sweep.run_sweep`).
     sweep_points : int
         The sweep's even grid (>= 3).
     sweep_band : tuple, optional
-        (low, high) [Hz] or with units.
+        (low, high) [Hz] or with units (default :func:`~response.sweep.sweep_band`).
     verify : bool
         Also run ``control.forced_response`` of each FMU's model and the full model.
     temperature_sweep : tuple, optional
-        (low, high, N): temperatures in K or with units, N in [2, 200].
+        (low, high, N) of the temperature-dependent law: temperatures in K or with units, N in [2, 200].
     """
 
     duration: float = 2.0

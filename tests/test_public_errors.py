@@ -3,6 +3,8 @@ same message, the field named as the option's library field, never a raw TypeErr
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
@@ -14,13 +16,17 @@ from response import (
     Chug,
     Settings,
     SineDwell,
+    correlate,
     frequency_range,
     frequency_response,
+    nastran_deck,
     plot_bode,
+    read_measured,
     run_comparison,
     run_dispersion,
     run_sweep,
     transient_response,
+    update,
     write_comparison,
     write_dispersion,
 )
@@ -78,6 +84,7 @@ WRONG = st.one_of(
 )
 
 RIGID = torsion_model(CASE, "rigid", ModelOptions(reduction="none"))
+SURVEY = read_measured(Path(__file__).parents[1] / "examples" / "atlas-fire-survey.csv")
 
 #: keyword -> a call that takes that value where the command line takes a quantity
 ENTRIES = {
@@ -118,12 +125,17 @@ ENTRIES = {
     "plot_bode": lambda v: plot_bode(v, "x.png"),
     "write_comparison": lambda v: write_comparison(v, "out"),
     "write_dispersion": lambda v: write_dispersion(v, "out"),
+    "nastran_deck.duration": lambda v: nastran_deck(CASE, "elastic", sol=112, duration=v),
+    "nastran_deck.frequency_hz": lambda v: nastran_deck(CASE, "elastic", sol=111, frequency_hz=v),
+    "correlate.band_hz": lambda v: correlate(CASE, "elastic", SURVEY, band_hz=v),
+    "update.band_hz": lambda v: update(CASE, "elastic", SURVEY, ["damping.vehicle_ratio"], band_hz=v),
 }
 
 #: The entries where None is the default (the case's, or none at all).
 DEFAULT_NONE = {
     "Settings.sweep_band", "Settings.temperature_sweep", "run_sweep.band", "Reduction.bandwidth",
-    "ModelOptions.reduction", "torsion_model.options", "run_comparison.signal",
+    "ModelOptions.reduction", "torsion_model.options", "run_comparison.signal", "nastran_deck.frequency_hz",
+    "correlate.band_hz", "update.band_hz",
 }  # fmt: skip
 
 
