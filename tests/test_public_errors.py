@@ -119,6 +119,8 @@ ENTRIES = {
     "run_comparison.signal": lambda v: run_comparison(CASE, v),
     "run_dispersion.vary": lambda v: run_dispersion(CASE, [v], samples=2, scheduler="synchronous"),
     "Case.with_ports": lambda v: CASE.with_ports([v]),
+    "run_dispersion.scheduler": lambda v: run_dispersion(CASE, scheduler=v),
+    "run_dispersion.workers": lambda v: run_dispersion(CASE, workers=v),
     "build_fmu.model": lambda v: build_fmu(v, "x.fmu"),
     "build_fmu.path": lambda v: build_fmu(RIGID, v),
     "build_fmu.experiment": lambda v: build_fmu(RIGID, "x.fmu", experiment=(v, 1e-3)),
@@ -135,7 +137,7 @@ ENTRIES = {
 DEFAULT_NONE = {
     "Settings.sweep_band", "Settings.temperature_sweep", "run_sweep.band", "Reduction.bandwidth",
     "ModelOptions.reduction", "torsion_model.options", "run_comparison.signal", "nastran_deck.frequency_hz",
-    "correlate.band_hz", "update.band_hz",
+    "correlate.band_hz", "update.band_hz", "run_dispersion.workers",
 }  # fmt: skip
 
 
@@ -169,6 +171,11 @@ def test_units_are_read_as_the_command_line_reads_them():
     assert frequency_range("1 Hz", "2 Hz", 3) == pytest.approx([1.0, 2**0.5, 2.0])
     one = frequency_response(RIGID, "attach_accel", [1.0, 2.0])  # one model: keyed by its law
     assert list(one.response) == ["rigid"]
+
+
+def test_workers_for_a_scheduler_of_its_own_are_refused_before_any_work():
+    with pytest.raises(InputError, match="the scheduler given has its own workers"):
+        run_dispersion(CASE, scheduler="tcp://127.0.0.1:1", workers=2)
 
 
 def test_tunable_ranges_and_study_overrides_take_units():

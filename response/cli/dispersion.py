@@ -11,6 +11,7 @@ from ..study.dispersion import (
     DEFAULT_CHECK,
     DEFAULT_TOLERANCE,
     batches,
+    check_engine,
     make_study,
     run_study,
     statistics,
@@ -104,10 +105,7 @@ def run(args) -> int:
     """Refuse every option that would not act, before any work; then the study, saved batch by batch, and its
     files. Long because of the refusals, each a line of its own."""
     case = modeling.load(args, args.assumption)
-    if args.workers is not None and args.scheduler != "local":
-        options.refuse(
-            "--workers", "sets the embedded local cluster's size; the scheduler given has its own workers"
-        )
+    check_engine(args.scheduler, args.workers)  # before any work
     for name in _ROUTED:
         if getattr(args, name) is not None:
             options.refuse(

@@ -270,6 +270,21 @@ def _engine(scheduler: str, workers: int | None):
     return client, None, count, f"dask scheduler {scheduler} ({count} workers)"
 
 
+def check_engine(scheduler: object, workers: object) -> None:
+    """Refuse an engine :func:`run_study` cannot run on: a scheduler that is none of synchronous, local or
+    a Dask address; workers for anything but the embedded local cluster (a scheduler has its own)."""
+    if not isinstance(scheduler, str) or (
+        scheduler not in ("synchronous", "local") and not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler)
+    ):
+        raise InputError("--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {scheduler!r}")
+    if workers is not None and scheduler != "local":
+        raise InputError(
+            "--workers", "sets the embedded local cluster's size; the scheduler given has its own workers"
+        )
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InputError("--workers", f"must be an integer >= 1; got {workers!r}")
+
+
 def run_study(
     study: Study,
     scheduler: str = "local",
@@ -295,8 +310,7 @@ def run_study(
         (they are not run again).
     """
     require(study, Study, "study", "make_study's result")
-    if scheduler not in ("synchronous", "local") and not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler):
-        raise InputError("--scheduler", f"expected synchronous, local or tcp://HOST:PORT; got {scheduler!r}")
+    check_engine(scheduler, workers)
     start = clock.perf_counter()
     saved = store.saved() if store is not None else {}
     samples = [sample_from_record(r) for records in saved.values() for r in records]
@@ -385,6 +399,7 @@ def run_dispersion(
     -------
     DispersionResult
     """
+    check_engine(scheduler, workers)  # before the nominal models are built
     study = make_study(
         case, vary, samples=samples, seed=seed, assumptions=assumptions, options=options, overrides=overrides,
         route=route, check=check, tolerance=tolerance,
