@@ -1,13 +1,15 @@
 """Reduction benchmark (issue 21): per atlas-fire assumption, the states of the full and the default
 (balanced, 1e-6) model, the reduction's own time, its a-priori bound and measured error, the fastest
 eigenvalue, the chug transient's difference, and the Model Exchange FMU's cost under fmpy's CVode
-(relative tolerance 1e-8) for the full model and the reduced one.
+(relative tolerance 1e-8) for the full model and the reduced one: seconds per simulated second net of
+fmpy's fixed set-up, min / median of three, and CVode's right-hand sides per simulated second.
 
     .venv/bin/python -m benchmarks.bench_reduction
 """
 
 from __future__ import annotations
 
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -24,14 +26,26 @@ from response.threads import one_thread
 
 #: The simulated time of the CVode runs: long enough to average, short enough for the stiff full models.
 ME_DURATION = 0.1
+#: Runs per FMU: the machine is shared, so the figures are the minimum and the median.
+REPEAT = 3
 
 
-def model_exchange_cost(path: Path, outputs: list[str], duration: float = ME_DURATION) -> str:
-    """Wall seconds per simulated second of fmpy's CVode (relative tolerance 1e-8) on the Model Exchange
-    interface, a constant torque, outputs every 0.1 ms: the host's integrator sets the pace."""
+def _cvode_run(path: Path, outputs: list[str], duration: float) -> tuple[float, int]:
+    """One fmpy Model Exchange run under CVode (relative tolerance 1e-8), a constant torque from rest,
+    outputs every 0.1 ms: its wall time [s] and the right-hand sides CVode asked for (its own and its
+    finite-difference Jacobian's columns: each one a call of the FMU through fmpy)."""
     import fmpy
+    import fmpy.sundials
 
     signal = np.array([(0.0, 1e5), (duration, 1e5)], dtype=[("time", "f8"), ("booster_torque", "f8")])
+    calls = [0]
+    rhs = fmpy.sundials.CVodeSolver.f
+
+    def counted(self, *args):
+        calls[0] += 1
+        return rhs(self, *args)
+
+    fmpy.sundials.CVodeSolver.f = counted
     start = time.perf_counter()
     try:
         fmpy.simulate_fmu(
@@ -45,9 +59,29 @@ def model_exchange_cost(path: Path, outputs: list[str], duration: float = ME_DUR
             output=outputs,
             validate=False,
         )
-    except RuntimeError as exc:  # CVode gives up (mxstep) on the stiffest models
-        return f"CVode gave up ({str(exc).split(': ')[-1][:50]})"
-    return f"{(time.perf_counter() - start) / duration:.2f}"
+    finally:
+        fmpy.sundials.CVodeSolver.f = rhs
+    return time.perf_counter() - start, calls[0]
+
+
+def model_exchange_cost(path: Path, outputs: list[str], duration: float = ME_DURATION) -> str:
+    """Wall seconds per simulated second of fmpy's CVode on the Model Exchange interface (the host's
+    integrator sets the pace): min / median over :data:`REPEAT` runs of the run's time less fmpy's set-up
+    (extracting, reading and instantiating the FMU: a run of one output interval, measured alongside);
+    then the set-up [ms] and CVode's right-hand sides per simulated second (machine-independent)."""
+    net, setup = [], []
+    for _ in range(REPEAT):
+        try:
+            first, _ = _cvode_run(path, outputs, 1e-4)
+            whole, calls = _cvode_run(path, outputs, duration)
+        except RuntimeError as exc:  # CVode gives up (mxstep) on the stiffest models
+            return f"CVode gave up ({str(exc).split(': ')[-1][:50]})"
+        setup.append(first)
+        net.append((whole - first) / (duration - 1e-4))
+    return (
+        f"{min(net):.2f} / {statistics.median(net):.2f} (set-up {1e3 * min(setup):.0f} ms, "
+        f"{calls / duration:,.0f} right-hand sides/s)"
+    )
 
 
 def main() -> None:
@@ -56,7 +90,7 @@ def main() -> None:
     torque = Chug().torque(np.arange(0.0, 2.0 + 2.5e-4, 5e-4))
     print(
         "| assumption | states full → reduced | reduction [s] | bound | measured FRF error | chug error | "
-        "fastest |λ| full → reduced [rad/s] | ME CVode s per simulated s: full → reduced | "
+        "fastest |λ| full → reduced [rad/s] | ME CVode s per simulated s, min / median: full → reduced | "
         "`--reduce 1e-4`: states, ME s/s |"
     )
     print("|---|---|---|---|---|---|---|---|---|")

@@ -38,6 +38,7 @@ from scipy.sparse import linalg as sparse_linalg
 
 from ..errors import InputError
 from ..propellant.shear_modes import HollowCylinder, shear_modes
+from . import block_lanczos
 
 #: ARPACK's relative residual for the grain's modes: eigenvalues to about its square, far below any mesh's
 #: error, and 12 % fewer shift-invert solves than machine precision (measured on the star: 105 against 119).
@@ -283,19 +284,23 @@ def factorized(k: sparse.spmatrix):
 
 def _eigen(k: sparse.spmatrix, m: sparse.spmatrix, n_modes: int, solve=None) -> tuple[np.ndarray, np.ndarray]:
     """Lowest `n_modes` of (K, M), mass-normalized: ω [rad/s], shapes as columns. `solve`: K⁻¹ from
-    :func:`factorized` where the caller has it (shift-invert about 0 reuses it)."""
+    :func:`factorized` where the caller has it (shift-invert about 0 reuses it): ARPACK's, or above
+    :data:`~modal_model.grain.block_lanczos.MIN_UNKNOWNS` unknowns the block Lanczos iteration's."""
     n = k.shape[0]
     if n_modes >= n - 1:
         w2, v = linalg.eigh(k.toarray(), m.toarray())
         w2, v = w2[:n_modes], v[:, :n_modes]
     else:
         solve = solve or factorized(k)
-        inverse = sparse_linalg.LinearOperator(k.shape, matvec=solve, dtype=float)
-        w2, v = sparse_linalg.eigsh(
-            k.tocsc(), k=n_modes, M=m.tocsc(), sigma=0.0, which="LM", OPinv=inverse, tol=EIGEN_TOLERANCE
-        )
-        order = np.argsort(w2)
-        w2, v = w2[order], v[:, order]
+        if n >= block_lanczos.MIN_UNKNOWNS:
+            w2, v = block_lanczos.lowest_modes(m, n_modes, solve)
+        else:
+            inverse = sparse_linalg.LinearOperator(k.shape, matvec=solve, dtype=float)
+            w2, v = sparse_linalg.eigsh(
+                k.tocsc(), k=n_modes, M=m.tocsc(), sigma=0.0, which="LM", OPinv=inverse, tol=EIGEN_TOLERANCE
+            )
+            order = np.argsort(w2)
+            w2, v = w2[order], v[:, order]
     v = v / np.sqrt(np.einsum("ij,ij->j", v, m @ v))
     return np.sqrt(np.clip(w2, 0.0, None)), v
 
