@@ -192,9 +192,7 @@ class SolidGrain:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise InputError(f"propellant.{name}", f"must be finite and > 0; got {value!r}")
-        theta = np.linspace(0.0, 2 * np.pi, 721)
-        x = np.linspace(0.0, self.length, 41)
-        largest = float(self.bore_shape.radius_at(theta[:, None], x[None, :]).max())
+        largest = _largest_bore_radius(self.bore_shape, self.length)
         if largest >= self.outer_radius:
             raise InputError(
                 "coupling.solid",
@@ -209,9 +207,7 @@ class SolidGrain:
 
     def area(self, x: float = 0.0) -> float:
         """The cross-section's area at x [m²]."""
-        theta = np.linspace(0.0, 2 * np.pi, 4097)
-        rb = self.bore_shape.radius_at(theta, x)
-        return float(0.5 * np.trapezoid(self.outer_radius**2 - rb**2, theta))
+        return _section_area(self.bore_shape, self.outer_radius, float(x))
 
     def bore(self, x: np.ndarray) -> np.ndarray:
         """The circular bore of the same area at x [m] (the slices' and the bond stress's equivalent)."""
@@ -230,6 +226,24 @@ class SolidGrain:
     def mass(self) -> float:
         x = np.linspace(0.0, self.length, 201)
         return float(self.density * np.trapezoid([self.area(xi) for xi in x], x))
+
+
+@functools.lru_cache(maxsize=64)
+def _largest_bore_radius(bore: Bore, length: float) -> float:
+    """The bore's largest radius over the grain [m], sampled (721 angles, 41 stations)."""
+    theta = np.linspace(0.0, 2 * np.pi, 721)
+    x = np.linspace(0.0, length, 41)
+    return float(bore.radius_at(theta[:, None], x[None, :]).max())
+
+
+#: Geometry alone, cached: a study's samples vary the grain's modulus or density and build a grain 8 times
+#: each (the bore's sampling and the sections' areas were 5 ms of the solid's 23 ms a sample).
+@functools.lru_cache(maxsize=1024)
+def _section_area(bore: Bore, outer_radius: float, x: float) -> float:
+    """The area between the case and the bore at x [m²]."""
+    theta = np.linspace(0.0, 2 * np.pi, 4097)
+    rb = bore.radius_at(theta, x)
+    return float(0.5 * np.trapezoid(outer_radius**2 - rb**2, theta))
 
 
 def _wall(grain: SolidGrain) -> float:
