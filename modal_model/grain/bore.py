@@ -160,6 +160,8 @@ class PolygonBore:
         v = np.asarray(self.vertices, dtype=float)
         if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3 or not np.all(np.isfinite(v)):
             raise InputError(f"{FIELD}.vertices", "needs at least three finite (y, z) points [m]")
+        # tuples whatever a script gave (lists, an array): the grain's geometry is cached by its bore
+        object.__setattr__(self, "vertices", tuple((float(y), float(z)) for y, z in v))
         angle = np.unwrap(np.arctan2(v[:, 1], v[:, 0]))
         steps = np.diff(np.append(angle, angle[0] + 2 * np.pi * np.sign(angle[-1] - angle[0] or 1)))
         if not (np.all(steps > 0) or np.all(steps < 0)) or not math.isclose(abs(steps.sum()), 2 * np.pi):

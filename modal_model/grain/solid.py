@@ -228,6 +228,8 @@ class SolidGrain:
         return float(self.density * np.trapezoid([self.area(xi) for xi in x], x))
 
 
+#: Geometry alone, cached: a study's samples vary the grain's modulus or density and build a grain 8 times
+#: each (the bore's sampling and the sections' areas were 5 ms of the solid's 23 ms a sample).
 @functools.lru_cache(maxsize=64)
 def _largest_bore_radius(bore: Bore, length: float) -> float:
     """The bore's largest radius over the grain [m], sampled (721 angles, 41 stations)."""
@@ -236,8 +238,6 @@ def _largest_bore_radius(bore: Bore, length: float) -> float:
     return float(bore.radius_at(theta[:, None], x[None, :]).max())
 
 
-#: Geometry alone, cached: a study's samples vary the grain's modulus or density and build a grain 8 times
-#: each (the bore's sampling and the sections' areas were 5 ms of the solid's 23 ms a sample).
 @functools.lru_cache(maxsize=1024)
 def _section_area(bore: Bore, outer_radius: float, x: float) -> float:
     """The area between the case and the bore at x [m²]."""

@@ -228,6 +228,22 @@ def test_a_polygon_bore_close_to_a_circle_gives_the_circle_s_torsion_modes():
     assert torsional.size == 2 and np.abs(torsional / reference - 1).max() < 3e-3
 
 
+def test_a_polygon_given_as_an_array_is_the_same_bore():
+    """A script's vertices as a numpy array or lists: the same bore as tuples (equal, hashable: the grain's
+    geometry is cached by its bore), and a grain builds on it with the same section area."""
+    corners = 2 * np.pi * np.arange(12) / 12
+    points = np.stack([RI * np.cos(corners), RI * np.sin(corners)], axis=1)
+    as_tuples = PolygonBore(tuple(map(tuple, points)))
+    for given in (points, points.tolist()):
+        bore = PolygonBore(given)
+        assert bore == as_tuples and hash(bore) == hash(as_tuples)
+        assert _grain(Bore(bore)).area(0.3) == _grain(Bore(as_tuples)).area(0.3)
+    # the area against the polygon's own closed form, ½ Σ (y_k z_k+1 − y_k+1 z_k)
+    y, z = points.T
+    hole = 0.5 * abs(np.sum(y * np.roll(z, -1) - np.roll(y, -1) * z))
+    assert _grain(Bore(as_tuples)).area(0.3) == pytest.approx(np.pi * R0**2 - hole, rel=1e-6)
+
+
 def test_a_finocyl_is_the_star_over_its_part_and_the_circle_elsewhere():
     bore = Bore(StarBore(6, 0.1564, 0.08, 0.01), start=0.4, end=1.0, outside_radius=RI, blend=0.1)
     theta = np.linspace(0, 2 * np.pi, 7)
