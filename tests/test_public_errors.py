@@ -173,9 +173,13 @@ def test_units_are_read_as_the_command_line_reads_them():
     assert list(one.response) == ["rigid"]
 
 
-def test_workers_for_a_scheduler_of_its_own_are_refused_before_any_work():
+def test_workers_for_a_scheduler_of_its_own_and_a_scheduler_nobody_runs_are_refused_before_any_work():
     with pytest.raises(InputError, match="the scheduler given has its own workers"):
         run_dispersion(CASE, scheduler="tcp://127.0.0.1:1", workers=2)
+    with pytest.raises(
+        InputError, match=r"--scheduler: cannot reach the Dask scheduler at tcp://127\.0\.0\.1:1"
+    ):
+        run_dispersion(CASE, scheduler="tcp://127.0.0.1:1")
 
 
 def test_tunable_ranges_and_study_overrides_take_units():

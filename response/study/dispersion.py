@@ -36,9 +36,11 @@ import json
 import math
 import os
 import re
+import socket
 import time as clock
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from urllib.parse import urlsplit
 
 import numpy as np
 
@@ -70,6 +72,8 @@ PERCENTILES = {"p50": 50.0, "p95": 95.0, "p99": 99.0, "p99_87": 99.87}
 #: samples each; their size depends on the number of samples only, so a saved study resumes on any engine.
 BATCHES = 32
 BATCH_LIMIT = 50
+#: How long a Dask scheduler's address may take to answer [s].
+SCHEDULER_TIMEOUT = 5
 
 
 def batches(samples: int) -> list[list[int]]:
@@ -263,16 +267,29 @@ def _engine(scheduler: str, workers: int | None):
             )
         return Client(cluster), cluster, count, f"dask LocalCluster ({count} worker processes)"
     try:
-        client = Client(scheduler, timeout="5s")
+        client = Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT}s")
     except (OSError, TimeoutError) as exc:
         raise InputError("--scheduler", f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
     count = len(client.scheduler_info()["workers"])
     return client, None, count, f"dask scheduler {scheduler} ({count} workers)"
 
 
+def _listening(scheduler: str) -> None:
+    """Refuse a ``tcp://`` scheduler's address where nothing listens, at once: Dask's client retries a
+    refused connection for its whole timeout, and only once the study is made."""
+    address = urlsplit(scheduler)
+    if address.scheme == "tcp" and address.hostname and address.port:
+        try:
+            socket.create_connection((address.hostname, address.port), timeout=SCHEDULER_TIMEOUT).close()
+        except OSError as exc:
+            reason = f"cannot reach the Dask scheduler at {scheduler}: {exc}"
+            raise InputError("--scheduler", reason) from None
+
+
 def check_engine(scheduler: object, workers: object) -> None:
     """Refuse an engine :func:`run_study` cannot run on: a scheduler that is none of synchronous, local or
-    a Dask address; workers for anything but the embedded local cluster (a scheduler has its own)."""
+    a Dask address, or a TCP address nothing listens at; workers for anything but the embedded local
+    cluster (a scheduler has its own)."""
     if not isinstance(scheduler, str) or (
         scheduler not in ("synchronous", "local") and not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler)
     ):
@@ -283,6 +300,7 @@ def check_engine(scheduler: object, workers: object) -> None:
         )
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise InputError("--workers", f"must be an integer >= 1; got {workers!r}")
+    _listening(scheduler)
 
 
 def run_study(
