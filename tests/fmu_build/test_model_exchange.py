@@ -94,6 +94,32 @@ def test_model_exchange_equals_co_simulation(ported_fmus):
         assert np.abs(me[name] - cs[name]).max() <= 1e-7 * scale, name
 
 
+def test_a_held_input_given_as_steps_equals_the_exact_zero_order_hold(ported_fmus):
+    """Both inputs sampled every 1 ms and held, given to fmpy as explicit steps (two rows at each sample's
+    time: an input event, where fmpy restarts CVode, as docs/FMU.md advises): Model Exchange under CVode
+    (1e-10) equals control.forced_response of the ZOH model at every sample, every output within 1e-7 of
+    its peak (measured 1.5e-9; 1.4e-7 at 1e-8). Given as plain samples fmpy holds each one without telling
+    CVode, whose error test then fails at this tolerance."""
+    path, model = ported_fmus["native"]
+    outputs = list(model.output_units)
+    h = 1e-3
+    t = np.arange(0.0, 0.06 + h / 2, h)
+    u = _inputs(t)
+    fields = [("time", "f8"), ("booster_torque", "f8"), ("roll_control_torque", "f8")]
+    steps = np.zeros(2 * t.size - 1, dtype=fields)
+    steps["time"] = np.repeat(t, 2)[1:]
+    steps["booster_torque"], steps["roll_control_torque"] = np.repeat(u, 2, axis=1)[:, :-1]
+    me = fmpy.simulate_fmu(
+        str(path), fmi_type="ModelExchange", solver="CVode", relative_tolerance=RTOL, stop_time=t[-1],
+        output_interval=h, input=steps, output=outputs, record_events=False,
+    )  # fmt: skip
+    np.testing.assert_allclose(me["time"], t, rtol=0.0, atol=1e-12)
+    reference = control.forced_response(control.c2d(model.ss, h, "zoh"), T=t, U=u).outputs
+    for i, name in enumerate(outputs):
+        scale = np.abs(reference[i]).max()
+        assert np.abs(me[name] - reference[i]).max() <= 1e-7 * scale, name
+
+
 class Model:
     """A low-level Model Exchange instance of the native FMU, initialized into event mode."""
 
