@@ -52,7 +52,9 @@ def lowest_modes(
     m: sparse.spmatrix, n_modes: int, solve, *, block: int = BLOCK, tolerance: float = TOLERANCE
 ) -> tuple[np.ndarray, np.ndarray]:
     """The `n_modes` lowest eigenvalues ω² of (K, M), ascending, and their shapes as columns (not
-    normalized), given `solve` (b ↦ K⁻¹ b, for a block of columns at once).
+    normalized), given `solve` (b ↦ K⁻¹ b, for a block of columns at once), which is called from two
+    threads at once: SuperLU's (:func:`~modal_model.grain.continuum.factorized`) is safe so (tested bit for
+    bit), scipy's dense `lu_solve` is not (OpenBLAS 0.3.30's getrs corrupted the heap).
 
     Raises RuntimeError where the Krylov space stops growing before the modes converge (a pencil with
     fewer than `n_modes` finite eigenvalues)."""

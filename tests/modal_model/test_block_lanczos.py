@@ -3,6 +3,8 @@ ARPACK on a small solid grain, and a pencil with fewer finite modes than asked."
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -36,10 +38,10 @@ def _saddle(seed: int, n_u: int = 60, n_p: int = 15):
 def test_the_lowest_modes_of_a_saddle_point_are_the_condensed_pencils(seed, block, n_modes):
     """Eigenvalues equal LAPACK's on the condensed pencil to 1e-10; each shape's displacement is an
     eigenvector of it to the iteration's tolerance and its pressure the one the constraint row implies
-    (B u = C p)."""
+    (B u = C p). The solver is the grain's own (SuperLU): the iteration calls it from two threads at once,
+    which scipy's dense `lu_solve` does not survive (below)."""
     k, m, k_c, m_u, b, c = _saddle(seed)
-    lu = linalg.lu_factor(k)
-    w2, v = lowest_modes(m, n_modes, lambda rhs: linalg.lu_solve(lu, rhs), block=block)
+    w2, v = lowest_modes(m, n_modes, factorized(sparse.csr_matrix(k)), block=block)
     exact = linalg.eigh(k_c, m_u, eigvals_only=True)[:n_modes]
     assert np.allclose(w2, exact, rtol=1e-10, atol=0.0)
     u, p = v[: m_u.shape[0]], v[m_u.shape[0] :]
@@ -69,4 +71,21 @@ def test_a_pencil_with_fewer_finite_modes_than_asked_is_refused():
     k = np.diag(np.arange(1.0, 11.0))
     m = sparse.diags(np.r_[np.ones(3), np.zeros(7)]).tocsr()
     with pytest.raises(RuntimeError, match="before 5 modes converged"):
-        lowest_modes(m, 5, lambda rhs: np.linalg.solve(k, rhs), block=2)
+        lowest_modes(m, 5, factorized(sparse.csr_matrix(k)), block=2)
+
+
+def test_the_grain_s_solver_gives_the_same_bits_from_two_threads_at_once():
+    """The iteration splits each block's solve over two threads, so the solver must be safe to call
+    concurrently: SuperLU's solves of uneven column counts from two threads equal the same solves one
+    after the other, bit for bit (a 3-D Laplacian). scipy's dense `lu_solve` (OpenBLAS 0.3.30's getrs)
+    was not: two threads with 2 and 1 columns corrupted the heap (a CI run's segfault, reproduced)."""
+    line = sparse.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(10, 10))
+    eye = sparse.eye(10)
+    k = sparse.kron(sparse.kron(line, eye), eye) + sparse.kron(eye, sparse.kron(line, eye))
+    solve = factorized((k + sparse.kron(eye, sparse.kron(eye, line))).tocsr())
+    rng = np.random.default_rng(0)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        for _ in range(200):
+            parts = np.array_split(rng.standard_normal((1000, int(rng.integers(2, 13)))), 2, axis=1)
+            together = list(pool.map(solve, parts))
+            assert all(np.array_equal(a, solve(p)) for a, p in zip(together, parts, strict=True))
