@@ -296,9 +296,13 @@ def _eigen(k: sparse.spmatrix, m: sparse.spmatrix, n_modes: int, solve=None) -> 
             w2, v = block_lanczos.lowest_modes(m, n_modes, solve)
         else:
             inverse = sparse_linalg.LinearOperator(k.shape, matvec=solve, dtype=float)
+            # a fixed start: ARPACK's own is drawn afresh at every call, so the same mesh's modes (and the
+            # accuracy estimate from them) differed in the last bits from one build to the next
+            start = np.random.default_rng(0).uniform(-1.0, 1.0, n)
             w2, v = sparse_linalg.eigsh(
-                k.tocsc(), k=n_modes, M=m.tocsc(), sigma=0.0, which="LM", OPinv=inverse, tol=EIGEN_TOLERANCE
-            )
+                k.tocsc(), k=n_modes, M=m.tocsc(), sigma=0.0, which="LM", OPinv=inverse, tol=EIGEN_TOLERANCE,
+                v0=start,
+            )  # fmt: skip
             order = np.argsort(w2)
             w2, v = w2[order], v[:, order]
     v = v / np.sqrt(np.einsum("ij,ij->j", v, m @ v))

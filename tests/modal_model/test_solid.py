@@ -353,3 +353,12 @@ def test_grain_accuracy_acts_on_a_solid_only_and_not_on_a_mesh_given(tmp_path, c
     case.write_text(text.replace("poisson_ratio = 0.4995", "poisson_ratio = 0.4995\nradial_elements = 2"))
     assert main(["propellant", str(case), "--grain-accuracy", "1e-3"]) == 2
     assert "outright" in capsys.readouterr().err
+
+
+def test_one_mesh_gives_the_same_modes_to_the_bit_at_every_call():
+    """ARPACK (below the block iteration's size) starts from a fixed vector: the same mesh's modes, and
+    the accuracy estimate made from them, are the same bits at every build (ARPACK's own start is drawn
+    afresh per call: the star's estimate had differed by 1e-16 from one build to the next)."""
+    fe = solid_mesh(_grain(STAR, length=0.3), radial_elements=2, angular_elements=2, axial_elements=2)
+    first, again = fixed_face_modes(fe, 8), fixed_face_modes(fe, 8)
+    assert all(np.array_equal(a, b) for a, b in zip(first, again, strict=True))
