@@ -269,9 +269,13 @@ def _engine(scheduler: str, workers: int | None):
     try:
         client = Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT}s")
     except (OSError, TimeoutError) as exc:
-        raise InputError("--scheduler", f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+        raise _unreachable(scheduler, exc) from None
     count = len(client.scheduler_info()["workers"])
     return client, None, count, f"dask scheduler {scheduler} ({count} workers)"
+
+
+def _unreachable(scheduler: str, exc: Exception) -> InputError:
+    return InputError("--scheduler", f"cannot reach the Dask scheduler at {scheduler}: {exc}")
 
 
 def _listening(scheduler: str) -> None:
@@ -282,8 +286,7 @@ def _listening(scheduler: str) -> None:
         try:
             socket.create_connection((address.hostname, address.port), timeout=SCHEDULER_TIMEOUT).close()
         except OSError as exc:
-            reason = f"cannot reach the Dask scheduler at {scheduler}: {exc}"
-            raise InputError("--scheduler", reason) from None
+            raise _unreachable(scheduler, exc) from None
 
 
 def check_engine(scheduler: object, workers: object) -> None:
