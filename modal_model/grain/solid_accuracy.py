@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from .continuum import GrainReduction, craig_bampton, fixed_face_modes
 from .solid import LEVEL_ERROR, ORDER, MeshDensity, SolidGrain, SolidSettings, mesh_density, solid_mesh
 from .solid_fields import mode_characters
@@ -145,5 +146,11 @@ def converged_reduction(
         if accuracy.reached or settings.mesh_given or round_ == ROUNDS or not estimate.size:
             break
         level *= (SAFETY * accuracy.largest / (MARGIN * settings.accuracy)) ** (1.0 / ORDER)
-        density = mesh_density(grain, settings, level)
+        try:
+            density = mesh_density(grain, settings, level)
+        except InputError as exc:  # say what the work so far reached: an accuracy the user can have
+            reached = f"{SAFETY * accuracy.largest:.2g} ({SAFETY:g} times its estimated error)"
+            raise InputError(
+                exc.field, f"{exc.message}: the mesh solved ({fe.n_dofs:,} unknowns) reaches {reached}"
+            ) from None
     return red.with_accuracy(accuracy)

@@ -362,3 +362,26 @@ def test_one_mesh_gives_the_same_modes_to_the_bit_at_every_call():
     fe = solid_mesh(_grain(STAR, length=0.3), radial_elements=2, angular_elements=2, axial_elements=2)
     first, again = fixed_face_modes(fe, 8), fixed_face_modes(fe, 8)
     assert all(np.array_equal(a, b) for a, b in zip(first, again, strict=True))
+
+
+def test_a_refinement_beyond_the_machine_says_what_the_mesh_solved_reaches(monkeypatch):
+    """The circle at 1e-3 needs one refinement after its first estimate; with the machine's cap below it
+    the refusal says the accuracy the mesh already solved reaches (1.5 times its estimate), which is worse
+    than the one asked for."""
+    import modal_model.grain.solid as solid
+    import modal_model.grain.solid_accuracy as solid_accuracy
+
+    def capped(grain, settings, level=None):
+        if level is not None:  # a refinement: nothing fits
+            monkeypatch.setattr(solid, "MAX_DOFS", 1)
+        return mesh_density(grain, settings, level)
+
+    monkeypatch.setattr(solid_accuracy, "mesh_density", capped)
+    bore = Bore(CircularBore(0.1564))
+    grain = SolidGrain(0.377, 0.3, bore, 1757.0, 1.379e6, 0.4995)
+    with pytest.raises(
+        InputError, match=r"ask for less: the mesh solved \([\d,]+ unknowns\) reaches"
+    ) as info:
+        converged_reduction(grain, SolidSettings(bore, accuracy=1e-3), ("a", "b"), np.array([0.0, 0.3]), 12)
+    reached = float(str(info.value).split("reaches ")[1].split(" ")[0])
+    assert reached > 1e-3
