@@ -35,7 +35,9 @@ TORSIONAL_MODES = 10
 ROUNDS = 2
 #: The accuracy counts as reached where the estimate is this many times below it: against the exact modes
 #: of a circular bore the true errors were 1.04 to 1.27 times the estimate, against CalculiX's converged
-#: star 0.96 to 1.9 times (the fillet's notch slows the convergence below h⁴ at these meshes).
+#: star 0.96 to 1.9 times (the fillet's notch slows the convergence below h⁴ at these meshes); against a
+#: finer CalculiX reference 1.04 to 2.0 times, so a request between 1.5 and 2 times the estimate can be
+#: missed (docs/VALIDATION.md section 17: left for the level rule's recalibration).
 SAFETY = 1.5
 #: A refinement aims this much below the accuracy asked.
 MARGIN = 0.8
@@ -149,8 +151,10 @@ def converged_reduction(
         try:
             density = mesh_density(grain, settings, level)
         except InputError as exc:  # say what the work so far reached: an accuracy the user can have
-            reached = f"{SAFETY * accuracy.largest:.2g} ({SAFETY:g} times its estimated error)"
+            solved = f"the mesh solved ({fe.n_dofs:,} unknowns) would count {SAFETY * accuracy.largest:.2g}"
             raise InputError(
-                exc.field, f"{exc.message}: the mesh solved ({fe.n_dofs:,} unknowns) reaches {reached}"
+                exc.field,
+                f"{exc.message}: {solved} as reached ({SAFETY:g} times its estimated error, "
+                f"{accuracy.largest:.2g})",
             ) from None
     return red.with_accuracy(accuracy)

@@ -364,10 +364,10 @@ def test_one_mesh_gives_the_same_modes_to_the_bit_at_every_call():
     assert all(np.array_equal(a, b) for a, b in zip(first, again, strict=True))
 
 
-def test_a_refinement_beyond_the_machine_says_what_the_mesh_solved_reaches(monkeypatch):
+def test_a_refinement_beyond_the_machine_says_what_the_mesh_solved_would_count_as_reached(monkeypatch):
     """The circle at 1e-3 needs one refinement after its first estimate; with the machine's cap below it
-    the refusal says the accuracy the mesh already solved reaches (1.5 times its estimate), which is worse
-    than the one asked for."""
+    the refusal says the accuracy the mesh already solved would count as reached (1.5 times its estimate),
+    which is worse than the one asked for."""
     import modal_model.grain.solid as solid
     import modal_model.grain.solid_accuracy as solid_accuracy
 
@@ -380,8 +380,8 @@ def test_a_refinement_beyond_the_machine_says_what_the_mesh_solved_reaches(monke
     bore = Bore(CircularBore(0.1564))
     grain = SolidGrain(0.377, 0.3, bore, 1757.0, 1.379e6, 0.4995)
     with pytest.raises(
-        InputError, match=r"ask for less: the mesh solved \([\d,]+ unknowns\) reaches"
+        InputError, match=r"ask for less: the mesh solved \([\d,]+ unknowns\) would count \S+ as reached"
     ) as info:
         converged_reduction(grain, SolidSettings(bore, accuracy=1e-3), ("a", "b"), np.array([0.0, 0.3]), 12)
-    reached = float(str(info.value).split("reaches ")[1].split(" ")[0])
+    reached = float(str(info.value).split("would count ")[1].split(" ")[0])
     assert reached > 1e-3
