@@ -1,13 +1,17 @@
 """Tables and figures of docs/VALIDATION.md section 11: the grain as a 3-D nearly incompressible solid.
 
-    .venv/bin/python scripts/validate_solid.py [circle locking calculix star points timings]
+    .venv/bin/python scripts/validate_solid.py [PART ...]
+
+PARTS: accuracy, reference, circle, locking, calculix, star, points, timings (without one: all but reference).
 
 A circular bore against the exact free-pinned Bessel modes (mesh convergence and its order); locking:
 Taylor-Hood against displacement elements as ν → ½; CalculiX against ours on the Atlas star at ν = 0.49 on
 three meshes with Richardson extrapolation; the Atlas star against the cylinder (solid, continuum,
 slices): system frequencies, propellant twist and bond stress at the chug frequency; the number of points
 and the fillet against the bond stress; the bond stress over the unrolled face (docs/figures/
-solid_bond_stress.png); timings.
+solid_bond_stress.png); timings. `accuracy` and `reference` are section 17's: the accuracy setting against
+the exact circle and CalculiX's star, and the star against a finer CalculiX reference (about 25 minutes and
+14 GB).
 """
 
 from __future__ import annotations
@@ -228,6 +232,54 @@ def _accuracy_run(grain_: SolidGrain, settings: SolidSettings, stations: np.ndar
     return red, seconds, max(after, before) / 1e6
 
 
+def _extrapolated(runs: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Richardson over three meshes refined by 1.5 each: the limit, each mode's observed order and the
+    extrapolation's own relative size (its error bound)."""
+    values = np.array(runs)
+    d1, d2 = values[0] - values[1], values[1] - values[2]
+    order = np.log(d1 / d2) / np.log(1.5)
+    reference = values[2] - d2 / (1.5**order - 1)
+    return reference, order, np.abs(d2 / (1.5**order - 1)) / reference
+
+
+def _calculix_star(star: SolidGrain, meshes, timeout: float = 600.0) -> tuple[np.ndarray, ...]:
+    """CalculiX C3D20R on its own graded mesh at each of `meshes`, extrapolated (:func:`_extrapolated`)."""
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, mesh in enumerate(meshes):
+            folder = Path(tmp) / f"m{k}"
+            folder.mkdir()
+            start = time.perf_counter()
+            runs.append(
+                reference_frequencies(star, mesh, folder, 12, 0.49, timeout, element="C3D20R", grading=2.0)
+            )
+            print(f"CalculiX C3D20R {mesh}: {time.perf_counter() - start:.1f} s")
+    return _extrapolated(runs)
+
+
+def fine_reference() -> None:
+    """The full-length star against a finer CalculiX reference (8-12-18 × 40-60-90 elements; the finest took
+    12 min and 10.6 GB) at accuracies 1e-3, 3e-4 and 1e-4, the last with this machine's 200 000-unknown cap
+    lifted (about 10 min and 14 GB): the achieved error and the estimate against it."""
+    from modal_model.grain import solid
+
+    star = grain(STAR, 0.49)
+    stations = ATLAS.require_system().grain_station_x()
+    reference, order, spread = _calculix_star(star, ((8, 8, 40), (12, 12, 60), (18, 18, 90)), timeout=3600.0)
+    print("orders", np.round(order[:10], 2), "extrapolation size", np.array2string(spread[:10], precision=1))
+    print("\n| accuracy | unknowns | time [s], peak [GB] | largest true error | largest estimate | "
+          "estimate / true error |")  # fmt: skip
+    print("|---|---|---|---|---|---|")
+    solid.MAX_DOFS = 400_000  # 1e-4 needs more than the machine's cap: lifted for this check only
+    for value in (1e-3, 3e-4, 1e-4):
+        red, seconds, memory = _accuracy_run(star, SolidSettings(STAR, 0.49, accuracy=value), stations)
+        a = red.accuracy
+        error = np.abs(red.omega[a.modes] / reference[: a.modes.size] - 1)
+        ratio = a.estimate / error
+        print(f"| {value:g} | {red.fe.n_dofs} | {seconds:.0f}, {memory:.1f} | {error.max():.1e} | "
+              f"{a.largest:.1e} | {ratio.min():.2f}-{ratio.max():.2f} |")  # fmt: skip
+
+
 def accuracy() -> None:
     """The accuracy setting: the circular bore against the exact modes, the star against CalculiX on its
     own graded mesh (C3D20R, three meshes at ratio 1.5, Richardson with each mode's observed order), at
@@ -251,19 +303,7 @@ def accuracy() -> None:
               f"{(a.estimate / error).max():.2f} |")  # fmt: skip
     print("\n### The star against CalculiX on its own graded mesh (ν = 0.49)\n")
     star = grain(STAR, 0.49)
-    runs = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for k, mesh in enumerate(((4, 4, 20), (6, 6, 30), (9, 9, 45))):
-            folder = Path(tmp) / f"m{k}"
-            folder.mkdir()
-            start = time.perf_counter()
-            runs.append(reference_frequencies(star, mesh, folder, 12, 0.49, element="C3D20R", grading=2.0))
-            print(f"CalculiX C3D20R {mesh}: {time.perf_counter() - start:.1f} s")
-    values = np.array(runs)
-    d1, d2 = values[0] - values[1], values[1] - values[2]
-    order = np.log(d1 / d2) / np.log(1.5)
-    reference = values[2] - d2 / (1.5**order - 1)
-    spread = np.abs(d2 / (1.5**order - 1)) / reference  # the extrapolation's own size: its error bound
+    reference, order, spread = _calculix_star(star, ((4, 4, 20), (6, 6, 30), (9, 9, 45)))
     print(
         "\n| mode | CalculiX extrapolated [rad/s] | its order | extrapolation size | "
         + " | ".join(f"ours at {v:g}: error (estimate)" for v in (1e-3, 3e-4))
@@ -286,8 +326,11 @@ def accuracy() -> None:
         print(f"| {k + 1} | {reference[k]:.4f} | {order[k]:.2f} | {spread[k]:.1e} | {' | '.join(cells)} |")
 
 
+#: Parts run only when named: the finer reference takes about 25 minutes and 14 GB.
+LONG = {"reference"}
 PARTS = {
     "accuracy": accuracy,
+    "reference": fine_reference,
     "circle": circle_convergence,
     "locking": locking,
     "calculix": calculix,
@@ -298,5 +341,5 @@ PARTS = {
 
 if __name__ == "__main__":
     limit_native_threads()
-    for part in sys.argv[1:] or PARTS:
+    for part in sys.argv[1:] or [p for p in PARTS if p not in LONG]:
         PARTS[part]()

@@ -56,9 +56,9 @@ def _material(grain, poisson_ratio: float) -> list[str]:
     ]
 
 
-def _run(folder: Path, name: str, lines: list[str]) -> str:
+def _run(folder: Path, name: str, lines: list[str], timeout: float = 600.0) -> str:
     (folder / f"{name}.inp").write_text("\n".join(lines) + "\n")
-    done = subprocess.run(["ccx", "-i", name], cwd=folder, capture_output=True, text=True, timeout=600)
+    done = subprocess.run(["ccx", "-i", name], cwd=folder, capture_output=True, text=True, timeout=timeout)
     if done.returncode != 0 or "ERROR" in done.stdout:
         raise RuntimeError(f"ccx failed: {done.stdout[-2000:]}{done.stderr[-500:]}")
     return (folder / f"{name}.dat").read_text()
@@ -169,13 +169,13 @@ def hex_deck(
 
 
 def reference_frequencies(
-    grain, mesh: tuple[int, int, int], folder: Path, count: int, nu: float, **deck
+    grain, mesh: tuple[int, int, int], folder: Path, count: int, nu: float, timeout: float = 600.0, **deck
 ) -> np.ndarray:
     """The grain's first `count` torsion-class frequencies [rad/s], bonded face clamped, by CalculiX on
-    :func:`hex_deck`'s mesh `mesh` (radial, angular, axial elements)."""
+    :func:`hex_deck`'s mesh `mesh` (radial, angular, axial elements), within `timeout` [s]."""
     nodes, sets = hex_deck(grain, *mesh, **deck)
     lines = [*nodes, *(line for name, s in sets.items() for line in _nset(name, s)), *_transformed(sets)]
     lines += _material(grain, nu)
     lines += ["*BOUNDARY", "BOND, 1, 3, 0", *_cut_conditions(sets)]
     lines += ["*STEP", "*FREQUENCY", f"{count}", "*END STEP"]
-    return _frequencies(_run(folder, "reference", lines), count)
+    return _frequencies(_run(folder, "reference", lines, timeout), count)
