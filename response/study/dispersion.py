@@ -290,9 +290,16 @@ def _listening(scheduler: str) -> None:
 
 
 def check_engine(scheduler: object, workers: object) -> None:
-    """Refuse an engine :func:`run_study` cannot run on: a scheduler that is none of synchronous, local or
-    a Dask address, or a TCP address nothing listens at; workers for anything but the embedded local
-    cluster (a scheduler has its own)."""
+    """Refuse an engine :func:`run_study` cannot run on, before any work: :func:`_engine_form`'s, and a TCP
+    address nothing listens at (one probe connection: the scheduler logs it as closed before its
+    handshake)."""
+    _engine_form(scheduler, workers)
+    _listening(scheduler)
+
+
+def _engine_form(scheduler: object, workers: object) -> None:
+    """Refuse a scheduler that is none of synchronous, local or a Dask address, and workers for anything
+    but the embedded local cluster (a scheduler has its own)."""
     if not isinstance(scheduler, str) or (
         scheduler not in ("synchronous", "local") and not re.match(r"^(tcp|tls|inproc|ucx)://", scheduler)
     ):
@@ -303,7 +310,6 @@ def check_engine(scheduler: object, workers: object) -> None:
         )
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise InputError("--workers", f"must be an integer >= 1; got {workers!r}")
-    _listening(scheduler)
 
 
 def run_study(
@@ -331,7 +337,7 @@ def run_study(
         (they are not run again).
     """
     require(study, Study, "study", "make_study's result")
-    check_engine(scheduler, workers)
+    _engine_form(scheduler, workers)  # an address nothing listens at: Dask's client refuses it (below)
     start = clock.perf_counter()
     saved = store.saved() if store is not None else {}
     samples = [sample_from_record(r) for records in saved.values() for r in records]
