@@ -2,7 +2,8 @@
 
     .venv/bin/python scripts/validate_solid.py [PART ...]
 
-PARTS: accuracy, reference, circle, locking, calculix, star, points, timings (without one: all but reference).
+PARTS: accuracy, reference, cubic, circle, locking, calculix, star, points, timings (without one: all but
+reference and cubic).
 
 A circular bore against the exact free-pinned Bessel modes (mesh convergence and its order); locking:
 Taylor-Hood against displacement elements as ν → ½; CalculiX against ours on the Atlas star at ν = 0.49 on
@@ -11,12 +12,13 @@ slices): system frequencies, propellant twist and bond stress at the chug freque
 and the fillet against the bond stress; the bond stress over the unrolled face (docs/figures/
 solid_bond_stress.png); timings. `accuracy` and `reference` are section 17's: the accuracy setting against
 the exact circle and CalculiX's star, and the star against a finer CalculiX reference (about 25 minutes and
-14 GB).
+14 GB); `cubic` the P3/P2 element on the star against that reference (the reference's 25 minutes and 4).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import sys
 import tempfile
 import time
@@ -35,7 +37,7 @@ from modal_model.coupled.assembly import assemble
 from modal_model.grain.bore import Bore, CircularBore, StarBore
 from modal_model.grain.continuum import BoreProfile, Grain, closed_form_modes, craig_bampton, fixed_face_modes
 from modal_model.grain.solid import SolidGrain, SolidSettings, solid_mesh
-from modal_model.grain.solid_accuracy import converged_reduction
+from modal_model.grain.solid_accuracy import converged_reduction, torsional_modes
 from modal_model.grain.solid_fields import bond_stress
 from modal_model.models import FULL, torsion_model
 from response.bond_stress import bond_stress_at
@@ -257,16 +259,25 @@ def _calculix_star(star: SolidGrain, meshes, timeout: float = 600.0) -> tuple[np
     return _extrapolated(runs)
 
 
+@functools.cache
+def _fine_star_reference() -> np.ndarray:
+    """The full-length star's torsional frequencies [rad/s] from CalculiX C3D20R on 8-12-18 × 40-60-90
+    elements of its own graded mesh, extrapolated (the finest took 12 min and 10.6 GB)."""
+    reference, order, spread = _calculix_star(grain(STAR, 0.49), ((8, 8, 40), (12, 12, 60), (18, 18, 90)),
+                                              timeout=3600.0)  # fmt: skip
+    print("orders", np.round(order[:10], 2), "extrapolation size", np.array2string(spread[:10], precision=1))
+    return reference
+
+
 def fine_reference() -> None:
-    """The full-length star against a finer CalculiX reference (8-12-18 × 40-60-90 elements; the finest took
-    12 min and 10.6 GB) at accuracies 1e-3, 3e-4 and 1e-4, the last with this machine's 200 000-unknown cap
-    lifted (about 10 min and 14 GB): the achieved error and the estimate against it."""
+    """The full-length star against the finer CalculiX reference (:func:`_fine_star_reference`) at
+    accuracies 1e-3, 3e-4 and 1e-4, the last with this machine's 200 000-unknown cap lifted (about 10 min
+    and 14 GB): the achieved error and the estimate against it."""
     from modal_model.grain import solid
 
     star = grain(STAR, 0.49)
     stations = ATLAS.require_system().grain_station_x()
-    reference, order, spread = _calculix_star(star, ((8, 8, 40), (12, 12, 60), (18, 18, 90)), timeout=3600.0)
-    print("orders", np.round(order[:10], 2), "extrapolation size", np.array2string(spread[:10], precision=1))
+    reference = _fine_star_reference()
     print("\n| accuracy | unknowns | time [s], peak [GB] | largest true error | largest estimate | "
           "estimate / true error |")  # fmt: skip
     print("|---|---|---|---|---|---|")
@@ -278,6 +289,40 @@ def fine_reference() -> None:
         ratio = a.estimate / error
         print(f"| {value:g} | {red.fe.n_dofs} | {seconds:.0f}, {memory:.1f} | {error.max():.1e} | "
               f"{a.largest:.1e} | {ratio.min():.2f}-{ratio.max():.2f} |")  # fmt: skip
+
+
+def cubic() -> None:
+    """Taylor-Hood P3/P2 on the full-length star against the finer reference: nested pairs of meshes (each
+    element of the coarse one cut in two), the stations' nodes in both, for the grading toward the bore and
+    the fillets P2/P1 uses and a stronger one: the fine mesh's true error, the order the pair converges at,
+    and what a two-mesh estimate assuming order 4 or 5 would make of it (largest true error / largest
+    estimate: above 1, the estimate is low)."""
+    star = grain(STAR, 0.49)
+    stations = ATLAS.require_system().grain_station_x()
+    reference = _fine_star_reference()[:10]
+    print("\n| grading (radial, angular) | fine mesh | unknowns | time [s] | largest true error (first "
+          "nine) | observed order | true / estimate at order 4, 5 |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|")
+    pairs = [((2.0, 2.2), (2, 2, 12)), ((2.0, 2.2), (2, 3, 18)), ((2.0, 2.2), (3, 2, 15)),
+             ((1.5, 1.6), (3, 2, 15)), ((2.0, 2.2), (3, 3, 13))]  # fmt: skip
+    for grading, (r, a, x) in pairs:
+        omega = []
+        for split in (1, 2):
+            start = time.perf_counter()
+            counts = {"radial_elements": split * r, "angular_elements": split * a, "axial_elements": x}
+            fe = solid_mesh(star, **counts, axial_split=split, breaks=stations, elements="taylor-hood-3",
+                            grading=grading)  # fmt: skip
+            values, shapes = fixed_face_modes(fe, 24)
+            omega.append(values[torsional_modes(fe, shapes)])
+            seconds = time.perf_counter() - start
+        n = min(omega[0].size, omega[1].size, 10)
+        error = np.abs(omega[1][:n] / reference[:n] - 1)
+        delta = np.abs(omega[0][:n] / omega[1][:n] - 1)
+        observed = np.log2(delta / error + 1)
+        ratios = [error.max() / (delta.max() / (2**p - 1)) for p in (4, 5)]
+        print(f"| {grading[0]:g}, {grading[1]:g} | {2 * r} × {2 * a} × {x} (× 2) | {fe.n_dofs} | "
+              f"{seconds:.1f} | {error.max():.1e} ({error[:9].max():.1e}) | "
+              f"{observed.min():.1f}-{observed.max():.1f} | {ratios[0]:.2f}, {ratios[1]:.2f} |")  # fmt: skip
 
 
 def accuracy() -> None:
@@ -327,10 +372,11 @@ def accuracy() -> None:
 
 
 #: Parts run only when named: the finer reference takes about 25 minutes and 14 GB.
-LONG = {"reference"}
+LONG = {"reference", "cubic"}
 PARTS = {
     "accuracy": accuracy,
     "reference": fine_reference,
+    "cubic": cubic,
     "circle": circle_convergence,
     "locking": locking,
     "calculix": calculix,

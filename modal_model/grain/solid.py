@@ -9,7 +9,8 @@ an unknown of its own, p = K div u, with the energy
 
     U = ½ ∫ 2G dev ε(u) : dev ε(u) dV + ∫ p div u dV − ½ ∫ p²/K dV,    T = ½ ∫ δ |u̇|² dV,
 
-on Taylor–Hood tetrahedra (quadratic displacement, linear continuous pressure: inf-sup stable, scikit-fem).
+on Taylor–Hood tetrahedra (quadratic displacement, linear continuous pressure: inf-sup stable, scikit-fem;
+or, as a measured option, cubic displacement and quadratic pressure, :mod:`modal_model.grain.cubic_element`).
 The pressure is scaled by G (p = G p̂) so both unknowns are of the order of a strain. Static solutions
 and modes satisfy the pressure's equation, so the reduced matrices of
 :func:`modal_model.grain.continuum.craig_bampton` on them are the condensed ones; their shear part Vᵀ A V (∝
@@ -76,6 +77,7 @@ MAX_DOFS = 200_000
 #: The element choices of :func:`solid_mesh`.
 ELEMENTS = {
     "taylor-hood": "Taylor-Hood P2/P1 tetrahedra",
+    "taylor-hood-3": "Taylor-Hood P3/P2 tetrahedra",
     "p1": "P1 tetrahedra (displacement only)",
     "p2": "P2 tetrahedra (displacement only)",
 }
@@ -393,6 +395,11 @@ class SolidMesh:
         How many copies of the mesh make the grain (2N for a half-sector, 1 for the whole section).
     half_angle : float
         The mesh's angular extent [rad] (π/N; 2π for the whole section).
+    faces : dict
+        The scalar nodes on the "bore" and on the "bonded" face (found by the boundary's facets).
+    corner_weights : scipy.sparse.csr_matrix
+        (scalar nodes, vertices): the bonded nodes' rows of the P1-in-P_k interpolation (their barycentric
+        coordinates), what lumps their forces onto the face's corners (the bond stress).
     """
 
     grain: SolidGrain
@@ -407,6 +414,8 @@ class SolidMesh:
     displacement_mass: sparse.csr_matrix = field(repr=False)
     sectors: int
     half_angle: float
+    faces: dict = field(default_factory=dict, repr=False)
+    corner_weights: sparse.csr_matrix | None = field(default=None, repr=False)
     settings: dict = field(default_factory=dict)
     #: Rows that depend on the geometry alone (:meth:`rotation_rows`), shared with the meshes :meth:`scaled`
     #: makes: a study's samples of another material reuse them.
@@ -477,11 +486,8 @@ class SolidMesh:
         r = np.hypot(nodes[1], nodes[2])
         on = np.isclose(nodes[0], plane, atol=1e-9 * self.grain.length)
         theta = np.arctan2(nodes[2], nodes[1])
-        if radius == "bonded":
-            on &= np.isclose(r, self.grain.outer_radius, rtol=1e-9)
-        elif radius == "bore":
-            bore = self.grain.bore_shape.radius_at(theta, nodes[0])
-            on &= np.isclose(r, bore, rtol=1e-7)
+        if radius in ("bonded", "bore"):
+            on &= np.isin(np.arange(on.size), self.faces[radius])
         else:  # linear between the two nodes of the ray that bracket the radius
             ray = np.flatnonzero(
                 on & np.isclose(np.mod(theta, 2 * np.pi), np.mod(theta[on], 2 * np.pi).max(), atol=1e-9)
@@ -514,6 +520,7 @@ def solid_mesh(
     breaks: np.ndarray | None = None,
     whole: bool = False,
     elements: str = "taylor-hood",
+    grading: tuple[float, float] | None = None,
 ) -> SolidMesh:
     """Mesh and assemble the grain (module docstring).
 
@@ -532,15 +539,22 @@ def solid_mesh(
         Each axial element of that grid then cut into this many (:class:`MeshDensity`).
     whole : bool
         Mesh the whole cross-section even where the bore has mirror planes (the check of the half-sector).
-    elements : {"taylor-hood", "p1", "p2"}
-        Taylor–Hood P2/P1 (default); "p1" or "p2": displacement elements only, the bulk modulus in the
-        stiffness (the locking demonstration).
+    elements : {"taylor-hood", "taylor-hood-3", "p1", "p2"}
+        Taylor–Hood P2/P1 (default); "taylor-hood-3": P3/P2 (:mod:`modal_model.grain.cubic_element`, a
+        measurement of docs/VALIDATION.md section 17, not yet what an accuracy picks); "p1" or "p2":
+        displacement elements only, the bulk modulus in the stiffness (the locking demonstration).
+    grading : (float, float), optional
+        The (radial, angular) grading exponents of a bore with points (default :data:`RADIAL_GRADING`,
+        :data:`ANGULAR_GRADING`; a circle is never graded).
     """
     from skfem import Basis, ElementTetP1, ElementTetP2, MeshTet, MeshTet2
 
+    from .cubic_element import ElementTetP3
+
     if elements not in ELEMENTS:
         raise InputError("elements", f"must be one of {', '.join(ELEMENTS)}; got {elements!r}")
-    mixed = elements == "taylor-hood"
+    mixed = elements.startswith("taylor-hood")
+    cubic = elements == "taylor-hood-3"
     if min(radial_elements, angular_elements) < 1 or (axial_elements is not None and axial_elements < 1):
         raise InputError("mesh", "needs at least one element in each direction")
     symmetry = grain.bore_shape.symmetry
@@ -550,8 +564,9 @@ def solid_mesh(
     else:
         sectors, extent = 2 * symmetry, np.pi / symmetry
         count = angular_elements
-    r0, length = grain.outer_radius, grain.length
-    grading = _grading(grain)
+    length = grain.length
+    if grading is None or grain.bore_shape.circular:
+        grading = _grading(grain)
     if axial_elements is None:
         axial_elements = _axial(radial_elements, length, _wall(grain))
     xs = _axial_grid(length, np.asarray([] if breaks is None else breaks, dtype=float), axial_elements)
@@ -589,7 +604,10 @@ def solid_mesh(
     points = _mapped(grain, params)
     p = points[:, tets]
     volume = np.einsum("ij,ij->j", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], axis=0), p[:, 3] - p[:, 0])
-    tets[[1, 2]] = np.where(volume < 0, tets[[2, 1]], tets[[1, 2]])  # every tetrahedron positive
+    if cubic:  # an edge's two nodes numbered alike from every side (modal_model.grain.cubic_element)
+        tets = np.sort(tets, axis=0)
+    else:
+        tets[[1, 2]] = np.where(volume < 0, tets[[2, 1]], tets[[1, 2]])  # every tetrahedron positive
     linear = MeshTet(points, tets)
     # Isoparametric quadratic geometry: each edge's middle node is the map of its middle in (s, θ, x), so
     # the bore, the fillets and the bonded face are curved as they are (not cut by chords).
@@ -600,10 +618,14 @@ def solid_mesh(
     mesh = MeshTet2(np.hstack([points, _mapped(grain, middle)]), linear.t)
     if elements == "p1":
         mesh = linear
-    scalar_element = ElementTetP1() if elements == "p1" else ElementTetP2()
-    sb = Basis(mesh, scalar_element, intorder=4)
+    if cubic:  # quadrature exact for the cubic mass on an affine element
+        scalar_element, pressure_element, order = ElementTetP3(), ElementTetP2(), 6
+    else:
+        scalar_element = ElementTetP1() if elements == "p1" else ElementTetP2()
+        pressure_element, order = ElementTetP1(), 4
+    sb = Basis(mesh, scalar_element, intorder=order)
     ub = VectorDofs(sb.doflocs)
-    pb = Basis(mesh, ElementTetP1(), intorder=4)
+    pb = Basis(mesh, pressure_element, intorder=order)
     moduli = {"g": grain.shear_modulus, "bulk": grain.bulk_modulus, "rho": grain.density}
     parts = solid_matrices(sb, pb if mixed else None, **moduli)
     a, m_u = parts["a"], parts["m"]
@@ -648,11 +670,12 @@ def solid_mesh(
     reduced = {
         k: (scale * (t.T @ mat @ t)).tocsr() for k, mat in (("k", stiffness), ("s", shear), ("m", mass))
     }
-    radius = np.hypot(nodes[1], nodes[2])
-    on_bond = np.isclose(radius, r0, rtol=1e-9)
+    # the bore's and the bonded face's nodes by their facets: a cubic edge's nodes on a curved face lie
+    # on its quadratic map, not on the cylinder, so a test of their radius would miss them
+    faces = {"bore": _face_nodes(sb, ss == 0.0), "bonded": _face_nodes(sb, ss == 1.0)}
     bonded_full = np.zeros(nu + npr, dtype=bool)
     for comp in range(3):
-        bonded_full[index[comp][on_bond]] = True
+        bonded_full[index[comp][faces["bonded"]]] = True
     bonded = np.flatnonzero(np.asarray(abs(t[:nu]).T @ bonded_full[:nu].astype(float)).ravel() > 0)
     bonded = bonded[bonded < displacement_columns]
     settings = {
@@ -676,5 +699,31 @@ def solid_mesh(
         displacement_mass=m_u,
         sectors=sectors,
         half_angle=extent,
+        faces=faces,
+        corner_weights=_corner_weights(sb, faces["bonded"]),
         settings=settings,
     )
+
+
+def _face_nodes(basis, on_vertex: np.ndarray) -> np.ndarray:
+    """The scalar nodes of `basis` on the boundary facets whose three vertices are all `on_vertex`."""
+    mesh = basis.mesh
+    facets = mesh.boundary_facets()
+    facets = facets[on_vertex[mesh.facets[:, facets]].all(axis=0)]
+    return np.unique(basis.get_dofs(facets=facets).flatten())
+
+
+def _corner_weights(basis, nodes: np.ndarray) -> sparse.csr_matrix:
+    """(scalar nodes, vertices): the P1 function of each vertex at each of `nodes` (its barycentric
+    coordinates in an element holding it; other rows zero), i.e. those rows of the P1-in-P_k
+    interpolation, whose transpose lumps nodal forces onto the corners."""
+    dofs = basis.element_dofs  # (local nodes, elements)
+    first_node, first = np.unique(dofs.T.ravel(), return_index=True)
+    keep = np.isin(first_node, nodes)
+    element, local = np.divmod(first[keep], dofs.shape[0])
+    reference = basis.elem.doflocs[local]  # (nodes, 3)
+    lam = np.column_stack([1.0 - reference.sum(axis=1), reference])  # (nodes, 4)
+    vertices = basis.mesh.t[:, element].T  # (nodes, 4)
+    rows = np.repeat(first_node[keep], 4)
+    shape = (basis.N, int(basis.mesh.t.max()) + 1)
+    return sparse.csr_matrix((lam.ravel(), (rows, vertices.ravel())), shape=shape)

@@ -19,8 +19,9 @@ from __future__ import annotations
 import numpy as np
 from scipy import sparse
 
-#: Elements per batch: bounds the (elements, 30, 30) work arrays to about 150 MB.
-BATCH = 20000
+#: Entries of a batch's element matrices (elements × (3 · functions)²): bounds each work array to about
+#: 150 MB (20 000 P2 elements, 5 000 P3).
+BATCH_ENTRIES = 18_000_000
 
 
 def _sparse(
@@ -67,8 +68,9 @@ def solid_matrices(
     vector_dofs = (3 * dofs[:, :, None] + np.arange(3)).reshape(dofs.shape[0], 3 * nb)
     parts: dict[str, list] = {"a": [], "m": []} | ({"v": []} if pressure is None else {"b": [], "c": []})
     eye = np.eye(3)
-    for start in range(0, dofs.shape[0], BATCH):
-        cut = slice(start, start + BATCH)
+    batch = max(1, BATCH_ENTRIES // (3 * nb) ** 2)
+    for start in range(0, dofs.shape[0], batch):
+        cut = slice(start, start + batch)
         dx = scalar.dx[cut]  # (e, q)
         grad = np.stack([scalar.basis[a][0].grad[:, cut] for a in range(nb)], axis=1)  # (3, nb, e, q)
         grad = grad.transpose(2, 1, 0, 3).reshape(dx.shape[0], 3 * nb, -1)  # (e, a·i, q)

@@ -82,7 +82,7 @@ def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0, modulus_ratio:
     (0: static) of a propellant whose shear modulus is `modulus_ratio` times G (a Prony law's G*(iω)/G0;
     the bulk part stays), recovered from the bonded nodes' reactions (K − ω²M) w, not from derivatives: the
     traction t_θ whose work on every linear face field equals the reactions' (M₁ t = Iᵀ f_θ, M₁ the face's
-    P1 mass matrix, I the P1-in-P2 interpolation), so its integral over the face is exactly the bond
+    P1 mass matrix, I the P1-in-P_k interpolation), so its integral over the face is exactly the bond
     torque. (Derivatives of P2 at the face converge as h and miss the torque by per cent; the P2 traction
     M₂⁻¹ f_θ oscillates between corner and edge nodes.) The half-sector's values are mirrored around the
     circumference (τ_rθ of the antisymmetric field is even under the reflections). Values at the face's
@@ -108,11 +108,9 @@ def bond_stress(fe: SolidMesh, w: np.ndarray, omega: float = 0.0, modulus_ratio:
     points = fe._nodes
     theta_all = np.arctan2(points[2], points[1])
     f_theta = -np.sin(theta_all) * forces[index[1]] + np.cos(theta_all) * forces[index[2]]  # per node
-    # onto the corners: an edge's middle node gives half its force to each end (Iᵀ)
-    f_corner = f_theta[:n_vertices].copy()
-    bonded_edges = np.flatnonzero(on[mesh.edges].all(axis=0))
-    for end in mesh.edges[:, bonded_edges]:
-        np.add.at(f_corner, end, 0.5 * f_theta[n_vertices + bonded_edges])
+    # onto the corners (Iᵀ): a P2 edge's middle node gives half its force to each end, a cubic edge's
+    # nodes two thirds to the nearer, a cubic face's node a third to each corner
+    f_corner = fe.corner_weights.T @ f_theta
     solve = splu(m_face).solve
     rhs = f_corner[vertices]
     stress = solve(rhs.real) + 1j * solve(rhs.imag) if np.iscomplexobj(rhs) else solve(rhs)

@@ -385,3 +385,56 @@ def test_a_refinement_beyond_the_machine_says_what_the_mesh_solved_would_count_a
         converged_reduction(grain, SolidSettings(bore, accuracy=1e-3), ("a", "b"), np.array([0.0, 0.3]), 12)
     reached = float(str(info.value).split("would count ")[1].split(" ")[0])
     assert reached > 1e-3
+
+
+def test_the_cubic_element_converges_to_the_bessel_modes_faster_than_h4():
+    """Taylor-Hood P3/P2 on the circular bore against the exact free-pinned modes: the first three
+    torsional frequencies' error falls faster than P2's h⁴ between two meshes (measured 4.8-5.3), and on
+    the finer one it is several times below P2/P1's on as many unknowns (measured 6-14 times: 4 778 against
+    4 976)."""
+    grain = _grain(Bore(CircularBore(RI)))
+    exact, _pairs = closed_form_modes(Grain(R0, BoreProfile.uniform(RI, LENGTH), DENSITY, G), 3, 3)
+
+    def errors(n: int, elements: str) -> np.ndarray:
+        fe = solid_mesh(grain, radial_elements=n, angular_elements=2, axial_elements=6 * n, elements=elements)
+        omega, shapes = fixed_face_modes(fe, 3)
+        assert mode_characters(fe, shapes) == ["torsional"] * 3
+        return np.abs(omega / exact[:3] - 1)
+
+    coarse, fine = errors(1, "taylor-hood-3"), errors(2, "taylor-hood-3")
+    rates = np.log2(coarse / fine)
+    assert (rates > 4.5).all(), (coarse, fine, rates)
+    assert (fine < errors(4, "taylor-hood") / 4).all()
+
+
+def test_a_cubic_mesh_holds_the_grain_s_inertia_and_finds_its_faces_by_their_facets():
+    """The star's half-sector on P3/P2 (tetrahedra sorted, not oriented): a unit rotation's kinetic energy
+    is the grain's polar inertia (its own quadrature of the bore, not the mesh's); the bonded face's nodes
+    are all the face's ((3a + 1)(3x + 1) on a face of a x x cells); the bore and the bonded rows read a
+    field whose rotation is the radius, u = r² e_θ, as the bore's mean radius and as R0 (mixed up, they
+    would differ by the wall); and the corner weights lump each bonded node onto its face's corners."""
+    grain = _grain(STAR, length=0.3)
+    fe = solid_mesh(grain, radial_elements=2, angular_elements=6, axial_elements=2, elements="taylor-hood-3")
+    rotation = fe.rigid_rotation()
+    # the curved faces' quadratic map: 8e-6 (1.3e-4 with 2 elements around, as P2/P1's)
+    assert rotation @ fe.mass @ rotation == pytest.approx(grain.polar_inertia(), rel=2e-5)
+    assert fe.faces["bonded"].size == (3 * 6 + 1) * (3 * 2 + 1)
+    x, y, z = fe._nodes
+    r = np.hypot(y, z)
+    u = np.zeros(fe.displacement.N)
+    index = fe.displacement.split_indices()
+    u[index[1]], u[index[2]] = -z * r, y * r
+    w = np.asarray(fe.expand.T @ u).ravel()
+    assert fe.rotation_rows(0.15, "bonded") @ w == pytest.approx(R0, rel=1e-5)
+    on_bore = fe.faces["bore"][np.isclose(x[fe.faces["bore"]], 0.15)]
+    assert fe.rotation_rows(0.15, "bore") @ w == pytest.approx(r[on_bore].mean(), rel=1e-12)
+    assert r[on_bore].mean() < 0.7 * R0
+    weights = fe.corner_weights
+    assert np.allclose(np.asarray(weights.sum(axis=1)).ravel()[fe.faces["bonded"]], 1.0)
+    corners = np.flatnonzero(np.asarray(abs(weights).sum(axis=0)).ravel())
+    assert np.allclose(r[corners], R0, rtol=1e-12) and weights.min() >= 0.0
+
+
+def test_an_element_not_known_is_refused_naming_the_choices():
+    with pytest.raises(InputError, match="taylor-hood-3"):
+        solid_mesh(_grain(STAR, length=0.3), radial_elements=1, angular_elements=1, elements="p4")
