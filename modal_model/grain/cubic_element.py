@@ -16,8 +16,12 @@ the grain's).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+from skfem.element import Element
 from skfem.element.element_h1 import ElementH1
+from skfem.mesh import MeshTet1
 from skfem.refdom import RefTet
 
 #: The reference tetrahedron's vertices and the gradients of the barycentric coordinates (constant).
@@ -74,3 +78,13 @@ class ElementTetP3(ElementH1):
             slope[b] = 27.0 * lam[a] * lam[c]
             slope[c] = 27.0 * lam[a] * lam[b]
         return phi, np.tensordot(GRADIENTS.T, slope, axes=1)
+
+
+@dataclass(repr=False)
+class MeshTet3(MeshTet1):
+    """A tetrahedral mesh of cubic geometry: its doflocs are the P3 nodes in scikit-fem's numbering
+    (vertices, then two per edge in ``mesh.edges`` order, the near-the-first-vertex one first, then one per
+    facet), so the mapping is isoparametric with :class:`ElementTetP3`; the tetrahedra must be sorted."""
+
+    elem: type[Element] = ElementTetP3
+    affine: bool = False

@@ -549,7 +549,7 @@ def solid_mesh(
     """
     from skfem import Basis, ElementTetP1, ElementTetP2, MeshTet, MeshTet2
 
-    from .cubic_element import ElementTetP3
+    from .cubic_element import ElementTetP3, MeshTet3
 
     if elements not in ELEMENTS:
         raise InputError("elements", f"must be one of {', '.join(ELEMENTS)}; got {elements!r}")
@@ -612,20 +612,26 @@ def solid_mesh(
     # Isoparametric quadratic geometry: each edge's middle node is the map of its middle in (s, θ, x), so
     # the bore, the fillets and the bonded face are curved as they are (not cut by chords).
     a, b = params[:, linear.edges[0]], params[:, linear.edges[1]]
-    span = b[1] - a[1]
-    middle = 0.5 * (a + b)
-    middle[1] = a[1] + 0.5 * (span - 2 * np.pi * np.round(span / (2 * np.pi)))  # across θ = 0 of the ring
-    mesh = MeshTet2(np.hstack([points, _mapped(grain, middle)]), linear.t)
+    mesh = MeshTet2(np.hstack([points, _mapped(grain, _between(a, b, 0.5))]), linear.t)
+    geometry = mesh
     if elements == "p1":
-        mesh = linear
+        mesh = geometry = linear
+    if cubic:  # cubic geometry for the cubic element: the quadratic map's error on the star's fillets
+        # (4e-5 of the polar inertia at 4 elements around) converged at order 2 and set the low modes' error
+        edges = np.stack([_between(a, b, 1 / 3), _between(a, b, 2 / 3)], axis=2).reshape(3, -1)
+        f = params[:, linear.facets]
+        centroids = (
+            f[:, 0] + (_between(f[:, 0], f[:, 1], 1.0) + _between(f[:, 0], f[:, 2], 1.0) - 2 * f[:, 0]) / 3
+        )
+        geometry = MeshTet3(np.hstack([points, _mapped(grain, edges), _mapped(grain, centroids)]), linear.t)
     if cubic:  # quadrature exact for the cubic mass on an affine element
         scalar_element, pressure_element, order = ElementTetP3(), ElementTetP2(), 6
     else:
         scalar_element = ElementTetP1() if elements == "p1" else ElementTetP2()
         pressure_element, order = ElementTetP1(), 4
-    sb = Basis(mesh, scalar_element, intorder=order)
+    sb = Basis(geometry, scalar_element, intorder=order)
     ub = VectorDofs(sb.doflocs)
-    pb = Basis(mesh, pressure_element, intorder=order)
+    pb = Basis(geometry, pressure_element, intorder=order)
     moduli = {"g": grain.shear_modulus, "bulk": grain.bulk_modulus, "rho": grain.density}
     parts = solid_matrices(sb, pb if mixed else None, **moduli)
     a, m_u = parts["a"], parts["m"]
@@ -672,7 +678,8 @@ def solid_mesh(
     }
     # the bore's and the bonded face's nodes by their facets: a cubic edge's nodes on a curved face lie
     # on its quadratic map, not on the cylinder, so a test of their radius would miss them
-    faces = {"bore": _face_nodes(sb, ss == 0.0), "bonded": _face_nodes(sb, ss == 1.0)}
+    faces = {"bore": _face_nodes(linear, scalar_element, ss == 0.0),
+             "bonded": _face_nodes(linear, scalar_element, ss == 1.0)}  # fmt: skip
     bonded_full = np.zeros(nu + npr, dtype=bool)
     for comp in range(3):
         bonded_full[index[comp][faces["bonded"]]] = True
@@ -705,12 +712,23 @@ def solid_mesh(
     )
 
 
-def _face_nodes(basis, on_vertex: np.ndarray) -> np.ndarray:
-    """The scalar nodes of `basis` on the boundary facets whose three vertices are all `on_vertex`."""
-    mesh = basis.mesh
-    facets = mesh.boundary_facets()
-    facets = facets[on_vertex[mesh.facets[:, facets]].all(axis=0)]
-    return np.unique(basis.get_dofs(facets=facets).flatten())
+def _between(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
+    """(s, θ, x) a fraction `t` of the way from `a` to `b`, θ the short way round (across θ = 0 of a ring)."""
+    out = a + t * (b - a)
+    span = b[1] - a[1]
+    out[1] = a[1] + t * (span - 2 * np.pi * np.round(span / (2 * np.pi)))
+    return out
+
+
+def _face_nodes(linear, element, on_vertex: np.ndarray) -> np.ndarray:
+    """The scalar nodes of `element` on the boundary facets whose three vertices are all `on_vertex`, from
+    the mesh's linear topology `linear` (the numbering is the topology's; scikit-fem's facet query on a
+    mesh of cubic geometry returns only the vertices)."""
+    from skfem.assembly import Dofs
+
+    facets = linear.boundary_facets()
+    facets = facets[on_vertex[linear.facets[:, facets]].all(axis=0)]
+    return np.unique(Dofs(linear, element).get_facet_dofs(facets).flatten())
 
 
 def _corner_weights(basis, nodes: np.ndarray) -> sparse.csr_matrix:

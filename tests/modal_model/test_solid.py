@@ -389,7 +389,7 @@ def test_a_refinement_beyond_the_machine_says_what_the_mesh_solved_would_count_a
 
 def test_the_cubic_element_converges_to_the_bessel_modes_faster_than_h4():
     """Taylor-Hood P3/P2 on the circular bore against the exact free-pinned modes: the first three
-    torsional frequencies' error falls faster than P2's h⁴ between two meshes (measured 4.8-5.3), and on
+    torsional frequencies' error falls faster than P2's h⁴ between two meshes (measured 5.0-5.3), and on
     the finer one it is several times below P2/P1's on as many unknowns (measured 6-14 times: 4 778 against
     4 976)."""
     grain = _grain(Bore(CircularBore(RI)))
@@ -408,17 +408,23 @@ def test_the_cubic_element_converges_to_the_bessel_modes_faster_than_h4():
 
 
 def test_a_cubic_mesh_holds_the_grain_s_inertia_and_finds_its_faces_by_their_facets():
-    """The star's half-sector on P3/P2 (tetrahedra sorted, not oriented): a unit rotation's kinetic energy
-    is the grain's polar inertia (its own quadrature of the bore, not the mesh's); the bonded face's nodes
+    """The star's half-sector on P3/P2 (tetrahedra sorted, not oriented; cubic geometry): a unit rotation's
+    kinetic energy is the grain's polar inertia (its own quadrature of the bore, not the mesh's) where the
+    quadratic geometry of P2/P1 on the same counts misses the fillets' share; the bonded face's nodes
     are all the face's ((3a + 1)(3x + 1) on a face of a x x cells); the bore and the bonded rows read a
     field whose rotation is the radius, u = r² e_θ, as the bore's mean radius and as R0 (mixed up, they
     would differ by the wall); and the corner weights lump each bonded node onto its face's corners."""
     grain = _grain(STAR, length=0.3)
-    fe = solid_mesh(grain, radial_elements=2, angular_elements=6, axial_elements=2, elements="taylor-hood-3")
+    counts = {"radial_elements": 2, "angular_elements": 2, "axial_elements": 2}
+    fe = solid_mesh(grain, **counts, elements="taylor-hood-3")
     rotation = fe.rigid_rotation()
-    # the curved faces' quadratic map: 8e-6 (1.3e-4 with 2 elements around, as P2/P1's)
-    assert rotation @ fe.mass @ rotation == pytest.approx(grain.polar_inertia(), rel=2e-5)
-    assert fe.faces["bonded"].size == (3 * 6 + 1) * (3 * 2 + 1)
+    assert rotation @ fe.mass @ rotation == pytest.approx(grain.polar_inertia(), rel=1e-5)  # 2.9e-6
+    quadratic = solid_mesh(grain, **counts)  # P2/P1's quadratic map of the fillets: 1.3e-4 off
+    assert (
+        quadratic.rigid_rotation() @ quadratic.mass @ quadratic.rigid_rotation()
+        < 0.99995 * grain.polar_inertia()
+    )
+    assert fe.faces["bonded"].size == (3 * 2 + 1) * (3 * 2 + 1)
     x, y, z = fe._nodes
     r = np.hypot(y, z)
     u = np.zeros(fe.displacement.N)
