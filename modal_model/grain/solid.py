@@ -47,29 +47,54 @@ from .bore import Bore
 from .continuum import _axial_grid, _same_geometry, hat_functions
 from .solid_assembly import solid_matrices
 
-#: The mesh of level 1 (:func:`mesh_density`): elements across the wall, around a half-sector, and along
-#: the grain per wall thickness and radial element. From the measured convergence (docs/VALIDATION.md
-#: section 17): at level 1 the first ten torsional modes of the circular and the star bore are within
-#: :data:`LEVEL_ERROR` of the converged ones, most of it the radial count's (a second radial harmonic is
-#: among them); the axial count (up to 8 axial half-waves) errs a third as much, the angular one (the star's
-#: half-sector) an eighth, so the angular count grows as ℓ^½ with the level ℓ, and a circle's torsion-class
-#: field, nearly axisymmetric, needs :data:`CIRCLE_ANGULAR_ELEMENTS` at every level.
-RADIAL_ELEMENTS = 6
-ANGULAR_ELEMENTS = 6
-CIRCLE_ANGULAR_ELEMENTS = 2
-AXIAL_PER_THICKNESS = 1.2
-#: A star's mesh is graded toward the bore (s^1.5 across the wall) and toward each point's fillet along
-#: the bore ((arc fraction)^1.6): the fillet is a notch the torsional field bends around. Without it the
-#: default mesh's tenth torsional frequency was 1.7e-3 high against CalculiX's converged star and the
-#: two-mesh estimate 7 times too small (slow, notch-limited convergence); the exponents were chosen
-#: against that reference among 1 to 2 (docs/VALIDATION.md section 17). A circle is not graded (it
-#: measured worse).
-RADIAL_GRADING = 1.5
-ANGULAR_GRADING = 1.6
-#: The torsional frequencies' relative error at level 1 (measured: 4.1e-4 circle, about 4.8e-4 star), and
-#: its order in the element size (P2: h⁴).
-LEVEL_ERROR = 5e-4
-ORDER = 4
+
+@dataclass(frozen=True)
+class MeshRule:
+    """How an element's mesh follows from the accuracy asked (:func:`mesh_density`): the counts of level 1
+    (elements across the wall, around a half-sector, along the grain per wall thickness and radial element;
+    a circle's torsion-class field, nearly axisymmetric, needs `circle_angular` around at every level), a
+    star's grading toward the bore (s^radial_grading across the wall) and toward each point's fillet
+    ((arc fraction)^angular_grading along the bore: the fillet is a notch the torsional field bends
+    around; a circle is not graded), the first ten torsional modes' error at level 1, the order in the
+    element size the level rule and the two-mesh estimate assume, and about how many unknowns a hexahedral
+    cell holds (a bound of the cost)."""
+
+    elements: str
+    radial: int
+    angular: int
+    circle_angular: int
+    axial_per_thickness: float
+    radial_grading: float
+    angular_grading: float
+    level_error: float
+    order: float
+    cell_dofs: int
+
+    def level(self, accuracy: float) -> float:
+        """The level ℓ = (level_error / accuracy)^(1/order) whose mesh is good to `accuracy`."""
+        return (self.level_error / accuracy) ** (1.0 / self.order)
+
+
+#: Taylor–Hood P2/P1, from the measured convergence (docs/VALIDATION.md section 17): at level 1 the first
+#: ten torsional modes of the circular and the star bore are within 5e-4 of the converged ones (4.1e-4
+#: circle, about 4.8e-4 star), most of it the radial count's (a second radial harmonic is among them); the
+#: axial count (up to 8 axial half-waves) errs a third as much, the angular one an eighth, so the angular
+#: count grows as ℓ^½. The grading exponents were chosen against CalculiX's converged star among 1 to 2:
+#: without them the default mesh's tenth torsional frequency was 1.7e-3 high and the two-mesh estimate 7
+#: times too small. P2 eigenvalues converge as h⁴; 8 P2 nodes and a P1 pressure a cell: 28 unknowns.
+QUADRATIC = MeshRule("taylor-hood", 6, 6, 2, 1.2, 1.5, 1.6, 5e-4, 4.0, 28)
+#: Taylor–Hood P3/P2 on cubic geometry (:mod:`modal_model.grain.cubic_element`), against the finer CalculiX
+#: star (docs/VALIDATION.md section 17): level 1 (4 × 4 × 0.8 per thickness) errs 4.8e-4, the tenth mode's
+#: (at the star's points: the radial count's); the grading toward the bore and the fillets must be stronger
+#: than P2/P1's (with P2/P1's the pairs converged at orders 2.1 to 8.4 and the estimate was 4 times low);
+#: with it the pairs converged at 4.0 to 6.7, so the estimate assumes 4 (it was 0.59 to 0.80 of the true
+#: error: safe). 27 P3 nodes and 8 P2 pressures a cell: about 90 unknowns.
+CUBIC = MeshRule("taylor-hood-3", 4, 4, 2, 0.8, 2.0, 2.2, 5e-4, 4.0, 90)
+#: Accuracies below this mesh a bore with points with the cubic element (the star at 3e-4 in 114 s instead
+#: of 221, at 1e-4 in 244 s and 7.3 GB instead of 577 s and 14.3 GB, docs/VALIDATION.md section 17); the
+#: default and looser ones keep P2/P1, calibrated and tested against CalculiX, and so does a circle at any
+#: accuracy (P2/P1 gives it 1e-4 in 3 s, P3/P2 in 9: its field is smooth, and a cubic unknown costs more).
+CUBIC_BELOW = 1e-3
 #: The accuracy asked for by default: the first ten torsional modes' relative error.
 ACCURACY = 1e-3
 #: A mesh above this many unknowns is refused (memory: about 30 kB per unknown, most of it the factor).
@@ -81,6 +106,8 @@ ELEMENTS = {
     "p1": "P1 tetrahedra (displacement only)",
     "p2": "P2 tetrahedra (displacement only)",
 }
+#: Each element's rule (the displacement elements, a demonstration only, mesh as P2/P1 does).
+RULES = {"taylor-hood": QUADRATIC, "taylor-hood-3": CUBIC, "p1": QUADRATIC, "p2": QUADRATIC}
 #: Poisson's ratio when the case gives none (module docstring).
 POISSON_RATIO = 0.4995
 
@@ -89,25 +116,32 @@ POISSON_RATIO = 0.4995
 class MeshDensity:
     """Elements across the wall, around one half-sector (a polygon's whole section: per sixteenth), and
     along the grain (before the stations' nodes are added), each then cut into `split` along every
-    direction: a mesh of split 2 nests the one of split 1 exactly (what the error estimate needs)."""
+    direction: a mesh of split 2 nests the one of split 1 exactly (what the error estimate needs); and the
+    elements (:data:`ELEMENTS`)."""
 
     radial: int
     angular: int
     axial: int
     split: int = 1
+    elements: str = "taylor-hood"
+
+    @property
+    def rule(self) -> MeshRule:
+        return RULES[self.elements]
 
     @property
     def counts(self) -> dict:
         """The keywords of :func:`solid_mesh`."""
         n = self.split
         return {"radial_elements": n * self.radial, "angular_elements": n * self.angular,
-                "axial_elements": self.axial, "axial_split": n}  # fmt: skip
+                "axial_elements": self.axial, "axial_split": n, "elements": self.elements}  # fmt: skip
 
     def coarse(self) -> MeshDensity:
         """The nested mesh twice as coarse (split 1), or, for a mesh of split 1, every count halved."""
         if self.split > 1:
             return dataclasses.replace(self, split=1)
-        return MeshDensity(*(max(1, math.ceil(n / 2)) for n in (self.radial, self.angular, self.axial)))
+        halves = (max(1, math.ceil(n / 2)) for n in (self.radial, self.angular, self.axial))
+        return MeshDensity(*halves, elements=self.elements)
 
     def ratio(self, coarse: MeshDensity) -> float:
         """The element size's refinement from `coarse` to this mesh: 2 where nested, else the counts' ratios'
@@ -130,7 +164,8 @@ class MeshDensity:
     def describe(self) -> dict:
         n = self.split
         return {"radial_elements": n * self.radial, "angular_elements": n * self.angular,
-                "axial_elements_before_stations": n * self.axial}  # fmt: skip
+                "axial_elements_before_stations": n * self.axial,
+                "elements": ELEMENTS[self.elements]}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -254,42 +289,49 @@ def _wall(grain: SolidGrain) -> float:
     return grain.outer_radius - grain.bore_shape.section.radius_at(np.array([np.pi / max(symmetry, 1)]))[0]
 
 
-def _grading(grain: SolidGrain) -> tuple[float, float]:
-    """(radial, angular) grading of a bore with points: toward the bore and toward each point's fillet
-    (:data:`RADIAL_GRADING`, :data:`ANGULAR_GRADING`); a circle's field is smooth: none."""
-    return (1.0, 1.0) if grain.bore_shape.circular else (RADIAL_GRADING, ANGULAR_GRADING)
+def _grading(grain: SolidGrain, rule: MeshRule) -> tuple[float, float]:
+    """(radial, angular) grading of a bore with points (:class:`MeshRule`); a circle's field is smooth:
+    none (it measured worse)."""
+    return (1.0, 1.0) if grain.bore_shape.circular else (rule.radial_grading, rule.angular_grading)
 
 
-def _axial(radial: int, length: float, wall: float) -> int:
-    return max(2, math.ceil(AXIAL_PER_THICKNESS * radial * length / wall - 1e-9))
+def _axial(radial: int, length: float, wall: float, rule: MeshRule) -> int:
+    return max(2, math.ceil(rule.axial_per_thickness * radial * length / wall - 1e-9))
+
+
+def mesh_rule(grain: SolidGrain, settings: SolidSettings) -> MeshRule:
+    """The element the settings mesh `grain` with: Taylor–Hood P3/P2 (:data:`CUBIC`) for a bore with points
+    at accuracies tighter than :data:`CUBIC_BELOW`, else P2/P1 (a mesh the case gives, a circle)."""
+    cubic = not (settings.mesh_given or grain.bore_shape.circular) and settings.accuracy < CUBIC_BELOW
+    return CUBIC if cubic else QUADRATIC
 
 
 def mesh_density(grain: SolidGrain, settings: SolidSettings, level: float | None = None) -> MeshDensity:
-    """The mesh for the settings' accuracy (or the counts they give): at level ℓ = (:data:`LEVEL_ERROR` /
-    accuracy)^(1/:data:`ORDER`), ℓ times the level-1 radial count, ℓ^½ times the angular one (a circle's
-    fixed), the axial count :data:`AXIAL_PER_THICKNESS` times the radial one per wall thickness along the
-    grain; each rounded up to an even count (a coarse mesh split in two, :class:`MeshDensity`). `level`
-    overrides the accuracy's (a refinement
-    after an estimate, :mod:`modal_model.grain.solid_accuracy`). Refused above :data:`MAX_DOFS`."""
+    """The mesh for the settings' accuracy (or the counts they give), on the element of
+    :func:`mesh_rule`: at level ℓ (:meth:`MeshRule.level`), ℓ times the level-1 radial count, ℓ^½ times
+    the angular one (a circle's fixed), the axial count the rule's per wall thickness along the grain
+    times the radial one; each rounded up to an even count (a coarse mesh split in two,
+    :class:`MeshDensity`). `level` overrides the accuracy's (a refinement after an estimate,
+    :mod:`modal_model.grain.solid_accuracy`). Refused above :data:`MAX_DOFS`."""
+    rule = mesh_rule(grain, settings)
     if level is None:
-        level = (LEVEL_ERROR / settings.accuracy) ** (1.0 / ORDER)
+        level = rule.level(settings.accuracy)
     bore = grain.bore_shape
     circle = bore.circular
     wall = _wall(grain)
     if settings.mesh_given:  # as given, the rest from level 1
-        radial = settings.radial_elements or RADIAL_ELEMENTS
-        around = settings.angular_elements or (CIRCLE_ANGULAR_ELEMENTS if circle else ANGULAR_ELEMENTS)
-        along = settings.axial_elements or _axial(radial, grain.length, wall)
-        density = MeshDensity(radial, around, along)
+        radial = settings.radial_elements or rule.radial
+        around = settings.angular_elements or (rule.circle_angular if circle else rule.angular)
+        along = settings.axial_elements or _axial(radial, grain.length, wall, rule)
+        density = MeshDensity(radial, around, along, elements=rule.elements)
     else:  # half the level's counts, each element split in two: the estimate's coarse mesh is nested
-        half = max(1, math.ceil(RADIAL_ELEMENTS * level / 2 - 1e-9))
-        angular = CIRCLE_ANGULAR_ELEMENTS / 2 if circle else ANGULAR_ELEMENTS * math.sqrt(level) / 2
+        half = max(1, math.ceil(rule.radial * level / 2 - 1e-9))
+        angular = rule.circle_angular / 2 if circle else rule.angular * math.sqrt(level) / 2
         around = max(1, math.ceil(angular - 1e-9))
-        density = MeshDensity(half, around, _axial(half, grain.length, wall), 2)
+        density = MeshDensity(half, around, _axial(half, grain.length, wall, rule), 2, rule.elements)
     radial, around, along = (density.split * n for n in (density.radial, density.angular, density.axial))
-    # about 28 unknowns per hexahedral cell (8 P2 nodes, 3 components, a P1 pressure; measured); a bore
-    # without mirror planes is meshed whole, 8 times the count around
-    dofs = 28 * radial * around * along * (1 if bore.symmetry else 8)
+    # a bore without mirror planes is meshed whole, 8 times the count around
+    dofs = rule.cell_dofs * radial * around * along * (1 if bore.symmetry else 8)
     if dofs > MAX_DOFS:
         asked = "the mesh given" if settings.mesh_given else f"accuracy {settings.accuracy:g}"
         raise InputError(
@@ -513,8 +555,8 @@ class SolidMesh:
 def solid_mesh(
     grain: SolidGrain,
     *,
-    radial_elements: int = RADIAL_ELEMENTS,
-    angular_elements: int = ANGULAR_ELEMENTS,
+    radial_elements: int | None = None,
+    angular_elements: int | None = None,
     axial_elements: int | None = None,
     axial_split: int = 1,
     breaks: np.ndarray | None = None,
@@ -529,23 +571,24 @@ def solid_mesh(
 
     Parameters
     ----------
-    radial_elements, angular_elements : int
+    radial_elements, angular_elements : int, optional
         Elements across the wall and around one half-sector (around the whole section: that times the
-        number of half-sectors).
+        number of half-sectors); by default level 1 of the element's :class:`MeshRule`.
     axial_elements : int, optional
         Elements along the length (default: the length over the wall at the valleys, times
-        :data:`AXIAL_PER_THICKNESS` and `radial_elements`), plus nodes at `breaks` (the stations' x).
+        the rule's axial count per thickness and `radial_elements`), plus nodes at `breaks` (the stations'
+        x).
     axial_split : int
         Each axial element of that grid then cut into this many (:class:`MeshDensity`).
     whole : bool
         Mesh the whole cross-section even where the bore has mirror planes (the check of the half-sector).
     elements : {"taylor-hood", "taylor-hood-3", "p1", "p2"}
-        Taylor–Hood P2/P1 (default); "taylor-hood-3": P3/P2 (:mod:`modal_model.grain.cubic_element`, a
-        measurement of docs/VALIDATION.md section 17, not yet what an accuracy picks); "p1" or "p2":
-        displacement elements only, the bulk modulus in the stiffness (the locking demonstration).
+        Taylor–Hood P2/P1 (default) or P3/P2 on cubic geometry (:mod:`modal_model.grain.cubic_element`);
+        "p1" or "p2": displacement elements only, the bulk modulus in the stiffness (the locking
+        demonstration).
     grading : (float, float), optional
-        The (radial, angular) grading exponents of a bore with points (default :data:`RADIAL_GRADING`,
-        :data:`ANGULAR_GRADING`; a circle is never graded).
+        The (radial, angular) grading exponents of a bore with points (default: the element's
+        :class:`MeshRule`; a circle is never graded).
     """
     from skfem import Basis, ElementTetP1, ElementTetP2, MeshTet, MeshTet2
 
@@ -555,6 +598,10 @@ def solid_mesh(
         raise InputError("elements", f"must be one of {', '.join(ELEMENTS)}; got {elements!r}")
     mixed = elements.startswith("taylor-hood")
     cubic = elements == "taylor-hood-3"
+    rule = RULES[elements]
+    radial_elements = rule.radial if radial_elements is None else radial_elements
+    if angular_elements is None:
+        angular_elements = rule.circle_angular if grain.bore_shape.circular else rule.angular
     if min(radial_elements, angular_elements) < 1 or (axial_elements is not None and axial_elements < 1):
         raise InputError("mesh", "needs at least one element in each direction")
     symmetry = grain.bore_shape.symmetry
@@ -566,9 +613,9 @@ def solid_mesh(
         count = angular_elements
     length = grain.length
     if grading is None or grain.bore_shape.circular:
-        grading = _grading(grain)
+        grading = _grading(grain, rule)
     if axial_elements is None:
-        axial_elements = _axial(radial_elements, length, _wall(grain))
+        axial_elements = _axial(radial_elements, length, _wall(grain), rule)
     xs = _axial_grid(length, np.asarray([] if breaks is None else breaks, dtype=float), axial_elements)
     if axial_split > 1:
         cuts = np.linspace(0.0, 1.0, axial_split + 1)[:-1]

@@ -5,7 +5,10 @@ one twice as coarse in every direction (:class:`MeshDensity`: the mesh the accur
 with every element cut in two), the torsional fixed-interface modes paired in order, and the fine mesh's
 relative error taken as
 
-    e = |ω_coarse − ω_fine| / ω_fine / (r^p − 1),     p = 4 (P2 eigenvalues converge as h⁴), r = 2.
+    e = |ω_coarse − ω_fine| / ω_fine / (r^p − 1),     r = 2,
+
+p the element's order (:class:`modal_model.grain.solid.MeshRule`: 4 for P2/P1, whose eigenvalues converge
+as h⁴; 4 for P3/P2 too, on the star whose fillet holds it there, measured, where a circle gives 5).
 
 The refinement must be the same in every direction: the Taylor–Hood frequencies are not bounds (a mixed
 method), the errors of the directions can have opposite signs, and a coarse mesh refined unevenly
@@ -26,7 +29,7 @@ import numpy as np
 
 from ..errors import InputError
 from .continuum import GrainReduction, craig_bampton, fixed_face_modes
-from .solid import LEVEL_ERROR, ORDER, MeshDensity, SolidGrain, SolidSettings, mesh_density, solid_mesh
+from .solid import MeshDensity, SolidGrain, SolidSettings, mesh_density, mesh_rule, solid_mesh
 from .solid_fields import mode_characters
 
 #: The modes the accuracy is about: the first this many torsional fixed-interface modes.
@@ -88,7 +91,9 @@ class GrainAccuracy:
             "reached_means": f"{SAFETY:g} times the estimate within the accuracy asked",
             "estimated": [float(e) for e in self.estimate],
             "torsional_modes": [int(k) for k in self.modes],
-            "method": f"Richardson from two meshes, order {ORDER}, refinement {self.ratio:.3g}",
+            "method": (
+                f"Richardson from two meshes, order {self.mesh.rule.order:g}, refinement {self.ratio:.3g}"
+            ),
             "mesh": self.mesh.describe(),
             "coarse_mesh": self.coarse.describe(),
             "mesh_given": self.given,
@@ -101,10 +106,11 @@ def torsional_modes(fe, shapes: np.ndarray, count: int = TORSIONAL_MODES) -> np.
     return np.flatnonzero(np.array(characters) == "torsional")[:count]
 
 
-def richardson(fine: np.ndarray, coarse: np.ndarray, ratio: float) -> np.ndarray:
-    """The fine values' relative error from the same quantities on a mesh `ratio` times coarser."""
+def richardson(fine: np.ndarray, coarse: np.ndarray, ratio: float, order: float) -> np.ndarray:
+    """The fine values' relative error from the same quantities on a mesh `ratio` times coarser, for a
+    convergence of `order` in the element size."""
     n = min(fine.size, coarse.size)
-    return np.abs(coarse[:n] - fine[:n]) / np.abs(fine[:n]) / (ratio**ORDER - 1.0)
+    return np.abs(coarse[:n] - fine[:n]) / np.abs(fine[:n]) / (ratio**order - 1.0)
 
 
 def _torsional_frequencies(grain: SolidGrain, density: MeshDensity, station_x: np.ndarray, count: int):
@@ -124,7 +130,8 @@ def converged_reduction(
     """The grain's Craig–Bampton reduction on a mesh as accurate as `settings` ask (module docstring), its
     :class:`GrainAccuracy` as ``accuracy``; with no fixed-interface mode (a rigid propellant) the mesh is
     the accuracy's choice and nothing is estimated."""
-    level = (LEVEL_ERROR / settings.accuracy) ** (1.0 / ORDER)
+    rule = mesh_rule(grain, settings)
+    level = rule.level(settings.accuracy)
     density = mesh_density(grain, settings)
     count = max(n_modes, 2 * TORSIONAL_MODES)
     for round_ in range(ROUNDS + 1):
@@ -142,12 +149,12 @@ def converged_reduction(
             omega_c = pending.result()
         modes = torsional_modes(fe, red.basis[:, red.n_stations : red.n_stations + n_modes])
         ratio = density.ratio(coarse)
-        estimate = richardson(red.omega[modes], omega_c, ratio)
+        estimate = richardson(red.omega[modes], omega_c, ratio, rule.order)
         accuracy = GrainAccuracy(settings.accuracy, estimate, modes[: estimate.size], density, coarse, ratio,
                                  settings.mesh_given)  # fmt: skip
         if accuracy.reached or settings.mesh_given or round_ == ROUNDS or not estimate.size:
             break
-        level *= (SAFETY * accuracy.largest / (MARGIN * settings.accuracy)) ** (1.0 / ORDER)
+        level *= (SAFETY * accuracy.largest / (MARGIN * settings.accuracy)) ** (1.0 / rule.order)
         try:
             density = mesh_density(grain, settings, level)
         except InputError as exc:  # say what the work so far reached: an accuracy the user can have

@@ -444,3 +444,29 @@ def test_a_cubic_mesh_holds_the_grain_s_inertia_and_finds_its_faces_by_their_fac
 def test_an_element_not_known_is_refused_naming_the_choices():
     with pytest.raises(InputError, match="taylor-hood-3"):
         solid_mesh(_grain(STAR, length=0.3), radial_elements=1, angular_elements=1, elements="p4")
+
+
+def test_a_tighter_accuracy_meshes_a_star_with_cubic_elements_and_a_circle_with_quadratic_ones():
+    """accuracy = 1e-4: the star on Taylor-Hood P3/P2 (its cost at that accuracy, docs/VALIDATION.md
+    section 17), said in the mesh's description; the circle on P2/P1, which is cheaper there, and against
+    the exact free-pinned Bessel modes within it (measured 7.3e-5) and each mode's two-mesh estimate within
+    a factor 3 of its true error (measured 0.86-0.96)."""
+    case = load_case("atlas-fire")
+    c = case.propellant
+    star = SolidGrain(c.outer_radius, c.length, STAR, c.density, c.shear_modulus)
+    density = mesh_density(star, SolidSettings(STAR, accuracy=1e-4))
+    assert density.elements == "taylor-hood-3" and "P3/P2" in density.describe()["elements"]
+    assert mesh_density(star, SolidSettings(STAR)).elements == "taylor-hood"  # the default: calibrated
+    circle = Bore(CircularBore(c.inner_radius))
+    stations = case.require_system().grain_station_x()
+    grain = SolidGrain(c.outer_radius, c.length, circle, c.density, c.shear_modulus)
+    names = tuple(f"s{k}" for k in range(stations.size))
+    red = converged_reduction(grain, SolidSettings(circle, accuracy=1e-4), names, stations, 24)
+    accuracy = red.accuracy
+    assert accuracy.mesh.elements == "taylor-hood" and accuracy.reached
+    exact, _ = closed_form_modes(Grain(c.outer_radius, BoreProfile.uniform(c.inner_radius, c.length),
+                                       c.density, c.shear_modulus), 4, 12)  # fmt: skip
+    error = np.abs(red.omega[accuracy.modes] / exact[:10] - 1.0)
+    assert error.max() < 1e-4
+    ratio = accuracy.estimate / error
+    assert (ratio > 1 / 3).all() and (ratio < 3).all(), ratio

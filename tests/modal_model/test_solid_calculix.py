@@ -51,13 +51,13 @@ def extrapolated(values: np.ndarray, ratio: float) -> tuple[np.ndarray, np.ndarr
 
 
 def test_the_accuracy_asked_is_met_against_calculix_on_its_own_graded_mesh(tmp_path):
-    """A short star grain (0.3 m: cheap for both codes) at accuracy 3e-3: our torsional frequencies within
-    3e-3 of CalculiX's extrapolated ones (the reference's own spread, from its observed orders 3.1-3.9, is
-    well below: 1e-5), and our two-mesh estimate within a factor 3 of the difference, mode by mode."""
+    """A short star grain (0.3 m: cheap for both codes) at accuracy 3e-3 (Taylor-Hood P2/P1) and 5e-4 (P3/P2):
+    our torsional frequencies within each of CalculiX's extrapolated ones (the reference's own spread, from
+    its observed orders 3.1-3.9, is well below: 1e-5), and our two-mesh estimate within a factor 3 of the
+    difference: mode by mode for P2/P1; for P3/P2 the largest (measured 1.1e-4 and 1.9e-4), and no mode's
+    below a third of its error (it assumes the star's order 4, and was 1.3 to 5 times high here)."""
     grain = SolidGrain(0.377, 0.3, GRAIN.bore_shape, 1757.0, 1.379e6, NU)
     ends = np.array([0.0, grain.length])
-    red = converged_reduction(grain, SolidSettings(grain.bore_shape, NU, accuracy=3e-3), ("a", "b"), ends, 12)
-    accuracy = red.accuracy
     runs = []
     for k, mesh in enumerate(((4, 4, 4), (6, 6, 6), (9, 9, 9))):
         folder = tmp_path / f"mesh{k}"
@@ -65,9 +65,17 @@ def test_the_accuracy_asked_is_met_against_calculix_on_its_own_graded_mesh(tmp_p
         runs.append(reference_frequencies(grain, mesh, folder, 12, NU, element="C3D20R", grading=2.0))
     reference, order = extrapolated(np.array(runs), 1.5)
     assert (order > 3.0).all()  # the graded reference converges at its elements' rate
-    modes = accuracy.modes  # the same symmetry class and conditions: the same order of modes
-    assert modes.size >= 5
-    error = np.abs(red.omega[modes] / reference[modes] - 1.0)
-    assert error.max() < 3e-3
-    ratio = accuracy.estimate / error
-    assert (ratio > 1 / 3).all() and (ratio < 3).all(), ratio
+    for asked, elements in ((3e-3, "taylor-hood"), (5e-4, "taylor-hood-3")):
+        settings = SolidSettings(grain.bore_shape, NU, accuracy=asked)
+        accuracy = (red := converged_reduction(grain, settings, ("a", "b"), ends, 12)).accuracy
+        assert accuracy.mesh.elements == elements
+        modes = accuracy.modes  # the same symmetry class and conditions: the same order of modes
+        assert modes.size >= 5
+        error = np.abs(red.omega[modes] / reference[modes] - 1.0)
+        assert error.max() < asked
+        ratio = accuracy.estimate / error
+        if elements == "taylor-hood":
+            assert (ratio > 1 / 3).all() and (ratio < 3).all(), ratio
+        else:  # order 4 assumed where the short star converges faster: 1.3-5 times high where it is seen
+            seen = error > 1e-5  # above the reference's own spread
+            assert 1 / 3 < accuracy.largest / error.max() < 3 and (ratio[seen] > 1 / 3).all(), ratio
