@@ -33,9 +33,9 @@ print(json.dumps({"seconds": time.perf_counter() - start, "dofs": red.fe.n_dofs,
                   "gigabytes": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
                   "largest_estimate": red.accuracy.largest}))
 """
-#: (case, accuracy); the star at 3e-4 and 1e-4 (cubic elements: 114 s and 244 s) is in
+#: (case, accuracy): the star at 1e-4 on cubic elements (about 2 min a run); against references in
 #: scripts/validate_solid.py.
-SETTINGS = (("atlas-fire", 1e-3), ("atlas-fire", 1e-4), ("atlas-fire-star", 1e-3))
+SETTINGS = (("atlas-fire", 1e-3), ("atlas-fire", 1e-4), ("atlas-fire-star", 1e-3), ("atlas-fire-star", 1e-4))
 REPEAT = 2
 #: Samples after the first 8 for the warm rate: enough that they, not the start-up's noise, set the time.
 SAMPLES = 400

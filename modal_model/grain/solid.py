@@ -55,9 +55,10 @@ class MeshRule:
     a circle's torsion-class field, nearly axisymmetric, needs `circle_angular` around at every level), a
     star's grading toward the bore (s^radial_grading across the wall) and toward each point's fillet
     ((arc fraction)^angular_grading along the bore: the fillet is a notch the torsional field bends
-    around; a circle is not graded), the first ten torsional modes' error at level 1, the order in the
-    element size the level rule and the two-mesh estimate assume, and about how many unknowns a hexahedral
-    cell holds (a bound of the cost)."""
+    around; a circle is not graded), the first ten torsional modes' error at level 1 and how it falls with
+    the level (the level rule's order: the counts do not all grow as ℓ), the order in the element size the
+    two-mesh estimate assumes (between a mesh and its nested half), and about how many unknowns a
+    hexahedral cell holds (a bound of the cost)."""
 
     elements: str
     radial: int
@@ -67,12 +68,13 @@ class MeshRule:
     radial_grading: float
     angular_grading: float
     level_error: float
+    level_order: float
     order: float
     cell_dofs: int
 
     def level(self, accuracy: float) -> float:
-        """The level ℓ = (level_error / accuracy)^(1/order) whose mesh is good to `accuracy`."""
-        return (self.level_error / accuracy) ** (1.0 / self.order)
+        """The level ℓ = (level_error / accuracy)^(1/level_order) whose mesh is good to `accuracy`."""
+        return (self.level_error / accuracy) ** (1.0 / self.level_order)
 
 
 #: Taylor–Hood P2/P1, from the measured convergence (docs/VALIDATION.md section 17): at level 1 the first
@@ -82,22 +84,25 @@ class MeshRule:
 #: count grows as ℓ^½. The grading exponents were chosen against CalculiX's converged star among 1 to 2:
 #: without them the default mesh's tenth torsional frequency was 1.7e-3 high and the two-mesh estimate 7
 #: times too small. P2 eigenvalues converge as h⁴; 8 P2 nodes and a P1 pressure a cell: 28 unknowns.
-QUADRATIC = MeshRule("taylor-hood", 6, 6, 2, 1.2, 1.5, 1.6, 5e-4, 4.0, 28)
+QUADRATIC = MeshRule("taylor-hood", 6, 6, 2, 1.2, 1.5, 1.6, 5e-4, 4.0, 4.0, 28)
 #: Taylor–Hood P3/P2 on cubic geometry (:mod:`modal_model.grain.cubic_element`), against the finer CalculiX
 #: star (docs/VALIDATION.md section 17): level 1 (4 × 4 × 0.8 per thickness) errs 4.8e-4, the tenth mode's
 #: (at the star's points: the radial count's); the grading toward the bore and the fillets must be stronger
 #: than P2/P1's (with P2/P1's the pairs converged at orders 2.1 to 8.4 and the estimate was 4 times low);
-#: with it the pairs converged at 4.0 to 6.7, so the estimate assumes 4 (it was 0.59 to 0.80 of the true
-#: error: safe). 27 P3 nodes and 8 P2 pressures a cell: about 90 unknowns.
-CUBIC = MeshRule("taylor-hood-3", 4, 4, 2, 0.8, 2.0, 2.2, 5e-4, 4.0, 90)
-#: Accuracies below this mesh a bore with points with the cubic element (the star at 3e-4 in 114 s instead
-#: of 221, at 1e-4 in 244 s and 7.3 GB instead of 577 s and 14.3 GB, docs/VALIDATION.md section 17); the
+#: with it the pairs converged at 4.0 to 6.7, so the estimate assumes 4 (it was 0.59 to 0.92 of the true
+#: error: safe). From level to level the largest error falls more slowly, at 2.7 to 3.0 (4.8e-4, 1.4e-4 at
+#: 6 × 6, 7.5e-5 at 8 × 6: the tenth mode's radial rate, the angular count growing as ℓ^½): the level rule
+#: takes 3, so 1e-4 is one round. 27 P3 nodes and 8 P2 pressures a cell: about 90 unknowns.
+CUBIC = MeshRule("taylor-hood-3", 4, 4, 2, 0.8, 2.0, 2.2, 5e-4, 3.0, 4.0, 90)
+#: Accuracies below this mesh a bore with points with the cubic element (the star at 3e-4 in 113 s instead
+#: of 221, at 1e-4 in 109 s and 6.8 GB instead of 577 s and 14.3 GB, docs/VALIDATION.md section 17); the
 #: default and looser ones keep P2/P1, calibrated and tested against CalculiX, and so does a circle at any
 #: accuracy (P2/P1 gives it 1e-4 in 3 s, P3/P2 in 9: its field is smooth, and a cubic unknown costs more).
 CUBIC_BELOW = 1e-3
 #: The accuracy asked for by default: the first ten torsional modes' relative error.
 ACCURACY = 1e-3
-#: A mesh above this many unknowns is refused (memory: about 30 kB per unknown, most of it the factor).
+#: A mesh above this many unknowns is refused (memory: about 30 kB per P2/P1 unknown, 46 kB per P3/P2 one,
+#: most of it the factor).
 MAX_DOFS = 200_000
 #: The element choices of :func:`solid_mesh`.
 ELEMENTS = {

@@ -154,7 +154,7 @@ def converged_reduction(
                                  settings.mesh_given)  # fmt: skip
         if accuracy.reached or settings.mesh_given or round_ == ROUNDS or not estimate.size:
             break
-        level *= (SAFETY * accuracy.largest / (MARGIN * settings.accuracy)) ** (1.0 / rule.order)
+        level *= (SAFETY * accuracy.largest / (MARGIN * settings.accuracy)) ** (1.0 / rule.level_order)
         try:
             density = mesh_density(grain, settings, level)
         except InputError as exc:  # say what the work so far reached: an accuracy the user can have
