@@ -18,7 +18,7 @@ from ..coupled.system import (
 from ..errors import InputError, did_you_mean
 from ..grain.bore import Bore, CircularBore, PolygonBore, StarBore
 from ..grain.continuum import BoreProfile
-from ..grain.solid import ACCURACY, POISSON_RATIO, SolidSettings
+from ..grain.solid import ACCURACY, CUBIC_BELOW, POISSON_RATIO, SolidSettings
 from ..vehicle import TorsionVehicle
 from .keys import Key, Table, quantity, si
 from .vehicle import VehicleSection
@@ -90,8 +90,10 @@ SOLID = Table(
         Key("blend", "finocyl: the length of the linear change from star to circle", "m", default="0 m"),
         Key("poisson_ratio", "ν of the propellant (nearly incompressible)", kind="number",
             default=f"{POISSON_RATIO}", allowed="(0, 0.5)"),
-        Key("accuracy", "the relative error asked of the first ten torsional frequencies: picks the mesh, "
-            "estimated a posteriori from two meshes, refined until reached (docs/VALIDATION.md section 17)",
+        Key("accuracy", "the relative error asked of the first ten torsional frequencies: picks the mesh "
+            f"(a bore with points tighter than {CUBIC_BELOW:g}: cubic Taylor-Hood elements), estimated a "
+            "posteriori from "
+            "two meshes, refined until reached (docs/VALIDATION.md section 17)",
             kind="number", default=f"{ACCURACY:g}", allowed="1e-6 to 0.1"),
         Key("radial_elements", "mesh given outright: elements across the wall (no refinement)",
             kind="number", default="from the accuracy"),

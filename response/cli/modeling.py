@@ -136,8 +136,9 @@ def add_case_options(p: argparse.ArgumentParser) -> None:
         type=float,
         default=None,
         help="the solid grain (--coupling-model solid): the relative error asked of its first ten torsional "
-        "frequencies, e.g. 1e-4; picks the mesh, estimates the error from two meshes and refines until "
-        "reached (default: the case's [coupling.solid] accuracy, else 1e-3)",
+        "frequencies, e.g. 1e-4; picks the mesh (a bore with points tighter than 1e-3: cubic elements), "
+        "estimates the error from two meshes and refines until reached (default: the case's "
+        "[coupling.solid] accuracy, else 1e-3)",
     )
 
 
