@@ -297,21 +297,24 @@ def test_a_grain_of_another_material_is_its_mesh_rescaled_exactly(kind):
         reference.scaled(dataclasses.replace(base, outer_radius=1.1 * R0))
 
 
-def test_the_default_mesh_of_a_circular_bore_is_within_its_accuracy_and_says_so():
+@pytest.mark.parametrize("asked", [1e-3, 1e-4])
+def test_a_circular_bore_is_within_the_accuracy_asked_and_says_so(asked):
     """Against the exact free-pinned Bessel modes with axial harmonics: the first ten torsional frequencies
-    of the default mesh (accuracy 1e-3) within 1e-3, and each mode's two-mesh estimate within a factor 3 of
-    its true error (the estimate's own check, on a field with no notch: measured 0.79-0.93)."""
-    case = load_case("atlas-fire").with_coupling_model("solid")
+    within the accuracy asked (the default 1e-3, and 1e-4: measured 7.3e-5), on P2/P1 (a circle is
+    cheaper on it at any accuracy), and each mode's two-mesh estimate within a factor 3 of its true error
+    (the estimate's own check, on a field with no notch: measured 0.79-0.93 and 0.86-0.96)."""
+    case = load_case("atlas-fire").with_coupling_model("solid").with_grain_accuracy(asked)
     from modal_model.coupled.grain_coupling import grain_reduction
 
     red = grain_reduction(case.system, 24)
     accuracy = red.accuracy
-    assert accuracy.requested == 1e-3 and accuracy.reached and accuracy.modes.size == 10
+    assert accuracy.requested == asked and accuracy.reached and accuracy.modes.size == 10
+    assert accuracy.mesh.elements == "taylor-hood"
     c = case.propellant
     exact, _ = closed_form_modes(Grain(c.outer_radius, BoreProfile.uniform(c.inner_radius, c.length),
                                        c.density, c.shear_modulus), 4, 12)  # fmt: skip
     error = np.abs(red.omega[accuracy.modes] / exact[:10] - 1.0)
-    assert error.max() < 1e-3
+    assert error.max() < asked
     ratio = accuracy.estimate / error
     assert (ratio > 1 / 3).all() and (ratio < 3).all(), ratio
     record = full_model(case, "elastic").settings["solid"]["accuracy_estimate"]
@@ -446,27 +449,11 @@ def test_an_element_not_known_is_refused_naming_the_choices():
         solid_mesh(_grain(STAR, length=0.3), radial_elements=1, angular_elements=1, elements="p4")
 
 
-def test_a_tighter_accuracy_meshes_a_star_with_cubic_elements_and_a_circle_with_quadratic_ones():
-    """accuracy = 1e-4: the star on Taylor-Hood P3/P2 (its cost at that accuracy, docs/VALIDATION.md
-    section 17), said in the mesh's description; the circle on P2/P1, which is cheaper there, and against
-    the exact free-pinned Bessel modes within it (measured 7.3e-5) and each mode's two-mesh estimate within
-    a factor 3 of its true error (measured 0.86-0.96)."""
-    case = load_case("atlas-fire")
-    c = case.propellant
+def test_a_tighter_accuracy_meshes_a_star_with_cubic_elements_and_says_so():
+    """accuracy = 1e-4 on the star: Taylor-Hood P3/P2 (its cost at that accuracy, docs/VALIDATION.md
+    section 17), said in the mesh's description; the default stays on P2/P1, calibrated."""
+    c = load_case("atlas-fire").propellant
     star = SolidGrain(c.outer_radius, c.length, STAR, c.density, c.shear_modulus)
     density = mesh_density(star, SolidSettings(STAR, accuracy=1e-4))
     assert density.elements == "taylor-hood-3" and "P3/P2" in density.describe()["elements"]
-    assert mesh_density(star, SolidSettings(STAR)).elements == "taylor-hood"  # the default: calibrated
-    circle = Bore(CircularBore(c.inner_radius))
-    stations = case.require_system().grain_station_x()
-    grain = SolidGrain(c.outer_radius, c.length, circle, c.density, c.shear_modulus)
-    names = tuple(f"s{k}" for k in range(stations.size))
-    red = converged_reduction(grain, SolidSettings(circle, accuracy=1e-4), names, stations, 24)
-    accuracy = red.accuracy
-    assert accuracy.mesh.elements == "taylor-hood" and accuracy.reached
-    exact, _ = closed_form_modes(Grain(c.outer_radius, BoreProfile.uniform(c.inner_radius, c.length),
-                                       c.density, c.shear_modulus), 4, 12)  # fmt: skip
-    error = np.abs(red.omega[accuracy.modes] / exact[:10] - 1.0)
-    assert error.max() < 1e-4
-    ratio = accuracy.estimate / error
-    assert (ratio > 1 / 3).all() and (ratio < 3).all(), ratio
+    assert mesh_density(star, SolidSettings(STAR)).elements == "taylor-hood"
