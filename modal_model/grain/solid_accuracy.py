@@ -39,8 +39,9 @@ ROUNDS = 2
 #: The accuracy counts as reached where the estimate is this many times below it: against the exact modes
 #: of a circular bore the true errors were 1.04 to 1.27 times the estimate, against CalculiX's converged
 #: star 0.96 to 1.9 times (the fillet's notch slows the convergence below h⁴ at these meshes); against a
-#: finer reference the largest true error was up to 1.69 times the largest estimate, on a mode whose
-#: reference is itself that uncertain (docs/VALIDATION.md section 17: left for the recalibration).
+#: finer reference the largest true error was 1.34 times the largest estimate at 1e-3 and 1.69 at 3e-4 on
+#: P2/P1 (on a mode whose reference is that uncertain), 0.93 and 1.25 at 3e-4 and 1e-4 on P3/P2, which
+#: meshes those accuracies now (docs/VALIDATION.md section 17).
 SAFETY = 1.5
 #: A refinement aims this much below the accuracy asked.
 MARGIN = 0.8
