@@ -52,13 +52,15 @@ def test_a_circular_bore_converges_to_the_bessel_modes_at_the_elements_rate():
     assert (rates > 3.0).all(), (errors, rates)
 
 
-def test_the_half_sector_is_the_whole_cross_section_s_torsion():
+@pytest.mark.parametrize(("elements", "radial", "angular"), [("taylor-hood", 2, 3), ("taylor-hood-3", 1, 2)])
+def test_the_half_sector_is_the_whole_cross_section_s_torsion(elements, radial, angular):
     """A three-point star: every half-sector mode is a mode of the whole cross-section (same nodes), and the
-    station-to-station static stiffness is the same."""
+    station-to-station static stiffness is the same, on either element (the cut planes' conditions on a
+    cubic element's edge and face nodes too)."""
     grain = _grain(Bore(StarBore(3, 0.17, 0.09, 0.02)), length=0.6)
     stations = np.array([0.0, grain.length])
-    half = solid_mesh(grain, radial_elements=2, angular_elements=3)
-    whole = solid_mesh(grain, radial_elements=2, angular_elements=3, whole=True)
+    half = solid_mesh(grain, radial_elements=radial, angular_elements=angular, elements=elements)
+    whole = solid_mesh(grain, radial_elements=radial, angular_elements=angular, whole=True, elements=elements)
     assert half.sectors == 6 and whole.sectors == 1 and whole.n_dofs > 5 * half.n_dofs
     w_half, _ = fixed_face_modes(half, 4)
     w_whole, _ = fixed_face_modes(whole, 30)
