@@ -92,8 +92,7 @@ SOLID = Table(
             default=f"{POISSON_RATIO}", allowed="(0, 0.5)"),
         Key("accuracy", "the relative error asked of the first ten torsional frequencies: picks the mesh "
             f"(a bore with points tighter than {CUBIC_BELOW:g}: cubic Taylor-Hood elements), estimated a "
-            "posteriori from "
-            "two meshes, refined until reached (docs/VALIDATION.md section 17)",
+            "posteriori from two meshes, refined until reached (docs/VALIDATION.md section 17)",
             kind="number", default=f"{ACCURACY:g}", allowed="1e-6 to 0.1"),
         Key("radial_elements", "mesh given outright: elements across the wall (no refinement)",
             kind="number", default="from the accuracy"),

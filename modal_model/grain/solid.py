@@ -10,7 +10,8 @@ an unknown of its own, p = K div u, with the energy
     U = ½ ∫ 2G dev ε(u) : dev ε(u) dV + ∫ p div u dV − ½ ∫ p²/K dV,    T = ½ ∫ δ |u̇|² dV,
 
 on Taylor–Hood tetrahedra (quadratic displacement, linear continuous pressure: inf-sup stable, scikit-fem;
-or, as a measured option, cubic displacement and quadratic pressure, :mod:`modal_model.grain.cubic_element`).
+or, for a bore with points at accuracies tighter than the default, cubic displacement and quadratic pressure,
+:mod:`modal_model.grain.cubic_element`).
 The pressure is scaled by G (p = G p̂) so both unknowns are of the order of a strain. Static solutions
 and modes satisfy the pressure's equation, so the reduced matrices of
 :func:`modal_model.grain.continuum.craig_bampton` on them are the condensed ones; their shear part Vᵀ A V (∝
@@ -20,7 +21,8 @@ Mesh: structured, mapped. A hexahedral grid in (s, θ, x), s from the bore (0) t
 r = r_b(θ, x) + s (R0 − r_b(θ, x)), with the angular nodes spaced evenly along the bore's arc length (so a
 point's fillet gets its share), axial nodes at every station's x (the bond's piecewise-linear rotation
 is then exact), and each hexahedron cut into six tetrahedra along its main diagonal (Kuhn), conforming
-throughout. Straight-sided: the curved bore and case are resolved by refinement (measured).
+throughout. Curved: every node of the geometry is the map of its (s, θ, x), quadratic for P2/P1 and
+cubic for P3/P2, so the bore, its fillets and the case are curved as they are.
 
 Symmetry: the torsion-relevant field of a bore with N mirror planes through its points and N through its
 valleys is antisymmetric about each plane (a rotation about the axis changes sign under a reflection), so
@@ -676,7 +678,7 @@ def solid_mesh(
             f[:, 0] + (_between(f[:, 0], f[:, 1], 1.0) + _between(f[:, 0], f[:, 2], 1.0) - 2 * f[:, 0]) / 3
         )
         geometry = MeshTet3(np.hstack([points, _mapped(grain, edges), _mapped(grain, centroids)]), linear.t)
-    if cubic:  # quadrature exact for the cubic mass on an affine element
+        # quadrature exact for the cubic mass on an affine element
         scalar_element, pressure_element, order = ElementTetP3(), ElementTetP2(), 6
     else:
         scalar_element = ElementTetP1() if elements == "p1" else ElementTetP2()
@@ -728,8 +730,8 @@ def solid_mesh(
     reduced = {
         k: (scale * (t.T @ mat @ t)).tocsr() for k, mat in (("k", stiffness), ("s", shear), ("m", mass))
     }
-    # the bore's and the bonded face's nodes by their facets: a cubic edge's nodes on a curved face lie
-    # on its quadratic map, not on the cylinder, so a test of their radius would miss them
+    # the bore's and the bonded face's nodes by their facets, for any element: no tolerance on positions
+    # (a cubic edge's nodes on the quadratic map of a curved face lie just off it)
     faces = {"bore": _face_nodes(linear, scalar_element, ss == 0.0),
              "bonded": _face_nodes(linear, scalar_element, ss == 1.0)}  # fmt: skip
     bonded_full = np.zeros(nu + npr, dtype=bool)

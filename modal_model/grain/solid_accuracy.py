@@ -8,7 +8,7 @@ relative error taken as
     e = |ω_coarse − ω_fine| / ω_fine / (r^p − 1),     r = 2,
 
 p the element's order (:class:`modal_model.grain.solid.MeshRule`: 4 for P2/P1, whose eigenvalues converge
-as h⁴; 4 for P3/P2 too, on the star whose fillet holds it there, measured, where a circle gives 5).
+as h⁴; 4 for P3/P2 too, measured on the star, whose fillet holds it there; a circle keeps P2/P1).
 
 The refinement must be the same in every direction: the Taylor–Hood frequencies are not bounds (a mixed
 method), the errors of the directions can have opposite signs, and a coarse mesh refined unevenly
