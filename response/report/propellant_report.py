@@ -272,8 +272,8 @@ def grain_to_table(result: GrainModes) -> str:
         mesh = a.mesh.describe()
         lines.append(
             f"mesh {mesh['radial_elements']} x {mesh['angular_elements']} x "
-            f"{mesh['axial_elements_before_stations']} (radial x half-sector x axial); first "
-            f"{a.estimate.size} torsional frequencies' estimated error at most {a.largest:.2g} (asked "
+            f"{mesh['axial_elements_before_stations']} (radial x half-sector x axial) of {mesh['elements']}; "
+            f"first {a.estimate.size} torsional frequencies' estimated error at most {a.largest:.2g} (asked "
             f"{a.requested:g}: {'reached' if a.reached else 'NOT reached'}; Richardson, two meshes)"
         )
     header = f"{'index':>5s} {'omega [rad/s]':>14s} {'f [Hz]':>10s} {'(n, m)':>8s}"
