@@ -90,7 +90,7 @@ QUADRATIC = MeshRule("taylor-hood", 6, 6, 2, 1.2, 1.5, 1.6, 5e-4, 4.0, 4.0, 28)
 #: Taylor–Hood P3/P2 on cubic geometry (:mod:`modal_model.grain.cubic_element`), against the finer CalculiX
 #: star (docs/VALIDATION.md section 17): level 1 (4 × 4 × 0.8 per thickness) errs 4.8e-4, the tenth mode's
 #: (at the star's points: the radial count's); the grading toward the bore and the fillets must be stronger
-#: than P2/P1's (with P2/P1's the pairs converged at orders 2.1 to 8.4 and the estimate was 4 times low);
+#: than P2/P1's (with P2/P1's the pairs converged at orders 2.1 to 8.4 and the estimate twice too small);
 #: with it the pairs converged at 4.0 to 6.7, so the estimate assumes 4 (it was 0.59 to 0.92 of the true
 #: error: safe). From level to level the largest error falls more slowly, at 2.7 to 3.0 (4.8e-4, 1.4e-4 at
 #: 6 × 6, 7.5e-5 at 8 × 6: the tenth mode's radial rate, the angular count growing as ℓ^½): the level rule
@@ -598,6 +598,7 @@ def solid_mesh(
         :class:`MeshRule`; a circle is never graded).
     """
     from skfem import Basis, ElementTetP1, ElementTetP2, MeshTet, MeshTet2
+    from skfem.assembly import Dofs
 
     from .cubic_element import ElementTetP3, MeshTet3
 
@@ -730,10 +731,12 @@ def solid_mesh(
     reduced = {
         k: (scale * (t.T @ mat @ t)).tocsr() for k, mat in (("k", stiffness), ("s", shear), ("m", mass))
     }
-    # the bore's and the bonded face's nodes by their facets, for any element: no tolerance on positions
-    # (a cubic edge's nodes on the quadratic map of a curved face lie just off it)
-    faces = {"bore": _face_nodes(linear, scalar_element, ss == 0.0),
-             "bonded": _face_nodes(linear, scalar_element, ss == 1.0)}  # fmt: skip
+    # the bore's and the bonded face's nodes by their facets, for any element: no tolerance on positions;
+    # on the linear topology (same numbering), as scikit-fem's facet query on a mesh of cubic geometry
+    # returns only the vertices
+    topology = Dofs(linear, scalar_element)
+    faces = {"bore": _face_nodes(linear, topology, ss == 0.0),
+             "bonded": _face_nodes(linear, topology, ss == 1.0)}  # fmt: skip
     bonded_full = np.zeros(nu + npr, dtype=bool)
     for comp in range(3):
         bonded_full[index[comp][faces["bonded"]]] = True
@@ -774,15 +777,12 @@ def _between(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
     return out
 
 
-def _face_nodes(linear, element, on_vertex: np.ndarray) -> np.ndarray:
-    """The scalar nodes of `element` on the boundary facets whose three vertices are all `on_vertex`, from
-    the mesh's linear topology `linear` (the numbering is the topology's; scikit-fem's facet query on a
-    mesh of cubic geometry returns only the vertices)."""
-    from skfem.assembly import Dofs
-
+def _face_nodes(linear, dofs, on_vertex: np.ndarray) -> np.ndarray:
+    """The scalar nodes (`dofs`, scikit-fem's numbering on the linear mesh `linear`) on the boundary facets
+    whose three vertices are all `on_vertex`."""
     facets = linear.boundary_facets()
     facets = facets[on_vertex[linear.facets[:, facets]].all(axis=0)]
-    return np.unique(Dofs(linear, element).get_facet_dofs(facets).flatten())
+    return np.unique(dofs.get_facet_dofs(facets).flatten())
 
 
 def _corner_weights(basis, nodes: np.ndarray) -> sparse.csr_matrix:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.sparse.linalg import spsolve
 
 from modal_model import InputError, load_case
 from modal_model.grain.bore import Bore, CircularBore, PolygonBore, StarBore
@@ -23,7 +24,7 @@ from modal_model.grain.continuum import (
 )
 from modal_model.grain.solid import SolidGrain, SolidSettings, mesh_density, solid_mesh
 from modal_model.grain.solid_accuracy import converged_reduction
-from modal_model.grain.solid_fields import mode_characters
+from modal_model.grain.solid_fields import bond_stress, mode_characters
 from tests.helpers import CHAIN, full_model
 
 MINIMAL = Path(__file__).parents[2] / "examples" / "minimal_vehicle.toml"
@@ -437,7 +438,10 @@ def test_a_cubic_mesh_holds_the_grain_s_inertia_and_finds_its_faces_by_their_fac
     u[index[1]], u[index[2]] = -z * r, y * r
     w = np.asarray(fe.expand.T @ u).ravel()
     assert fe.rotation_rows(0.15, "bonded") @ w == pytest.approx(R0, rel=1e-5)
-    on_bore = fe.faces["bore"][np.isclose(x[fe.faces["bore"]], 0.15)]
+    bore = fe.faces["bore"]  # every one of the bore face's nodes on the bore, by the bore's own radius
+    assert bore.size == fe.faces["bonded"].size
+    np.testing.assert_allclose(r[bore], STAR.radius_at(np.arctan2(z[bore], y[bore]), x[bore]), rtol=1e-9)
+    on_bore = bore[np.isclose(x[bore], 0.15)]
     assert fe.rotation_rows(0.15, "bore") @ w == pytest.approx(r[on_bore].mean(), rel=1e-12)
     assert r[on_bore].mean() < 0.7 * R0
     weights = fe.corner_weights
@@ -459,3 +463,26 @@ def test_a_tighter_accuracy_meshes_a_star_with_cubic_elements_and_says_so():
     density = mesh_density(star, SolidSettings(STAR, accuracy=1e-4))
     assert density.elements == "taylor-hood-3" and "P3/P2" in density.describe()["elements"]
     assert mesh_density(star, SolidSettings(STAR)).elements == "taylor-hood"
+
+
+@pytest.mark.parametrize("elements", ["taylor-hood", "taylor-hood-3"])
+def test_the_bond_torque_of_a_slow_rigid_twist_is_the_grain_s_inertia_torque(elements):
+    """The bonded face turned uniformly at ω well below the first fixed-interface mode: the traction
+    recovered over the face (the corners' lumping of either element) carries −ω² I θ, I the grain's polar
+    inertia by its own quadrature, plus the grain's dynamic amplification, which grows as ω² (measured
+    1.6e-3 at 0.05 ω₁ on both elements; a quarter of it at half the frequency). A bonded node missing from
+    the face's set would drop its reaction from the torque."""
+    grain = _grain(STAR, length=0.3)
+    fe = solid_mesh(grain, radial_elements=2, angular_elements=3, axial_elements=3, elements=elements)
+    first = fixed_face_modes(fe, 1)[0][0]
+    face = fe.interface(np.array([0.0, grain.length])).sum(axis=1)  # a uniform unit rotation
+    inner = np.setdiff1d(np.arange(fe.n_dofs), fe.bonded)
+    excess = []
+    for omega in (0.05 * first, 0.025 * first):
+        dynamic = (fe.stiffness - omega**2 * fe.mass).tocsr()
+        w = np.zeros(fe.n_dofs)
+        w[fe.bonded] = face
+        w[inner] = spsolve(dynamic[inner][:, inner].tocsc(), -(dynamic[inner][:, fe.bonded] @ face))
+        torque = bond_stress(fe, w, omega).torque
+        excess.append(torque.real / (-(omega**2) * grain.polar_inertia()) - 1.0)
+    assert 0.0 < excess[0] < 4e-3 and excess[1] == pytest.approx(excess[0] / 4, rel=0.1), excess
