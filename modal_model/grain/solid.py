@@ -96,8 +96,9 @@ QUADRATIC = MeshRule("taylor-hood", 6, 6, 2, 1.2, 1.5, 1.6, 5e-4, 4.0, 4.0, 28)
 #: 6 × 6, 7.5e-5 at 8 × 6: the tenth mode's radial rate, the angular count growing as ℓ^½): the level rule
 #: takes 3, so 1e-4 is one round. 27 P3 nodes and 8 P2 pressures a cell: about 90 unknowns.
 CUBIC = MeshRule("taylor-hood-3", 4, 4, 2, 0.8, 2.0, 2.2, 5e-4, 3.0, 4.0, 90)
-#: Accuracies below this mesh a bore with points with the cubic element (the star at 3e-4 in 113 s instead
-#: of 221, at 1e-4 in 109 s and 6.8 GB instead of 577 s and 14.3 GB, docs/VALIDATION.md section 17); the
+#: Accuracies below this mesh a bore with points with the cubic element (the star at 1e-4 in 150 s and 6.8 GB
+#: against P2/P1's 563 s and 14.2 GB in the same spell; at 3e-4 1.1-1.2 times faster and 1.4e-4 against
+#: 2.4e-4 achieved, docs/VALIDATION.md section 17); the
 #: default and looser ones keep P2/P1, calibrated and tested against CalculiX, and so does a circle at any
 #: accuracy (P2/P1 gives it 1e-4 in 3 s, P3/P2 in 9: its field is smooth, and a cubic unknown costs more).
 CUBIC_BELOW = 1e-3
