@@ -226,6 +226,12 @@ class Bore:
         return self.section.symmetry
 
     @property
+    def uniform(self) -> bool:
+        """The same section along the whole grain (no finocyl): the grain is its own mirror image about its
+        mid-length (:mod:`modal_model.grain.mirror`)."""
+        return self.outside_radius is None
+
+    @property
     def circular(self) -> bool:
         """A circle along the whole grain (no finocyl): its torsion field is axisymmetric."""
         return isinstance(self.section, CircularBore) and self.outside_radius is None

@@ -30,6 +30,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import itertools
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -39,6 +40,7 @@ from scipy.sparse import linalg as sparse_linalg
 from ..errors import InputError
 from ..propellant.shear_modes import HollowCylinder, shear_modes
 from . import block_lanczos
+from .mirror import Mirror
 
 #: ARPACK's relative residual for the grain's modes: eigenvalues to about its square, far below any mesh's
 #: error, and 12 % fewer shift-invert solves than machine precision (measured on the star: 105 against 119).
@@ -46,6 +48,8 @@ EIGEN_TOLERANCE = 1e-10
 #: Default mesh density: radial elements across the wall, and axial elements per wall thickness.
 RADIAL_ELEMENTS = 8
 AXIAL_PER_THICKNESS = 1.0
+#: Modes beyond half the count each symmetry class is first asked for (:func:`_class_modes`).
+CLASS_MARGIN = 4
 
 
 @dataclass(frozen=True)
@@ -151,6 +155,8 @@ class GrainMesh:
     stiffness: sparse.csr_matrix = field(repr=False)
     location: np.ndarray = field(repr=False)
     bonded: np.ndarray = field(repr=False)
+    #: Not split by the mirror symmetry (:mod:`modal_model.grain.mirror`): its solves take a second.
+    mirror = None
 
     @property
     def n_dofs(self) -> int:
@@ -256,12 +262,24 @@ def grain_mesh(
     return GrainMesh(grain, mesh, basis, mass.tocsr(), stiffness.tocsr(), location, bonded)
 
 
-def factorized(k: sparse.spmatrix):
+def factorized(k: sparse.spmatrix, mirror: Mirror | None = None):
     """A solver of K x = b for the symmetric (possibly indefinite: the solid's saddle point) K, from one
     sparse LU: reverse Cuthill–McKee ordering and SuperLU's symmetric mode without pivoting. On the solid
     grain's slender mesh the band along the axis is the natural separator: measured against SuperLU's
     default (COLAMD, partial pivoting) at 21 215 unknowns, 0.57 of the fill and a quarter of the time,
-    residuals 6e-14."""
+    residuals 6e-14.
+
+    With `mirror` (K's unknowns' reflection, :mod:`modal_model.grain.mirror`), the even and the odd class
+    are factored apart, on two threads (SuperLU releases the GIL): a :class:`ClassSolver`."""
+    if mirror is None:
+        return _band_lu(k)
+    classes = [(basis, (basis.T @ k @ basis).tocsc()) for basis in mirror.classes()]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        solvers = list(pool.map(_band_lu, [k_c for _, k_c in classes]))
+    return ClassSolver(tuple((b, k_c, solve) for (b, k_c), solve in zip(classes, solvers, strict=True)))
+
+
+def _band_lu(k: sparse.spmatrix):
     from scipy.sparse.csgraph import reverse_cuthill_mckee
 
     k = k.tocsr()
@@ -282,10 +300,25 @@ def factorized(k: sparse.spmatrix):
     return solve
 
 
+@dataclass(frozen=True, eq=False)
+class ClassSolver:
+    """K⁻¹ over the symmetry classes of a reflection (:func:`factorized`): each class's orthonormal basis
+    P, its stiffness Pᵀ K P and that one's solver; K⁻¹ b = Σ P (Pᵀ K P)⁻¹ Pᵀ b."""
+
+    classes: tuple
+
+    def __call__(self, b: np.ndarray) -> np.ndarray:
+        b = np.asarray(b)
+        return sum(basis @ solve(np.asarray(basis.T @ b)) for basis, _, solve in self.classes)
+
+
 def _eigen(k: sparse.spmatrix, m: sparse.spmatrix, n_modes: int, solve=None) -> tuple[np.ndarray, np.ndarray]:
     """Lowest `n_modes` of (K, M), mass-normalized: ω [rad/s], shapes as columns. `solve`: K⁻¹ from
     :func:`factorized` where the caller has it (shift-invert about 0 reuses it): ARPACK's, or above
-    :data:`~modal_model.grain.block_lanczos.MIN_UNKNOWNS` unknowns the block Lanczos iteration's."""
+    :data:`~modal_model.grain.block_lanczos.MIN_UNKNOWNS` unknowns the block Lanczos iteration's; a
+    :class:`ClassSolver` each class's apart (:func:`_class_modes`)."""
+    if isinstance(solve, ClassSolver):
+        return _class_modes(m, n_modes, solve)
     n = k.shape[0]
     if n_modes >= n - 1:
         w2, v = linalg.eigh(k.toarray(), m.toarray())
@@ -309,11 +342,43 @@ def _eigen(k: sparse.spmatrix, m: sparse.spmatrix, n_modes: int, solve=None) -> 
     return np.sqrt(np.clip(w2, 0.0, None)), v
 
 
+def _class_modes(m: sparse.spmatrix, n_modes: int, solver: ClassSolver) -> tuple[np.ndarray, np.ndarray]:
+    """The lowest `n_modes` of (K, M) as the lowest of both symmetry classes' modes, each class's on one
+    thread: about half of them and :data:`CLASS_MARGIN` more from each; a class whose highest mode found
+    lies below the n-th of the two together may hold more below it, and is solved again for all n."""
+
+    def modes(item: tuple, count: int) -> tuple[np.ndarray, np.ndarray]:
+        basis, k_c, solve = item
+        omega, v = _eigen(k_c, (basis.T @ m @ basis).tocsc(), count, solve)
+        return omega, basis @ v
+
+    largest = [min(n_modes, k_c.shape[0] - 2) for _, k_c, _ in solver.classes]
+    counts = [min(n_modes // 2 + CLASS_MARGIN, most) for most in largest]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        found = list(pool.map(modes, solver.classes, counts))
+        while True:
+            omega = np.concatenate([w for w, _ in found])
+            nth = np.sort(omega)[min(n_modes, omega.size) - 1]
+            short = [c for c, (w, _) in enumerate(found) if counts[c] < largest[c] and w[-1] < nth]
+            if not short:
+                break
+            for c in short:
+                counts[c] = largest[c]
+            again = pool.map(modes, [solver.classes[c] for c in short], [largest[c] for c in short])
+            for c, result in zip(short, again, strict=True):
+                found[c] = result
+    shapes = np.hstack([v for _, v in found])
+    order = np.argsort(omega, kind="stable")[:n_modes]
+    return omega[order], shapes[:, order]
+
+
 def fixed_face_modes(fe: GrainMesh, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
     """The grain's modes with the bonded face held (ψ = 0 at r = R0): ω [rad/s] and shapes over every
     degree of freedom (zero on the face), mass-normalized."""
     free = np.setdiff1d(np.arange(fe.n_dofs), fe.bonded)
-    omega, v = _eigen(fe.stiffness[free][:, free], fe.mass[free][:, free], n_modes)
+    k = fe.stiffness[free][:, free]
+    solve = factorized(k, fe.mirror.restricted(free)) if fe.mirror is not None else None
+    omega, v = _eigen(k, fe.mass[free][:, free], n_modes, solve)
     shapes = np.zeros((fe.n_dofs, n_modes))
     shapes[free] = v
     return omega, shapes
@@ -461,7 +526,7 @@ def craig_bampton(
     t = fe.interface(station_x)
     k, m = fe.stiffness, fe.mass
     k_ii, m_ii = k[i][:, i].tocsc(), m[i][:, i].tocsc()
-    solve = factorized(k_ii)
+    solve = factorized(k_ii, fe.mirror.restricted(i) if fe.mirror is not None else None)
     constraint = np.zeros((fe.n_dofs, station_x.size))
     constraint[b] = t
     constraint[i] = -solve(np.asarray(k[i][:, b] @ t))

@@ -30,6 +30,13 @@ one half-sector 0 <= θ <= π/N carries it, with u_x = 0, u·e_r = 0 and p = 0 o
 free; its matrices times 2N are the grain's. Verified against the whole cross-section (tests). A polygon
 bore without symmetry takes the whole cross-section.
 
+Mirror: a bore the same along the whole grain (not a finocyl) is meshed as its own mirror image about
+x = L/2: nodes at each station and at its image, an even number of axial elements (the middle one cut at
+L/2 where the count is odd), the upper half's cells the lower half's reflected (one diagonal throughout
+is not symmetric). Its solves and modes then split into an even and an odd class, factored on the two
+cores at once (:mod:`modal_model.grain.mirror`). A station within an eighth of an element of another's
+image is not mirrored (the mesh would need a sliver element).
+
 The bonded face r = R0 turns with the case: u = θ(x) e_x × r, θ(x) the stations' rotations interpolated
 linearly in x (:func:`modal_model.grain.continuum.hat_functions`), as the continuum grain's.
 """
@@ -47,6 +54,7 @@ from scipy import sparse
 from ..errors import InputError
 from .bore import Bore
 from .continuum import _axial_grid, _same_geometry, hat_functions
+from .mirror import Mirror
 from .solid_assembly import solid_matrices
 
 
@@ -104,7 +112,7 @@ CUBIC = MeshRule("taylor-hood-3", 4, 4, 2, 0.8, 2.0, 2.2, 5e-4, 3.0, 4.0, 90)
 CUBIC_BELOW = 1e-3
 #: The accuracy asked for by default: the first ten torsional modes' relative error.
 ACCURACY = 1e-3
-#: A mesh above this many unknowns is refused (memory: about 30 kB per P2/P1 unknown, 46 kB per P3/P2 one,
+#: A mesh above this many unknowns is refused (memory: about 30 kB per P2/P1 unknown, 49 kB per P3/P2 one,
 #: most of it the factor).
 MAX_DOFS = 200_000
 #: The element choices of :func:`solid_mesh`.
@@ -450,6 +458,9 @@ class SolidMesh:
     corner_weights : scipy.sparse.csr_matrix
         (scalar nodes, vertices): the bonded nodes' rows of the P1-in-P_k interpolation (their barycentric
         coordinates), what lumps their forces onto the face's corners (the bond stress).
+    mirror : Mirror or None
+        The reflection x → L − x of w where the mesh is its own mirror image (:func:`solid_mesh`): the
+        solves and the modes then split into two classes (:mod:`modal_model.grain.mirror`).
     """
 
     grain: SolidGrain
@@ -466,6 +477,7 @@ class SolidMesh:
     half_angle: float
     faces: dict = field(default_factory=dict, repr=False)
     corner_weights: sparse.csr_matrix | None = field(default=None, repr=False)
+    mirror: Mirror | None = field(default=None, repr=False)
     settings: dict = field(default_factory=dict)
     #: Rows that depend on the geometry alone (:meth:`rotation_rows`), shared with the meshes :meth:`scaled`
     #: makes: a study's samples of another material reuse them.
@@ -625,7 +637,11 @@ def solid_mesh(
         grading = _grading(grain, rule)
     if axial_elements is None:
         axial_elements = _axial(radial_elements, length, _wall(grain), rule)
-    xs = _axial_grid(length, np.asarray([] if breaks is None else breaks, dtype=float), axial_elements)
+    breaks = np.asarray([] if breaks is None else breaks, dtype=float)
+    xs = _mirrored_grid(length, breaks, axial_elements) if grain.bore_shape.uniform else None
+    mirrored = xs is not None
+    if not mirrored:
+        xs = _axial_grid(length, breaks, axial_elements)
     if axial_split > 1:
         cuts = np.linspace(0.0, 1.0, axial_split + 1)[:-1]
         xs = np.append((xs[:-1, None] + np.diff(xs)[:, None] * cuts[None, :]).ravel(), xs[-1])
@@ -657,6 +673,10 @@ def solid_mesh(
             tets = i + ni * ((j % nj) + nj * k)
     else:
         tets = _kuhn(shape)
+    if mirrored:  # the upper half's cells the lower half's reflected: a mesh that is its own mirror image
+        plane, cells = s.size * thetas.size, xs.size - 1
+        lower = tets[:, tets.max(axis=0) // plane <= cells // 2]
+        tets = np.hstack([lower, lower % plane + plane * (cells - lower // plane)])
     points = _mapped(grain, params)
     p = points[:, tets]
     volume = np.einsum("ij,ij->j", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], axis=0), p[:, 3] - p[:, 0])
@@ -751,6 +771,10 @@ def solid_mesh(
         "mesh": [radial_elements, count, int(xs.size - 1)],
         "poisson_ratio": grain.poisson_ratio,
     }
+    mirror = None
+    if mirrored:
+        pressures = pb.doflocs[:, q] if npr else np.zeros((3, 0))
+        mirror = _reflection(nodes, first, width, pressures, displacement_columns, length)
     return SolidMesh(
         grain=grain,
         mesh=mesh,
@@ -766,8 +790,60 @@ def solid_mesh(
         half_angle=extent,
         faces=faces,
         corner_weights=_corner_weights(sb, faces["bonded"]),
+        mirror=mirror,
         settings=settings,
     )
+
+
+def _mirrored_grid(length: float, breaks: np.ndarray, count: int) -> np.ndarray | None:
+    """Axial nodes that are their own mirror image about L/2: about `count` elements, nodes at the breaks
+    and at their images, an even number of elements (the middle one, if odd, cut at L/2). None where a
+    break and another's image are closer than an eighth of an element but not equal (the mesh would need
+    a sliver: it is then not mirrored, :mod:`modal_model.grain.mirror`)."""
+    inside = breaks[(breaks > 0.0) & (breaks < length)]
+    cuts = np.unique(np.concatenate([[0.0, length], inside, length - inside]))
+    if (np.diff(cuts) < length / max(count, 1) / 8).any():
+        return None
+    xs = _axial_grid(length, cuts[1:-1], count)
+    if (xs.size - 1) % 2:
+        xs = np.insert(xs, xs.size // 2, 0.5 * length)
+    if not np.allclose(xs + xs[::-1], length, rtol=0.0, atol=1e-12 * length):
+        return None
+    return xs
+
+
+def _reflection(nodes: np.ndarray, first: np.ndarray, width: np.ndarray, pressures: np.ndarray,
+                displacement_columns: int, length: float) -> Mirror:  # fmt: skip
+    """The reflection x → L − x of w: each displacement node's unknowns onto its image's (u_x's sign
+    changes, u_y, u_z and a cut plane's u_θ keep theirs), each pressure onto its image's."""
+    from scipy.spatial import cKDTree
+
+    def images(points: np.ndarray) -> np.ndarray:
+        reflected = points.copy()
+        reflected[0] = length - reflected[0]
+        distance, image = cKDTree(points.T).query(reflected.T)
+        if points.shape[1] and distance.max() > 1e-9 * length:
+            raise AssertionError("a mirrored mesh whose nodes are not their own mirror image")
+        return image
+
+    node_image = images(nodes)
+    image, sign = [], []
+    for component, flip in enumerate((-1.0, 1.0, 1.0)):  # a node with 3 unknowns: u_x, u_y, u_z
+        full = np.flatnonzero(width == 3)
+        image.append((first[full] + component, first[node_image[full]] + component))
+        sign.append(np.full(full.size, flip))
+    planar = np.flatnonzero(width == 1)
+    image.append((first[planar], first[node_image[planar]]))
+    sign.append(np.ones(planar.size))
+    pressure = np.arange(pressures.shape[1])
+    image.append((displacement_columns + pressure, displacement_columns + images(pressures)))
+    sign.append(np.ones(pressure.size))
+    source = np.concatenate([a for a, _ in image])
+    target = np.empty(source.size, dtype=int)
+    values = np.empty(source.size)
+    target[source] = np.concatenate([b for _, b in image])
+    values[source] = np.concatenate(sign)
+    return Mirror(target, values)
 
 
 def _between(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
