@@ -264,8 +264,8 @@ def grain_mesh(
 
 def factorized(k: sparse.spmatrix, mirror: Mirror | None = None):
     """A solver of K x = b for the symmetric (possibly indefinite: the solid's saddle point) K, from one
-    sparse LU: reverse Cuthill–McKee ordering and SuperLU's symmetric mode without pivoting. On the solid
-    grain's slender mesh the band along the axis is the natural separator: measured against SuperLU's
+    sparse LU: a band ordering (:func:`band_order`) and SuperLU's symmetric mode without pivoting. On the
+    solid grain's slender mesh the band along the axis is the natural separator: measured against SuperLU's
     default (COLAMD, partial pivoting) at 21 215 unknowns, 0.57 of the fill and a quarter of the time,
     residuals 6e-14.
 
@@ -279,11 +279,34 @@ def factorized(k: sparse.spmatrix, mirror: Mirror | None = None):
     return ClassSolver(tuple((b, k_c, solve) for (b, k_c), solve in zip(classes, solvers, strict=True)))
 
 
-def _band_lu(k: sparse.spmatrix):
-    from scipy.sparse.csgraph import reverse_cuthill_mckee
+def band_order(k: sparse.spmatrix) -> np.ndarray:
+    """A band ordering of the symmetric pattern of `k`: breadth first from a pseudo-peripheral node (George
+    and Liu's search: restart from the last level's least connected node until the eccentricity stops
+    growing), reversed. scipy's reverse Cuthill–McKee starts from the least connected node wherever it is,
+    which on a mirror class of the star at 1e-4 was mid-grain: that class's factor took 104 s against the
+    other's 43 s; at 3e-4 this order took 12.8 s and 11.8 s, fill 9.8e7 and 9.6e7, where reverse
+    Cuthill–McKee took 22.8 s and 14.9 s, fill 1.25e8 and 1.05e8 (at 1e-3 1.1 and 0.9 s against 1.4 and
+    1.3). A pattern in pieces gets reverse Cuthill–McKee's order."""
+    from scipy.sparse import csgraph
 
+    pattern = k.tocsr(copy=True)
+    pattern.data = np.ones_like(pattern.data)
+    start, eccentricity = 0, -1
+    while True:
+        level = csgraph.shortest_path(pattern, indices=start, unweighted=True, directed=False)
+        if not np.isfinite(level).all():
+            return csgraph.reverse_cuthill_mckee(pattern, symmetric_mode=True)
+        if level.max() <= eccentricity:
+            break
+        eccentricity = level.max()
+        last = np.flatnonzero(level == eccentricity)
+        start = int(last[np.argmin(np.diff(pattern.indptr)[last])])
+    return csgraph.breadth_first_order(pattern, start, directed=False, return_predecessors=False)[::-1]
+
+
+def _band_lu(k: sparse.spmatrix):
     k = k.tocsr()
-    order = reverse_cuthill_mckee(k, symmetric_mode=True)
+    order = band_order(k)
     lu = sparse_linalg.splu(
         k[order][:, order].tocsc(),
         permc_spec="NATURAL",

@@ -11,7 +11,7 @@ together (a prismatic grain's torsional modes alternate between them: ~cos(mπx/
 
 Why: a solid grain's factorization, a band along the axis, costs in proportion to the length, so the two
 halves cost what the whole did, but they run on the two cores at once, and each class's block Lanczos
-works on vectors of half the length (docs/VALIDATION.md section 17 has the times).
+works on vectors of half the length: 1.3 times faster on the star at 1e-4 (docs/VALIDATION.md section 17).
 """
 
 from __future__ import annotations

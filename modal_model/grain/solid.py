@@ -112,7 +112,7 @@ CUBIC = MeshRule("taylor-hood-3", 4, 4, 2, 0.8, 2.0, 2.2, 5e-4, 3.0, 4.0, 90)
 CUBIC_BELOW = 1e-3
 #: The accuracy asked for by default: the first ten torsional modes' relative error.
 ACCURACY = 1e-3
-#: A mesh above this many unknowns is refused (memory: about 30 kB per P2/P1 unknown, 49 kB per P3/P2 one,
+#: A mesh above this many unknowns is refused (memory: about 30 kB per P2/P1 unknown, 45 kB per P3/P2 one,
 #: most of it the factor).
 MAX_DOFS = 200_000
 #: The element choices of :func:`solid_mesh`.

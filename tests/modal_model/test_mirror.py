@@ -1,6 +1,6 @@
 """The grain's mirror symmetry about its mid-length: the mesh is its own mirror image (its matrices commute
 with the reflection), the split solves and modes equal the whole's, and what is not mirrored (a finocyl,
-stations against their images) falls back to the whole."""
+stations against their images) falls back to the whole; and the band order the halves are factored in."""
 
 from __future__ import annotations
 
@@ -8,12 +8,14 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy import sparse
 from scipy.sparse.linalg import splu
 
 from modal_model.grain import continuum
 from modal_model.grain.bore import Bore, CircularBore, StarBore
-from modal_model.grain.continuum import ClassSolver, craig_bampton, factorized, fixed_face_modes
+from modal_model.grain.continuum import ClassSolver, band_order, craig_bampton, factorized, fixed_face_modes
 from modal_model.grain.mirror import Mirror
 from modal_model.grain.solid import SolidGrain, solid_mesh
 
@@ -116,3 +118,24 @@ def test_a_reflection_is_checked():
         Mirror(np.array([1, 0]), np.array([1.0, -1.0]))
     with pytest.raises(ValueError, match="closed"):
         Mirror(np.array([1, 0, 2]), np.ones(3)).restricted(np.array([0, 2]))
+
+
+@given(st.integers(min_value=2, max_value=300), st.integers(min_value=0, max_value=2**32 - 1))
+@settings(max_examples=25, deadline=None)
+def test_the_band_order_of_a_shuffled_chain_is_the_chain(n, seed):
+    """A chain numbered at random: breadth first from a pseudo-peripheral node (an end) puts every link next
+    to each other (bandwidth 1, the least there is), whatever the numbering."""
+    shuffle = np.random.default_rng(seed).permutation(n)
+    links = sparse.diags([np.ones(n - 1), np.ones(n - 1)], [-1, 1], shape=(n, n)).tocsr()
+    k = (links + sparse.eye(n)).tocsr()[shuffle][:, shuffle]
+    order = band_order(k)
+    assert np.array_equal(np.sort(order), np.arange(n))
+    banded = k[order][:, order].tocoo()
+    assert np.abs(banded.row - banded.col).max() == 1
+
+
+def test_a_pattern_in_pieces_is_still_ordered():
+    """Two separate chains (no breadth-first search reaches every node): every node once, in a band."""
+    k = sparse.block_diag([sparse.diags([1.0, 2.0, 1.0], [-1, 0, 1], shape=(n, n)) for n in (4, 7)]).tocsr()
+    order = band_order(k)
+    assert np.array_equal(np.sort(order), np.arange(11))
