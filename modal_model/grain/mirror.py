@@ -11,7 +11,8 @@ together (a prismatic grain's torsional modes alternate between them: ~cos(mπx/
 
 Why: a solid grain's factorization, a band along the axis, costs in proportion to the length, so the two
 halves cost what the whole did, but they run on the two cores at once, and each class's block Lanczos
-works on vectors of half the length: 1.3 times faster on the star at 1e-4 (docs/VALIDATION.md section 17).
+works on vectors of half the length: 1.3 times faster on the star at 1e-4 with the second core free, about
+1.0-1.3 with it busy (docs/VALIDATION.md section 17).
 """
 
 from __future__ import annotations
@@ -64,9 +65,3 @@ class Mirror:
                                      np.ones(alone.size)])  # fmt: skip
             bases.append(sparse.csr_matrix((values, (rows, cols)), shape=(n, columns)))
         return bases[0], bases[1]
-
-    def apply(self, w: np.ndarray) -> np.ndarray:
-        """R w."""
-        out = np.empty_like(w)
-        out[self.image] = self.sign.reshape((-1,) + (1,) * (w.ndim - 1)) * w
-        return out
