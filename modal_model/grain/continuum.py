@@ -155,7 +155,7 @@ class GrainMesh:
     stiffness: sparse.csr_matrix = field(repr=False)
     location: np.ndarray = field(repr=False)
     bonded: np.ndarray = field(repr=False)
-    #: Not split by the mirror symmetry (:mod:`modal_model.grain.mirror`): its solves take a second.
+    #: Not split by the mirror symmetry (:mod:`modal_model.grain.mirror`): the axisymmetric meshes are small.
     mirror = None
 
     @property
@@ -370,15 +370,17 @@ def _class_modes(m: sparse.spmatrix, n_modes: int, solver: ClassSolver) -> tuple
     thread: about half of them and :data:`CLASS_MARGIN` more from each; a class whose highest mode found
     lies below the n-th of the two together may hold more below it, and is solved again for all n."""
 
-    def modes(item: tuple, count: int) -> tuple[np.ndarray, np.ndarray]:
-        basis, k_c, solve = item
-        omega, v = _eigen(k_c, (basis.T @ m @ basis).tocsc(), count, solve)
+    masses = [(basis.T @ m @ basis).tocsc() for basis, _, _ in solver.classes]
+
+    def modes(c: int, count: int) -> tuple[np.ndarray, np.ndarray]:
+        basis, k_c, solve = solver.classes[c]
+        omega, v = _eigen(k_c, masses[c], count, solve)
         return omega, basis @ v
 
     largest = [min(n_modes, k_c.shape[0] - 2) for _, k_c, _ in solver.classes]
     counts = [min(n_modes // 2 + CLASS_MARGIN, most) for most in largest]
     with ThreadPoolExecutor(max_workers=2) as pool:
-        found = list(pool.map(modes, solver.classes, counts))
+        found = list(pool.map(modes, range(len(counts)), counts))
         while True:
             omega = np.concatenate([w for w, _ in found])
             nth = np.sort(omega)[min(n_modes, omega.size) - 1]
@@ -387,7 +389,7 @@ def _class_modes(m: sparse.spmatrix, n_modes: int, solver: ClassSolver) -> tuple
                 break
             for c in short:
                 counts[c] = largest[c]
-            again = pool.map(modes, [solver.classes[c] for c in short], [largest[c] for c in short])
+            again = pool.map(modes, short, [largest[c] for c in short])
             for c, result in zip(short, again, strict=True):
                 found[c] = result
     shapes = np.hstack([v for _, v in found])

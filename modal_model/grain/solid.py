@@ -828,8 +828,8 @@ def _reflection(nodes: np.ndarray, first: np.ndarray, width: np.ndarray, pressur
 
     node_image = images(nodes)
     image, sign = [], []
-    for component, flip in enumerate((-1.0, 1.0, 1.0)):  # a node with 3 unknowns: u_x, u_y, u_z
-        full = np.flatnonzero(width == 3)
+    full = np.flatnonzero(width == 3)  # a node with 3 unknowns: u_x, u_y, u_z
+    for component, flip in enumerate((-1.0, 1.0, 1.0)):
         image.append((first[full] + component, first[node_image[full]] + component))
         sign.append(np.full(full.size, flip))
     planar = np.flatnonzero(width == 1)
